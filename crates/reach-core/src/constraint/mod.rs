@@ -1,0 +1,49 @@
+//! Task constraints: each rule is one named check that says why a configuration breaks it.
+//!
+//! A [`Constraint`] judges a single configuration; a [`MotionConstraint`] judges the
+//! transition of one action between two configurations. A [`Profile`] is a named list of
+//! both, so adding a rule is adding one item to a list.
+
+mod blocked;
+mod distinct;
+mod in_grid;
+mod legs_body;
+mod legs_cross;
+mod profile;
+mod reach;
+mod tension_box;
+mod violation;
+
+pub use blocked::NotBlocked;
+pub use distinct::DistinctCells;
+pub use in_grid::InGrid;
+pub use legs_body::LegsClearOfBody;
+pub use legs_cross::LegsDoNotCross;
+pub use profile::{Profile, ProfileName};
+pub use reach::Reach;
+pub use tension_box::TensionBox;
+pub use violation::{Violation, ViolationKind};
+
+use crate::{Cell, Config, Env, Limb};
+
+/// A rule on a single configuration (a state-validity check).
+pub trait Constraint: Send + Sync {
+    /// Short stable name used in messages and files, e.g. `reach`.
+    fn name(&self) -> &'static str;
+    /// One sentence stating the rule.
+    fn rule(&self) -> &'static str;
+    /// `Ok` when the configuration obeys the rule, otherwise why it does not.
+    fn check(&self, env: &Env, cfg: &Config) -> Result<(), Violation>;
+}
+
+/// A rule on one action: `limb` moves, taking `from` to `to` (a motion validator).
+pub trait MotionConstraint: Send + Sync {
+    /// Short stable name used in messages and files.
+    fn name(&self) -> &'static str;
+    /// One sentence stating the rule.
+    fn rule(&self) -> &'static str;
+    /// `Ok` when the motion obeys the rule, otherwise why it does not. Both end
+    /// configurations are already known to obey the state constraints.
+    fn check_motion(&self, env: &Env, from: &Config, limb: Limb, to: Cell)
+        -> Result<(), Violation>;
+}

@@ -1,0 +1,156 @@
+//! Constraint profiles: named lists of rules.
+
+use super::*;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The name of a built-in constraint profile, as written in scenario and plan files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum ProfileName {
+    /// The rules as the paper's reference code computes them.
+    #[default]
+    Paper,
+}
+
+impl ProfileName {
+    /// Every built-in profile.
+    pub const ALL: [ProfileName; 1] = [ProfileName::Paper];
+
+    /// The name used in files and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ProfileName::Paper => "paper",
+        }
+    }
+
+    /// Parses a name used in files and on the command line.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.as_str() == s)
+    }
+}
+
+impl fmt::Display for ProfileName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A named list of state rules and motion rules.
+///
+/// The rules are checked in list order and [`check`](Profile::check) reports the first one
+/// broken, so cheap rules and rules that others rely on (inside the grid) come first.
+pub struct Profile {
+    name: ProfileName,
+    states: Vec<Box<dyn Constraint>>,
+    motions: Vec<Box<dyn MotionConstraint>>,
+}
+
+impl fmt::Debug for Profile {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Profile")
+            .field("name", &self.name)
+            .field(
+                "states",
+                &self.states.iter().map(|c| c.name()).collect::<Vec<_>>(),
+            )
+            .field(
+                "motions",
+                &self.motions.iter().map(|c| c.name()).collect::<Vec<_>>(),
+            )
+            .finish()
+    }
+}
+
+impl Profile {
+    /// The built-in profile of that name.
+    pub fn new(name: ProfileName) -> Self {
+        match name {
+            ProfileName::Paper => Self::paper(),
+        }
+    }
+
+    /// The paper's rules: inside the grid, not on obstacles, distinct cells, reach, the
+    /// bounding-box tension approximation, legs clear of the body, legs uncrossed. No motion
+    /// rules: the paper judges configurations only.
+    pub fn paper() -> Self {
+        Self {
+            name: ProfileName::Paper,
+            states: vec![
+                Box::new(InGrid),
+                Box::new(NotBlocked),
+                Box::new(DistinctCells),
+                Box::new(Reach),
+                Box::new(TensionBox),
+                Box::new(LegsClearOfBody),
+                Box::new(LegsDoNotCross),
+            ],
+            motions: Vec::new(),
+        }
+    }
+
+    /// The profile's name.
+    pub fn name(&self) -> ProfileName {
+        self.name
+    }
+
+    /// The state rules, in checking order.
+    pub fn state_rules(&self) -> impl Iterator<Item = &dyn Constraint> {
+        self.states.iter().map(|b| b.as_ref())
+    }
+
+    /// The motion rules, in checking order.
+    pub fn motion_rules(&self) -> impl Iterator<Item = &dyn MotionConstraint> {
+        self.motions.iter().map(|b| b.as_ref())
+    }
+
+    /// Adds a state rule at the end of the list.
+    pub fn push(&mut self, rule: Box<dyn Constraint>) {
+        self.states.push(rule);
+    }
+
+    /// Adds a motion rule at the end of the list.
+    pub fn push_motion(&mut self, rule: Box<dyn MotionConstraint>) {
+        self.motions.push(rule);
+    }
+
+    /// The first state rule the configuration breaks.
+    pub fn check(&self, env: &Env, cfg: &Config) -> Result<(), Violation> {
+        self.states.iter().try_for_each(|c| c.check(env, cfg))
+    }
+
+    /// Whether the configuration obeys every state rule.
+    pub fn is_legal(&self, env: &Env, cfg: &Config) -> bool {
+        self.check(env, cfg).is_ok()
+    }
+
+    /// Every state rule the configuration breaks (one violation per rule).
+    pub fn violations(&self, env: &Env, cfg: &Config) -> Vec<Violation> {
+        self.states
+            .iter()
+            .filter_map(|c| c.check(env, cfg).err())
+            .collect()
+    }
+
+    /// The first rule broken by moving `limb` of `from` to `to`: the state rules on the end
+    /// configuration, then the motion rules.
+    pub fn check_move(
+        &self,
+        env: &Env,
+        from: &Config,
+        limb: Limb,
+        to: Cell,
+    ) -> Result<(), Violation> {
+        let next = from.with(limb, to);
+        self.check(env, &next)?;
+        self.motions
+            .iter()
+            .try_for_each(|m| m.check_motion(env, from, limb, to))
+    }
+
+    /// Whether the profile has motion rules (planners may skip motion checks otherwise).
+    pub fn has_motion_rules(&self) -> bool {
+        !self.motions.is_empty()
+    }
+}

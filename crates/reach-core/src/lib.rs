@@ -1,0 +1,35 @@
+//! `reach-core`: the ReachBot grid model, its task constraints, the planners, plan files
+//! and an independent plan checker. No image code lives here (see `reach-render`).
+//!
+//! The model follows Mitchell (2020), "Task and Motion Planning for Extendable-Reach
+//! Robots": a configuration is four foot cells and a body cell on a 2D grid; an action moves
+//! one of the five parts; a constraint profile says which configurations (and motions) are
+//! legal. All geometry is exact integer arithmetic on doubled coordinates
+//! ([`geometry`]). See `docs/model.md` for worked examples.
+#![deny(missing_docs)]
+
+pub mod body_path;
+pub mod bresenham;
+mod cell;
+pub mod check;
+mod config;
+pub mod constraint;
+pub mod fsutil;
+pub mod geometry;
+mod limb;
+pub mod limits;
+pub mod plan;
+pub mod planner;
+mod render_settings;
+pub mod scenario;
+pub mod subgoals;
+mod world;
+
+pub use cell::Cell;
+pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
+pub use constraint::{
+    Constraint, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
+};
+pub use limb::Limb;
+pub use render_settings::RenderSettings;
+pub use world::{Env, Rect, Robot, World};

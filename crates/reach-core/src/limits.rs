@@ -1,0 +1,16 @@
+//! Hard caps on inputs, checked before any work starts.
+
+/// Largest grid width or height accepted.
+pub const MAX_GRID_SIDE: i32 = 1024;
+/// Most obstacles in a world.
+pub const MAX_OBSTACLES: usize = 10_000;
+/// Most anchor cells listed in a world.
+pub const MAX_ANCHORS: usize = 1 << 20;
+/// Largest `max_reach` accepted, in cells.
+pub const MAX_REACH: f64 = 64.0;
+/// Most steps in a plan file.
+pub const MAX_PLAN_STEPS: usize = 100_000;
+/// Largest scenario or plan file read, in bytes.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+/// Largest `inflate` accepted.
+pub const MAX_INFLATE: u32 = 64;

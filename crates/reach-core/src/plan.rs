@@ -1,0 +1,236 @@
+//! Plan files: the stable `reachbot-plan/1` interchange format, as JSON or RON.
+//!
+//! Readers ignore keys they do not know, so tools may add keys; none of the documented keys
+//! may change meaning within `reachbot-plan/1`.
+
+use crate::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
+use crate::planner::{Outcome, Stats, Step};
+use crate::scenario::{ron_options, Scenario};
+use crate::{Cell, Config, ProfileName, Robot, World};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use thiserror::Error;
+
+/// The format tag of this version of the plan file.
+pub const PLAN_FORMAT: &str = "reachbot-plan/1";
+
+/// A plan with everything needed to check or draw it without the scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanFile {
+    /// Always [`PLAN_FORMAT`].
+    pub format: String,
+    /// Name of the scenario it was planned for.
+    pub scenario: String,
+    /// The world.
+    pub world: World,
+    /// The robot.
+    pub robot: Robot,
+    /// The constraint profile every configuration obeys.
+    pub constraints: ProfileName,
+    /// The planner that made it.
+    pub planner: String,
+    /// Start configuration.
+    pub start: Config,
+    /// Goal configuration.
+    pub goal: Config,
+    /// The body path the planner followed (may be empty).
+    #[serde(default)]
+    pub body_path: Vec<Cell>,
+    /// Subgoal configurations, the goal last (may be empty).
+    #[serde(default)]
+    pub subgoals: Vec<Config>,
+    /// The actions in order.
+    pub steps: Vec<Step>,
+    /// Whether the last configuration is the goal.
+    pub reached_goal: bool,
+    /// The planner's status code (`solved`, `optimal`, `stuck`, ...): an added key.
+    #[serde(default)]
+    pub status: String,
+    /// The planner's status in words: an added key.
+    #[serde(default)]
+    pub message: String,
+    /// Planner statistics.
+    #[serde(default)]
+    pub stats: Stats,
+}
+
+/// Why a plan file could not be read or written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum PlanFileError {
+    /// The file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The extension is neither `.json` nor `.ron`.
+    #[error("{path}: plan files end in .json or .ron")]
+    Extension {
+        /// The file.
+        path: String,
+    },
+    /// The contents are not a plan.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// The parser's message with its position.
+        message: String,
+    },
+    /// The plan is well-formed but out of range.
+    #[error("{path}: {message}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Encoding by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanEncoding {
+    /// `.json`
+    Json,
+    /// `.ron`
+    Ron,
+}
+
+impl PlanEncoding {
+    /// The encoding a path's extension names.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("json") => Some(Self::Json),
+            Some("ron") => Some(Self::Ron),
+            _ => None,
+        }
+    }
+}
+
+impl PlanFile {
+    /// The plan file for a scenario's outcome.
+    pub fn from_outcome(scenario: &Scenario, planner: &str, outcome: &Outcome) -> Self {
+        let start = scenario.start.config();
+        let goal = scenario.goal.config();
+        let last = outcome.steps.last().map_or(start, |s| s.state);
+        Self {
+            format: PLAN_FORMAT.to_string(),
+            scenario: scenario.name.clone(),
+            world: scenario.world.clone(),
+            robot: scenario.robot,
+            constraints: scenario.constraints,
+            planner: planner.to_string(),
+            start,
+            goal,
+            body_path: outcome.body_path.clone(),
+            subgoals: outcome.subgoals.clone(),
+            steps: outcome.steps.clone(),
+            reached_goal: last == goal,
+            status: outcome.status.code().to_string(),
+            message: outcome.status.to_string(),
+            stats: outcome.stats.clone(),
+        }
+    }
+
+    /// The configurations of the plan: the start, then one per step.
+    pub fn configurations(&self) -> impl Iterator<Item = Config> + '_ {
+        std::iter::once(self.start).chain(self.steps.iter().map(|s| s.state))
+    }
+
+    /// Serialises in the given encoding (JSON pretty-printed, RON pretty-printed).
+    pub fn to_string(&self, enc: PlanEncoding) -> String {
+        match enc {
+            PlanEncoding::Json => {
+                let mut s = serde_json::to_string_pretty(self).expect("plan serialises");
+                s.push('\n');
+                s
+            }
+            PlanEncoding::Ron => {
+                let cfg = ron::ser::PrettyConfig::new()
+                    .struct_names(false)
+                    .depth_limit(3);
+                let mut s = ron::ser::to_string_pretty(self, cfg).expect("plan serialises");
+                s.push('\n');
+                s
+            }
+        }
+    }
+
+    /// Parses plan text of the given encoding; `origin` names it in errors.
+    pub fn parse(text: &str, enc: PlanEncoding, origin: &str) -> Result<Self, PlanFileError> {
+        let parse_err = |message: String| PlanFileError::Parse {
+            path: origin.to_string(),
+            message,
+        };
+        let plan: PlanFile = match enc {
+            PlanEncoding::Json => serde_json::from_str(text)
+                .map_err(|e| parse_err(format!("{}:{}: {e}", e.line(), e.column())))?,
+            PlanEncoding::Ron => ron_options().from_str(text).map_err(|e| {
+                parse_err(format!(
+                    "{}:{}: {}",
+                    e.position.line, e.position.col, e.code
+                ))
+            })?,
+        };
+        let invalid = |message: String| PlanFileError::Invalid {
+            path: origin.to_string(),
+            message,
+        };
+        if plan.format != PLAN_FORMAT {
+            return Err(invalid(format!(
+                "format is {:?}; this tool reads {PLAN_FORMAT:?}",
+                plan.format
+            )));
+        }
+        if plan.steps.len() > MAX_PLAN_STEPS {
+            return Err(invalid(format!(
+                "{} steps; at most {MAX_PLAN_STEPS} are allowed",
+                plan.steps.len()
+            )));
+        }
+        crate::scenario::validate_world(&plan.world).map_err(invalid)?;
+        crate::scenario::validate_robot(&plan.robot).map_err(invalid)?;
+        Ok(plan)
+    }
+
+    /// Reads a plan file, choosing the encoding by extension.
+    pub fn load(path: &Path) -> Result<Self, PlanFileError> {
+        let shown = path.display().to_string();
+        let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
+            path: shown.clone(),
+        })?;
+        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|source| {
+            PlanFileError::Io {
+                path: shown.clone(),
+                source,
+            }
+        })?;
+        let text = String::from_utf8(bytes).map_err(|_| PlanFileError::Parse {
+            path: shown.clone(),
+            message: "not UTF-8 text".into(),
+        })?;
+        Self::parse(&text, enc, &shown)
+    }
+
+    /// Writes the plan atomically, choosing the encoding by extension.
+    pub fn save(&self, path: &Path) -> Result<(), PlanFileError> {
+        let shown = path.display().to_string();
+        let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
+            path: shown.clone(),
+        })?;
+        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes()).map_err(|source| {
+            PlanFileError::Io {
+                path: shown,
+                source,
+            }
+        })
+    }
+}

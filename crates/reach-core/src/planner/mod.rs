@@ -1,0 +1,60 @@
+//! Planners: one interface, one outcome type, one statistics type.
+
+mod budget;
+mod greedy;
+mod outcome;
+mod registry;
+mod stats;
+
+pub use budget::{Budget, Limit, Termination};
+pub use greedy::Greedy;
+pub use outcome::{Outcome, Quality, Status, Step};
+pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
+pub use stats::Stats;
+
+use crate::{Config, Env, Profile};
+
+/// A planning problem: the world and robot, the rules, where to start and where to end.
+#[derive(Debug)]
+pub struct Problem {
+    /// World, robot and lookup tables.
+    pub env: Env,
+    /// The constraint profile every configuration of a plan must obey.
+    pub profile: Profile,
+    /// The start configuration.
+    pub start: Config,
+    /// The goal configuration.
+    pub goal: Config,
+}
+
+impl Problem {
+    /// A problem from its parts.
+    pub fn new(env: Env, profile: Profile, start: Config, goal: Config) -> Self {
+        Self {
+            env,
+            profile,
+            start,
+            goal,
+        }
+    }
+
+    /// `Err` with the start's or goal's first broken rule, as the matching status.
+    pub fn validate(&self) -> Result<(), Status> {
+        self.profile
+            .check(&self.env, &self.start)
+            .map_err(Status::InvalidStart)?;
+        self.profile
+            .check(&self.env, &self.goal)
+            .map_err(Status::InvalidGoal)?;
+        Ok(())
+    }
+}
+
+/// A task planner. Planners never panic on bad luck: every way a search can end is a
+/// [`Status`] in the returned [`Outcome`].
+pub trait Planner {
+    /// The name used in scenario files and on the command line.
+    fn name(&self) -> &'static str;
+    /// Plans from the problem's start to its goal within the budget.
+    fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome;
+}

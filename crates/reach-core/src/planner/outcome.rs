@@ -1,0 +1,163 @@
+//! What a planner returns.
+
+use super::{Limit, Stats};
+use crate::{Cell, Config, Limb, Violation};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// One action of a plan: `limb` moves to `to`, giving configuration `state`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Step {
+    /// The part that moves.
+    pub limb: Limb,
+    /// Where it moves to.
+    pub to: Cell,
+    /// The configuration after the move.
+    pub state: Config,
+}
+
+/// How good a found plan is known to be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Quality {
+    /// Fewest actions possible.
+    Optimal,
+    /// At most `factor` times the fewest actions possible.
+    Bounded {
+        /// The suboptimality bound.
+        factor: f64,
+    },
+    /// Reaches the goal; no bound on its length.
+    Feasible,
+}
+
+/// How a solve ended. Kept apart as OMPL's planner status and Fast Downward's exit codes are:
+/// an invalid problem, a proof that no plan exists, a search that ran out, a plan.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Status {
+    /// The plan reaches the goal.
+    Solved {
+        /// What is known about its length.
+        quality: Quality,
+    },
+    /// The greedy gait made no progress in a full cycle.
+    Stuck {
+        /// Index of the subproblem (0-based) it was solving.
+        subproblem: usize,
+        /// Where the robot was.
+        state: Config,
+    },
+    /// The start configuration breaks a rule.
+    InvalidStart(Violation),
+    /// The goal configuration breaks a rule.
+    InvalidGoal(Violation),
+    /// No body path joins start and goal in the inflated world.
+    NoBodyPath,
+    /// The search proved that no plan exists (within `max_depth` actions when set).
+    Infeasible {
+        /// The depth limit of the proof, if any.
+        max_depth: Option<u32>,
+    },
+    /// A budget limit stopped the search before it found a plan or a proof.
+    BudgetExhausted {
+        /// The limit that was hit.
+        limit: Limit,
+        /// A lower bound on the plan length known when it stopped.
+        lower_bound: Option<u32>,
+    },
+}
+
+impl Status {
+    /// Whether the plan reaches the goal.
+    pub fn is_solved(&self) -> bool {
+        matches!(self, Status::Solved { .. })
+    }
+
+    /// A stable one-word code for files and scripts.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Status::Solved {
+                quality: Quality::Optimal,
+            } => "optimal",
+            Status::Solved {
+                quality: Quality::Bounded { .. },
+            } => "bounded",
+            Status::Solved {
+                quality: Quality::Feasible,
+            } => "solved",
+            Status::Stuck { .. } => "stuck",
+            Status::InvalidStart(_) => "invalid_start",
+            Status::InvalidGoal(_) => "invalid_goal",
+            Status::NoBodyPath => "no_body_path",
+            Status::Infeasible { .. } => "infeasible",
+            Status::BudgetExhausted { .. } => "budget_exhausted",
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Status::Solved {
+                quality: Quality::Optimal,
+            } => write!(f, "reached the goal (optimal)"),
+            Status::Solved {
+                quality: Quality::Bounded { factor },
+            } => {
+                write!(f, "reached the goal (within {factor} x optimal)")
+            }
+            Status::Solved {
+                quality: Quality::Feasible,
+            } => write!(f, "reached the goal"),
+            Status::Stuck { subproblem, state } => {
+                write!(f, "stuck in subproblem {} at {state}", subproblem + 1)
+            }
+            Status::InvalidStart(v) => write!(f, "invalid start: {v}"),
+            Status::InvalidGoal(v) => write!(f, "invalid goal: {v}"),
+            Status::NoBodyPath => {
+                write!(f, "no body path from start to goal in the inflated world")
+            }
+            Status::Infeasible { max_depth: Some(d) } => {
+                write!(f, "no plan of at most {d} actions exists")
+            }
+            Status::Infeasible { max_depth: None } => write!(f, "no plan exists"),
+            Status::BudgetExhausted { limit, lower_bound } => {
+                write!(f, "budget exhausted ({})", limit.as_str())?;
+                if let Some(b) = lower_bound {
+                    write!(f, "; any plan has at least {b} actions")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The result of a solve: status, the actions found (a partial plan when stuck), the body
+/// path and subgoals where the planner uses them, and statistics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// How the solve ended.
+    pub status: Status,
+    /// The actions, in order (real moves only).
+    pub steps: Vec<Step>,
+    /// The body path the planner followed, if any.
+    pub body_path: Vec<Cell>,
+    /// The subgoal configurations, the goal last, if the planner splits the problem.
+    pub subgoals: Vec<Config>,
+    /// What the search did.
+    pub stats: Stats,
+}
+
+impl Outcome {
+    /// An outcome with no plan.
+    pub fn failed(status: Status, stats: Stats) -> Self {
+        Self {
+            status,
+            steps: Vec::new(),
+            body_path: Vec::new(),
+            subgoals: Vec::new(),
+            stats,
+        }
+    }
+}

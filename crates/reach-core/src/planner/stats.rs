@@ -1,0 +1,27 @@
+//! Statistics shared by every planner.
+
+use serde::{Deserialize, Serialize};
+
+/// What a planner did. Every planner fills the fields that apply to it and leaves the rest 0.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Stats {
+    /// Actions in the plan (real moves only).
+    pub actions: usize,
+    /// Subgoals the plan was split into (0 for planners that do not split).
+    pub subgoals: usize,
+    /// Search nodes expanded (for greedy: gait actions evaluated).
+    pub expanded: u64,
+    /// Successors generated (for greedy: candidate cells checked against the rules).
+    pub generated: u64,
+    /// Successors dropped as already seen.
+    pub duplicates: u64,
+    /// Deepest search depth reached.
+    pub depth: u32,
+    /// Largest number of configurations held in the visited set at once.
+    pub peak_visited: u64,
+    /// How often stuck recovery ran.
+    pub recoveries: u32,
+    /// Wall time of the solve, in seconds.
+    pub seconds: f64,
+}

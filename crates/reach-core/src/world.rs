@@ -1,0 +1,192 @@
+//! The grid world: its size, rectangular obstacles and (optionally) sparse anchor cells.
+
+use crate::geometry::{centre, P2};
+use crate::Cell;
+use serde::{Deserialize, Serialize};
+
+/// An axis-aligned obstacle rectangle with integer corners in continuous coordinates.
+///
+/// A cell is blocked by it when the cell's centre lies in the closed rectangle
+/// `[min.x, max.x] x [min.y, max.y]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rect {
+    /// Lower-left corner.
+    pub min: Cell,
+    /// Upper-right corner.
+    pub max: Cell,
+}
+
+impl Rect {
+    /// The rectangle between two corners.
+    pub const fn new(min: Cell, max: Cell) -> Self {
+        Self { min, max }
+    }
+
+    /// Doubled lower-left corner.
+    pub fn lo2(&self) -> P2 {
+        P2::new(2 * i64::from(self.min.x), 2 * i64::from(self.min.y))
+    }
+
+    /// Doubled upper-right corner.
+    pub fn hi2(&self) -> P2 {
+        P2::new(2 * i64::from(self.max.x), 2 * i64::from(self.max.y))
+    }
+
+    /// Whether the cell's centre lies in the closed rectangle.
+    pub fn blocks(&self, c: Cell) -> bool {
+        let p = centre(c);
+        let (lo, hi) = (self.lo2(), self.hi2());
+        p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y
+    }
+}
+
+/// The world as written in scenario and plan files.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct World {
+    /// Number of columns.
+    pub width: i32,
+    /// Number of rows.
+    pub height: i32,
+    /// Obstacle rectangles.
+    #[serde(default)]
+    pub obstacles: Vec<Rect>,
+    /// Graspable cells; `None` means every free cell is graspable (the paper's assumption).
+    #[serde(default)]
+    pub anchors: Option<Vec<Cell>>,
+}
+
+impl World {
+    /// An empty `width x height` world.
+    pub fn empty(width: i32, height: i32) -> Self {
+        Self {
+            width,
+            height,
+            obstacles: Vec::new(),
+            anchors: None,
+        }
+    }
+
+    /// Whether the cell lies inside the grid.
+    pub fn contains(&self, c: Cell) -> bool {
+        c.x >= 0 && c.y >= 0 && c.x < self.width && c.y < self.height
+    }
+}
+
+/// The robot's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Maximum boom length, in cells: a foot cell may be at Euclidean distance at most this
+    /// from the body cell.
+    pub max_reach: f64,
+}
+
+impl Robot {
+    /// The largest integer squared distance within reach: `dx^2 + dy^2 <= max_reach^2` holds
+    /// for integers exactly when `dx^2 + dy^2 <= floor(max_reach^2)`.
+    pub fn reach_sq(&self) -> i64 {
+        // Saturating float-to-int cast; max_reach is validated to be small and positive.
+        (self.max_reach * self.max_reach).floor() as i64
+    }
+
+    /// The largest whole number of cells a foot can be from the body along one axis.
+    pub fn reach_cells(&self) -> i32 {
+        self.max_reach.floor() as i32
+    }
+}
+
+/// A world and robot with lookup tables built once, shared by every check and planner.
+#[derive(Clone, Debug)]
+pub struct Env {
+    /// The world.
+    pub world: World,
+    /// The robot.
+    pub robot: Robot,
+    reach_sq: i64,
+    blocked: Vec<bool>,
+    anchor: Option<Vec<bool>>,
+}
+
+impl Env {
+    /// Builds the lookup tables. The world should have passed scenario validation (sizes
+    /// positive and capped); cells outside the grid are simply reported as not inside.
+    pub fn new(world: World, robot: Robot) -> Self {
+        let n = (world.width.max(0) as usize) * (world.height.max(0) as usize);
+        let mut blocked = vec![false; n];
+        for y in 0..world.height {
+            for x in 0..world.width {
+                let c = Cell::new(x, y);
+                blocked[(y * world.width + x) as usize] =
+                    world.obstacles.iter().any(|o| o.blocks(c));
+            }
+        }
+        let anchor = world.anchors.as_ref().map(|list| {
+            let mut a = vec![false; n];
+            for &c in list {
+                if world.contains(c) {
+                    a[(c.y * world.width + c.x) as usize] = true;
+                }
+            }
+            a
+        });
+        Self {
+            reach_sq: robot.reach_sq(),
+            world,
+            robot,
+            blocked,
+            anchor,
+        }
+    }
+
+    fn index(&self, c: Cell) -> Option<usize> {
+        self.world
+            .contains(c)
+            .then(|| (c.y * self.world.width + c.x) as usize)
+    }
+
+    /// Whether the cell is inside the grid.
+    pub fn inside(&self, c: Cell) -> bool {
+        self.world.contains(c)
+    }
+
+    /// Whether an inside cell is blocked by an obstacle (cells outside count as not blocked;
+    /// the in-grid rule reports them).
+    pub fn blocked(&self, c: Cell) -> bool {
+        self.index(c).is_some_and(|i| self.blocked[i])
+    }
+
+    /// Index of the first obstacle blocking the cell.
+    pub fn blocking_obstacle(&self, c: Cell) -> Option<usize> {
+        self.world.obstacles.iter().position(|o| o.blocks(c))
+    }
+
+    /// Whether a foot may stand on the cell as far as anchors go: always when the world has
+    /// no anchor list, otherwise only on listed cells.
+    pub fn graspable(&self, c: Cell) -> bool {
+        match (&self.anchor, self.index(c)) {
+            (None, _) => true,
+            (Some(a), Some(i)) => a[i],
+            (Some(_), None) => false,
+        }
+    }
+
+    /// `floor(max_reach^2)`.
+    pub fn reach_sq(&self) -> i64 {
+        self.reach_sq
+    }
+
+    /// Whether cell `a` is within boom reach of cell `b`.
+    pub fn within_reach(&self, a: Cell, b: Cell) -> bool {
+        a.dist_sq(b) <= self.reach_sq
+    }
+
+    /// The inside cells within reach of `c`, in x-major then y order.
+    pub fn cells_within_reach(&self, c: Cell) -> impl Iterator<Item = Cell> + '_ {
+        let r = self.robot.reach_cells();
+        (c.x - r..=c.x + r)
+            .flat_map(move |x| (c.y - r..=c.y + r).map(move |y| Cell::new(x, y)))
+            .filter(move |&n| self.inside(n) && self.within_reach(n, c))
+    }
+}
