@@ -212,7 +212,7 @@ impl Scenario {
 /// Checks a world's sizes, obstacles and anchors against their ranges and caps.
 pub fn validate_world(w: &World) -> Result<(), String> {
     for (what, v) in [("width", w.width), ("height", w.height)] {
-        if v < 1 || v > MAX_GRID_SIDE {
+        if !(1..=MAX_GRID_SIDE).contains(&v) {
             return Err(format!(
                 "`world.{what}` is {v}; it must be between 1 and {MAX_GRID_SIDE}"
             ));
