@@ -6,7 +6,7 @@
 use crate::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
 use crate::planner::{Outcome, Stats, Step};
 use crate::scenario::{ron_options, Scenario};
-use crate::{Cell, Config, ProfileName, Robot, World};
+use crate::{Cell, Config, ProfileName, RenderSettings, Robot, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -52,6 +52,9 @@ pub struct PlanFile {
     /// Planner statistics.
     #[serde(default)]
     pub stats: Stats,
+    /// How to draw the plan (the scenario's render options): an added key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub render: Option<RenderSettings>,
 }
 
 /// Why a plan file could not be read or written.
@@ -137,6 +140,7 @@ impl PlanFile {
             status: outcome.status.code().to_string(),
             message: outcome.status.to_string(),
             stats: outcome.stats.clone(),
+            render: Some(scenario.render.clone()),
         }
     }
 
