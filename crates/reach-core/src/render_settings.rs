@@ -22,6 +22,8 @@ pub struct RenderSettings {
     pub hold_last_ms: u32,
     /// Draw swivel dots at both ends of each leg; `None` draws them on small grids only.
     pub swivels: Option<bool>,
+    /// Draw the body path with its start and goal labels (the paper's 10x10 figure has none).
+    pub show_body_path: bool,
 }
 
 impl Default for RenderSettings {
@@ -35,6 +37,7 @@ impl Default for RenderSettings {
             frame_ms: 100,
             hold_last_ms: 1500,
             swivels: None,
+            show_body_path: true,
         }
     }
 }

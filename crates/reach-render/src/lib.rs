@@ -1,2 +1,29 @@
-//! Headless renderer for `reach` plans (see issue: renderer). Placeholder crate until then.
+//! `reach-render`: draws `reach` plans off-screen, as PNG frames, an animated GIF and an
+//! SVG overview figure, in the style of the paper's matplotlib animations.
+//!
+//! The drawing ([`draw`]) is generic over plotters' `DrawingBackend` and works in world
+//! coordinates through a [`Viewport`]; frames are drawn into in-memory RGB buffers
+//! ([`frame`]), encoded as PNG ([`png`]) and as a GIF with a fixed palette ([`gif_anim`]),
+//! and written atomically ([`output`]). [`diff`] compares folders of frames pixel by
+//! pixel. Everything is deterministic: the same plan gives the same bytes. The only font
+//! is the bundled DejaVu Sans ([`font`]). See `docs/rendering.md`.
 #![deny(missing_docs)]
+
+pub mod diff;
+pub mod draw;
+mod error;
+pub mod font;
+pub mod frame;
+pub mod gif_anim;
+pub mod output;
+pub mod palette;
+pub mod png;
+mod scene;
+pub mod style;
+pub mod svg;
+mod viewport;
+
+pub use error::RenderError;
+pub use frame::Frame;
+pub use scene::{Scene, DEFAULT_TITLE};
+pub use viewport::Viewport;

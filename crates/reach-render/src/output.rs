@@ -1,0 +1,106 @@
+//! Writing frames, GIFs and figures to disk, each file atomically
+//! ([`reach_core::fsutil::write_atomic`]): an interrupted run never leaves a truncated
+//! file where a good one was.
+
+use crate::gif_anim::{GifWriter, Timing};
+use crate::{frame, png, svg, Frame, RenderError, Scene};
+use reach_core::fsutil::write_atomic;
+use std::path::{Path, PathBuf};
+
+/// File name of frame `i` in a frames folder: `0000.png`, `0001.png`, ...
+pub fn frame_name(i: usize) -> String {
+    format!("{i:04}.png")
+}
+
+/// Writes `bytes` to `path` atomically, creating its folder.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| RenderError::io(dir, e))?;
+    }
+    write_atomic(path, bytes).map_err(|e| RenderError::io(path, e))
+}
+
+/// Writes a frame as a PNG file.
+pub fn write_png(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+    write_file(path, &png::encode(frame)?)
+}
+
+/// Writes the scene's overview figure as an SVG file.
+pub fn write_svg(path: &Path, scene: &Scene) -> Result<(), RenderError> {
+    write_file(path, svg::overview_svg(scene)?.as_bytes())
+}
+
+/// The GIF timing a scene's settings ask for.
+pub fn timing(scene: &Scene) -> Timing {
+    Timing {
+        frame_ms: scene.settings.frame_ms,
+        hold_last_ms: scene.settings.hold_last_ms,
+    }
+}
+
+/// What to write for an animation; `None` skips that output.
+#[derive(Clone, Debug, Default)]
+pub struct Targets {
+    /// Folder for `0000.png ...`.
+    pub frames_dir: Option<PathBuf>,
+    /// The animated GIF.
+    pub gif: Option<PathBuf>,
+}
+
+/// What [`render_animation`] made.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Rendered {
+    /// Number of frames drawn.
+    pub frames: usize,
+    /// Size of the GIF in bytes (0 when none was asked for).
+    pub gif_bytes: u64,
+    /// Frame PNGs written, in order.
+    pub frame_files: Vec<PathBuf>,
+}
+
+/// Draws every frame of the scene once, writing the PNGs and the GIF asked for.
+/// `progress(done, total)` is called after each frame.
+pub fn render_animation(
+    scene: &Scene,
+    targets: &Targets,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Rendered, RenderError> {
+    let total = scene.frame_count();
+    let mut buf = Frame::blank(scene.settings.width, scene.settings.height)?;
+    let mut gif = match &targets.gif {
+        Some(_) => Some(GifWriter::new(
+            Vec::new(),
+            buf.width,
+            buf.height,
+            timing(scene),
+        )?),
+        None => None,
+    };
+    if let Some(dir) = &targets.frames_dir {
+        std::fs::create_dir_all(dir).map_err(|e| RenderError::io(dir, e))?;
+    }
+    let mut frame_files = Vec::new();
+    for i in 0..total {
+        frame::render_frame_into(scene, i, &mut buf)?;
+        if let Some(dir) = &targets.frames_dir {
+            let path = dir.join(frame_name(i));
+            write_atomic(&path, &png::encode(&buf)?).map_err(|e| RenderError::io(&path, e))?;
+            frame_files.push(path);
+        }
+        if let Some(g) = &mut gif {
+            g.push(&buf)?;
+        }
+        progress(i + 1, total);
+    }
+    let mut gif_bytes = 0;
+    if let (Some(g), Some(path)) = (gif, &targets.gif) {
+        let bytes = g.finish()?;
+        gif_bytes = bytes.len() as u64;
+        write_file(path, &bytes)?;
+    }
+    Ok(Rendered {
+        frames: total,
+        gif_bytes,
+        frame_files,
+    })
+}
