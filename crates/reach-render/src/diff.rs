@@ -167,8 +167,8 @@ pub fn diff_image(expected: &Frame, actual: &Frame, tolerance: u8) -> Frame {
             if differs(p, q, tolerance) {
                 out.rgb[third..third + 3].copy_from_slice(&CHANGED);
             } else {
-                for k in 0..3 {
-                    out.rgb[third + k] = 255 - (255 - p[k]) / 4;
+                for (o, v) in out.rgb[third..third + 3].iter_mut().zip(p) {
+                    *o = 255 - (255 - v) / 4;
                 }
             }
         }
