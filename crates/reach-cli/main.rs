@@ -1,1 +1,57 @@
-fn main() {}
+//! `reach`: plan ReachBot motions on a grid, check plans, render them.
+//!
+//! Thin by design: argument parsing and wiring; the work is in `reach-core` and
+//! `reach-render`. Every error is printed once, as one paragraph, with exit code 2.
+
+mod check_cmd;
+mod exit;
+mod plan_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Task-and-motion planner for ReachBot, a climbing robot with four extendable booms.
+#[derive(Parser, Debug)]
+#[command(name = "reach", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan a scenario; write the plan (-o FILE.json|.ron) and print a summary.
+    /// Exit 0 plan found, 1 no plan, 2 bad input, 3 budget exhausted.
+    Plan(plan_cmd::PlanArgs),
+    /// Replay a plan file against its world and rules. Exit 0 valid, 1 invalid, 2 bad input.
+    Check(check_cmd::CheckArgs),
+}
+
+fn run(cli: Cli) -> anyhow::Result<u8> {
+    match &cli.command {
+        Command::Plan(a) => plan_cmd::run(a),
+        Command::Check(a) => check_cmd::run(a),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with exit 0; usage errors exit 2.
+            let _ = e.print();
+            return exit::code(if e.use_stderr() {
+                exit::BAD_INPUT
+            } else {
+                exit::SUCCESS
+            });
+        }
+    };
+    match run(cli) {
+        Ok(code) => exit::code(code),
+        Err(e) => {
+            eprintln!("reach: error: {e:#}");
+            exit::code(exit::BAD_INPUT)
+        }
+    }
+}

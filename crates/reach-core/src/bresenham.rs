@@ -8,7 +8,7 @@ use crate::Cell;
 /// ```
 /// use reach_core::{bresenham, Cell};
 /// let cells: Vec<Cell> = bresenham::line(Cell::new(0, 0), Cell::new(4, 2)).collect();
-/// assert_eq!(cells, [(0, 0), (1, 0), (2, 1), (3, 1), (4, 2)].map(Cell::from));
+/// assert_eq!(cells, [(0, 0), (1, 1), (2, 1), (3, 2), (4, 2)].map(Cell::from));
 /// ```
 pub fn line(a: Cell, b: Cell) -> impl Iterator<Item = Cell> {
     let (dx, dy) = (

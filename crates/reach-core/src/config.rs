@@ -16,6 +16,7 @@ pub const STANCE_OFFSETS: [(i32, i32); 4] = [(-1, 1), (1, 1), (-1, -1), (1, -1)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
     /// Foot cells, foot1 to foot4.
+    #[serde(with = "four_cells")]
     pub feet: [Cell; 4],
     /// Body cell.
     pub body: Cell,
@@ -80,5 +81,41 @@ impl fmt::Display for Config {
             "feet {} {} {} {}, body {}",
             self.feet[0], self.feet[1], self.feet[2], self.feet[3], self.body
         )
+    }
+}
+
+/// Serde for four foot cells as a list (`[(x, y), ...]` in RON, `[[x, y], ...]` in JSON)
+/// rather than the tuple serde uses for fixed-size arrays.
+pub(crate) mod four_cells {
+    use crate::Cell;
+    use serde::de::Error;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(feet: &[Cell; 4], s: S) -> Result<S::Ok, S::Error> {
+        feet.as_slice().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[Cell; 4], D::Error> {
+        let v = Vec::<Cell>::deserialize(d)?;
+        <[Cell; 4]>::try_from(v.as_slice())
+            .map_err(|_| D::Error::custom(format!("expected 4 foot cells, found {}", v.len())))
+    }
+
+    /// The same for an optional list.
+    pub mod option {
+        use super::*;
+
+        pub fn serialize<S: Serializer>(feet: &Option<[Cell; 4]>, s: S) -> Result<S::Ok, S::Error> {
+            feet.as_ref().map(|f| f.as_slice()).serialize(s)
+        }
+
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[Cell; 4]>, D::Error> {
+            match Option::<Vec<Cell>>::deserialize(d)? {
+                None => Ok(None),
+                Some(v) => <[Cell; 4]>::try_from(v.as_slice()).map(Some).map_err(|_| {
+                    D::Error::custom(format!("expected 4 foot cells, found {}", v.len()))
+                }),
+            }
+        }
     }
 }

@@ -30,7 +30,11 @@ pub struct Stance {
     /// The body cell.
     pub body: Cell,
     /// Foot cells foot1..foot4; `None` means the default stance around the body.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "crate::config::four_cells::option"
+    )]
     pub feet: Option<[Cell; 4]>,
 }
 

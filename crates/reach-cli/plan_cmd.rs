@@ -1,0 +1,145 @@
+//! `reach plan`: plan a scenario, write the plan, print a one-line summary.
+
+use crate::exit;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use reach_core::check::check_plan;
+use reach_core::plan::{PlanEncoding, PlanFile};
+use reach_core::planner::{planner_by_name, Outcome, Status};
+use reach_core::scenario::Scenario;
+use reach_core::ProfileName;
+use std::path::{Path, PathBuf};
+
+/// Options that choose and limit the planner, shared by every command that plans.
+#[derive(Args, Debug, Clone, Default)]
+pub struct PlannerArgs {
+    /// Planner to use instead of the scenario's (greedy, ...).
+    #[arg(long, value_name = "NAME")]
+    pub planner: Option<String>,
+    /// Constraint profile instead of the scenario's (paper, ...).
+    #[arg(long, value_name = "NAME")]
+    pub constraints: Option<String>,
+    /// Cells by which obstacles and the border grow for the body path.
+    #[arg(long, value_name = "N")]
+    pub inflate: Option<u32>,
+    /// Most search nodes to expand.
+    #[arg(long, value_name = "N")]
+    pub max_expansions: Option<u64>,
+    /// Most wall-clock seconds to search.
+    #[arg(long, value_name = "S")]
+    pub max_seconds: Option<f64>,
+    /// Most memory for the search's visited set and open list, in MiB.
+    #[arg(long, value_name = "M")]
+    pub max_memory_mb: Option<u64>,
+}
+
+impl PlannerArgs {
+    /// Applies the flags to a loaded scenario and validates the result again.
+    pub fn apply(&self, scenario: &mut Scenario, origin: &str) -> Result<()> {
+        if let Some(p) = &self.planner {
+            scenario.planner.name = p.clone();
+        }
+        if let Some(c) = &self.constraints {
+            scenario.constraints = ProfileName::parse(c).with_context(|| {
+                let known: Vec<_> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
+                format!(
+                    "unknown constraint profile `{c}` (known: {})",
+                    known.join(", ")
+                )
+            })?;
+        }
+        if let Some(i) = self.inflate {
+            scenario.planner.inflate = i;
+        }
+        let b = &mut scenario.planner.budget;
+        b.max_expansions = self.max_expansions.or(b.max_expansions);
+        b.max_seconds = self.max_seconds.or(b.max_seconds);
+        b.max_memory_mb = self.max_memory_mb.or(b.max_memory_mb);
+        scenario.validate(origin)?;
+        Ok(())
+    }
+}
+
+/// `reach plan` arguments.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Scenario file (.ron).
+    pub scenario: PathBuf,
+    /// Where to write the plan: `.json` or `.ron` by extension.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+/// A planned scenario: the scenario as used, the outcome and its plan file.
+pub struct Planned {
+    /// The scenario with command-line overrides applied.
+    pub scenario: Scenario,
+    /// What the planner returned.
+    pub outcome: Outcome,
+    /// The plan file for it, already re-checked by the independent checker.
+    pub plan: PlanFile,
+}
+
+/// Loads a scenario, applies overrides, plans, and re-checks the plan with the checker.
+pub fn plan_scenario(path: &Path, args: &PlannerArgs) -> Result<Planned> {
+    let origin = path.display().to_string();
+    let mut scenario = Scenario::load(path)?;
+    args.apply(&mut scenario, &origin)?;
+    let planner = planner_by_name(&scenario.planner)?;
+    let problem = scenario.problem();
+    let outcome = planner.solve(&problem, &scenario.planner.budget);
+    let plan = PlanFile::from_outcome(&scenario, planner.name(), &outcome);
+    if let Err(v) = check_plan(&plan) {
+        bail!(
+            "internal error: planner `{}` produced a plan the checker rejects: {v}",
+            planner.name()
+        );
+    }
+    Ok(Planned {
+        scenario,
+        outcome,
+        plan,
+    })
+}
+
+/// The exit code for a planner outcome.
+pub fn exit_code(status: &Status) -> u8 {
+    match status {
+        Status::Solved { .. } => exit::SUCCESS,
+        Status::BudgetExhausted { .. } => exit::BUDGET_EXHAUSTED,
+        Status::InvalidStart(_) | Status::InvalidGoal(_) => exit::BAD_INPUT,
+        _ => exit::NO_PLAN,
+    }
+}
+
+/// The one-line summary printed after planning.
+pub fn summary(p: &Planned) -> String {
+    let s = &p.outcome.stats;
+    format!(
+        "{}: {} {}: {} actions, {} subgoals, {} expanded, {:.3} ms",
+        p.scenario.name,
+        p.plan.planner,
+        p.outcome.status,
+        s.actions,
+        s.subgoals,
+        s.expanded,
+        s.seconds * 1e3
+    )
+}
+
+/// Runs `reach plan`.
+pub fn run(args: &PlanArgs) -> Result<u8> {
+    if let Some(out) = &args.output {
+        if PlanEncoding::from_path(out).is_none() {
+            bail!("{}: plan files end in .json or .ron", out.display());
+        }
+    }
+    let planned = plan_scenario(&args.scenario, &args.planner)?;
+    if let Some(out) = &args.output {
+        planned.plan.save(out)?;
+    }
+    println!("{}", summary(&planned));
+    Ok(exit_code(&planned.outcome.status))
+}
