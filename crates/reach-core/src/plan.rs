@@ -62,12 +62,12 @@ pub struct PlanFile {
 #[non_exhaustive]
 pub enum PlanFileError {
     /// The file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (part of the message, not a chained source).
+        cause: std::io::Error,
     },
     /// The extension is neither `.json` nor `.ron`.
     #[error("{path}: plan files end in .json or .ron")]
@@ -211,10 +211,10 @@ impl PlanFile {
         let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
             path: shown.clone(),
         })?;
-        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|source| {
+        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|cause| {
             PlanFileError::Io {
                 path: shown.clone(),
-                source,
+                cause,
             }
         })?;
         let text = String::from_utf8(bytes).map_err(|_| PlanFileError::Parse {
@@ -230,10 +230,10 @@ impl PlanFile {
         let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
             path: shown.clone(),
         })?;
-        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes()).map_err(|source| {
+        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes()).map_err(|cause| {
             PlanFileError::Io {
                 path: shown,
-                source,
+                cause,
             }
         })
     }

@@ -78,12 +78,12 @@ pub struct Scenario {
 #[non_exhaustive]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read: {cause}")]
     Io {
         /// The file.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (part of the message, not a chained source).
+        cause: std::io::Error,
     },
     /// The file is not valid RON for a scenario.
     #[error("{path}:{line}:{col}: {message}")]
@@ -132,10 +132,10 @@ impl Scenario {
     /// Reads, parses and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
         let shown = path.display().to_string();
-        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|source| {
+        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|cause| {
             ScenarioError::Io {
                 path: shown.clone(),
-                source,
+                cause,
             }
         })?;
         let text = String::from_utf8(bytes).map_err(|e| ScenarioError::Invalid {
