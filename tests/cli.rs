@@ -29,13 +29,22 @@ fn write(dir: &Path, name: &str, body: &str) -> PathBuf {
 fn plan_then_check_cluttered() {
     let d = tmp();
     let out = d.path().join("c.json");
-    let o = reach(&["plan", "scenarios/cluttered.ron", "-o", out.to_str().unwrap()]);
+    let o = reach(&[
+        "plan",
+        "scenarios/cluttered.ron",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let line = text(&o.stdout);
-    assert!(line.starts_with("cluttered: greedy reached the goal: 96 actions, 7 subgoals,"), "{line}");
+    assert!(
+        line.starts_with("cluttered: greedy reached the goal: 96 actions, 7 subgoals,"),
+        "{line}"
+    );
     let c = reach(&["check", out.to_str().unwrap()]);
     assert_eq!(c.status.code(), Some(0));
-    assert!(text(&c.stdout).ends_with("valid: 96 actions, 97 configurations legal under `paper`, reaches the goal\n"));
+    assert!(text(&c.stdout)
+        .ends_with("valid: 96 actions, 97 configurations legal under `paper`, reaches the goal\n"));
 }
 
 #[test]
@@ -46,7 +55,10 @@ fn plan_writes_ron_by_extension() {
     assert_eq!(o.status.code(), Some(0));
     let body = std::fs::read_to_string(&out).unwrap();
     assert!(body.contains("format: \"reachbot-plan/1\""), "{body}");
-    assert_eq!(reach(&["check", out.to_str().unwrap()]).status.code(), Some(0));
+    assert_eq!(
+        reach(&["check", out.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
 }
 
 #[test]
@@ -54,13 +66,20 @@ fn invalid_plan_exits_1_with_the_first_violation() {
     let d = tmp();
     let out = d.path().join("e.json");
     reach(&["plan", "scenarios/empty10.ron", "-o", out.to_str().unwrap()]);
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     // Put foot1 of the start outside the grid.
     v["start"]["feet"][0] = serde_json::json!([-1, 2]);
     std::fs::write(&out, v.to_string()).unwrap();
     let c = reach(&["check", out.to_str().unwrap()]);
     assert_eq!(c.status.code(), Some(1));
-    assert!(text(&c.stdout).contains("invalid: start (foot1): rule `in_grid`: foot1 at (-1, 2) is outside the grid"), "{}", text(&c.stdout));
+    assert!(
+        text(&c.stdout).contains(
+            "invalid: start (foot1): rule `in_grid`: foot1 at (-1, 2) is outside the grid"
+        ),
+        "{}",
+        text(&c.stdout)
+    );
 }
 
 #[test]
@@ -74,7 +93,11 @@ fn stuck_plan_exits_1_and_says_where() {
     );
     let o = reach(&["plan", s.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o.stdout).contains("greedy stuck in subproblem 1 at feet"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("greedy stuck in subproblem 1 at feet"),
+        "{}",
+        text(&o.stdout)
+    );
 }
 
 #[test]
@@ -87,13 +110,20 @@ fn budget_exhausted_exits_3() {
 #[test]
 fn bad_scenario_exits_2_names_file_and_writes_nothing() {
     let d = tmp();
-    let s = write(d.path(), "bad.ron", "Scenario(name: \"x\", world: (width: 10, height: 10), robot: (max_reach: 5.0,\n");
+    let s = write(
+        d.path(),
+        "bad.ron",
+        "Scenario(name: \"x\", world: (width: 10, height: 10), robot: (max_reach: 5.0,\n",
+    );
     let out = d.path().join("p.json");
     std::fs::write(&out, "previous good file").unwrap();
     let o = reach(&["plan", s.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o.stderr);
-    assert!(err.starts_with(&format!("reach: error: {}:2:1: ", s.display())), "{err}");
+    assert!(
+        err.starts_with(&format!("reach: error: {}:2:1: ", s.display())),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1, "one paragraph, no backtrace: {err}");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous good file");
 }
@@ -118,7 +148,10 @@ fn illegal_start_exits_2_naming_the_rule() {
 fn missing_file_and_bad_flags_exit_2() {
     let o = reach(&["plan", "no/such.ron"]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(text(&o.stderr), "reach: error: no/such.ron: cannot read: No such file or directory (os error 2)\n");
+    assert_eq!(
+        text(&o.stderr),
+        "reach: error: no/such.ron: cannot read: No such file or directory (os error 2)\n"
+    );
     let o = reach(&["plan", "scenarios/empty10.ron", "--planner", "magic"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("unknown planner `magic`"));
@@ -127,19 +160,33 @@ fn missing_file_and_bad_flags_exit_2() {
     assert!(text(&o.stderr).contains("unknown constraint profile `lax`"));
     let o = reach(&["plan", "scenarios/empty10.ron", "-o", "plan.txt"]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(text(&o.stderr), "reach: error: plan.txt: plan files end in .json or .ron\n");
+    assert_eq!(
+        text(&o.stderr),
+        "reach: error: plan.txt: plan files end in .json or .ron\n"
+    );
     let o = reach(&["frobnicate"]);
     assert_eq!(o.status.code(), Some(2));
     let o = reach(&["check", "Cargo.toml"]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(text(&o.stderr), "reach: error: Cargo.toml: plan files end in .json or .ron\n");
+    assert_eq!(
+        text(&o.stderr),
+        "reach: error: Cargo.toml: plan files end in .json or .ron\n"
+    );
 }
 
 #[test]
 fn corrupt_plan_exits_2() {
     let d = tmp();
-    let p = write(d.path(), "p.json", "{\"format\": \"reachbot-plan/1\", \"steps\": [");
+    let p = write(
+        d.path(),
+        "p.json",
+        "{\"format\": \"reachbot-plan/1\", \"steps\": [",
+    );
     let o = reach(&["check", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).starts_with(&format!("reach: error: {}: 1:", p.display())), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).starts_with(&format!("reach: error: {}: 1:", p.display())),
+        "{}",
+        text(&o.stderr)
+    );
 }

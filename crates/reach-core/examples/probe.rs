@@ -7,6 +7,10 @@ fn main() {
         let pl = planner_by_name(&sc.planner).expect("planner");
         let o = pl.solve(&sc.problem(), &Budget::default());
         let path: Vec<_> = o.body_path.iter().map(|c| (c.x, c.y)).collect();
-        println!("{name}: {} ({} actions)\npath {path:?}", o.status, o.steps.len());
+        println!(
+            "{name}: {} ({} actions)\npath {path:?}",
+            o.status,
+            o.steps.len()
+        );
     }
 }

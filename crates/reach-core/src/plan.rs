@@ -230,11 +230,7 @@ impl PlanFile {
         let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
             path: shown.clone(),
         })?;
-        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes()).map_err(|cause| {
-            PlanFileError::Io {
-                path: shown,
-                cause,
-            }
-        })
+        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes())
+            .map_err(|cause| PlanFileError::Io { path: shown, cause })
     }
 }
