@@ -6,6 +6,7 @@
 mod check_cmd;
 mod exit;
 mod plan_cmd;
+mod render_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,12 +26,23 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Replay a plan file against its world and rules. Exit 0 valid, 1 invalid, 2 bad input.
     Check(check_cmd::CheckArgs),
+    /// Draw a plan (or a scenario, planned first) as a GIF (-o), frame PNGs (--frames) and
+    /// an SVG overview figure (--svg).
+    Render(render_cmd::RenderArgs),
+    /// Plan and render a scenario: out/NAME.gif, out/NAME/frames/, out/NAME.plan.json.
+    Run(render_cmd::RunArgs),
+    /// Compare two folders of frame PNGs. Exit 0 same, 1 pixels differ, 2 frames missing,
+    /// extra, of another size or unreadable.
+    Diff(render_cmd::DiffArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<u8> {
     match &cli.command {
         Command::Plan(a) => plan_cmd::run(a),
         Command::Check(a) => check_cmd::run(a),
+        Command::Render(a) => render_cmd::render(a),
+        Command::Run(a) => render_cmd::run(a),
+        Command::Diff(a) => render_cmd::diff(a),
     }
 }
 

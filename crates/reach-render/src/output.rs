@@ -59,7 +59,11 @@ pub struct Rendered {
 }
 
 /// Draws every frame of the scene once, writing the PNGs and the GIF asked for.
-/// `progress(done, total)` is called after each frame.
+/// `progress(done, total)` is called after each frame is drawn.
+///
+/// Frames are drawn and added to the GIF on the calling thread while a second thread
+/// encodes and writes the PNGs (each write is flushed to disk, which is slow), so the two
+/// cores of a small machine are both used. The first error of either thread is returned.
 pub fn render_animation(
     scene: &Scene,
     targets: &Targets,
@@ -79,19 +83,46 @@ pub fn render_animation(
     if let Some(dir) = &targets.frames_dir {
         std::fs::create_dir_all(dir).map_err(|e| RenderError::io(dir, e))?;
     }
-    let mut frame_files = Vec::new();
-    for i in 0..total {
-        frame::render_frame_into(scene, i, &mut buf)?;
-        if let Some(dir) = &targets.frames_dir {
-            let path = dir.join(frame_name(i));
-            write_atomic(&path, &png::encode(&buf)?).map_err(|e| RenderError::io(&path, e))?;
-            frame_files.push(path);
-        }
-        if let Some(g) = &mut gif {
-            g.push(&buf)?;
-        }
-        progress(i + 1, total);
-    }
+    let frames_dir = targets.frames_dir.as_deref();
+    let (drawn, written) = std::thread::scope(|s| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, Frame)>(4);
+        let writer = frames_dir.map(|dir| {
+            s.spawn(move || -> Result<Vec<PathBuf>, RenderError> {
+                let mut files = Vec::new();
+                for (i, frame) in rx {
+                    let path = dir.join(frame_name(i));
+                    write_atomic(&path, &png::encode(&frame)?)
+                        .map_err(|e| RenderError::io(&path, e))?;
+                    files.push(path);
+                }
+                Ok(files)
+            })
+        });
+        let drawn = (|| -> Result<(), RenderError> {
+            for i in 0..total {
+                frame::render_frame_into(scene, i, &mut buf)?;
+                // A closed channel means the writer failed; its error is reported below.
+                if writer.is_some() && tx.send((i, buf.clone())).is_err() {
+                    break;
+                }
+                if let Some(g) = &mut gif {
+                    g.push(&buf)?;
+                }
+                progress(i + 1, total);
+            }
+            Ok(())
+        })();
+        drop(tx);
+        let written = match writer {
+            Some(w) => w.join().unwrap_or_else(|_| {
+                Err(RenderError::Draw("the frame writer thread panicked".into()))
+            }),
+            None => Ok(Vec::new()),
+        };
+        (drawn, written)
+    });
+    let frame_files = written?;
+    drawn?;
     let mut gif_bytes = 0;
     if let (Some(g), Some(path)) = (gif, &targets.gif) {
         let bytes = g.finish()?;

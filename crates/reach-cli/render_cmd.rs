@@ -1,0 +1,220 @@
+//! `reach render`, `reach run` and `reach diff`: drawing plans and comparing frames.
+
+use crate::exit;
+use crate::plan_cmd::{exit_code, plan_scenario, PlannerArgs};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use reach_core::plan::PlanFile;
+use reach_render::diff::compare_dirs;
+use reach_render::output::{self, render_animation, Targets};
+use reach_render::Scene;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// `reach render` arguments.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// A plan file (.json or .ron) or a scenario (.ron, planned first).
+    pub input: PathBuf,
+    /// Animated GIF to write. Without -o, --frames and --svg: out/NAME.gif.
+    #[arg(short, long, value_name = "FILE.gif")]
+    pub output: Option<PathBuf>,
+    /// Folder for the frame PNGs (0000.png, 0001.png, ...).
+    #[arg(long, value_name = "DIR")]
+    pub frames: Option<PathBuf>,
+    /// Overview figure (world, body path, subgoals, start and goal) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub svg: Option<PathBuf>,
+    /// Delay of each GIF frame in milliseconds, instead of the plan's.
+    #[arg(long, value_name = "MS")]
+    pub frame_ms: Option<u32>,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+/// `reach run` arguments.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Scenario file (.ron).
+    pub scenario: PathBuf,
+    /// Output folder: OUT/NAME.gif, OUT/NAME/frames/0000.png ..., OUT/NAME.plan.json.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+/// `reach diff` arguments.
+#[derive(Args, Debug)]
+pub struct DiffArgs {
+    /// Folder of expected frame PNGs.
+    pub expected: PathBuf,
+    /// Folder of actual frame PNGs (compared by file name).
+    pub actual: PathBuf,
+    /// Largest per-channel difference (0-255) still counted as equal.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub tolerance: u8,
+    /// Folder for diff images (expected | actual | changed pixels), one per differing frame.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// A plan to draw and the exit code its planning earned (0 for a plan file).
+struct Loaded {
+    plan: PlanFile,
+    code: u8,
+}
+
+/// Reads a plan file, or plans a scenario. A `.ron` file is a plan when it says so.
+fn load(path: &Path, planner: &PlannerArgs) -> Result<Loaded> {
+    let is_plan = match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("json") => true,
+        Some(e) if e.eq_ignore_ascii_case("ron") => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("{}: cannot read", path.display()))?;
+            text.contains(reach_core::plan::PLAN_FORMAT)
+        }
+        _ => bail!(
+            "{}: expected a plan (.json, .ron) or a scenario (.ron)",
+            path.display()
+        ),
+    };
+    if is_plan {
+        return Ok(Loaded {
+            plan: PlanFile::load(path)?,
+            code: exit::SUCCESS,
+        });
+    }
+    let planned = plan_scenario(path, planner)?;
+    if !planned.outcome.status.is_solved() {
+        eprintln!(
+            "reach: warning: {}: {}; drawing the plan as far as it goes",
+            path.display(),
+            planned.outcome.status
+        );
+    }
+    Ok(Loaded {
+        code: exit_code(&planned.outcome.status),
+        plan: planned.plan,
+    })
+}
+
+/// A progress bar on stderr when it is a terminal; hidden otherwise.
+fn progress_bar(total: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} frames") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message("rendering");
+    bar
+}
+
+/// Removes frame PNGs (`NNNN.png`) a previous, longer animation left in `dir`.
+fn clear_old_frames(dir: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let stem = name.strip_suffix(".png").unwrap_or("");
+        if stem.len() >= 4 && stem.bytes().all(|b| b.is_ascii_digit()) {
+            std::fs::remove_file(e.path())
+                .with_context(|| format!("{}: cannot remove old frame", e.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the animation and prints the one-line summary.
+fn draw(scene: &Scene, name: &str, targets: &Targets, started: Instant) -> Result<()> {
+    if let Some(dir) = &targets.frames_dir {
+        clear_old_frames(dir)?;
+    }
+    let bar = progress_bar(scene.frame_count());
+    let rendered = render_animation(scene, targets, |done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    let mut line = format!("{name}: {} frames", rendered.frames);
+    if let Some(gif) = &targets.gif {
+        line.push_str(&format!(
+            ", {} {:.0} KiB",
+            gif.display(),
+            rendered.gif_bytes as f64 / 1024.0
+        ));
+    }
+    if let Some(dir) = &targets.frames_dir {
+        line.push_str(&format!(", frames in {}", dir.display()));
+    }
+    line.push_str(&format!(", {:.2} s", started.elapsed().as_secs_f64()));
+    println!("{line}");
+    Ok(())
+}
+
+/// Runs `reach render`.
+pub fn render(args: &RenderArgs) -> Result<u8> {
+    let started = Instant::now();
+    let loaded = load(&args.input, &args.planner)?;
+    let mut scene = Scene::from_plan(&loaded.plan);
+    if let Some(ms) = args.frame_ms {
+        scene.settings.frame_ms = ms;
+    }
+    let name = loaded.plan.scenario.clone();
+    let nothing_asked = args.output.is_none() && args.frames.is_none() && args.svg.is_none();
+    let targets = Targets {
+        frames_dir: args.frames.clone(),
+        gif: if nothing_asked {
+            Some(PathBuf::from("out").join(format!("{name}.gif")))
+        } else {
+            args.output.clone()
+        },
+    };
+    if let Some(svg) = &args.svg {
+        output::write_svg(svg, &scene)?;
+        println!("{name}: overview figure {}", svg.display());
+    }
+    if targets.gif.is_some() || targets.frames_dir.is_some() {
+        draw(&scene, &name, &targets, started)?;
+    }
+    Ok(loaded.code)
+}
+
+/// Runs `reach run`: plan, then write OUT/NAME.plan.json, OUT/NAME.gif and the frames.
+pub fn run(args: &RunArgs) -> Result<u8> {
+    let started = Instant::now();
+    let planned = plan_scenario(&args.scenario, &args.planner)?;
+    let name = planned.scenario.name.clone();
+    let plan_path = args.out.join(format!("{name}.plan.json"));
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create folder", args.out.display()))?;
+    planned.plan.save(&plan_path)?;
+    if !planned.outcome.status.is_solved() {
+        eprintln!(
+            "reach: warning: {name}: {}; drawing the plan as far as it goes",
+            planned.outcome.status
+        );
+    }
+    let scene = Scene::from_plan(&planned.plan);
+    let targets = Targets {
+        frames_dir: Some(args.out.join(&name).join("frames")),
+        gif: Some(args.out.join(format!("{name}.gif"))),
+    };
+    draw(&scene, &name, &targets, started)?;
+    Ok(exit_code(&planned.outcome.status))
+}
+
+/// Runs `reach diff`: exit 0 equal, 1 some frame differs, 2 frames missing, extra, of
+/// another size or unreadable (or a folder unreadable).
+pub fn diff(args: &DiffArgs) -> Result<u8> {
+    let report = compare_dirs(
+        &args.expected,
+        &args.actual,
+        args.tolerance,
+        args.out.as_deref(),
+    )?;
+    print!("{}", report.table());
+    Ok(report.exit_code())
+}
