@@ -6,7 +6,27 @@ use reach_core::plan::PlanFile;
 use reach_core::planner::planner_by_name;
 use reach_core::scenario::Scenario;
 use reach_render::{frame::render_frame, output::write_png, png, Frame, Scene};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
+
+/// A white strip with a caption centred over each column.
+fn header(width: u32, columns: &[(u32, u32, &str)]) -> Frame {
+    reach_render::font::register().expect("font");
+    let mut f = Frame::blank(width, 36).unwrap();
+    {
+        let root = BitMapBackend::with_buffer(&mut f.rgb, (width, 36)).into_drawing_area();
+        let style = TextStyle::from((reach_render::font::FAMILY, 22.0).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        // plotters puts the baseline of top-anchored text half a size (11 px) below.
+        for &(x, w, caption) in columns {
+            root.draw_text(caption, &style, ((x + w / 2) as i32, 26 - 11))
+                .expect("text");
+        }
+        root.present().expect("present");
+    }
+    f
+}
 
 fn plan(name: &str) -> Scene {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -43,8 +63,17 @@ fn main() {
     }
     let w = rows.iter().map(|(a, b)| a.width + b.width).max().unwrap();
     let h: u32 = rows.iter().map(|(a, b)| a.height.max(b.height)).sum();
-    let mut sheet = Frame::blank(w, h).unwrap();
-    let mut y = 0;
+    let mut sheet = Frame::blank(w, h + 36).unwrap();
+    let (ow, tw) = (rows[0].0.width, rows[0].1.width);
+    let head = header(
+        w,
+        &[
+            (0, ow, "reach (this renderer)"),
+            (ow, tw, "the paper's animation"),
+        ],
+    );
+    paste(&mut sheet, &head, 0, 0);
+    let mut y = 36;
     for (a, b) in &rows {
         paste(&mut sheet, a, 0, y);
         paste(&mut sheet, b, a.width, y);

@@ -1,0 +1,35 @@
+name: ci
+
+on:
+  push:
+  pull_request:
+
+jobs:
+  ci:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+        with:
+          components: rustfmt, clippy
+      - uses: Swatinem/rust-cache@v2
+      - name: .ci/run
+        run: bash .ci/run
+        env:
+          CI: "true"
+      # The pictures of every change, to look at without building: all frames and GIFs.
+      - name: upload out/
+        if: always()
+        uses: actions/upload-artifact@v4
+        with:
+          name: out
+          path: out/
+          if-no-files-found: warn
+      # Diff images of a failed golden-frame test (expected | actual | changed).
+      - name: upload golden diffs
+        if: failure()
+        uses: actions/upload-artifact@v4
+        with:
+          name: golden-diff
+          path: tests/golden-diff/
+          if-no-files-found: ignore
