@@ -2,12 +2,12 @@
 //! paper's (`cargo run --release -p reach-render --example side_by_side -- REFERENCE_DIR OUT`).
 //! REFERENCE_DIR holds the paper's `cluttered_frame_{0,107}.png` and `empty10_frame_{0,24}.png`.
 
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use reach_core::plan::PlanFile;
 use reach_core::planner::planner_by_name;
 use reach_core::scenario::Scenario;
 use reach_render::{frame::render_frame, output::write_png, png, Frame, Scene};
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 /// A white strip with a caption centred over each column.
