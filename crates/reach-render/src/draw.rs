@@ -107,13 +107,13 @@ impl<DB: DrawingBackend> Painter<'_, DB> {
     }
 
     /// Leg width and swivel radius grow with the cell size (2 px on the 40x40 world,
-    /// 3 px with 4 px dots on the 10x10 one, as in the paper).
+    /// 2 px with 5 px dots on the 10x10 one, as in the paper).
     fn leg_width(&self) -> u32 {
-        ((self.vp.scale / 12.0).round() as u32).max(2)
+        ((self.vp.scale / 15.0).round() as u32).max(2)
     }
 
     fn swivel_radius(&self) -> u32 {
-        ((self.vp.scale * 0.12).round() as u32).max(2)
+        ((self.vp.scale * 0.135).round() as u32).max(2)
     }
 
     fn robot(
