@@ -106,10 +106,10 @@ impl<DB: DrawingBackend> Painter<'_, DB> {
             .map_err(RenderError::draw)
     }
 
-    /// Leg width and swivel radius grow with the cell size (2 px on the 40x40 world,
+    /// Leg width and swivel radius grow with the cell size (1 px on the 40x40 world,
     /// 2 px with 5 px dots on the 10x10 one, as in the paper).
     fn leg_width(&self) -> u32 {
-        ((self.vp.scale / 15.0).round() as u32).max(2)
+        ((self.vp.scale / 15.0).round() as u32).max(1)
     }
 
     fn swivel_radius(&self) -> u32 {
@@ -131,7 +131,7 @@ impl<DB: DrawingBackend> Painter<'_, DB> {
         let width = if ink == INK {
             self.leg_width()
         } else {
-            (self.leg_width() - 1).max(1)
+            self.leg_width().saturating_sub(1).max(1)
         };
         for (i, f) in c.feet.iter().enumerate() {
             let (ox, oy) = CORNER_OFFSETS[i];
