@@ -127,12 +127,7 @@ impl<DB: DrawingBackend> Painter<'_, DB> {
             self.cell(f.x, f.y, *colour)?;
         }
         self.cell(c.body.x, c.body.y, body)?;
-        // Ghost legs a pixel thinner, as the paper's faint ones.
-        let width = if ink == INK {
-            self.leg_width()
-        } else {
-            self.leg_width().saturating_sub(1).max(1)
-        };
+        let width = self.leg_width();
         for (i, f) in c.feet.iter().enumerate() {
             let (ox, oy) = CORNER_OFFSETS[i];
             let shoulder = (f64::from(c.body.x + ox), f64::from(c.body.y + oy));
