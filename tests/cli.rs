@@ -157,7 +157,7 @@ fn missing_file_and_bad_flags_exit_2() {
     assert!(text(&o.stderr).contains("unknown planner `magic`"));
     let o = reach(&["plan", "scenarios/empty10.ron", "--constraints", "lax"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("unknown constraint profile `lax`"));
+    assert!(text(&o.stderr).contains("--constraints: unknown constraint profile `lax`"));
     let o = reach(&["plan", "scenarios/empty10.ron", "-o", "plan.txt"]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
@@ -185,7 +185,10 @@ fn corrupt_plan_exits_2() {
     let o = reach(&["check", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        text(&o.stderr).starts_with(&format!("reach: error: {}: 1:", p.display())),
+        text(&o.stderr).starts_with(&format!(
+            "reach: error: {}:1:40: EOF while parsing a list",
+            p.display()
+        )),
         "{}",
         text(&o.stderr)
     );

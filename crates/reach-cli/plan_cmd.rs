@@ -38,12 +38,13 @@ impl PlannerArgs {
     pub fn apply(&self, scenario: &mut Scenario, origin: &str) -> Result<()> {
         if let Some(p) = &self.planner {
             scenario.planner.name = p.clone();
+            planner_by_name(&scenario.planner).context("--planner")?;
         }
         if let Some(c) = &self.constraints {
             scenario.constraints = ProfileName::parse(c).with_context(|| {
                 let known: Vec<_> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
                 format!(
-                    "unknown constraint profile `{c}` (known: {})",
+                    "--constraints: unknown constraint profile `{c}` (known: {})",
                     known.join(", ")
                 )
             })?;

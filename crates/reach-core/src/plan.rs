@@ -76,11 +76,15 @@ pub enum PlanFileError {
         path: String,
     },
     /// The contents are not a plan.
-    #[error("{path}: {message}")]
+    #[error("{path}:{line}:{col}: {message}")]
     Parse {
         /// The file.
         path: String,
-        /// The parser's message with its position.
+        /// 1-based line (0 when unknown).
+        line: usize,
+        /// 1-based column (0 when unknown).
+        col: usize,
+        /// What the parser said.
         message: String,
     },
     /// The plan is well-formed but out of range.
@@ -170,19 +174,23 @@ impl PlanFile {
 
     /// Parses plan text of the given encoding; `origin` names it in errors.
     pub fn parse(text: &str, enc: PlanEncoding, origin: &str) -> Result<Self, PlanFileError> {
-        let parse_err = |message: String| PlanFileError::Parse {
+        let parse_err = |line, col, message: String| PlanFileError::Parse {
             path: origin.to_string(),
+            line,
+            col,
             message,
         };
         let plan: PlanFile = match enc {
-            PlanEncoding::Json => serde_json::from_str(text)
-                .map_err(|e| parse_err(format!("{}:{}: {e}", e.line(), e.column())))?,
-            PlanEncoding::Ron => ron_options().from_str(text).map_err(|e| {
-                parse_err(format!(
-                    "{}:{}: {}",
-                    e.position.line, e.position.col, e.code
-                ))
+            PlanEncoding::Json => serde_json::from_str(text).map_err(|e| {
+                // serde_json appends " at line L column C"; the position leads instead.
+                let full = e.to_string();
+                let suffix = format!(" at line {} column {}", e.line(), e.column());
+                let msg = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+                parse_err(e.line(), e.column(), msg)
             })?,
+            PlanEncoding::Ron => ron_options()
+                .from_str(text)
+                .map_err(|e| parse_err(e.position.line, e.position.col, e.code.to_string()))?,
         };
         let invalid = |message: String| PlanFileError::Invalid {
             path: origin.to_string(),
@@ -217,9 +225,9 @@ impl PlanFile {
                 cause,
             }
         })?;
-        let text = String::from_utf8(bytes).map_err(|_| PlanFileError::Parse {
+        let text = String::from_utf8(bytes).map_err(|e| PlanFileError::Invalid {
             path: shown.clone(),
-            message: "not UTF-8 text".into(),
+            message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         })?;
         Self::parse(&text, enc, &shown)
     }

@@ -115,9 +115,10 @@ impl fmt::Display for Status {
             }
             Status::InvalidStart(v) => write!(f, "invalid start: {v}"),
             Status::InvalidGoal(v) => write!(f, "invalid goal: {v}"),
-            Status::NoBodyPath => {
-                write!(f, "no body path from start to goal in the inflated world")
-            }
+            Status::NoBodyPath => write!(
+                f,
+                "no body path from start to goal with obstacles and border grown by `planner.inflate` cells"
+            ),
             Status::Infeasible { max_depth: Some(d) } => {
                 write!(f, "no plan of at most {d} actions exists")
             }

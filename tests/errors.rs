@@ -1,0 +1,530 @@
+//! The catalogue of bad inputs: every case runs the binary in a fresh folder, and its exit
+//! code and exact message must match `docs/errors.md`, which this test writes when run with
+//! `REACH_UPDATE_DOCS=1` (look at the diff before committing it).
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::Command;
+
+/// One bad input: files to lay out, the command's arguments, and the exit code it must get.
+struct Case {
+    what: &'static str,
+    files: Vec<(&'static str, Vec<u8>)>,
+    args: &'static [&'static str],
+    code: i32,
+}
+
+const GOOD: &str = r#"Scenario(
+    name: "t",
+    world: (width: 10, height: 10, obstacles: [(min: (4, 4), max: (6, 6))]),
+    robot: (max_reach: 5.0),
+    start: (body: (1, 1)),
+    goal: (body: (8, 8)),
+)
+"#;
+
+fn scenario(from: &str, to: &str) -> Vec<(&'static str, Vec<u8>)> {
+    assert!(GOOD.contains(from), "{from}");
+    vec![("s.ron", GOOD.replacen(from, to, 1).into_bytes())]
+}
+
+fn good_plan() -> String {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("s.ron"),
+        GOOD.replace("obstacles: [(min: (4, 4), max: (6, 6))]", "obstacles: []")
+            .replace(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (inflate: 0),",
+            ),
+    )
+    .unwrap();
+    let o = run_in(d.path(), &["plan", "s.ron", "-o", "p.json"]);
+    assert_eq!(o.0, 0, "{}", o.1);
+    std::fs::read_to_string(d.path().join("p.json")).unwrap()
+}
+
+fn plan_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8>)> {
+    let mut v: serde_json::Value = serde_json::from_str(&good_plan()).unwrap();
+    // The timing varies from run to run; fix it so that error columns do not.
+    v["stats"]["seconds"] = 0.into();
+    edit(&mut v);
+    vec![("p.json", v.to_string().into_bytes())]
+}
+
+fn cases() -> Vec<Case> {
+    let c = |what, files, args, code| Case {
+        what,
+        files,
+        args,
+        code,
+    };
+    let many_obstacles = {
+        let list = vec!["(min: (1, 1), max: (2, 2))"; 10_001].join(", ");
+        vec![(
+            "s.ron",
+            GOOD.replace(
+                "obstacles: [(min: (4, 4), max: (6, 6))]",
+                &format!("obstacles: [{list}]"),
+            )
+            .into_bytes(),
+        )]
+    };
+    vec![
+        c("scenario file missing", vec![], &["plan", "missing.ron"], 2),
+        c(
+            "scenario syntax error",
+            scenario("max_reach: 5.0),", "max_reach: 5.0,"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "scenario truncated",
+            vec![("s.ron", GOOD[..60].as_bytes().to_vec())],
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "scenario not UTF-8",
+            vec![("s.ron", vec![0xff, 0xfe, 0x00])],
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "scenario unknown field",
+            scenario("max_reach: 5.0", "max_reach: 5.0, speed: 2"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "scenario missing field",
+            scenario("    robot: (max_reach: 5.0),\n", ""),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "wrong type",
+            scenario("width: 10", "width: \"ten\""),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "negative width",
+            scenario("width: 10", "width: -3"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "zero height",
+            scenario("height: 10", "height: 0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "grid over the size cap",
+            scenario("width: 10", "width: 100000"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "obstacle outside the grid",
+            scenario("max: (6, 6)", "max: (6, 11)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "obstacle with negative corner",
+            scenario("min: (4, 4)", "min: (-2, 4)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "empty obstacle",
+            scenario("max: (6, 6)", "max: (4, 6)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c("too many obstacles", many_obstacles, &["plan", "s.ron"], 2),
+        c(
+            "anchor outside the grid",
+            scenario("obstacles: [", "anchors: [(20, 20)], obstacles: ["),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "zero max_reach",
+            scenario("max_reach: 5.0", "max_reach: 0.0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "negative max_reach",
+            scenario("max_reach: 5.0", "max_reach: -1.5"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "huge max_reach",
+            scenario("max_reach: 5.0", "max_reach: 1e9"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "NaN max_reach",
+            scenario("max_reach: 5.0", "max_reach: NaN"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "wrong number of feet",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(1, 3), (3, 3)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start outside the grid (in_grid)",
+            scenario("start: (body: (1, 1))", "start: (body: (0, 1))"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start on an obstacle (not_blocked)",
+            scenario("start: (body: (1, 1))", "start: (body: (5, 6))"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start feet share a cell (distinct_cells)",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(1, 3), (1, 3), (1, 1), (3, 1)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start foot out of reach (reach)",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(1, 3), (9, 3), (1, 1), (3, 1)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start without tension (tension_box)",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(3, 3), (4, 3), (3, 1), (4, 1)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start leg across the body (legs_clear_of_body)",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(3, 1), (3, 3), (1, 1), (1, 3)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "start legs crossing (legs_do_not_cross)",
+            scenario(
+                "start: (body: (1, 1))",
+                "start: (body: (2, 2), feet: [(3, 3), (1, 3), (1, 1), (3, 1)])",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "goal outside the grid (9, 9) as in the reference comment",
+            scenario("goal: (body: (8, 8))", "goal: (body: (9, 9))"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "goal on an obstacle",
+            scenario("goal: (body: (8, 8))", "goal: (body: (5, 6))"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "unknown planner in the file",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (name: \"magic\"),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "unknown constraint profile in the file",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), constraints: lax,",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "inflate over its cap",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (inflate: 1000),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "negative time budget",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (budget: (max_seconds: -1.0)),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "zero expansion budget",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (budget: (max_expansions: 0)),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "unknown planner flag value",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "magic"],
+            2,
+        ),
+        c(
+            "unknown profile flag value",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--constraints", "lax"],
+            2,
+        ),
+        c(
+            "non-numeric flag value",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--max-expansions", "many"],
+            2,
+        ),
+        c("unknown subcommand", vec![], &["frobnicate"], 2),
+        c("missing argument", vec![], &["plan"], 2),
+        c(
+            "plan output with an unknown extension",
+            scenario("x", "x"),
+            &["plan", "s.ron", "-o", "plan.txt"],
+            2,
+        ),
+        c(
+            "plan output under a file, not a folder",
+            {
+                let mut f = scenario("x", "x");
+                f.push(("file", b"x".to_vec()));
+                f
+            },
+            &["plan", "s.ron", "-o", "file/plan.json"],
+            2,
+        ),
+        c(
+            "plan output folder missing",
+            scenario("x", "x"),
+            &["plan", "s.ron", "-o", "nowhere/plan.json"],
+            2,
+        ),
+        c(
+            "unreachable goal (no body path)",
+            scenario(
+                "obstacles: [(min: (4, 4), max: (6, 6))]",
+                "obstacles: [(min: (4, 0), max: (6, 10))]",
+            ),
+            &["plan", "s.ron"],
+            1,
+        ),
+        c("plan file missing", vec![], &["check", "missing.json"], 2),
+        c(
+            "plan file with another extension",
+            vec![("p.txt", b"{}".to_vec())],
+            &["check", "p.txt"],
+            2,
+        ),
+        c(
+            "plan file truncated",
+            vec![(
+                "p.json",
+                b"{\"format\": \"reachbot-plan/1\", \"steps\": [".to_vec(),
+            )],
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan file not JSON",
+            vec![("p.json", b"GIF89a".to_vec())],
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan file RON syntax error",
+            vec![("p.ron", b"(format: \"reachbot-plan/1\",".to_vec())],
+            &["check", "p.ron"],
+            2,
+        ),
+        c(
+            "plan file of another format",
+            plan_edit(|v| v["format"] = "reachbot-plan/9".into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan file with a wrong type",
+            plan_edit(|v| v["world"]["width"] = "wide".into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan file claiming a huge grid",
+            plan_edit(|v| v["world"]["width"] = 1_000_000_000.into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan file with an unknown limb",
+            plan_edit(|v| v["steps"][0]["limb"] = "tail".into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "plan with an illegal step",
+            plan_edit(|v| {
+                v["steps"][0]["to"] = serde_json::json!([1, 1]);
+                let l = v["steps"][0]["limb"].as_str().unwrap().to_string();
+                let i = ["foot1", "foot2", "foot3", "foot4"]
+                    .iter()
+                    .position(|f| *f == l);
+                match i {
+                    Some(i) => v["steps"][0]["state"]["feet"][i] = serde_json::json!([1, 1]),
+                    None => v["steps"][0]["state"]["body"] = serde_json::json!([1, 1]),
+                }
+            }),
+            &["check", "p.json"],
+            1,
+        ),
+        c(
+            "plan with a recorded state that does not follow",
+            plan_edit(|v| v["steps"][1]["state"]["body"] = serde_json::json!([0, 0])),
+            &["check", "p.json"],
+            1,
+        ),
+        c(
+            "plan claiming to reach the goal when it does not",
+            plan_edit(|v| {
+                v["steps"].as_array_mut().unwrap().pop();
+            }),
+            &["check", "p.json"],
+            1,
+        ),
+    ]
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_reach"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let mut msg = String::from_utf8_lossy(&o.stderr).into_owned();
+    if msg.is_empty() {
+        msg = String::from_utf8_lossy(&o.stdout).into_owned();
+    }
+    (
+        o.status.code().unwrap_or(-1),
+        without_timing(msg.trim_end()),
+    )
+}
+
+/// Summary lines end in ", T ms": the one figure that changes from run to run.
+fn without_timing(msg: &str) -> String {
+    match msg
+        .strip_suffix(" ms")
+        .and_then(|m| m.rfind(", ").map(|i| &m[..i]))
+    {
+        Some(head) if !msg.contains('\n') => format!("{head}, T ms"),
+        _ => msg.to_string(),
+    }
+}
+
+fn render(rows: &[(usize, &Case, i32, String)]) -> String {
+    let mut s = String::from(
+        "# Bad inputs and what they get\n\n\
+         Generated by `tests/errors.rs` (`REACH_UPDATE_DOCS=1 cargo test --test errors` rewrites it);\n\
+         the test fails when any message or exit code here changes. Each command runs in a folder\n\
+         holding only the files the case lays out. Exit codes: 0 success, 1 no plan or invalid plan,\n\
+         2 bad input or usage, 3 budget exhausted.\n\n",
+    );
+    for (i, case, code, msg) in rows {
+        let _ = writeln!(
+            s,
+            "## {i}. {}\n\n`reach {}` exits {code}:\n\n```\n{msg}\n```\n",
+            case.what,
+            case.args.join(" ")
+        );
+    }
+    s
+}
+
+#[test]
+fn catalogue_of_bad_inputs_matches_the_docs() {
+    let cases = cases();
+    assert!(cases.len() >= 30);
+    let mut rows = Vec::new();
+    for (i, case) in cases.iter().enumerate() {
+        let d = tempfile::tempdir().unwrap();
+        for (name, body) in &case.files {
+            std::fs::write(d.path().join(name), body).unwrap();
+        }
+        let (code, msg) = run_in(d.path(), case.args);
+        assert_eq!(
+            code,
+            case.code,
+            "case {} ({}): exit {code}: {msg}",
+            i + 1,
+            case.what
+        );
+        assert!(
+            !msg.contains("panicked") && !msg.contains("RUST_BACKTRACE"),
+            "case {}: {msg}",
+            i + 1
+        );
+        // Nothing but the laid-out files and an explicitly valid output may be left behind.
+        let left: Vec<_> = std::fs::read_dir(d.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        for f in &left {
+            assert!(
+                case.files.iter().any(|(n, _)| n == f),
+                "case {}: left {f} behind",
+                i + 1
+            );
+        }
+        rows.push((i + 1, case, code, msg));
+    }
+    let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/errors.md");
+    let doc = render(&rows);
+    if std::env::var_os("REACH_UPDATE_DOCS").is_some() {
+        std::fs::write(&doc_path, &doc).unwrap();
+    }
+    let committed = std::fs::read_to_string(&doc_path).unwrap_or_default();
+    assert!(
+        committed == doc,
+        "docs/errors.md is out of date: run with REACH_UPDATE_DOCS=1 and review the diff"
+    );
+}
