@@ -193,3 +193,74 @@ fn corrupt_plan_exits_2() {
         text(&o.stderr)
     );
 }
+
+#[test]
+fn no_timing_makes_plan_files_byte_identical() {
+    let d = tmp();
+    let (a, b) = (d.path().join("a.json"), d.path().join("b.json"));
+    for out in [&a, &b] {
+        let o = reach(&[
+            "plan",
+            "scenarios/cluttered.ron",
+            "--no-timing",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0));
+    }
+    let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+    assert_eq!(a, b);
+    assert!(String::from_utf8(a).unwrap().contains("\"seconds\": 0.0"));
+}
+
+#[test]
+fn disk_full_keeps_the_previous_file_and_exits_2() {
+    // A 16 KiB tmpfs, where mounting is allowed (root on Linux); else a path under a file.
+    let d = tmp();
+    let mnt = d.path().join("tiny");
+    std::fs::create_dir(&mnt).unwrap();
+    let mounted = Command::new("mount")
+        .args([
+            "-t",
+            "tmpfs",
+            "-o",
+            "size=16k",
+            "tmpfs",
+            mnt.to_str().unwrap(),
+        ])
+        .status()
+        .is_ok_and(|s| s.success());
+    let target = if mounted {
+        mnt.join("plan.json")
+    } else {
+        write(d.path(), "file", "x").join("plan.json")
+    };
+    if mounted {
+        std::fs::write(&target, "previous good file").unwrap();
+    }
+    let o = reach(&[
+        "plan",
+        "scenarios/cluttered.ron",
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    if mounted {
+        let kept = std::fs::read_to_string(&target).unwrap();
+        let left: Vec<_> = std::fs::read_dir(&mnt)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        let _ = Command::new("umount").arg(&mnt).status();
+        assert_eq!(kept, "previous good file");
+        assert_eq!(left.len(), 1, "temporary file left behind: {left:?}");
+        assert!(err.contains("No space left on device"), "{err}");
+    } else {
+        assert!(err.contains("Not a directory"), "{err}");
+    }
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        o.stdout.is_empty(),
+        "no summary for a plan that was not written"
+    );
+}

@@ -31,6 +31,10 @@ pub struct PlannerArgs {
     /// Most memory for the search's visited set and open list, in MiB.
     #[arg(long, value_name = "M")]
     pub max_memory_mb: Option<u64>,
+    /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
+    /// byte-identical from run to run and machine to machine.
+    #[arg(long)]
+    pub no_timing: bool,
 }
 
 impl PlannerArgs {
@@ -91,7 +95,10 @@ pub fn plan_scenario(path: &Path, args: &PlannerArgs) -> Result<Planned> {
     let planner = planner_by_name(&scenario.planner)?;
     let problem = scenario.problem();
     let outcome = planner.solve(&problem, &scenario.planner.budget);
-    let plan = PlanFile::from_outcome(&scenario, planner.name(), &outcome);
+    let mut plan = PlanFile::from_outcome(&scenario, planner.name(), &outcome);
+    if args.no_timing {
+        plan.stats.seconds = 0.0;
+    }
     if let Err(v) = check_plan(&plan) {
         bail!(
             "internal error: planner `{}` produced a plan the checker rejects: {v}",
