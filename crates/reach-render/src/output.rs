@@ -6,6 +6,8 @@ use crate::gif_anim::{GifWriter, Timing};
 use crate::{frame, png, svg, Frame, RenderError, Scene};
 use reach_core::fsutil::write_atomic;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
 
 /// File name of frame `i` in a frames folder: `0000.png`, `0001.png`, ...
 pub fn frame_name(i: usize) -> String {
@@ -58,12 +60,16 @@ pub struct Rendered {
     pub frame_files: Vec<PathBuf>,
 }
 
+/// Threads encoding and writing frame PNGs: each atomic write waits for its `fsync`, so a
+/// few writers overlap those waits while the calling thread draws.
+const WRITERS: usize = 3;
+
 /// Draws every frame of the scene once, writing the PNGs and the GIF asked for.
 /// `progress(done, total)` is called after each frame is drawn.
 ///
-/// Frames are drawn and added to the GIF on the calling thread while a second thread
-/// encodes and writes the PNGs (each write is flushed to disk, which is slow), so the two
-/// cores of a small machine are both used. The first error of either thread is returned.
+/// Frames are drawn and added to the GIF on the calling thread while [`WRITERS`] threads
+/// encode and write the PNGs, so both cores of a small machine are used and the disk
+/// flushes overlap. The first error of any thread is returned.
 pub fn render_animation(
     scene: &Scene,
     targets: &Targets,
@@ -84,25 +90,45 @@ pub fn render_animation(
         std::fs::create_dir_all(dir).map_err(|e| RenderError::io(dir, e))?;
     }
     let frames_dir = targets.frames_dir.as_deref();
+    let failed = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, Frame)>(2 * WRITERS);
+    let rx = Mutex::new(rx);
     let (drawn, written) = std::thread::scope(|s| {
-        let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, Frame)>(4);
-        let writer = frames_dir.map(|dir| {
-            s.spawn(move || -> Result<Vec<PathBuf>, RenderError> {
-                let mut files = Vec::new();
-                for (i, frame) in rx {
-                    let path = dir.join(frame_name(i));
-                    write_atomic(&path, &png::encode(&frame)?)
-                        .map_err(|e| RenderError::io(&path, e))?;
-                    files.push(path);
-                }
-                Ok(files)
-            })
-        });
+        let writers: Vec<_> = match frames_dir {
+            None => Vec::new(),
+            Some(dir) => (0..WRITERS)
+                .map(|_| {
+                    let (rx, failed) = (&rx, &failed);
+                    s.spawn(move || -> Result<Vec<(usize, PathBuf)>, RenderError> {
+                        let mut files = Vec::new();
+                        loop {
+                            // The lock is held only while taking the next frame.
+                            let next = rx.lock().map(|r| r.recv());
+                            let Ok(Ok((i, frame))) = next else {
+                                return Ok(files);
+                            };
+                            let path = dir.join(frame_name(i));
+                            let written = png::encode(&frame).and_then(|bytes| {
+                                write_atomic(&path, &bytes).map_err(|e| RenderError::io(&path, e))
+                            });
+                            if let Err(e) = written {
+                                failed.store(true, Ordering::Relaxed);
+                                return Err(e);
+                            }
+                            files.push((i, path));
+                        }
+                    })
+                })
+                .collect(),
+        };
         let drawn = (|| -> Result<(), RenderError> {
             for i in 0..total {
+                // A writer failed: stop; its error is reported below.
+                if failed.load(Ordering::Relaxed) {
+                    break;
+                }
                 frame::render_frame_into(scene, i, &mut buf)?;
-                // A closed channel means the writer failed; its error is reported below.
-                if writer.is_some() && tx.send((i, buf.clone())).is_err() {
+                if !writers.is_empty() && tx.send((i, buf.clone())).is_err() {
                     break;
                 }
                 if let Some(g) = &mut gif {
@@ -113,15 +139,22 @@ pub fn render_animation(
             Ok(())
         })();
         drop(tx);
-        let written = match writer {
-            Some(w) => w.join().unwrap_or_else(|_| {
-                Err(RenderError::Draw("the frame writer thread panicked".into()))
-            }),
-            None => Ok(Vec::new()),
-        };
+        let mut written: Result<Vec<(usize, PathBuf)>, RenderError> = Ok(Vec::new());
+        for w in writers {
+            let r = w.join().unwrap_or_else(|_| {
+                Err(RenderError::Draw("a frame writer thread panicked".into()))
+            });
+            match (&mut written, r) {
+                (Ok(all), Ok(files)) => all.extend(files),
+                (Ok(_), Err(e)) => written = Err(e),
+                (Err(_), _) => {}
+            }
+        }
         (drawn, written)
     });
-    let frame_files = written?;
+    let mut written = written?;
+    written.sort();
+    let frame_files = written.into_iter().map(|(_, p)| p).collect();
     drawn?;
     let mut gif_bytes = 0;
     if let (Some(g), Some(path)) = (gif, &targets.gif) {
