@@ -114,15 +114,20 @@ fn progress_bar(total: usize) -> ProgressBar {
     bar
 }
 
-/// Removes frame PNGs (`NNNN.png`) a previous, longer animation left in `dir`.
-fn clear_old_frames(dir: &Path) -> Result<()> {
+/// Removes frame PNGs (`NNNN.png`, number `count` or more) that a previous, longer
+/// animation left in `dir`. Run after the new frames are written, so an interrupted run
+/// never loses a good frame.
+fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(());
     };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
         let stem = name.strip_suffix(".png").unwrap_or("");
-        if stem.len() >= 4 && stem.bytes().all(|b| b.is_ascii_digit()) {
+        let number = (stem.len() >= 4 && stem.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| stem.parse::<usize>().ok())
+            .flatten();
+        if number.is_some_and(|n| n >= count) {
             std::fs::remove_file(e.path())
                 .with_context(|| format!("{}: cannot remove old frame", e.path().display()))?;
         }
@@ -132,12 +137,12 @@ fn clear_old_frames(dir: &Path) -> Result<()> {
 
 /// Draws the animation and prints the one-line summary.
 fn draw(scene: &Scene, name: &str, targets: &Targets, started: Instant) -> Result<()> {
-    if let Some(dir) = &targets.frames_dir {
-        clear_old_frames(dir)?;
-    }
     let bar = progress_bar(scene.frame_count());
     let rendered = render_animation(scene, targets, |done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();
+    if let Some(dir) = &targets.frames_dir {
+        remove_stale_frames(dir, rendered.frames)?;
+    }
     let mut line = format!("{name}: {} frames", rendered.frames);
     if let Some(gif) = &targets.gif {
         line.push_str(&format!(

@@ -63,6 +63,12 @@ fn draw_figure<DB: DrawingBackend>(
             OBSTACLE,
         )?;
     }
+    if let Some(anchors) = &scene.world.anchors {
+        let r = ((vp.scale * 0.12).round() as u32).max(1);
+        for a in anchors {
+            d.dot((f64::from(a.x) + 0.5, f64::from(a.y) + 0.5), r, ANCHOR)?;
+        }
+    }
     for g in ghosts {
         d.robot(g, &[GHOST; 4], GHOST, GHOST_LEG)?;
     }

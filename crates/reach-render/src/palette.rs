@@ -7,7 +7,7 @@ use crate::style::SCENE_COLOURS;
 use std::collections::HashMap;
 
 /// Entries per ramp (white excluded, the pure colour included).
-const RAMP: usize = 22;
+const RAMP: usize = 20;
 
 /// A 256-entry RGB palette with a memo of nearest-entry look-ups.
 #[derive(Clone, Debug)]

@@ -15,6 +15,8 @@ pub const BODY: RGBColor = RGBColor(127, 127, 127);
 pub const GHOST: RGBColor = RGBColor(235, 235, 235);
 /// Legs and swivel dots of ghosts.
 pub const GHOST_LEG: RGBColor = RGBColor(188, 188, 188);
+/// Anchor (graspable) cells of a sparse world, drawn as dots.
+pub const ANCHOR: RGBColor = RGBColor(90, 90, 90);
 /// Legs, swivels, axes and text.
 pub const INK: RGBColor = RGBColor(0, 0, 0);
 /// The page.
@@ -29,8 +31,8 @@ pub const FEET: [RGBColor; 4] = [
 
 /// Every colour a frame is drawn with (anti-aliasing blends them with [`PAPER`] and with
 /// each other); the GIF palette is built from these.
-pub const SCENE_COLOURS: [RGBColor; 11] = [
-    OBSTACLE, GRID, PATH, BODY, GHOST, GHOST_LEG, INK, FEET[0], FEET[1], FEET[2], FEET[3],
+pub const SCENE_COLOURS: [RGBColor; 12] = [
+    OBSTACLE, GRID, PATH, BODY, GHOST, GHOST_LEG, INK, FEET[0], FEET[1], FEET[2], FEET[3], ANCHOR,
 ];
 
 /// Pixels per point at matplotlib's 100 dpi.

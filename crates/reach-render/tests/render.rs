@@ -220,3 +220,20 @@ fn frames_use_the_scene_colours() {
     let (x, y) = vp.pixel(3.2, 5.8);
     assert_eq!(f.pixel(x as u32, y as u32), [0, 0, 255]);
 }
+
+#[test]
+fn anchors_of_a_sparse_world_are_dots() {
+    let mut scene = common::scene("empty10");
+    let f0 = render_frame(&scene, 0).unwrap();
+    scene.world.anchors = Some(vec![
+        reach_core::Cell::new(4, 5),
+        reach_core::Cell::new(6, 2),
+    ]);
+    let f = render_frame(&scene, 0).unwrap();
+    let vp = reach_render::Viewport::fit(640, 480, 10, 10, true);
+    for (x, y) in [(4.5, 5.5), (6.5, 2.5)] {
+        let (px, py) = vp.pixel(x, y);
+        assert_eq!(f.pixel(px as u32, py as u32), [90, 90, 90]);
+        assert_eq!(f0.pixel(px as u32, py as u32), [255, 255, 255]);
+    }
+}
