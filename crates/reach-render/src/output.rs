@@ -67,7 +67,7 @@ const WRITERS: usize = 3;
 /// Draws every frame of the scene once, writing the PNGs and the GIF asked for.
 /// `progress(done, total)` is called after each frame is drawn.
 ///
-/// Frames are drawn and added to the GIF on the calling thread while [`WRITERS`] threads
+/// Frames are drawn and added to the GIF on the calling thread while three threads
 /// encode and write the PNGs, so both cores of a small machine are used and the disk
 /// flushes overlap. The first error of any thread is returned.
 pub fn render_animation(
