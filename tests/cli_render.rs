@@ -121,3 +121,41 @@ fn render_refuses_an_unknown_input_kind() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("x.txt: expected a plan (.json, .ron) or a scenario (.ron)"));
 }
+
+#[test]
+fn a_run_killed_mid_render_leaves_the_previous_outputs_whole() {
+    let d = tempfile::tempdir().unwrap();
+    let o = reach(d.path(), &["run", &scenario("cluttered")]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = d.path().join("out");
+    let gif = std::fs::read(out.join("cluttered.gif")).unwrap();
+    // Kill later runs at a few moments (SIGKILL): wherever it lands, every output path
+    // holds a whole file, the old one or the new one.
+    for ms in [20, 80, 160, 320] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_reach"))
+            .args(["run", &scenario("cluttered")])
+            .current_dir(d.path())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+        let _ = child.kill();
+        let _ = child.wait();
+        assert_eq!(std::fs::read(out.join("cluttered.gif")).unwrap(), gif);
+        let o = reach(
+            d.path(),
+            &["diff", "out/cluttered/frames", "out/cluttered/frames"],
+        );
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "after {ms} ms: {}",
+            text(&o.stdout)
+        );
+        assert!(
+            text(&o.stdout).contains("97 frames compared, 97 same"),
+            "after {ms} ms: {}",
+            text(&o.stdout)
+        );
+    }
+}
