@@ -175,13 +175,21 @@ impl<DB: DrawingBackend> Painter<'_, DB> {
             self.dot(p, DOT_RADIUS, PATH)?;
             // matplotlib's `$x_{init}$` at the dot: an x, then a smaller lowered subscript.
             let (px, py) = self.vp.pixel(p.0, p.1);
-            let x_w = text(self.area, "x", LABEL_EM, (px + 2, py - 1), HPos::Left)?;
-            text(
+            let x_w = styled_text(
+                self.area,
+                "x",
+                LABEL_EM,
+                (px + 2, py - 1),
+                HPos::Left,
+                FontStyle::Italic,
+            )?;
+            styled_text(
                 self.area,
                 label,
                 LABEL_EM * 0.7,
                 (px + 2 + x_w, py + (LABEL_EM * 0.1).round() as i32),
                 HPos::Left,
+                FontStyle::Italic,
             )?;
         }
         Ok(())
@@ -248,8 +256,21 @@ fn text<DB: DrawingBackend, CT: plotters::coord::CoordTranslate>(
     at: (i32, i32),
     h: HPos,
 ) -> Result<i32, RenderError> {
+    styled_text(area, s, em, at, h, FontStyle::Normal)
+}
+
+/// [`text`] in a font style. Only the regular face is bundled, so bitmaps draw every
+/// style upright; the SVG keeps the style (`font-style="italic"`) for its viewer's font.
+fn styled_text<DB: DrawingBackend, CT: plotters::coord::CoordTranslate>(
+    area: &DrawingArea<DB, CT>,
+    s: &str,
+    em: f64,
+    at: (i32, i32),
+    h: HPos,
+    style: FontStyle,
+) -> Result<i32, RenderError> {
     let size = font::size_for_em(em);
-    let style = TextStyle::from((FAMILY, size).into_font())
+    let style = TextStyle::from((FAMILY, size, style).into_font())
         .color(&INK)
         .pos(Pos::new(h, VPos::Top));
     // plotters puts the baseline of top-anchored text half a size below the anchor.
