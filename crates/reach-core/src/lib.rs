@@ -22,13 +22,15 @@ pub mod plan;
 pub mod planner;
 mod render_settings;
 pub mod scenario;
+pub mod statics;
 pub mod subgoals;
+pub mod sweep;
 mod world;
 
 pub use cell::Cell;
 pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use constraint::{
-    Constraint, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
+    Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
 };
 pub use limb::Limb;
 pub use render_settings::RenderSettings;

@@ -4,25 +4,35 @@
 //! transition of one action between two configurations. A [`Profile`] is a named list of
 //! both, so adding a rule is adding one item to a list.
 
+mod anchors;
 mod blocked;
+mod body_motion;
 mod distinct;
 mod in_grid;
 mod legs_body;
 mod legs_cross;
+mod legs_obstacles;
 mod profile;
 mod reach;
+mod support;
 mod tension_box;
+mod tension_equilibrium;
 mod violation;
 
+pub use anchors::OnAnchors;
 pub use blocked::NotBlocked;
+pub use body_motion::BodyTranslation;
 pub use distinct::DistinctCells;
 pub use in_grid::InGrid;
 pub use legs_body::LegsClearOfBody;
 pub use legs_cross::LegsDoNotCross;
+pub use legs_obstacles::LegsClearOfObstacles;
 pub use profile::{Profile, ProfileName};
 pub use reach::Reach;
+pub use support::SupportWhileLifted;
 pub use tension_box::TensionBox;
-pub use violation::{Violation, ViolationKind};
+pub use tension_equilibrium::TensionEquilibrium;
+pub use violation::{MotionCause, Violation, ViolationKind};
 
 use crate::{Cell, Config, Env, Limb};
 

@@ -12,16 +12,20 @@ pub enum ProfileName {
     /// The rules as the paper's reference code computes them.
     #[default]
     Paper,
+    /// Physics instead of approximations: legs clear of obstacles, tension equilibrium,
+    /// support while a foot moves, and exact motion validity of body moves.
+    Strict,
 }
 
 impl ProfileName {
     /// Every built-in profile.
-    pub const ALL: [ProfileName; 1] = [ProfileName::Paper];
+    pub const ALL: [ProfileName; 2] = [ProfileName::Paper, ProfileName::Strict];
 
     /// The name used in files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
             ProfileName::Paper => "paper",
+            ProfileName::Strict => "strict",
         }
     }
 
@@ -68,18 +72,25 @@ impl Profile {
     pub fn new(name: ProfileName) -> Self {
         match name {
             ProfileName::Paper => Self::paper(),
+            ProfileName::Strict => Self::strict(),
         }
     }
 
     /// The paper's rules: inside the grid, not on obstacles, distinct cells, reach, the
     /// bounding-box tension approximation, legs clear of the body, legs uncrossed. No motion
     /// rules: the paper judges configurations only.
+    ///
+    /// It also holds the anchor rule ([`OnAnchors`]): a no-op on the paper's worlds, which
+    /// list no anchors, so the paper's results are unchanged; on a world with sparse anchors
+    /// (the paper's future work) a foot off an anchor is physically impossible whatever
+    /// the profile, so every planner and `reach check` honour it.
     pub fn paper() -> Self {
         Self {
             name: ProfileName::Paper,
             states: vec![
                 Box::new(InGrid),
                 Box::new(NotBlocked),
+                Box::new(OnAnchors),
                 Box::new(DistinctCells),
                 Box::new(Reach),
                 Box::new(TensionBox),
@@ -87,6 +98,27 @@ impl Profile {
                 Box::new(LegsDoNotCross),
             ],
             motions: Vec::new(),
+        }
+    }
+
+    /// The strict rules: the paper's, with the bounding-box approximation replaced by the
+    /// tension equilibrium, legs kept out of obstacles, and two motion rules: support while
+    /// a foot is in the air, and exact validity of every body translation.
+    pub fn strict() -> Self {
+        Self {
+            name: ProfileName::Strict,
+            states: vec![
+                Box::new(InGrid),
+                Box::new(NotBlocked),
+                Box::new(OnAnchors),
+                Box::new(DistinctCells),
+                Box::new(Reach),
+                Box::new(TensionEquilibrium),
+                Box::new(LegsClearOfBody),
+                Box::new(LegsDoNotCross),
+                Box::new(LegsClearOfObstacles),
+            ],
+            motions: vec![Box::new(SupportWhileLifted), Box::new(BodyTranslation)],
         }
     }
 

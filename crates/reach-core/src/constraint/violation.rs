@@ -87,9 +87,63 @@ pub enum ViolationKind {
     MotionBlocked {
         /// The part that moves.
         limb: Limb,
-        /// Fraction of the move (0..1) at which it first fails, in 1/1000.
+        /// Fraction of the move (0..1) at which it first fails, in 1/1000 (rounded down).
         at_permille: u32,
+        /// What is wrong there.
+        cause: MotionCause,
     },
+}
+
+/// What is wrong with an intermediate configuration of a motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum MotionCause {
+    /// Two legs intersect.
+    LegsCross {
+        /// First leg.
+        a: Limb,
+        /// Second leg.
+        b: Limb,
+    },
+    /// A leg enters the open body square.
+    LegThroughBody {
+        /// The leg.
+        foot: Limb,
+    },
+    /// The body square overlaps the interior of an obstacle.
+    BodyThroughObstacle {
+        /// Index of the obstacle.
+        obstacle: usize,
+    },
+    /// A leg passes through the interior of an obstacle.
+    LegThroughObstacle {
+        /// The leg.
+        foot: Limb,
+        /// Index of the obstacle.
+        obstacle: usize,
+    },
+    /// The legs admit no equilibrium with positive tensions.
+    NoTensionEquilibrium,
+}
+
+impl fmt::Display for MotionCause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            MotionCause::LegsCross { a, b } => write!(f, "the legs of {a} and {b} intersect"),
+            MotionCause::LegThroughBody { foot } => {
+                write!(f, "the leg of {foot} crosses the body square")
+            }
+            MotionCause::BodyThroughObstacle { obstacle } => {
+                write!(f, "the body passes through obstacle #{obstacle}")
+            }
+            MotionCause::LegThroughObstacle { foot, obstacle } => {
+                write!(f, "the leg of {foot} passes through obstacle #{obstacle}")
+            }
+            MotionCause::NoTensionEquilibrium => {
+                write!(f, "no positive leg tensions hold the body in equilibrium")
+            }
+        }
+    }
 }
 
 /// A broken rule: its name and what broke it.
@@ -162,9 +216,13 @@ impl fmt::Display for Violation {
                 )
             }
             NotAnAnchor { foot, cell } => write!(f, "{foot} at {cell} is not on an anchor point"),
-            MotionBlocked { limb, at_permille } => write!(
+            MotionBlocked {
+                limb,
+                at_permille,
+                cause,
+            } => write!(
                 f,
-                "moving {limb} passes through an illegal configuration at {:.3} of the move",
+                "moving {limb} passes through an illegal configuration at {:.3} of the move: {cause}",
                 f64::from(at_permille) / 1000.0
             ),
         }

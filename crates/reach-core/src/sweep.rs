@@ -1,0 +1,384 @@
+//! Exact checking of a body move: a straight translation of the body with the feet fixed.
+//!
+//! Every intermediate configuration (parameter `t` in the open interval (0, 1), the body's
+//! lower-left corner at `b0 + t * (b1 - b0)`) must keep
+//! - no leg entering the open body square,
+//! - no two legs intersecting (closed segments, as in the state rule),
+//! - the body square and every leg out of every obstacle's open interior,
+//! - the body held by positive tensions (the leg directions positively span the plane).
+//!
+//! The reach rule needs no sweep: a foot's distance to the moving body is convex along the
+//! line, so it is largest at an end. The ends themselves are judged by the state rules.
+//!
+//! # Why this is exact, without sampling
+//! Each predicate above is a boolean combination of the signs of finitely many quantities,
+//! and every one of those quantities is an *affine* function of `t`: coordinate differences
+//! between a moving point (a shoulder, the body corner) and a fixed one (a foot centre, an
+//! obstacle corner), and cross products `(P - tD) x (Q - tD)` of two vectors that move by
+//! the same displacement `D` (leg directions, and the orientations used by the segment
+//! tests), where the `t^2 D x D` term vanishes. So each quantity changes sign at most once,
+//! at a rational root. Between consecutive roots every sign is constant, hence every
+//! predicate is; testing each root and one rational point strictly between each pair of
+//! neighbouring roots (their mediant) decides the whole open interval exactly. At a rational
+//! `t = n/d` all coordinates are scaled by `d` and the tests run in exact `i128` integers.
+//!
+//! Magnitudes: doubled coordinates stay below 2^12 on the largest grid (1024 cells a side),
+//! the quantities below 2^26, so roots and mediants have denominators below 2^28 and scaled
+//! products below 2^82, far inside `i128`.
+
+use crate::config::CORNER_OFFSETS;
+use crate::geometry::centre;
+use crate::statics::{cross, positively_span, Dir};
+use crate::{Cell, Config, Env, Limb, MotionCause};
+
+type Pt = [i128; 2];
+
+fn sub(a: Pt, b: Pt) -> Pt {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn orient(a: Pt, b: Pt, c: Pt) -> i128 {
+    cross(sub(b, a), sub(c, a))
+}
+
+fn on_box(a: Pt, b: Pt, p: Pt) -> bool {
+    (0..2).all(|k| p[k] >= a[k].min(b[k]) && p[k] <= a[k].max(b[k]))
+}
+
+/// Closed segments `(a, b)` and `(c, d)` share a point (the same test as
+/// [`crate::geometry::segments_intersect`], in `i128`).
+fn segments_intersect(a: Pt, b: Pt, c: Pt, d: Pt) -> bool {
+    let d1 = orient(c, d, a).signum();
+    let d2 = orient(c, d, b).signum();
+    let d3 = orient(a, b, c).signum();
+    let d4 = orient(a, b, d).signum();
+    if d1 * d2 < 0 && d3 * d4 < 0 {
+        return true;
+    }
+    (d1 == 0 && on_box(c, d, a))
+        || (d2 == 0 && on_box(c, d, b))
+        || (d3 == 0 && on_box(a, b, c))
+        || (d4 == 0 && on_box(a, b, d))
+}
+
+/// The closed segment `(a, b)` meets the open rectangle `lo..hi`. Separating axes: the two
+/// box axes and the segment's normal (a closed convex polygon misses an open one exactly
+/// when one of their edge normals weakly separates them).
+fn segment_enters_open_rect(a: Pt, b: Pt, lo: Pt, hi: Pt) -> bool {
+    for k in 0..2 {
+        if a[k].max(b[k]) <= lo[k] || a[k].min(b[k]) >= hi[k] {
+            return false;
+        }
+    }
+    let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+    let o = corners.map(|c| orient(a, b, c).signum());
+    !(o.iter().all(|&s| s >= 0) || o.iter().all(|&s| s <= 0))
+}
+
+/// A rational parameter `n / d` with `d > 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Param {
+    n: i128,
+    d: i128,
+}
+
+impl Param {
+    fn less(self, o: Param) -> bool {
+        self.n * o.d < o.n * self.d
+    }
+    fn same(self, o: Param) -> bool {
+        self.n * o.d == o.n * self.d
+    }
+    fn mediant(self, o: Param) -> Param {
+        Param {
+            n: self.n + o.n,
+            d: self.d + o.d,
+        }
+    }
+}
+
+/// One body move: the start corner, the displacement and the fixed feet, doubled.
+struct BodyMove {
+    b0: Pt,
+    delta: Pt,
+    feet: [Pt; 4],
+    /// Obstacles that can be touched at all (index, doubled corners).
+    obstacles: Vec<(usize, Pt, Pt)>,
+}
+
+/// The configuration at parameter `n/d`, every coordinate scaled by `d`.
+struct Scene {
+    body: Pt,
+    side: i128,
+    shoulders: [Pt; 4],
+    feet: [Pt; 4],
+    scale: i128,
+}
+
+impl BodyMove {
+    fn new(env: &Env, from: &Config, to: Cell) -> Self {
+        let p = |c: Cell| [2 * i128::from(c.x), 2 * i128::from(c.y)];
+        let b0 = p(from.body);
+        let b1 = p(to);
+        let feet = from.feet.map(|f| {
+            let c = centre(f);
+            [i128::from(c.x), i128::from(c.y)]
+        });
+        // Everything swept lies in the bounding box of the feet and both body squares.
+        let mut lo = [b0[0].min(b1[0]), b0[1].min(b1[1])];
+        let mut hi = [b0[0].max(b1[0]) + 2, b0[1].max(b1[1]) + 2];
+        for f in feet {
+            for k in 0..2 {
+                lo[k] = lo[k].min(f[k]);
+                hi[k] = hi[k].max(f[k]);
+            }
+        }
+        let obstacles = env
+            .world
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| {
+                let (l, h) = (o.lo2(), o.hi2());
+                let (l, h) = (
+                    [i128::from(l.x), i128::from(l.y)],
+                    [i128::from(h.x), i128::from(h.y)],
+                );
+                let touches = (0..2).all(|k| l[k] < hi[k] && h[k] > lo[k]);
+                touches.then_some((i, l, h))
+            })
+            .collect();
+        Self {
+            b0,
+            delta: sub(b1, b0),
+            feet,
+            obstacles,
+        }
+    }
+
+    fn scene(&self, t: Param) -> Scene {
+        let body = [
+            self.b0[0] * t.d + self.delta[0] * t.n,
+            self.b0[1] * t.d + self.delta[1] * t.n,
+        ];
+        let shoulders = CORNER_OFFSETS.map(|(ox, oy)| {
+            [
+                body[0] + 2 * i128::from(ox) * t.d,
+                body[1] + 2 * i128::from(oy) * t.d,
+            ]
+        });
+        Scene {
+            body,
+            side: 2 * t.d,
+            shoulders,
+            feet: self.feet.map(|f| [f[0] * t.d, f[1] * t.d]),
+            scale: t.d,
+        }
+    }
+
+    /// Every quantity whose sign the predicates read, each affine in the parameter.
+    fn quantities(&self, s: &Scene, out: &mut Vec<i128>) {
+        out.clear();
+        let (a, f) = (&s.shoulders, &s.feet);
+        let u: [Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
+        for ui in &u {
+            out.extend_from_slice(ui);
+        }
+        for i in 0..4 {
+            for j in i + 1..4 {
+                out.push(cross(u[i], u[j]));
+                out.push(orient(a[i], f[i], a[j]));
+                out.push(orient(a[i], f[i], f[j]));
+                out.push(orient(a[j], f[j], a[i]));
+                out.push(orient(a[j], f[j], f[i]));
+                out.extend_from_slice(&sub(f[i], a[j]));
+                out.extend_from_slice(&sub(f[j], a[i]));
+            }
+        }
+        for &(_, lo, hi) in &self.obstacles {
+            let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+            for k in 0..2 {
+                out.push(s.body[k] - hi[k]);
+                out.push(s.body[k] + s.side - lo[k]);
+            }
+            for i in 0..4 {
+                for k in 0..2 {
+                    out.push(a[i][k] - lo[k]);
+                    out.push(a[i][k] - hi[k]);
+                }
+                for c in [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]] {
+                    out.push(orient(a[i], f[i], c));
+                }
+            }
+        }
+    }
+
+    /// The first thing wrong with the scene, if any.
+    fn failure(&self, s: &Scene) -> Option<MotionCause> {
+        let (a, f) = (&s.shoulders, &s.feet);
+        for i in 0..4 {
+            // A leg enters the open body square exactly when it leaves its corner pointing
+            // strictly inwards along both axes.
+            let (ox, oy) = CORNER_OFFSETS[i];
+            let u = sub(f[i], a[i]);
+            let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
+            let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
+            if inward_x && inward_y {
+                return Some(MotionCause::LegThroughBody {
+                    foot: Limb::foot(i),
+                });
+            }
+        }
+        for i in 0..4 {
+            for j in i + 1..4 {
+                if segments_intersect(a[i], f[i], a[j], f[j]) {
+                    return Some(MotionCause::LegsCross {
+                        a: Limb::foot(i),
+                        b: Limb::foot(j),
+                    });
+                }
+            }
+        }
+        for &(obstacle, lo, hi) in &self.obstacles {
+            let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+            let overlap = (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k]);
+            if overlap {
+                return Some(MotionCause::BodyThroughObstacle { obstacle });
+            }
+            for i in 0..4 {
+                if segment_enters_open_rect(a[i], f[i], lo, hi) {
+                    return Some(MotionCause::LegThroughObstacle {
+                        foot: Limb::foot(i),
+                        obstacle,
+                    });
+                }
+            }
+        }
+        let u: [Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
+        if !positively_span(&u) {
+            return Some(MotionCause::NoTensionEquilibrium);
+        }
+        None
+    }
+}
+
+fn scaled(p: Pt, k: i128) -> Pt {
+    [p[0] * k, p[1] * k]
+}
+
+fn gcd(mut a: i128, mut b: i128) -> i128 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a.abs()
+}
+
+/// The first failure along the move of the body of `from` to `to`, as the cause and the
+/// fraction of the move (numerator, denominator) where it was found: the earliest critical
+/// parameter, or a point strictly between two, at which the configuration is illegal.
+/// `None` when every intermediate configuration is legal.
+pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCause, i128, i128)> {
+    if from.body == to {
+        return None;
+    }
+    let mv = BodyMove::new(env, from, to);
+    let (mut q0, mut q1) = (Vec::new(), Vec::new());
+    mv.quantities(&mv.scene(Param { n: 0, d: 1 }), &mut q0);
+    mv.quantities(&mv.scene(Param { n: 1, d: 1 }), &mut q1);
+    let mut roots: Vec<Param> = q0
+        .iter()
+        .zip(&q1)
+        .filter_map(|(&a, &b1)| {
+            // a + (b1 - a) t = 0 at t = a / (a - b1).
+            let (mut n, mut d) = (a, a - b1);
+            if d == 0 {
+                return None;
+            }
+            if d < 0 {
+                (n, d) = (-n, -d);
+            }
+            (n > 0 && n < d).then(|| {
+                let g = gcd(n, d);
+                Param { n: n / g, d: d / g }
+            })
+        })
+        .collect();
+    roots.sort_by(|x, y| {
+        if x.same(*y) {
+            std::cmp::Ordering::Equal
+        } else if x.less(*y) {
+            std::cmp::Ordering::Less
+        } else {
+            std::cmp::Ordering::Greater
+        }
+    });
+    roots.dedup_by(|x, y| x.same(*y));
+    let mut prev = Param { n: 0, d: 1 };
+    let end = Param { n: 1, d: 1 };
+    for r in roots.iter().copied().chain(std::iter::once(end)) {
+        let mid = prev.mediant(r);
+        for t in [mid, r] {
+            if t == end {
+                continue;
+            }
+            if let Some(cause) = mv.failure(&mv.scene(t)) {
+                return Some((cause, t.n, t.d));
+            }
+        }
+        prev = r;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{self, P2};
+
+    #[test]
+    fn open_rect_test_agrees_with_geometry() {
+        // Every segment between lattice points of a small window against one box.
+        let (lo, hi) = (P2::new(2, 2), P2::new(6, 4));
+        let pts: Vec<P2> = (0..9)
+            .flat_map(|x| (0..7).map(move |y| P2::new(x, y)))
+            .collect();
+        let w = |p: P2| [i128::from(p.x), i128::from(p.y)];
+        let mut entered = 0;
+        for &a in &pts {
+            for &b in &pts {
+                if a == b {
+                    continue;
+                }
+                let g = geometry::segment_enters_open_rect(geometry::Segment::new(a, b), lo, hi);
+                assert_eq!(
+                    segment_enters_open_rect(w(a), w(b), w(lo), w(hi)),
+                    g,
+                    "{a:?} {b:?}"
+                );
+                entered += usize::from(g);
+            }
+        }
+        assert!(entered > 100);
+    }
+
+    #[test]
+    fn segment_test_agrees_with_geometry() {
+        let pts: Vec<P2> = (0..4)
+            .flat_map(|x| (0..4).map(move |y| P2::new(x, y)))
+            .collect();
+        let w = |p: P2| [i128::from(p.x), i128::from(p.y)];
+        for &a in &pts {
+            for &b in &pts {
+                for &c in &pts {
+                    for &d in &pts {
+                        let g = geometry::segments_intersect(
+                            geometry::Segment::new(a, b),
+                            geometry::Segment::new(c, d),
+                        );
+                        assert_eq!(segments_intersect(w(a), w(b), w(c), w(d)), g);
+                    }
+                }
+            }
+        }
+    }
+}
