@@ -80,7 +80,7 @@ pub fn positively_span(dirs: &[Dir]) -> bool {
 /// Whether non-negative tensions, not all zero, along the directions can balance: the
 /// origin lies in their convex hull (no angular gap exceeds 180 degrees).
 pub fn admit_equilibrium(dirs: &[Dir]) -> bool {
-    if dirs.iter().any(|&d| d == [0, 0]) {
+    if dirs.contains(&[0, 0]) {
         return true;
     }
     // They lie in an open half-plane exactly when some `a` sees every `b` strictly to its

@@ -381,4 +381,85 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn crossing_legs_are_seen_mid_move() {
+        // Not reachable from legal ends in the scans we ran (a leg crossing another always
+        // came with a leg through the body or lost tension first), so check the test itself
+        // on a move whose legs cross throughout: foot1 and foot2 swapped sides.
+        let env = Env::new(crate::World::empty(12, 12), crate::Robot { max_reach: 5.0 });
+        let from = Config::new(
+            [
+                Cell::new(8, 9),
+                Cell::new(4, 9),
+                Cell::new(4, 3),
+                Cell::new(8, 3),
+            ],
+            Cell::new(6, 6),
+        );
+        let (cause, n, d) = body_move_failure(&env, &from, Cell::new(6, 5)).expect("fails");
+        assert_eq!(
+            cause,
+            MotionCause::LegsCross {
+                a: Limb::Foot1,
+                b: Limb::Foot2
+            }
+        );
+        assert!(0 < n && n < d);
+    }
+
+    #[test]
+    fn exact_never_misses_what_fine_sampling_finds() {
+        // Strict-legal body moves near an obstacle, a deterministic subsample: whenever
+        // sampling at 1/128 of the move finds an illegal configuration, the exact sweep
+        // must have found one too (and it finds some that sampling misses).
+        let mut w = crate::World::empty(14, 14);
+        w.obstacles
+            .push(crate::Rect::new(Cell::new(8, 4), Cell::new(10, 6)));
+        let env = Env::new(w, crate::Robot { max_reach: 3.0 });
+        let strict = crate::Profile::strict();
+        let body = Cell::new(7, 7);
+        let cells: Vec<Cell> = env.cells_within_reach(body).collect();
+        // Each foot on its own side of the body (foot1 up-left, ... foot4 down-right).
+        let side = |i: usize| -> Vec<Cell> {
+            let (ox, oy) = crate::STANCE_OFFSETS[i];
+            cells
+                .iter()
+                .copied()
+                .filter(|c| (c.x - body.x) * ox >= 0 && (c.y - body.y) * oy >= 0)
+                .collect()
+        };
+        let sides = [side(0), side(1), side(2), side(3)];
+        let (mut moves, mut sampled_fail, mut exact_fail) = (0, 0, 0);
+        let combos = sides.iter().map(Vec::len).product::<usize>();
+        for idx in 0..combos {
+            let mut k = idx;
+            let feet = [0, 1, 2, 3].map(|i| {
+                let c = sides[i][k % sides[i].len()];
+                k /= sides[i].len();
+                c
+            });
+            let from = Config::new(feet, body);
+            if !strict.is_legal(&env, &from) {
+                continue;
+            }
+            for &to in &cells {
+                if to == body || !strict.is_legal(&env, &from.with(Limb::Body, to)) {
+                    continue;
+                }
+                moves += 1;
+                let mv = BodyMove::new(&env, &from, to);
+                let sampled =
+                    (1..128).any(|k| mv.failure(&mv.scene(Param { n: k, d: 128 })).is_some());
+                let exact = body_move_failure(&env, &from, to).is_some();
+                assert!(exact || !sampled, "{from} -> {to}");
+                sampled_fail += usize::from(sampled);
+                exact_fail += usize::from(exact);
+            }
+        }
+        assert!(moves > 500, "{moves}");
+        assert!(sampled_fail > 10, "{sampled_fail}");
+        assert!(exact_fail >= sampled_fail);
+        println!("{moves} moves, {sampled_fail} sampled failures, {exact_fail} exact failures");
+    }
 }

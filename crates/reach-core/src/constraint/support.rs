@@ -50,3 +50,78 @@ impl MotionConstraint for SupportWhileLifted {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::{leg_directions, positively_span};
+    use crate::{Robot, World};
+
+    fn env() -> Env {
+        Env::new(World::empty(12, 12), Robot { max_reach: 5.0 })
+    }
+
+    #[test]
+    fn every_foot_may_lift_from_the_default_stance() {
+        let from = Config::default_stance(Cell::new(6, 6));
+        for foot in Limb::FEET {
+            let to = from.get(foot).offset(0, 1);
+            assert!(SupportWhileLifted
+                .check_motion(&env(), &from, foot, to)
+                .is_ok());
+        }
+    }
+
+    #[test]
+    fn strict_spanning_would_pin_the_default_stance() {
+        // The claim in the docs: with strictly positive spanning demanded of the three legs
+        // left, no foot of the default stance could ever lift.
+        let from = Config::default_stance(Cell::new(6, 6));
+        let dirs = leg_directions(&from);
+        for lifted in 0..4 {
+            let three: Vec<_> = (0..4).filter(|&i| i != lifted).map(|i| dirs[i]).collect();
+            assert!(!positively_span(&three), "foot{} lifted", lifted + 1);
+        }
+    }
+
+    #[test]
+    fn lifting_the_only_leg_pulling_one_way_is_refused() {
+        // All feet in the body's row (legal under strict): foot1 is the only leg pulling
+        // down-left; without it foot2 (down-right), foot3 (up-left) and foot4 (up-right)
+        // leave a gap of more than 180 degrees.
+        let from = Config::new(
+            [
+                Cell::new(3, 6),
+                Cell::new(9, 6),
+                Cell::new(4, 6),
+                Cell::new(7, 6),
+            ],
+            Cell::new(6, 6),
+        );
+        assert!(crate::Profile::strict().is_legal(&env(), &from));
+        let v = SupportWhileLifted
+            .check_motion(&env(), &from, Limb::Foot1, Cell::new(3, 7))
+            .unwrap_err();
+        assert_eq!(
+            v.kind,
+            ViolationKind::NoSupport {
+                lifted: Limb::Foot1
+            }
+        );
+        assert_eq!(
+            v.to_string(),
+            "rule `support`: while foot1 is lifted the other three legs cannot hold the body"
+        );
+        // Lifting foot3 or foot4 is fine there.
+        for foot in [Limb::Foot3, Limb::Foot4] {
+            let to = from.get(foot).offset(0, -1);
+            assert!(SupportWhileLifted
+                .check_motion(&env(), &from, foot, to)
+                .is_ok());
+        }
+        // Body moves are not judged by this rule.
+        assert!(SupportWhileLifted
+            .check_motion(&env(), &from, Limb::Body, Cell::new(6, 7))
+            .is_ok());
+    }
+}
