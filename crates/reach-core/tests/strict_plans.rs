@@ -98,7 +98,9 @@ fn plan(
     }
 }
 
-fn world(size: i32, obstacles: &[((i32, i32), (i32, i32))]) -> World {
+type Corners = ((i32, i32), (i32, i32));
+
+fn world(size: i32, obstacles: &[Corners]) -> World {
     let mut w = World::empty(size, size);
     w.obstacles = obstacles
         .iter()
