@@ -1,0 +1,377 @@
+//! Seeded random scenarios, in the spirit of the `generate_planning_problem` helper the
+//! paper's reference code imports (random rectangles, start and goal far apart).
+//!
+//! Scenario `seed` is drawn from one [`SplitMix64`] stream started at `seed`, in this order:
+//! 1. the obstacle count `K` (uniform in 4..=8 unless fixed);
+//! 2. `K` rectangles: lower-left corner uniform over the integers in
+//!    `[-size/10, size + size/10)` on each axis (rectangles may stick out of the grid, as in
+//!    the reference), width and height uniform in `min_size..=max_size` (the paper's
+//!    cluttered world uses sides of 4 and 8 on 40x40), clipped to the grid; a rectangle left
+//!    empty by clipping is drawn again;
+//! 3. anchors, when a density is given ([`generate_anchors`]);
+//! 4. the start body: uniform cells until one has a legal stance under the chosen profile
+//!    ([`stance_around`]: the default stance, or feet on the nearest anchors);
+//! 5. the goal body likewise, also at least 0.4 of the grid's diagonal from the start (the
+//!    reference's rule for "far apart").
+//!
+//! Steps 4 and 5 try at most [`BODY_TRIES`] cells each; if either fails the whole map is
+//! drawn again (continuing the stream), at most [`MAP_TRIES`] times. Nothing checks that a
+//! plan exists: the benchmark reports success relative to the maps some planner solves.
+//! Integer arithmetic and the documented generator only, so a seed gives the same scenario
+//! on every machine.
+
+use crate::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
+use crate::planner::PlannerSettings;
+use crate::rng::SplitMix64;
+use crate::scenario::{validate_robot, Scenario, Stance};
+use crate::sparse_anchors::{generate_anchors, stance_around};
+use crate::{Cell, Config, Env, Profile, ProfileName, Rect, RenderSettings, Robot, World};
+use serde::Serialize;
+use thiserror::Error;
+
+/// Cells tried for the start body, and again for the goal body, per map.
+pub const BODY_TRIES: usize = 400;
+/// Maps drawn before giving up on a seed.
+pub const MAP_TRIES: usize = 50;
+
+/// What to generate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenSettings {
+    /// Grid width and height.
+    pub size: i32,
+    /// Number of obstacles; `None` draws it uniformly from 4..=8.
+    pub obstacles: Option<usize>,
+    /// Smallest obstacle side, in cells.
+    pub min_size: i32,
+    /// Largest obstacle side, in cells.
+    pub max_size: i32,
+    /// Fraction of free cells that are anchors; `None` makes every cell graspable.
+    pub anchor_density: Option<f64>,
+    /// The constraint profile start and goal must obey (and the scenario uses).
+    pub constraints: ProfileName,
+    /// The robot's boom reach.
+    pub max_reach: f64,
+    /// The planner written into the scenario.
+    pub planner: PlannerSettings,
+}
+
+impl Default for GenSettings {
+    fn default() -> Self {
+        Self {
+            size: 40,
+            obstacles: None,
+            min_size: 4,
+            max_size: 8,
+            anchor_density: None,
+            constraints: ProfileName::Paper,
+            max_reach: 5.0,
+            planner: PlannerSettings::default(),
+        }
+    }
+}
+
+/// Why no scenario was generated.
+#[derive(Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum GenError {
+    /// A setting is out of range.
+    #[error("{0}")]
+    Invalid(String),
+    /// No map drawn for this seed had a legal start and a legal, distant goal.
+    #[error("seed {seed}: no legal start and goal {MAP_TRIES} maps in a row (too many obstacles, or too few anchors?)")]
+    NoLegalStances {
+        /// The seed.
+        seed: u64,
+    },
+}
+
+impl GenSettings {
+    /// Checks the settings' ranges.
+    pub fn validate(&self) -> Result<(), GenError> {
+        let bad = |m: String| Err(GenError::Invalid(m));
+        if !(4..=MAX_GRID_SIDE).contains(&self.size) {
+            return bad(format!(
+                "--size {} must be between 4 and {MAX_GRID_SIDE}",
+                self.size
+            ));
+        }
+        if self.min_size < 1 || self.min_size > self.max_size || self.max_size > self.size {
+            return bad(format!(
+                "obstacle sides {}..{} must satisfy 1 <= min <= max <= size ({})",
+                self.min_size, self.max_size, self.size
+            ));
+        }
+        if self.obstacles.is_some_and(|k| k > MAX_OBSTACLES) {
+            return bad(format!("at most {MAX_OBSTACLES} obstacles"));
+        }
+        if let Some(d) = self.anchor_density {
+            if !(d > 0.0 && d <= 1.0) {
+                return bad(format!(
+                    "--anchor-density {d} must be above 0 and at most 1"
+                ));
+            }
+        }
+        validate_robot(&Robot {
+            max_reach: self.max_reach,
+        })
+        .or_else(bad)
+    }
+}
+
+fn draw_obstacle(rng: &mut SplitMix64, s: &GenSettings) -> Rect {
+    let margin = i64::from(s.size / 10);
+    let size = i64::from(s.size);
+    loop {
+        let x0 = rng.range(-margin, size + margin - 1);
+        let y0 = rng.range(-margin, size + margin - 1);
+        let w = rng.range(i64::from(s.min_size), i64::from(s.max_size));
+        let h = rng.range(i64::from(s.min_size), i64::from(s.max_size));
+        let (x1, y1) = ((x0 + w).min(size), (y0 + h).min(size));
+        let (x0, y0) = (x0.max(0), y0.max(0));
+        if x0 < x1 && y0 < y1 {
+            // Inside 0..=size, so the casts are exact.
+            return Rect::new(
+                Cell::new(x0 as i32, y0 as i32),
+                Cell::new(x1 as i32, y1 as i32),
+            );
+        }
+    }
+}
+
+fn draw_body(
+    rng: &mut SplitMix64,
+    env: &Env,
+    profile: &Profile,
+    accept: impl Fn(Cell) -> bool,
+) -> Option<Config> {
+    let size = i64::from(env.world.width);
+    (0..BODY_TRIES).find_map(|_| {
+        let body = Cell::new(rng.range(0, size - 1) as i32, rng.range(0, size - 1) as i32);
+        if !accept(body) {
+            return None;
+        }
+        stance_around(env, profile, body)
+    })
+}
+
+fn stance(cfg: Config) -> Stance {
+    let feet = (cfg != Config::default_stance(cfg.body)).then_some(cfg.feet);
+    Stance {
+        body: cfg.body,
+        feet,
+    }
+}
+
+/// The scenario of `seed` (named `rand-SEED`).
+pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError> {
+    settings.validate()?;
+    let mut rng = SplitMix64::new(seed);
+    let profile = Profile::new(settings.constraints);
+    let robot = Robot {
+        max_reach: settings.max_reach,
+    };
+    let size = settings.size;
+    // (0.4 d)^2 with d^2 = 2 size^2, kept exact: dist^2 >= 8 size^2 / 25.
+    let far = |a: Cell, b: Cell| 25 * a.dist_sq(b) >= 8 * i64::from(size) * i64::from(size);
+    for _ in 0..MAP_TRIES {
+        let k = match settings.obstacles {
+            Some(k) => k,
+            None => rng.range(4, 8) as usize,
+        };
+        let mut world = World::empty(size, size);
+        world.obstacles = (0..k).map(|_| draw_obstacle(&mut rng, settings)).collect();
+        if let Some(d) = settings.anchor_density {
+            world.anchors = Some(generate_anchors(&world, d, &mut rng));
+        }
+        let env = Env::new(world, robot);
+        let Some(start) = draw_body(&mut rng, &env, &profile, |_| true) else {
+            continue;
+        };
+        let Some(goal) = draw_body(&mut rng, &env, &profile, |b| far(b, start.body)) else {
+            continue;
+        };
+        let scenario = Scenario {
+            name: format!("rand-{seed}"),
+            world: env.world,
+            robot,
+            start: stance(start),
+            goal: stance(goal),
+            constraints: settings.constraints,
+            planner: settings.planner.clone(),
+            render: RenderSettings::default(),
+        };
+        scenario
+            .validate("generated")
+            .map_err(|e| GenError::Invalid(e.to_string()))?;
+        return Ok(scenario);
+    }
+    Err(GenError::NoLegalStances { seed })
+}
+
+/// The keys a generated scenario file holds (render options are left to their defaults).
+#[derive(Serialize)]
+#[serde(rename = "Scenario")]
+struct ScenarioFile<'a> {
+    name: &'a str,
+    world: &'a World,
+    robot: &'a Robot,
+    start: &'a Stance,
+    goal: &'a Stance,
+    constraints: ProfileName,
+    planner: &'a PlannerSettings,
+}
+
+/// A generated scenario as RON text, with a comment saying how to make it again. Anchor
+/// lists are written ten cells to a line.
+pub fn scenario_ron(scenario: &Scenario, command: &str) -> String {
+    let mut world = scenario.world.clone();
+    let anchors = world.anchors.take();
+    let file = ScenarioFile {
+        name: &scenario.name,
+        world: &world,
+        robot: &scenario.robot,
+        start: &scenario.start,
+        goal: &scenario.goal,
+        constraints: scenario.constraints,
+        planner: &scenario.planner,
+    };
+    let cfg = ron::ser::PrettyConfig::new()
+        .struct_names(true)
+        .depth_limit(3);
+    let mut body = ron::ser::to_string_pretty(&file, cfg).expect("scenario serialises");
+    if let Some(anchors) = anchors {
+        let mut list = String::from("anchors: Some([\n");
+        for row in anchors.chunks(10) {
+            let cells: Vec<String> = row.iter().map(|c| format!("({}, {})", c.x, c.y)).collect();
+            list.push_str(&format!("            {},\n", cells.join(", ")));
+        }
+        list.push_str("        ]),");
+        body = body.replacen("anchors: None,", &list, 1);
+    }
+    format!("// Generated by `{command}`; the same command gives the same file.\n{body}\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_scenario_and_seeds_differ() {
+        let s = GenSettings::default();
+        let a = generate(&s, 7).expect("generates");
+        assert_eq!(a, generate(&s, 7).expect("generates"));
+        assert_ne!(a.world, generate(&s, 8).expect("generates").world);
+    }
+
+    #[test]
+    fn maps_follow_the_settings() {
+        let s = GenSettings::default();
+        for seed in 0..40 {
+            let sc = generate(&s, seed).expect("generates");
+            let w = &sc.world;
+            assert_eq!((w.width, w.height), (40, 40));
+            assert!((4..=8).contains(&w.obstacles.len()), "seed {seed}");
+            for o in &w.obstacles {
+                let (dx, dy) = (o.max.x - o.min.x, o.max.y - o.min.y);
+                assert!((1..=8).contains(&dx) && (1..=8).contains(&dy));
+                // Sides below 4 only where the grid's edge clipped them.
+                let clipped = o.min.x == 0 || o.min.y == 0 || o.max.x == 40 || o.max.y == 40;
+                assert!(clipped || (dx >= 4 && dy >= 4), "seed {seed}: {o:?}");
+            }
+            let (a, b) = (sc.start.body, sc.goal.body);
+            assert!(25 * a.dist_sq(b) >= 8 * 1600, "seed {seed}: far apart");
+            assert_eq!(sc.name, format!("rand-{seed}"));
+        }
+    }
+
+    #[test]
+    fn pinned_scenario() {
+        // Pins the generator's output: any change to the stream order, the RNG or the
+        // rules shows up here (and in every benchmark built on these seeds).
+        let sc = generate(&GenSettings::default(), 1).expect("generates");
+        let rect = |a: (i32, i32), b: (i32, i32)| Rect::new(Cell::from(a), Cell::from(b));
+        assert_eq!(
+            sc.world.obstacles,
+            [
+                rect((3, 26), (7, 31)),
+                rect((28, 17), (35, 21)),
+                rect((18, 29), (22, 37)),
+                rect((6, 36), (14, 40)),
+            ]
+        );
+        assert_eq!(
+            (sc.start, sc.goal),
+            (
+                Stance {
+                    body: Cell::new(1, 14),
+                    feet: None
+                },
+                Stance {
+                    body: Cell::new(32, 6),
+                    feet: None
+                }
+            )
+        );
+    }
+
+    #[test]
+    fn strict_and_anchored_maps_have_legal_ends() {
+        let s = GenSettings {
+            anchor_density: Some(0.3),
+            constraints: ProfileName::Strict,
+            ..GenSettings::default()
+        };
+        for seed in 0..10 {
+            let sc = generate(&s, seed).expect("generates");
+            let anchors = sc.world.anchors.as_ref().expect("anchors");
+            assert!(!anchors.is_empty());
+            let p = sc.problem();
+            assert!(p.profile.is_legal(&p.env, &p.start), "seed {seed}");
+            assert!(p.profile.is_legal(&p.env, &p.goal), "seed {seed}");
+            assert!(p.start.feet.iter().all(|f| anchors.contains(f)));
+        }
+    }
+
+    #[test]
+    fn ron_round_trips_through_the_scenario_reader() {
+        let s = GenSettings {
+            anchor_density: Some(0.3),
+            ..GenSettings::default()
+        };
+        let sc = generate(&s, 3).expect("generates");
+        let text = scenario_ron(&sc, "reach gen --seed 3 --anchor-density 0.3");
+        assert!(text.starts_with("// Generated by `reach gen --seed 3"));
+        let back = Scenario::from_ron(&text, "rand-3.ron").expect("reads back");
+        assert_eq!(back, sc);
+    }
+
+    #[test]
+    fn bad_settings_and_hopeless_maps_are_errors() {
+        let bad = GenSettings {
+            min_size: 9,
+            ..GenSettings::default()
+        };
+        assert!(matches!(generate(&bad, 1), Err(GenError::Invalid(_))));
+        let bad = GenSettings {
+            anchor_density: Some(1.5),
+            ..GenSettings::default()
+        };
+        assert_eq!(
+            generate(&bad, 1).unwrap_err().to_string(),
+            "--anchor-density 1.5 must be above 0 and at most 1"
+        );
+        // On an empty 4x4 grid the legal bodies are (1..=2, 1..=2), none of them 0.4
+        // diagonals from another.
+        let tiny = GenSettings {
+            size: 4,
+            min_size: 1,
+            max_size: 1,
+            obstacles: Some(0),
+            ..GenSettings::default()
+        };
+        assert_eq!(
+            generate(&tiny, 5).unwrap_err(),
+            GenError::NoLegalStances { seed: 5 }
+        );
+    }
+}
