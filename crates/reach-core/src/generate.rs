@@ -21,7 +21,7 @@
 //! on every machine.
 
 use crate::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
-use crate::planner::PlannerSettings;
+use crate::planner::{planner_by_name, PlannerSettings};
 use crate::rng::SplitMix64;
 use crate::scenario::{validate_robot, Scenario, Stance};
 use crate::sparse_anchors::{generate_anchors, stance_around};
@@ -111,6 +111,7 @@ impl GenSettings {
                 ));
             }
         }
+        planner_by_name(&self.planner).map_err(|e| GenError::Invalid(e.to_string()))?;
         validate_robot(&Robot {
             max_reach: self.max_reach,
         })

@@ -1,0 +1,129 @@
+//! `reach gen`: write seeded random scenarios (see `reach_core::generate`).
+
+use crate::exit;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use reach_core::fsutil::write_atomic;
+use reach_core::generate::{generate, scenario_ron, GenSettings};
+use reach_core::planner::PlannerSettings;
+use reach_core::ProfileName;
+use std::path::PathBuf;
+
+/// Most scenarios one `reach gen` writes.
+pub const MAX_COUNT: u64 = 1_000_000;
+
+/// `reach gen` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct GenArgs {
+    /// First seed; the k-th scenario (from 0) uses seed SEED + k and is named `rand-SEED+k`.
+    #[arg(long, value_name = "S")]
+    pub seed: u64,
+    /// Number of scenarios.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub count: u64,
+    /// Folder to write `rand-SEED.ron` files into (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Grid width and height.
+    #[arg(long, value_name = "N", default_value_t = 40)]
+    pub size: i32,
+    /// Obstacles per map [default: uniform 4..=8].
+    #[arg(long, value_name = "K")]
+    pub obstacles: Option<usize>,
+    /// Smallest obstacle side, in cells.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub min_size: i32,
+    /// Largest obstacle side, in cells.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub max_size: i32,
+    /// Fraction of free cells that are anchor points [default: every cell graspable].
+    #[arg(long, value_name = "D")]
+    pub anchor_density: Option<f64>,
+    /// Constraint profile the start and goal obey and the scenarios use (paper, strict).
+    #[arg(long, value_name = "NAME", default_value = "paper")]
+    pub constraints: String,
+    /// The robot's boom reach, in cells.
+    #[arg(long, value_name = "R", default_value_t = 5.0)]
+    pub max_reach: f64,
+    /// Planner named in the scenarios.
+    #[arg(long, value_name = "NAME", default_value = "greedy")]
+    pub planner: String,
+}
+
+impl GenArgs {
+    fn settings(&self) -> Result<GenSettings> {
+        let Some(constraints) = ProfileName::parse(&self.constraints) else {
+            let known: Vec<&str> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
+            bail!(
+                "unknown constraint profile `{}` (known: {})",
+                self.constraints,
+                known.join(", ")
+            );
+        };
+        Ok(GenSettings {
+            size: self.size,
+            obstacles: self.obstacles,
+            min_size: self.min_size,
+            max_size: self.max_size,
+            anchor_density: self.anchor_density,
+            constraints,
+            max_reach: self.max_reach,
+            planner: PlannerSettings {
+                name: self.planner.clone(),
+                ..PlannerSettings::default()
+            },
+        })
+    }
+
+    /// The command that writes exactly the scenario of `seed`, for the file's header.
+    fn command_for(&self, seed: u64) -> String {
+        let mut c = format!(
+            "reach gen --seed {seed} --count 1 --size {} --min-size {} --max-size {}",
+            self.size, self.min_size, self.max_size
+        );
+        if let Some(k) = self.obstacles {
+            c.push_str(&format!(" --obstacles {k}"));
+        }
+        if let Some(d) = self.anchor_density {
+            c.push_str(&format!(" --anchor-density {d}"));
+        }
+        c.push_str(&format!(
+            " --constraints {} --max-reach {} --planner {}",
+            self.constraints, self.max_reach, self.planner
+        ));
+        c
+    }
+}
+
+/// Runs `reach gen`: writes `count` scenarios, each file atomically.
+pub fn run(args: &GenArgs) -> Result<u8> {
+    let settings = args.settings()?;
+    settings.validate()?;
+    if args.count == 0 || args.count > MAX_COUNT {
+        bail!("--count {} must be between 1 and {MAX_COUNT}", args.count);
+    }
+    let Some(last) = args.seed.checked_add(args.count - 1) else {
+        bail!(
+            "--seed {} + --count {} overflows a 64-bit seed",
+            args.seed,
+            args.count
+        );
+    };
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+    for seed in args.seed..=last {
+        let scenario = generate(&settings, seed)?;
+        let path = args.out.join(format!("{}.ron", scenario.name));
+        let text = scenario_ron(&scenario, &args.command_for(seed));
+        write_atomic(&path, text.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    println!(
+        "wrote {} scenario{} (seeds {}..={last}) to {}",
+        args.count,
+        if args.count == 1 { "" } else { "s" },
+        args.seed,
+        args.out.display()
+    );
+    Ok(exit::SUCCESS)
+}
