@@ -104,9 +104,7 @@ fn bad_arguments_are_clear_errors() {
         err(&["--min-size", "9"]),
         "obstacle sides 9..8 must satisfy 1 <= min <= max <= size (40)"
     );
-    assert_eq!(
-        err(&["--planner", "nope"]),
-        "unknown planner `nope` (known: greedy)"
-    );
+    // (The list of known planners grows with the planners.)
+    assert!(err(&["--planner", "nope"]).starts_with("unknown planner `nope` (known: greedy"));
     assert!(files(dir.path()).is_empty(), "nothing written");
 }

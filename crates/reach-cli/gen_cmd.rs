@@ -48,6 +48,9 @@ pub struct GenArgs {
     /// Planner named in the scenarios.
     #[arg(long, value_name = "NAME", default_value = "greedy")]
     pub planner: String,
+    /// Skip the check that a body path joins start and goal (the reference's behaviour).
+    #[arg(long)]
+    pub no_route_check: bool,
 }
 
 impl GenArgs {
@@ -72,6 +75,7 @@ impl GenArgs {
                 name: self.planner.clone(),
                 ..PlannerSettings::default()
             },
+            routable: !self.no_route_check,
         })
     }
 
@@ -91,6 +95,9 @@ impl GenArgs {
             " --constraints {} --max-reach {} --planner {}",
             self.constraints, self.max_reach, self.planner
         ));
+        if self.no_route_check {
+            c.push_str(" --no-route-check");
+        }
         c
     }
 }

@@ -12,7 +12,11 @@
 //! 4. the start body: uniform cells until one has a legal stance under the chosen profile
 //!    ([`stance_around`]: the default stance, or feet on the nearest anchors);
 //! 5. the goal body likewise, also at least 0.4 of the grid's diagonal from the start (the
-//!    reference's rule for "far apart").
+//!    reference's rule for "far apart") and, unless `routable` is off, joined to the start
+//!    by a body path in the world inflated by the planner's `inflate` (the A* route the
+//!    subgoal planners follow; without this check most random maps put a start or goal
+//!    next to the border or an obstacle, where the paper's pipeline cannot even begin:
+//!    120 of the first 200 default maps).
 //!
 //! Steps 4 and 5 try at most [`BODY_TRIES`] cells each; if either fails the whole map is
 //! drawn again (continuing the stream), at most [`MAP_TRIES`] times. Nothing checks that a
@@ -20,6 +24,7 @@
 //! Integer arithmetic and the documented generator only, so a seed gives the same scenario
 //! on every machine.
 
+use crate::body_path::body_path;
 use crate::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
 use crate::planner::{planner_by_name, PlannerSettings};
 use crate::rng::SplitMix64;
@@ -53,6 +58,8 @@ pub struct GenSettings {
     pub max_reach: f64,
     /// The planner written into the scenario.
     pub planner: PlannerSettings,
+    /// Require a body path from start to goal in the world inflated by `planner.inflate`.
+    pub routable: bool,
 }
 
 impl Default for GenSettings {
@@ -66,6 +73,7 @@ impl Default for GenSettings {
             constraints: ProfileName::Paper,
             max_reach: 5.0,
             planner: PlannerSettings::default(),
+            routable: true,
         }
     }
 }
@@ -143,15 +151,16 @@ fn draw_body(
     rng: &mut SplitMix64,
     env: &Env,
     profile: &Profile,
-    accept: impl Fn(Cell) -> bool,
+    near: impl Fn(Cell) -> bool,
+    route: impl Fn(Cell) -> bool,
 ) -> Option<Config> {
     let size = i64::from(env.world.width);
     (0..BODY_TRIES).find_map(|_| {
         let body = Cell::new(rng.range(0, size - 1) as i32, rng.range(0, size - 1) as i32);
-        if !accept(body) {
+        if !near(body) {
             return None;
         }
-        stance_around(env, profile, body)
+        stance_around(env, profile, body).filter(|_| route(body))
     })
 }
 
@@ -185,10 +194,13 @@ pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError>
             world.anchors = Some(generate_anchors(&world, d, &mut rng));
         }
         let env = Env::new(world, robot);
-        let Some(start) = draw_body(&mut rng, &env, &profile, |_| true) else {
+        let Some(start) = draw_body(&mut rng, &env, &profile, |_| true, |_| true) else {
             continue;
         };
-        let Some(goal) = draw_body(&mut rng, &env, &profile, |b| far(b, start.body)) else {
+        let routed = |b: Cell| {
+            !settings.routable || body_path(&env, start.body, b, settings.planner.inflate).is_some()
+        };
+        let Some(goal) = draw_body(&mut rng, &env, &profile, |b| far(b, start.body), routed) else {
             continue;
         };
         let scenario = Scenario {
@@ -281,6 +293,8 @@ mod tests {
             }
             let (a, b) = (sc.start.body, sc.goal.body);
             assert!(25 * a.dist_sq(b) >= 8 * 1600, "seed {seed}: far apart");
+            let env = sc.problem().env;
+            assert!(body_path(&env, a, b, 2).is_some(), "seed {seed}: routable");
             assert_eq!(sc.name, format!("rand-{seed}"));
         }
     }
@@ -288,31 +302,48 @@ mod tests {
     #[test]
     fn pinned_scenario() {
         // Pins the generator's output: any change to the stream order, the RNG or the
-        // rules shows up here (and in every benchmark built on these seeds).
+        // rules shows up here (and in every benchmark built on these seeds). Seed 1's first
+        // map was drawn again: its start (1, 14) lies in the inflated border, so no goal
+        // had a body path from it; without the route check that map is kept.
         let sc = generate(&GenSettings::default(), 1).expect("generates");
         let rect = |a: (i32, i32), b: (i32, i32)| Rect::new(Cell::from(a), Cell::from(b));
         assert_eq!(
             sc.world.obstacles,
             [
-                rect((3, 26), (7, 31)),
-                rect((28, 17), (35, 21)),
-                rect((18, 29), (22, 37)),
-                rect((6, 36), (14, 40)),
+                rect((0, 11), (4, 18)),
+                rect((31, 26), (35, 30)),
+                rect((18, 18), (22, 23)),
+                rect((19, 28), (27, 32)),
+                rect((36, 20), (40, 26)),
+                rect((25, 30), (29, 35)),
             ]
         );
         assert_eq!(
             (sc.start, sc.goal),
             (
                 Stance {
-                    body: Cell::new(1, 14),
+                    body: Cell::new(15, 4),
                     feet: None
                 },
                 Stance {
-                    body: Cell::new(32, 6),
+                    body: Cell::new(12, 36),
                     feet: None
                 }
             )
         );
+    }
+
+    #[test]
+    fn the_route_check_can_be_turned_off() {
+        let s = GenSettings {
+            routable: false,
+            ..GenSettings::default()
+        };
+        let sc = generate(&s, 1).expect("generates");
+        assert_eq!(sc.world.obstacles.len(), 4);
+        assert_eq!(sc.start.body, Cell::new(1, 14));
+        let p = sc.problem();
+        assert!(body_path(&p.env, p.start.body, p.goal.body, 2).is_none());
     }
 
     #[test]

@@ -10,11 +10,15 @@
 //! approximation. A whole gait cycle without a move is "stuck", and the planner stops there
 //! and says where: it never carries on from a subgoal it did not reach.
 //!
+//! With the default settings this is the paper's planner as written. The `stance` option
+//! ([`SubgoalStance`]) changes only what an intermediate subgoal demands of the feet.
+//!
 //! Ties are broken by a documented total order, so plans are reproducible: smaller L1
 //! distance to the part's goal, then smaller squared Euclidean distance to it, then staying
 //! put, then smaller x, then smaller y. Front and hind feet are ordered by distance to the
 //! body's subgoal, then by foot number.
 
+use super::stance::{apply_stance, SubgoalStance};
 use super::{Budget, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::body_path::{body_path, Inflated};
 use crate::subgoals::line_of_sight_subgoals;
@@ -25,11 +29,16 @@ use crate::{Cell, Config, Limb};
 pub struct Greedy {
     /// Cells by which obstacles and the border are grown for the body path.
     pub inflate: u32,
+    /// Which feet intermediate subgoals fix (the paper: the default stance).
+    pub stance: SubgoalStance,
 }
 
 impl Default for Greedy {
     fn default() -> Self {
-        Self { inflate: 2 }
+        Self {
+            inflate: 2,
+            stance: SubgoalStance::Default,
+        }
     }
 }
 
@@ -101,9 +110,22 @@ pub(crate) fn run_gait(
     stats: &mut Stats,
     term: &Termination,
 ) -> GaitEnd {
+    run_gait_until(problem, cur, goal, &|c| c == goal, steps, stats, term)
+}
+
+/// [`run_gait`] aiming at `goal` but ending as soon as `done` holds.
+pub(crate) fn run_gait_until(
+    problem: &Problem,
+    cur: &mut Config,
+    goal: &Config,
+    done: &dyn Fn(&Config) -> bool,
+    steps: &mut Vec<Step>,
+    stats: &mut Stats,
+    term: &Termination,
+) -> GaitEnd {
     let order = gait(cur, goal.body);
     let mut scratch = Vec::with_capacity(128);
-    while cur != goal {
+    while !done(cur) {
         let before = *cur;
         for (pos, &limb) in order.iter().enumerate() {
             if let Some(limit) = term.exceeded(stats.expanded, 0) {
@@ -118,7 +140,7 @@ pub(crate) fn run_gait(
                         to,
                         state: *cur,
                     });
-                    if cur == goal {
+                    if done(cur) {
                         return GaitEnd::Reached;
                     }
                 }
@@ -169,16 +191,28 @@ impl Planner for Greedy {
         if let Err(status) = problem.validate() {
             return finish(Outcome::failed(status, stats), &term);
         }
-        let Some((body_path, subgoals)) = plan_subgoals(problem, self.inflate) else {
+        let Some((body_path, mut subgoals)) = plan_subgoals(problem, self.inflate) else {
             return finish(Outcome::failed(Status::NoBodyPath, stats), &term);
         };
+        apply_stance(problem, self.stance, &mut subgoals);
+        let last = subgoals.len().saturating_sub(1);
         let mut cur = problem.start;
         let mut steps = Vec::new();
         let mut status = Status::Solved {
             quality: Quality::Feasible,
         };
         for (k, goal) in subgoals.iter().enumerate() {
-            match run_gait(problem, &mut cur, goal, &mut steps, &mut stats, &term) {
+            // With `body_only` and `tailored`, an intermediate subproblem ends when the body
+            // gets there.
+            let end = if self.stance != SubgoalStance::Default && k < last {
+                let done = |c: &Config| c.body == goal.body;
+                run_gait_until(
+                    problem, &mut cur, goal, &done, &mut steps, &mut stats, &term,
+                )
+            } else {
+                run_gait(problem, &mut cur, goal, &mut steps, &mut stats, &term)
+            };
+            match end {
                 GaitEnd::Reached => {}
                 GaitEnd::Stuck => {
                     status = Status::Stuck {

@@ -4,12 +4,14 @@ mod budget;
 mod greedy;
 mod outcome;
 mod registry;
+mod stance;
 mod stats;
 
 pub use budget::{Budget, Limit, Termination};
 pub use greedy::Greedy;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
+pub use stance::{SubgoalStance, TAILOR_STEPS};
 pub use stats::Stats;
 
 use crate::{Config, Env, Profile};

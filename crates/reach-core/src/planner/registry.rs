@@ -1,6 +1,6 @@
 //! Planners by name, as scenario files and the command line select them.
 
-use super::{Budget, Greedy, Planner};
+use super::{Budget, Greedy, Planner, SubgoalStance};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -17,6 +17,10 @@ pub struct PlannerSettings {
     pub inflate: u32,
     /// Search limits.
     pub budget: Budget,
+    /// Which feet intermediate subgoals fix: `default` (the paper), `body_only` or
+    /// `tailored` (see [`SubgoalStance`]).
+    #[serde(skip_serializing_if = "SubgoalStance::is_default")]
+    pub stance: SubgoalStance,
 }
 
 impl Default for PlannerSettings {
@@ -25,6 +29,7 @@ impl Default for PlannerSettings {
             name: "greedy".into(),
             inflate: 2,
             budget: Budget::default(),
+            stance: SubgoalStance::Default,
         }
     }
 }
@@ -44,6 +49,7 @@ pub fn planner_by_name(
     match settings.name.as_str() {
         "greedy" => Ok(Box::new(Greedy {
             inflate: settings.inflate,
+            stance: settings.stance,
         })),
         other => Err(UnknownPlanner {
             name: other.to_string(),

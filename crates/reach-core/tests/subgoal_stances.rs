@@ -1,0 +1,123 @@
+//! Greedy's subgoal stances: `default` is the paper's planner, `body_only` and `tailored`
+//! relax what intermediate subgoals demand of the feet; every plan passes the checker.
+
+use reach_core::check::check_plan;
+use reach_core::generate::{generate, GenSettings};
+use reach_core::plan::PlanFile;
+use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, SubgoalStance};
+use reach_core::scenario::Scenario;
+use std::path::Path;
+
+fn load(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).expect("scenario loads")
+}
+
+fn solve(sc: &Scenario, stance: SubgoalStance) -> (Outcome, PlanFile) {
+    let settings = PlannerSettings {
+        stance,
+        ..sc.planner.clone()
+    };
+    let planner = planner_by_name(&settings).expect("planner");
+    let outcome = planner.solve(&sc.problem(), &Budget::default());
+    let plan = PlanFile::from_outcome(sc, planner.name(), &outcome);
+    (outcome, plan)
+}
+
+#[test]
+fn default_stance_is_the_papers_planner() {
+    let sc = load("cluttered.ron");
+    assert_eq!(sc.planner.stance, SubgoalStance::Default);
+    let (o, plan) = solve(&sc, SubgoalStance::Default);
+    assert_eq!(o.steps.len(), 96);
+    // Every intermediate subgoal is the default stance around its body.
+    let n = o.subgoals.len();
+    for g in &o.subgoals[..n - 1] {
+        assert_eq!(*g, reach_core::Config::default_stance(g.body));
+    }
+    assert!(check_plan(&plan).expect("valid").reached_goal);
+}
+
+#[test]
+fn relaxed_stances_on_the_papers_scenarios() {
+    // Measured: cluttered 96 actions with the default stance, 91 body-only, 95 tailored;
+    // empty10 (one subgoal, the goal) 18 with every stance.
+    for (name, stance, actions) in [
+        ("cluttered.ron", SubgoalStance::BodyOnly, 91),
+        ("cluttered.ron", SubgoalStance::Tailored, 95),
+        ("empty10.ron", SubgoalStance::BodyOnly, 18),
+        ("empty10.ron", SubgoalStance::Tailored, 18),
+    ] {
+        let sc = load(name);
+        let (o, plan) = solve(&sc, stance);
+        assert!(o.status.is_solved(), "{name} {stance:?}: {}", o.status);
+        assert_eq!(o.steps.len(), actions, "{name} {stance:?}");
+        let report = check_plan(&plan).unwrap_or_else(|v| panic!("{name} {stance:?}: {v}"));
+        assert!(report.reached_goal);
+        // The final goal keeps its full configuration.
+        assert_eq!(o.steps.last().expect("moves").state, sc.goal.config());
+    }
+}
+
+#[test]
+fn tailored_subgoals_stretch_the_front_feet_legally() {
+    let sc = load("cluttered.ron");
+    let (o, _) = solve(&sc, SubgoalStance::Tailored);
+    let p = sc.problem();
+    let n = o.subgoals.len();
+    let mut stretched = 0;
+    for k in 0..n - 1 {
+        let g = o.subgoals[k];
+        assert!(p.profile.is_legal(&p.env, &g), "subgoal {k}: {g}");
+        if g != reach_core::Config::default_stance(g.body) {
+            stretched += 1;
+        }
+    }
+    assert!(stretched >= 1, "some subgoal is tailored");
+    assert_eq!(o.subgoals[n - 1], sc.goal.config());
+}
+
+#[test]
+fn stance_is_read_from_scenarios_and_left_out_when_default() {
+    let text = include_str!("../../../scenarios/cluttered.ron").replace(
+        "planner: (name: \"greedy\", inflate: 2)",
+        "planner: (name: \"greedy\", inflate: 2, stance: tailored)",
+    );
+    let sc = Scenario::from_ron(&text, "t.ron").expect("parses");
+    assert_eq!(sc.planner.stance, SubgoalStance::Tailored);
+    let bad = text.replace("stance: tailored", "stance: sideways");
+    assert!(Scenario::from_ron(&bad, "t.ron").is_err());
+    let ron = ron::to_string(&PlannerSettings::default()).expect("serialises");
+    assert!(!ron.contains("stance"), "{ron}");
+}
+
+#[test]
+fn sparse_anchors_favour_relaxed_stances() {
+    // With anchors the default-stance subgoals usually stand off the anchors, so the
+    // paper's greedy cannot reach them. Over the first 40 maps at density 0.3 (measured;
+    // pinned): default solves 14, body_only 27, tailored 29; every plan passes the checker.
+    let s = GenSettings {
+        anchor_density: Some(0.3),
+        ..GenSettings::default()
+    };
+    let mut solved = [0; 3];
+    for seed in 0..40 {
+        let sc = generate(&s, seed).expect("generates");
+        for (i, stance) in [
+            SubgoalStance::Default,
+            SubgoalStance::BodyOnly,
+            SubgoalStance::Tailored,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let (o, plan) = solve(&sc, stance);
+            let report = check_plan(&plan).unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+            assert_eq!(report.reached_goal, o.status.is_solved());
+            solved[i] += usize::from(report.reached_goal);
+        }
+    }
+    assert_eq!(solved, [14, 27, 29]);
+}
