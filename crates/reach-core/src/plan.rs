@@ -62,12 +62,12 @@ pub struct PlanFile {
 #[non_exhaustive]
 pub enum PlanFileError {
     /// The file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (part of the message, not a chained source).
+        cause: std::io::Error,
     },
     /// The extension is neither `.json` nor `.ron`.
     #[error("{path}: plan files end in .json or .ron")]
@@ -76,11 +76,15 @@ pub enum PlanFileError {
         path: String,
     },
     /// The contents are not a plan.
-    #[error("{path}: {message}")]
+    #[error("{path}:{line}:{col}: {message}")]
     Parse {
         /// The file.
         path: String,
-        /// The parser's message with its position.
+        /// 1-based line (0 when unknown).
+        line: usize,
+        /// 1-based column (0 when unknown).
+        col: usize,
+        /// What the parser said.
         message: String,
     },
     /// The plan is well-formed but out of range.
@@ -170,19 +174,23 @@ impl PlanFile {
 
     /// Parses plan text of the given encoding; `origin` names it in errors.
     pub fn parse(text: &str, enc: PlanEncoding, origin: &str) -> Result<Self, PlanFileError> {
-        let parse_err = |message: String| PlanFileError::Parse {
+        let parse_err = |line, col, message: String| PlanFileError::Parse {
             path: origin.to_string(),
+            line,
+            col,
             message,
         };
         let plan: PlanFile = match enc {
-            PlanEncoding::Json => serde_json::from_str(text)
-                .map_err(|e| parse_err(format!("{}:{}: {e}", e.line(), e.column())))?,
-            PlanEncoding::Ron => ron_options().from_str(text).map_err(|e| {
-                parse_err(format!(
-                    "{}:{}: {}",
-                    e.position.line, e.position.col, e.code
-                ))
+            PlanEncoding::Json => serde_json::from_str(text).map_err(|e| {
+                // serde_json appends " at line L column C"; the position leads instead.
+                let full = e.to_string();
+                let suffix = format!(" at line {} column {}", e.line(), e.column());
+                let msg = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+                parse_err(e.line(), e.column(), msg)
             })?,
+            PlanEncoding::Ron => ron_options()
+                .from_str(text)
+                .map_err(|e| parse_err(e.position.line, e.position.col, e.code.to_string()))?,
         };
         let invalid = |message: String| PlanFileError::Invalid {
             path: origin.to_string(),
@@ -211,15 +219,15 @@ impl PlanFile {
         let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
             path: shown.clone(),
         })?;
-        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|source| {
+        let bytes = crate::fsutil::read_capped(path, MAX_FILE_BYTES).map_err(|cause| {
             PlanFileError::Io {
                 path: shown.clone(),
-                source,
+                cause,
             }
         })?;
-        let text = String::from_utf8(bytes).map_err(|_| PlanFileError::Parse {
+        let text = String::from_utf8(bytes).map_err(|e| PlanFileError::Invalid {
             path: shown.clone(),
-            message: "not UTF-8 text".into(),
+            message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         })?;
         Self::parse(&text, enc, &shown)
     }
@@ -230,11 +238,7 @@ impl PlanFile {
         let enc = PlanEncoding::from_path(path).ok_or_else(|| PlanFileError::Extension {
             path: shown.clone(),
         })?;
-        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes()).map_err(|source| {
-            PlanFileError::Io {
-                path: shown,
-                source,
-            }
-        })
+        crate::fsutil::write_atomic(path, self.to_string(enc).as_bytes())
+            .map_err(|cause| PlanFileError::Io { path: shown, cause })
     }
 }
