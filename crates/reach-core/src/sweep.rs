@@ -23,8 +23,8 @@
 //! `t = n/d` all coordinates are scaled by `d` and the tests run in exact `i128` integers.
 //!
 //! Magnitudes: doubled coordinates stay below 2^12 on the largest grid (1024 cells a side),
-//! the quantities below 2^26, so roots and mediants have denominators below 2^28 and scaled
-//! products below 2^82, far inside `i128`.
+//! the quantities below 2^26, so roots and mediants have denominators below 2^28, scaled
+//! coordinates below 2^41 and the products of the tests below 2^85, far inside `i128`.
 
 use crate::config::CORNER_OFFSETS;
 use crate::geometry::centre;

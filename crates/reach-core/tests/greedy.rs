@@ -123,7 +123,11 @@ fn walled() -> Problem {
 #[test]
 fn stuck_is_reported_with_where_and_never_carried_past() {
     let p = walled();
-    let outcome = Greedy { inflate: 0 }.solve(&p, &Budget::default());
+    let outcome = Greedy {
+        inflate: 0,
+        ..Greedy::default()
+    }
+    .solve(&p, &Budget::default());
     match &outcome.status {
         Status::Stuck { subproblem, state } => {
             assert_eq!(*subproblem, 0);
@@ -137,7 +141,11 @@ fn stuck_is_reported_with_where_and_never_carried_past() {
 #[test]
 fn no_body_path_when_inflation_closes_the_gap() {
     let p = walled();
-    let outcome = Greedy { inflate: 2 }.solve(&p, &Budget::default());
+    let outcome = Greedy {
+        inflate: 2,
+        ..Greedy::default()
+    }
+    .solve(&p, &Budget::default());
     assert_eq!(outcome.status, Status::NoBodyPath);
     assert!(outcome.steps.is_empty());
 }
