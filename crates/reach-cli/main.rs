@@ -5,6 +5,7 @@
 
 mod check_cmd;
 mod exit;
+mod gen_cmd;
 mod plan_cmd;
 
 use clap::{Parser, Subcommand};
@@ -25,12 +26,15 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Replay a plan file against its world and rules. Exit 0 valid, 1 invalid, 2 bad input.
     Check(check_cmd::CheckArgs),
+    /// Write seeded random scenarios (the same seed gives the same file). Exit 0, 2 bad input.
+    Gen(gen_cmd::GenArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<u8> {
     match &cli.command {
         Command::Plan(a) => plan_cmd::run(a),
         Command::Check(a) => check_cmd::run(a),
+        Command::Gen(a) => gen_cmd::run(a),
     }
 }
 
