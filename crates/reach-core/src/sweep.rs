@@ -28,7 +28,7 @@
 
 use crate::config::CORNER_OFFSETS;
 use crate::geometry::centre;
-use crate::statics::{cross, positively_span, Dir};
+use crate::statics::{cross, positively_span};
 use crate::{Cell, Config, Env, Limb, MotionCause};
 
 type Pt = [i128; 2];
@@ -176,44 +176,68 @@ impl BodyMove {
         }
     }
 
-    /// Every quantity whose sign the predicates read, each affine in the parameter.
-    fn quantities(&self, s: &Scene, out: &mut Vec<i128>) {
-        out.clear();
-        let (a, f) = (&s.shoulders, &s.feet);
-        let u: [Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
-        for ui in &u {
-            out.extend_from_slice(ui);
+    /// The earliest parameter in (0, 1) at which `bad` holds, as the start of the first bad
+    /// stretch: a root where `bad` holds there, or the root (or 0) opening an open interval
+    /// on which it holds. `main` lists the affine quantities whose signs decide `bad`;
+    /// `degenerate` lists more that matter only when one of `main` vanishes identically.
+    fn first_bad(
+        &self,
+        main: &dyn Fn(&Scene, &mut Vec<i128>),
+        degenerate: &dyn Fn(&Scene, &mut Vec<i128>),
+        bad: &dyn Fn(&Scene) -> bool,
+    ) -> Option<Param> {
+        let (s0, s1) = (self.scene(ZERO), self.scene(ONE));
+        let (mut q0, mut q1) = (Vec::with_capacity(16), Vec::with_capacity(16));
+        main(&s0, &mut q0);
+        main(&s1, &mut q1);
+        if q0.iter().zip(&q1).any(|(&a, &b)| a == 0 && b == 0) {
+            degenerate(&s0, &mut q0);
+            degenerate(&s1, &mut q1);
         }
-        for i in 0..4 {
-            for j in i + 1..4 {
-                out.push(cross(u[i], u[j]));
-                out.push(orient(a[i], f[i], a[j]));
-                out.push(orient(a[i], f[i], f[j]));
-                out.push(orient(a[j], f[j], a[i]));
-                out.push(orient(a[j], f[j], f[i]));
-                out.extend_from_slice(&sub(f[i], a[j]));
-                out.extend_from_slice(&sub(f[j], a[i]));
-            }
-        }
-        for &(_, lo, hi) in &self.obstacles {
-            let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
-            for k in 0..2 {
-                out.push(s.body[k] - hi[k]);
-                out.push(s.body[k] + s.side - lo[k]);
-            }
-            for i in 0..4 {
-                for k in 0..2 {
-                    out.push(a[i][k] - lo[k]);
-                    out.push(a[i][k] - hi[k]);
+        let mut roots: Vec<Param> = q0
+            .iter()
+            .zip(&q1)
+            .filter_map(|(&a, &b1)| {
+                // a + (b1 - a) t = 0 at t = a / (a - b1).
+                let (mut n, mut d) = (a, a - b1);
+                if d == 0 {
+                    return None;
                 }
-                for c in [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]] {
-                    out.push(orient(a[i], f[i], c));
+                if d < 0 {
+                    (n, d) = (-n, -d);
                 }
+                (n > 0 && n < d).then(|| {
+                    let g = gcd(n, d);
+                    Param { n: n / g, d: d / g }
+                })
+            })
+            .collect();
+        roots.sort_by(|x, y| {
+            if x.same(*y) {
+                std::cmp::Ordering::Equal
+            } else if x.less(*y) {
+                std::cmp::Ordering::Less
+            } else {
+                std::cmp::Ordering::Greater
             }
+        });
+        roots.dedup_by(|x, y| x.same(*y));
+        let mut prev = ZERO;
+        for r in roots.iter().copied().chain(std::iter::once(ONE)) {
+            if bad(&self.scene(prev.mediant(r))) {
+                return Some(prev);
+            }
+            if r != ONE && bad(&self.scene(r)) {
+                return Some(r);
+            }
+            prev = r;
         }
+        None
     }
 
-    /// The first thing wrong with the scene, if any.
+    /// The first thing wrong with the scene, if any (the whole predicate at once: the tests'
+    /// oracle for the per-condition sweep).
+    #[cfg(test)]
     fn failure(&self, s: &Scene) -> Option<MotionCause> {
         let (a, f) = (&s.shoulders, &s.feet);
         for i in 0..4 {
@@ -254,7 +278,7 @@ impl BodyMove {
                 }
             }
         }
-        let u: [Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
+        let u: [crate::statics::Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
         if !positively_span(&u) {
             return Some(MotionCause::NoTensionEquilibrium);
         }
@@ -273,61 +297,140 @@ fn gcd(mut a: i128, mut b: i128) -> i128 {
     a.abs()
 }
 
+const ZERO: Param = Param { n: 0, d: 1 };
+const ONE: Param = Param { n: 1, d: 1 };
+
+fn leg_enters_body(s: &Scene, i: usize) -> bool {
+    // A leg enters the open body square exactly when it leaves its corner pointing strictly
+    // inwards along both axes.
+    let (ox, oy) = CORNER_OFFSETS[i];
+    let u = sub(s.feet[i], s.shoulders[i]);
+    let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
+    let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
+    inward_x && inward_y
+}
+
+fn corners(lo: Pt, hi: Pt) -> [Pt; 4] {
+    [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]
+}
+
 /// The first failure along the move of the body of `from` to `to`, as the cause and the
-/// fraction of the move (numerator, denominator) where it was found: the earliest critical
-/// parameter, or a point strictly between two, at which the configuration is illegal.
+/// fraction of the move (numerator, denominator) where the first illegal stretch begins.
 /// `None` when every intermediate configuration is legal.
+///
+/// Each condition is decided on its own, with only the quantities it reads (so only its
+/// own critical parameters are visited); the earliest failure wins, ties in the order
+/// legs through the body, crossing legs, body through an obstacle, legs through an
+/// obstacle, tension.
 pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCause, i128, i128)> {
     if from.body == to {
         return None;
     }
     let mv = BodyMove::new(env, from, to);
-    let (mut q0, mut q1) = (Vec::new(), Vec::new());
-    mv.quantities(&mv.scene(Param { n: 0, d: 1 }), &mut q0);
-    mv.quantities(&mv.scene(Param { n: 1, d: 1 }), &mut q1);
-    let mut roots: Vec<Param> = q0
-        .iter()
-        .zip(&q1)
-        .filter_map(|(&a, &b1)| {
-            // a + (b1 - a) t = 0 at t = a / (a - b1).
-            let (mut n, mut d) = (a, a - b1);
-            if d == 0 {
-                return None;
-            }
-            if d < 0 {
-                (n, d) = (-n, -d);
-            }
-            (n > 0 && n < d).then(|| {
-                let g = gcd(n, d);
-                Param { n: n / g, d: d / g }
-            })
-        })
-        .collect();
-    roots.sort_by(|x, y| {
-        if x.same(*y) {
-            std::cmp::Ordering::Equal
-        } else if x.less(*y) {
-            std::cmp::Ordering::Less
-        } else {
-            std::cmp::Ordering::Greater
-        }
-    });
-    roots.dedup_by(|x, y| x.same(*y));
-    let mut prev = Param { n: 0, d: 1 };
-    let end = Param { n: 1, d: 1 };
-    for r in roots.iter().copied().chain(std::iter::once(end)) {
-        let mid = prev.mediant(r);
-        for t in [mid, r] {
-            if t == end {
-                continue;
-            }
-            if let Some(cause) = mv.failure(&mv.scene(t)) {
-                return Some((cause, t.n, t.d));
+    let mut best: Option<(Param, MotionCause)> = None;
+    let mut consider = |cause: MotionCause,
+                        main: &dyn Fn(&Scene, &mut Vec<i128>),
+                        degenerate: &dyn Fn(&Scene, &mut Vec<i128>),
+                        bad: &dyn Fn(&Scene) -> bool| {
+        if let Some(t) = mv.first_bad(main, degenerate, bad) {
+            if best.map_or(true, |(b, _)| t.less(b)) {
+                best = Some((t, cause));
             }
         }
-        prev = r;
+    };
+    let none = |_: &Scene, _: &mut Vec<i128>| {};
+    let u = |s: &Scene, i: usize| sub(s.feet[i], s.shoulders[i]);
+    for i in 0..4 {
+        consider(
+            MotionCause::LegThroughBody {
+                foot: Limb::foot(i),
+            },
+            &|s, out| out.extend_from_slice(&u(s, i)),
+            &none,
+            &|s| leg_enters_body(s, i),
+        );
     }
-    None
+    for i in 0..4 {
+        for j in i + 1..4 {
+            consider(
+                MotionCause::LegsCross {
+                    a: Limb::foot(i),
+                    b: Limb::foot(j),
+                },
+                &|s, out| {
+                    let (a, f) = (&s.shoulders, &s.feet);
+                    out.push(orient(a[i], f[i], a[j]));
+                    out.push(orient(a[i], f[i], f[j]));
+                    out.push(orient(a[j], f[j], a[i]));
+                    out.push(orient(a[j], f[j], f[i]));
+                },
+                // Collinear legs: the overlap tests compare coordinates.
+                &|s, out| {
+                    let (a, f) = (&s.shoulders, &s.feet);
+                    for d in [sub(f[i], a[j]), sub(f[j], a[i]), u(s, i), u(s, j)] {
+                        out.extend_from_slice(&d);
+                    }
+                },
+                &|s| segments_intersect(s.shoulders[i], s.feet[i], s.shoulders[j], s.feet[j]),
+            );
+        }
+    }
+    for &(obstacle, lo, hi) in &mv.obstacles {
+        consider(
+            MotionCause::BodyThroughObstacle { obstacle },
+            &|s, out| {
+                let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                for k in 0..2 {
+                    out.push(s.body[k] - hi[k]);
+                    out.push(s.body[k] + s.side - lo[k]);
+                }
+            },
+            &none,
+            &|s| {
+                let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k])
+            },
+        );
+    }
+    for &(obstacle, lo, hi) in &mv.obstacles {
+        for i in 0..4 {
+            consider(
+                MotionCause::LegThroughObstacle {
+                    foot: Limb::foot(i),
+                    obstacle,
+                },
+                &|s, out| {
+                    let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                    let (a, f) = (s.shoulders[i], s.feet[i]);
+                    for k in 0..2 {
+                        out.push(a[k] - lo[k]);
+                        out.push(a[k] - hi[k]);
+                    }
+                    for c in corners(lo, hi) {
+                        out.push(orient(a, f, c));
+                    }
+                },
+                &none,
+                &|s| {
+                    let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                    segment_enters_open_rect(s.shoulders[i], s.feet[i], lo, hi)
+                },
+            );
+        }
+    }
+    consider(
+        MotionCause::NoTensionEquilibrium,
+        &|s, out| {
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    out.push(cross(u(s, i), u(s, j)));
+                }
+            }
+        },
+        &none,
+        &|s| !positively_span(&[0, 1, 2, 3].map(|i| u(s, i))),
+    );
+    best.map(|(t, cause)| (cause, t.n, t.d))
 }
 
 #[cfg(test)]
@@ -405,7 +508,7 @@ mod tests {
                 b: Limb::Foot2
             }
         );
-        assert!(0 < n && n < d);
+        assert_eq!((n, d), (0, 1), "from the start");
     }
 
     #[test]

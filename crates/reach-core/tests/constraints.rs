@@ -32,12 +32,14 @@ fn default_stance_obeys_every_rule() {
 
 #[test]
 fn paper_profile_lists_the_seven_rules_in_checking_order() {
+    // The paper's seven, plus the anchor rule (a no-op on worlds without anchors).
     let names: Vec<_> = Profile::paper().state_rules().map(|r| r.name()).collect();
     assert_eq!(
         names,
         [
             "in_grid",
             "not_blocked",
+            "on_anchors",
             "distinct_cells",
             "reach",
             "tension_box",

@@ -135,7 +135,7 @@ fn unknown_planner_and_profile() {
     );
     assert_eq!(
         err(&t),
-        "s.ron:6:43: Unexpected variant named `lax`in enum `ProfileName`, expected `paper` instead"
+        "s.ron:6:43: Unexpected variant named `lax`in enum `ProfileName`, expected either `paper` or `strict` instead"
     );
 }
 

@@ -196,7 +196,7 @@ fn checker_catches_a_body_move_through_an_obstacle() {
     );
     let msg = refused_only_by_strict(p, 1, "body_translation");
     assert!(
-        msg.ends_with("at 0.142 of the move: the body passes through obstacle #0"),
+        msg.ends_with("at 0.000 of the move: the body passes through obstacle #0"),
         "{msg}"
     );
 }

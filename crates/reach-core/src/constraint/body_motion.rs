@@ -101,18 +101,19 @@ mod tests {
     #[test]
     fn body_cutting_an_obstacle_corner() {
         // Body (5, 6) to (6, 7) diagonally past the corner (6, 7) of the 1x1 obstacle
-        // (6, 6)-(7, 7): both end squares only touch it, the moving square overlaps it.
+        // (6, 6)-(7, 7): both end squares only touch it, the moving square overlaps it from
+        // the first instant (the report gives where the illegal stretch begins) to half-way.
         let e = env(14, 3.0, &[((6, 6), (7, 7))]);
         let from = cfg([(3, 7), (7, 8), (4, 5), (7, 5)], (5, 6));
         let v = verdict(&e, from, (6, 7)).unwrap_err();
         assert_eq!(v.rule, "body_translation");
         assert_eq!(
             cause(v),
-            (MotionCause::BodyThroughObstacle { obstacle: 0 }, 142)
+            (MotionCause::BodyThroughObstacle { obstacle: 0 }, 0)
         );
         assert_eq!(
             v.to_string(),
-            "rule `body_translation`: moving body passes through an illegal configuration at 0.142 of the move: the body passes through obstacle #0"
+            "rule `body_translation`: moving body passes through an illegal configuration at 0.000 of the move: the body passes through obstacle #0"
         );
     }
 
@@ -139,7 +140,8 @@ mod tests {
         let from = cfg([(2, 6), (5, 9), (5, 6), (7, 5)], (6, 6));
         let (c, at) = cause(verdict(&e, from, (4, 7)).unwrap_err());
         assert_eq!(c, MotionCause::LegThroughBody { foot: Limb::Foot3 });
-        assert_eq!(at, 285);
+        // The leg enters the body square from a quarter of the way on.
+        assert_eq!(at, 250);
     }
 
     #[test]

@@ -87,7 +87,8 @@ pub enum ViolationKind {
     MotionBlocked {
         /// The part that moves.
         limb: Limb,
-        /// Fraction of the move (0..1) at which it first fails, in 1/1000 (rounded down).
+        /// Fraction of the move (0..1) at which the first illegal stretch begins (it may
+        /// begin just after this point), in 1/1000, rounded down.
         at_permille: u32,
         /// What is wrong there.
         cause: MotionCause,
