@@ -487,9 +487,9 @@ mod tests {
 
     #[test]
     fn crossing_legs_are_seen_mid_move() {
-        // Not reachable from legal ends in the scans we ran (a leg crossing another always
-        // came with a leg through the body or lost tension first), so check the test itself
-        // on a move whose legs cross throughout: foot1 and foot2 swapped sides.
+        // No move with legal ends in our scans ever crossed two legs (docs/strict.md), so
+        // check the test itself on a move whose legs cross throughout: foot1 and foot2
+        // swapped sides.
         let env = Env::new(crate::World::empty(12, 12), crate::Robot { max_reach: 5.0 });
         let from = Config::new(
             [
