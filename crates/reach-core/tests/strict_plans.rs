@@ -246,3 +246,28 @@ fn plans_carry_anchors_in_json() {
     let back = PlanFile::parse(&json, reach_core::plan::PlanEncoding::Json, "t").expect("parses");
     assert_eq!(back, p);
 }
+
+#[test]
+fn greedy_on_random_strict_maps_stays_legal() {
+    // 20 generated maps under strict, with and without anchors: greedy's plans (all partial:
+    // it gets stuck on every one) replay cleanly.
+    use reach_core::generate::{generate, GenSettings};
+    for density in [None, Some(0.3)] {
+        let settings = GenSettings {
+            constraints: ProfileName::Strict,
+            anchor_density: density,
+            ..GenSettings::default()
+        };
+        let mut solved = 0;
+        for seed in 0..10 {
+            let sc = generate(&settings, seed).expect("generates");
+            let planner = planner_by_name(&sc.planner).expect("planner");
+            let outcome = planner.solve(&sc.problem(), &Budget::default());
+            let plan = PlanFile::from_outcome(&sc, planner.name(), &outcome);
+            let report = check_plan(&plan).unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+            solved += usize::from(report.reached_goal);
+            assert_eq!(outcome.status.code(), "stuck", "seed {seed}");
+        }
+        assert_eq!(solved, 0, "{density:?}");
+    }
+}
