@@ -565,4 +565,53 @@ mod tests {
         assert!(exact_fail >= sampled_fail);
         println!("{moves} moves, {sampled_fail} sampled failures, {exact_fail} exact failures");
     }
+
+    #[test]
+    fn exact_covers_sampling_on_random_moves() {
+        // 20,000 random body moves (SplitMix64, seed 5) near one or two small obstacles,
+        // feet stretched outwards from the default stance: whenever sampling at 1/64 of the
+        // move finds an illegal configuration, the exact sweep does too, and its first
+        // illegal stretch begins no later than the first bad sample.
+        let mut r = crate::rng::SplitMix64::new(5);
+        let reach = 6.0;
+        let strict = crate::Profile::strict();
+        let (mut legal, mut sampled_fail, mut exact_fail) = (0, 0, 0);
+        for _ in 0..20_000 {
+            let mut w = crate::World::empty(16, 16);
+            let body = Cell::new(r.range(4, 11) as i32, r.range(4, 11) as i32);
+            // Small obstacles close to the body, where moves go wrong.
+            for _ in 0..r.range(1, 2) {
+                let x = body.x + r.range(-3, 3) as i32;
+                let y = body.y + r.range(-3, 3) as i32;
+                let (sx, sy) = (r.range(1, 2) as i32, r.range(1, 2) as i32);
+                w.obstacles
+                    .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
+            }
+            let env = Env::new(w, crate::Robot { max_reach: reach });
+            let mut from = Config::default_stance(body);
+            for (i, foot) in from.feet.iter_mut().enumerate() {
+                let (ox, oy) = crate::STANCE_OFFSETS[i];
+                *foot = foot.offset(ox * r.range(0, 3) as i32, oy * r.range(0, 3) as i32);
+            }
+            let to = body.offset(r.range(-4, 4) as i32, r.range(-4, 4) as i32);
+            if to == body
+                || !strict.is_legal(&env, &from)
+                || !strict.is_legal(&env, &from.with(Limb::Body, to))
+            {
+                continue;
+            }
+            legal += 1;
+            let mv = BodyMove::new(&env, &from, to);
+            let sampled = (1..64).find(|&k| mv.failure(&mv.scene(Param { n: k, d: 64 })).is_some());
+            let exact = body_move_failure(&env, &from, to);
+            exact_fail += usize::from(exact.is_some());
+            if let Some(k) = sampled {
+                sampled_fail += 1;
+                let (_, n, d) = exact.unwrap_or_else(|| panic!("{from} -> {to}"));
+                assert!(n * 64 <= k * d, "{from} -> {to}");
+            }
+        }
+        // Pinned: 679 moves with legal ends, 20 of them blocked (sampling finds all 20 here).
+        assert_eq!((legal, sampled_fail, exact_fail), (679, 20, 20));
+    }
 }
