@@ -27,7 +27,7 @@ pub fn generate_anchors(world: &World, density: f64, rng: &mut SplitMix64) -> Ve
 }
 
 /// How many candidate cells per foot [`stance_around`] tries.
-const CANDIDATES_PER_FOOT: usize = 5;
+pub const CANDIDATES_PER_FOOT: usize = 5;
 
 /// A legal configuration with its body on `body`: the default stance when it is legal,
 /// otherwise (typically because its cells are not anchors) the first legal combination of
