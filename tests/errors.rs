@@ -80,7 +80,7 @@ fn cases() -> Vec<Case> {
         ),
         c(
             "scenario truncated",
-            vec![("s.ron", GOOD[..60].as_bytes().to_vec())],
+            vec![("s.ron", GOOD.as_bytes()[..60].to_vec())],
             &["plan", "s.ron"],
             2,
         ),
