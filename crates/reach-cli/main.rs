@@ -5,6 +5,7 @@
 
 mod check_cmd;
 mod exit;
+mod gen_cmd;
 mod plan_cmd;
 mod render_cmd;
 
@@ -34,6 +35,8 @@ enum Command {
     /// Compare two folders of frame PNGs. Exit 0 same, 1 pixels differ, 2 frames missing,
     /// extra, of another size or unreadable.
     Diff(render_cmd::DiffArgs),
+    /// Write seeded random scenarios (the same seed gives the same file). Exit 0, 2 bad input.
+    Gen(gen_cmd::GenArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<u8> {
@@ -43,6 +46,7 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Render(a) => render_cmd::render(a),
         Command::Run(a) => render_cmd::run(a),
         Command::Diff(a) => render_cmd::diff(a),
+        Command::Gen(a) => gen_cmd::run(a),
     }
 }
 

@@ -15,20 +15,25 @@ pub mod check;
 mod config;
 pub mod constraint;
 pub mod fsutil;
+pub mod generate;
 pub mod geometry;
 mod limb;
 pub mod limits;
 pub mod plan;
 pub mod planner;
 mod render_settings;
+pub mod rng;
 pub mod scenario;
+pub mod sparse_anchors;
+pub mod statics;
 pub mod subgoals;
+pub mod sweep;
 mod world;
 
 pub use cell::Cell;
 pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use constraint::{
-    Constraint, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
+    Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
 };
 pub use limb::Limb;
 pub use render_settings::RenderSettings;
