@@ -64,7 +64,7 @@ fn draw_figure<DB: DrawingBackend>(
         )?;
     }
     if let Some(anchors) = &scene.world.anchors {
-        let r = ((vp.scale * 0.12).round() as u32).max(1);
+        let r = ((vp.scale * 0.12).round() as u32).max(2);
         for a in anchors {
             d.dot((f64::from(a.x) + 0.5, f64::from(a.y) + 0.5), r, ANCHOR)?;
         }
