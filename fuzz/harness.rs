@@ -81,3 +81,15 @@ pub fn planners(data: &[u8]) {
         }
     }
 }
+
+/// `reach diff`'s PNG reading on arbitrary bytes: decode within the limits; a decoded frame
+/// compared with itself differs nowhere, and its diff image is three frames wide.
+pub fn diff_png(data: &[u8]) {
+    if let Ok(frame) = reach_render::png::decode(data, "fuzz.png") {
+        assert_eq!(reach_render::diff::count_differing(&frame, &frame, 0), 0);
+        if u64::from(frame.width) * u64::from(frame.height) <= 1 << 20 {
+            let d = reach_render::diff::diff_image(&frame, &frame, 0);
+            assert_eq!(d.width, frame.width * 3);
+        }
+    }
+}

@@ -3,14 +3,14 @@
 //! crash they found, stays a regression test in the ordinary test suite.
 
 mod harness {
-    include!("../../../fuzz/harness.rs");
+    include!("../fuzz/harness.rs");
 }
 
 use std::path::Path;
 
 fn replay(target: &str, run: fn(&[u8])) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
+        .join("fuzz/corpus")
         .join(target);
     let mut entries: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -38,4 +38,9 @@ fn plan_check_corpus() {
 #[test]
 fn planners_corpus() {
     replay("planners", harness::planners);
+}
+
+#[test]
+fn diff_png_corpus() {
+    replay("diff_png", harness::diff_png);
 }
