@@ -52,6 +52,66 @@ fn plan_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8
     vec![("p.json", v.to_string().into_bytes())]
 }
 
+fn png_chunk(kind: &[u8], data: &[u8]) -> Vec<u8> {
+    let mut c = (data.len() as u32).to_be_bytes().to_vec();
+    c.extend_from_slice(kind);
+    c.extend_from_slice(data);
+    c.extend_from_slice(&crc32(&[kind, data].concat()).to_be_bytes());
+    c
+}
+
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+/// A PNG whose header claims `w x h` RGB pixels, with `raw` as its (stored, uncompressed)
+/// image data.
+fn png(w: u32, h: u32, raw: &[u8]) -> Vec<u8> {
+    let mut ihdr = w.to_be_bytes().to_vec();
+    ihdr.extend_from_slice(&h.to_be_bytes());
+    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]);
+    // zlib stream with one stored block: header, block header, data, Adler-32.
+    let mut z = vec![0x78, 0x01, 0x01];
+    z.extend_from_slice(&(raw.len() as u16).to_le_bytes());
+    z.extend_from_slice(&(!(raw.len() as u16)).to_le_bytes());
+    z.extend_from_slice(raw);
+    let (mut a, mut b) = (1u32, 0u32);
+    for &x in raw {
+        a = (a + u32::from(x)) % 65521;
+        b = (b + a) % 65521;
+    }
+    z.extend_from_slice(&((b << 16) | a).to_be_bytes());
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    out.extend(png_chunk(b"IHDR", &ihdr));
+    out.extend(png_chunk(b"IDAT", &z));
+    out.extend(png_chunk(b"IEND", &[]));
+    out
+}
+
+fn tiny_png_color(w: u32, h: u32, rgb: [u8; 3]) -> Vec<u8> {
+    let row: Vec<u8> = std::iter::once(0).chain((0..w).flat_map(|_| rgb)).collect();
+    png(w, h, &row.repeat(h as usize))
+}
+
+fn tiny_png(w: u32, h: u32) -> Vec<u8> {
+    tiny_png_color(w, h, [255, 255, 255])
+}
+
+fn huge_png() -> Vec<u8> {
+    png(100_000, 100_000, &[0; 16])
+}
+
 fn cases() -> Vec<Case> {
     let c = |what, files, args, code| Case {
         what,
@@ -431,6 +491,139 @@ fn cases() -> Vec<Case> {
             &["check", "p.json"],
             1,
         ),
+        c(
+            "render: output that is not a GIF",
+            scenario("x", "x"),
+            &["render", "s.ron", "-o", "anim.mp4"],
+            2,
+        ),
+        c(
+            "render: frames folder under a file",
+            {
+                let mut f = scenario(
+                    "goal: (body: (8, 8)),",
+                    "goal: (body: (8, 8)), planner: (inflate: 0),",
+                );
+                f.push(("file", b"x".to_vec()));
+                f
+            },
+            &["render", "s.ron", "--frames", "file/frames"],
+            2,
+        ),
+        c(
+            "render: input that is neither plan nor scenario",
+            vec![("notes.txt", b"hello".to_vec())],
+            &["render", "notes.txt"],
+            2,
+        ),
+        c(
+            "render: corrupt plan file",
+            vec![("p.json", b"{\"format\": 1}".to_vec())],
+            &["render", "p.json"],
+            2,
+        ),
+        c(
+            "render: frame delay out of range",
+            scenario("x", "x"),
+            &["render", "s.ron", "--frame-ms", "0"],
+            2,
+        ),
+        c(
+            "run: scenario with an illegal goal",
+            scenario("goal: (body: (8, 8))", "goal: (body: (9, 9))"),
+            &["run", "s.ron"],
+            2,
+        ),
+        c(
+            "diff: expected folder missing",
+            vec![("a.png", tiny_png(2, 2))],
+            &["diff", "nothere", "."],
+            2,
+        ),
+        c(
+            "diff: a frame missing, one extra",
+            vec![
+                ("e/0000.png", tiny_png(2, 2)),
+                ("a/0001.png", tiny_png(2, 2)),
+            ],
+            &["diff", "e", "a"],
+            2,
+        ),
+        c(
+            "diff: frames of another size",
+            vec![
+                ("e/0000.png", tiny_png(2, 2)),
+                ("a/0000.png", tiny_png(3, 2)),
+            ],
+            &["diff", "e", "a"],
+            2,
+        ),
+        c(
+            "diff: an unreadable frame",
+            vec![
+                ("e/0000.png", tiny_png(2, 2)),
+                ("a/0000.png", b"not a png".to_vec()),
+            ],
+            &["diff", "e", "a"],
+            2,
+        ),
+        c(
+            "diff: a frame claiming a 100000 x 100000 image",
+            vec![("e/0000.png", tiny_png(2, 2)), ("a/0000.png", huge_png())],
+            &["diff", "e", "a"],
+            2,
+        ),
+        c(
+            "diff: pixels differ beyond the tolerance",
+            vec![
+                ("e/0000.png", tiny_png(2, 2)),
+                ("a/0000.png", tiny_png_color(2, 2, [0, 0, 255])),
+            ],
+            &["diff", "e", "a"],
+            1,
+        ),
+        c(
+            "gen: non-numeric seed",
+            vec![],
+            &["gen", "--seed", "x", "--out", "maps"],
+            2,
+        ),
+        c(
+            "gen: output folder under a file",
+            vec![("file", b"x".to_vec())],
+            &["gen", "--seed", "1", "--out", "file/maps"],
+            2,
+        ),
+        c(
+            "gen: obstacle sizes the wrong way round",
+            vec![],
+            &[
+                "gen",
+                "--seed",
+                "1",
+                "--out",
+                "maps",
+                "--min-size",
+                "9",
+                "--max-size",
+                "3",
+            ],
+            2,
+        ),
+        c(
+            "gen: anchor density above 1",
+            vec![],
+            &[
+                "gen",
+                "--seed",
+                "1",
+                "--out",
+                "maps",
+                "--anchor-density",
+                "1.5",
+            ],
+            2,
+        ),
     ]
 }
 
@@ -488,7 +681,9 @@ fn catalogue_of_bad_inputs_matches_the_docs() {
     for (i, case) in cases.iter().enumerate() {
         let d = tempfile::tempdir().unwrap();
         for (name, body) in &case.files {
-            std::fs::write(d.path().join(name), body).unwrap();
+            let p = d.path().join(name);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(p, body).unwrap();
         }
         let (code, msg) = run_in(d.path(), case.args);
         assert_eq!(
@@ -510,7 +705,9 @@ fn catalogue_of_bad_inputs_matches_the_docs() {
             .collect();
         for f in &left {
             assert!(
-                case.files.iter().any(|(n, _)| n == f),
+                case.files
+                    .iter()
+                    .any(|(n, _)| n == f || n.starts_with(&format!("{f}/"))),
                 "case {}: left {f} behind",
                 i + 1
             );

@@ -50,6 +50,23 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
     }
 }
 
+/// The error and its causes as one line, each cause once: library errors already quote
+/// their cause in their own message, so a cause whose text is already there is skipped.
+fn one_paragraph(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -66,7 +83,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(code) => exit::code(code),
         Err(e) => {
-            eprintln!("reach: error: {e:#}");
+            eprintln!("reach: error: {}", one_paragraph(&e));
             exit::code(exit::BAD_INPUT)
         }
     }

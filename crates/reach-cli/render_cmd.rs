@@ -159,9 +159,43 @@ fn draw(scene: &Scene, name: &str, targets: &Targets, started: Instant) -> Resul
     Ok(())
 }
 
+/// Whether a path ends in the extension (any case).
+fn has_extension(path: &Path, ext: &str) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext))
+}
+
+/// Longest GIF frame delay: GIF stores delays as 16-bit hundredths of a second.
+const MAX_FRAME_MS: u32 = 655_350;
+
+/// Checks the output flags before any work, so a bad flag never costs a plan.
+fn check_outputs(args: &RenderArgs) -> Result<()> {
+    if let Some(o) = &args.output {
+        if !has_extension(o, "gif") {
+            bail!(
+                "{}: the animation is written as GIF: -o takes a .gif file",
+                o.display()
+            );
+        }
+    }
+    if let Some(svg) = &args.svg {
+        if !has_extension(svg, "svg") {
+            bail!("{}: --svg takes a .svg file", svg.display());
+        }
+    }
+    if let Some(ms) = args.frame_ms {
+        if !(10..=MAX_FRAME_MS).contains(&ms) {
+            bail!("--frame-ms {ms}: a GIF frame delay must be between 10 and {MAX_FRAME_MS} ms");
+        }
+    }
+    Ok(())
+}
+
 /// Runs `reach render`.
 pub fn render(args: &RenderArgs) -> Result<u8> {
     let started = Instant::now();
+    check_outputs(args)?;
     let loaded = load(&args.input, &args.planner)?;
     let mut scene = Scene::from_plan(&loaded.plan);
     if let Some(ms) = args.frame_ms {

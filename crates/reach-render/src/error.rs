@@ -43,21 +43,21 @@ pub enum RenderError {
     #[error("GIF: {0}")]
     Gif(#[from] gif::EncodingError),
     /// A file or folder could not be written or read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (part of the message, not a chained source, so it prints once).
+        cause: std::io::Error,
     },
 }
 
 impl RenderError {
     /// An I/O error on `path`.
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
         Self::Io {
             path: path.into(),
-            source,
+            cause,
         }
     }
 
