@@ -529,6 +529,31 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "render: frame size over the cap",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), render: (width: 100000),",
+            ),
+            &["render", "s.ron"],
+            2,
+        ),
+        c(
+            "render: plan file asking for a 1 x 1 image",
+            plan_edit(|v| v["render"]["height"] = 1.into()),
+            &["render", "p.json", "-o", "a.gif"],
+            2,
+        ),
+        c(
+            "render: a plan with more frames than the cap",
+            plan_edit(|v| {
+                let s = v["steps"][0].clone();
+                v["steps"] = serde_json::Value::Array(vec![s; 25_000]);
+                v["reached_goal"] = false.into();
+            }),
+            &["render", "p.json", "-o", "a.gif"],
+            2,
+        ),
+        c(
             "run: scenario with an illegal goal",
             scenario("goal: (body: (8, 8))", "goal: (body: (9, 9))"),
             &["run", "s.ron"],

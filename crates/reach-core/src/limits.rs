@@ -14,3 +14,9 @@ pub const MAX_PLAN_STEPS: usize = 100_000;
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
 /// Largest `inflate` accepted.
 pub const MAX_INFLATE: u32 = 64;
+/// Largest frame width or height drawn, in pixels (an RGB frame of this size is 48 MiB).
+pub const MAX_IMAGE_SIDE: u32 = 4096;
+/// Smallest frame width or height drawn, in pixels.
+pub const MIN_IMAGE_SIDE: u32 = 16;
+/// Most frames one animation may have (the start and one per step).
+pub const MAX_FRAMES: usize = 20_000;

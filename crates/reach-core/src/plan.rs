@@ -209,6 +209,9 @@ impl PlanFile {
             )));
         }
         crate::scenario::validate_world(&plan.world).map_err(invalid)?;
+        if let Some(r) = &plan.render {
+            crate::scenario::validate_render(r).map_err(invalid)?;
+        }
         crate::scenario::validate_robot(&plan.robot).map_err(invalid)?;
         Ok(plan)
     }

@@ -184,6 +184,7 @@ impl Scenario {
             )));
         }
         validate_budget(&self.planner).map_err(invalid)?;
+        validate_render(&self.render).map_err(invalid)?;
         planner_by_name(&self.planner).map_err(|e| invalid(e.to_string()))?;
         let env = Env::new(self.world.clone(), self.robot);
         let profile = Profile::new(self.constraints);
@@ -266,6 +267,18 @@ pub fn validate_robot(r: &Robot) -> Result<(), String> {
             "`robot.max_reach` is {}; it must be above 0 and at most {MAX_REACH}",
             r.max_reach
         ));
+    }
+    Ok(())
+}
+
+/// Checks render options against the image caps.
+pub fn validate_render(r: &crate::RenderSettings) -> Result<(), String> {
+    for (what, v) in [("width", r.width), ("height", r.height)] {
+        if !(MIN_IMAGE_SIDE..=MAX_IMAGE_SIDE).contains(&v) {
+            return Err(format!(
+                "`render.{what}` is {v} pixels; it must be between {MIN_IMAGE_SIDE} and {MAX_IMAGE_SIDE}"
+            ));
+        }
     }
     Ok(())
 }

@@ -20,6 +20,14 @@ pub enum RenderError {
         /// Largest side allowed.
         max: u32,
     },
+    /// The plan has more frames than one animation may have.
+    #[error("the plan has {count} frames; at most {max} are drawn in one animation")]
+    TooManyFrames {
+        /// Frames the plan would give.
+        count: usize,
+        /// The cap.
+        max: usize,
+    },
     /// A frame index past the plan's last configuration.
     #[error("frame {index} does not exist (the plan has {count} frames)")]
     NoSuchFrame {

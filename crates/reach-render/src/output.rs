@@ -76,6 +76,10 @@ pub fn render_animation(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Rendered, RenderError> {
     let total = scene.frame_count();
+    let max = reach_core::limits::MAX_FRAMES;
+    if total > max {
+        return Err(RenderError::TooManyFrames { count: total, max });
+    }
     let mut buf = Frame::blank(scene.settings.width, scene.settings.height)?;
     let mut gif = match &targets.gif {
         Some(_) => Some(GifWriter::new(
