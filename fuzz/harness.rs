@@ -29,12 +29,12 @@ pub fn plan_check(data: &[u8]) {
     }
 }
 
-/// Every registered planner on an arbitrary small world with a small budget: whatever it
-/// returns must be a plan the checker accepts.
+/// A registered planner (chosen by a byte) on an arbitrary small world with a small budget:
+/// whatever it returns must be a plan the checker accepts.
 pub fn planners(data: &[u8]) {
     use reach_core::planner::{planner_by_name, Budget, PlannerSettings, PLANNER_NAMES};
     use reach_core::{Cell, Config, Env, Profile, ProfileName, Rect, Robot, World};
-    if data.len() < 8 {
+    if data.len() < 9 {
         return;
     }
     let w = 3 + i32::from(data[0] % 14);
@@ -43,7 +43,7 @@ pub fn planners(data: &[u8]) {
     let start = Cell::new(i32::from(data[3]) % w, i32::from(data[4]) % h);
     let goal = Cell::new(i32::from(data[5]) % w, i32::from(data[6]) % h);
     let mut obstacles = Vec::new();
-    for c in data[8..].chunks_exact(4).take(4) {
+    for c in data[9..].chunks_exact(4).take(4) {
         let (x0, y0) = (i32::from(c[0]) % w, i32::from(c[1]) % h);
         let (x1, y1) = (x0 + 1 + i32::from(c[2]) % 4, y0 + 1 + i32::from(c[3]) % 4);
         obstacles.push(Rect::new(Cell::new(x0, y0), Cell::new(x1.min(w), y1.min(h))));
@@ -51,33 +51,36 @@ pub fn planners(data: &[u8]) {
     let world = World { width: w, height: h, obstacles, anchors: None };
     let robot = Robot { max_reach: reach };
     let profiles = ProfileName::ALL;
-    let profile_name = profiles[usize::from(data[7]) % profiles.len()];
-    for name in PLANNER_NAMES {
-        let settings = PlannerSettings { name: (*name).to_string(), inflate: u32::from(data[7] % 3), ..PlannerSettings::default() };
-        let planner = planner_by_name(&settings).expect("registered");
-        let problem = reach_core::planner::Problem::new(
-            Env::new(world.clone(), robot),
-            Profile::new(profile_name),
-            Config::default_stance(start),
-            Config::default_stance(goal),
-        );
-        let budget = Budget { max_expansions: Some(2_000), max_seconds: Some(1.0), max_memory_mb: Some(64) };
-        let outcome = planner.solve(&problem, &budget);
-        let scenario = reach_core::scenario::Scenario {
-            name: "fuzz".into(),
-            world: world.clone(),
-            robot,
-            start: reach_core::scenario::Stance { body: start, feet: None },
-            goal: reach_core::scenario::Stance { body: goal, feet: None },
-            constraints: profile_name,
-            planner: settings,
-            render: Default::default(),
-        };
-        let file = reach_core::plan::PlanFile::from_outcome(&scenario, planner.name(), &outcome);
-        if outcome.status.is_solved() || !outcome.steps.is_empty() {
-            if let Err(v) = reach_core::check::check_plan(&file) {
-                panic!("{name} made an invalid plan: {v}");
-            }
+    let profile_name = profiles[usize::from(data[7] >> 2) % profiles.len()];
+    let name = PLANNER_NAMES[usize::from(data[8]) % PLANNER_NAMES.len()];
+    let settings = PlannerSettings {
+        name: name.to_string(),
+        inflate: u32::from(data[7] % 3),
+        ..PlannerSettings::default()
+    };
+    let planner = planner_by_name(&settings).expect("registered");
+    let problem = reach_core::planner::Problem::new(
+        Env::new(world.clone(), robot),
+        Profile::new(profile_name),
+        Config::default_stance(start),
+        Config::default_stance(goal),
+    );
+    let budget = Budget { max_expansions: Some(2_000), max_seconds: Some(0.5), max_memory_mb: Some(64) };
+    let outcome = planner.solve(&problem, &budget);
+    let scenario = reach_core::scenario::Scenario {
+        name: "fuzz".into(),
+        world,
+        robot,
+        start: reach_core::scenario::Stance { body: start, feet: None },
+        goal: reach_core::scenario::Stance { body: goal, feet: None },
+        constraints: profile_name,
+        planner: settings,
+        render: Default::default(),
+    };
+    let file = reach_core::plan::PlanFile::from_outcome(&scenario, planner.name(), &outcome);
+    if outcome.status.is_solved() || !outcome.steps.is_empty() {
+        if let Err(v) = reach_core::check::check_plan(&file) {
+            panic!("{name} made an invalid plan: {v}");
         }
     }
 }

@@ -1,6 +1,7 @@
 #![no_main]
 //! Fuzz target `diff_png`: see `fuzz/harness.rs`.
 
+#[allow(dead_code)]
 mod harness {
     include!("../harness.rs");
 }

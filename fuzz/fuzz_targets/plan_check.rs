@@ -1,6 +1,7 @@
 #![no_main]
 //! Fuzz target `plan_check`: see `fuzz/harness.rs`.
 
+#[allow(dead_code)]
 mod harness {
     include!("../harness.rs");
 }
