@@ -14,6 +14,7 @@ mod cell;
 pub mod check;
 mod config;
 pub mod constraint;
+pub mod exact;
 pub mod fsutil;
 pub mod geometry;
 mod limb;
@@ -22,6 +23,7 @@ pub mod plan;
 pub mod planner;
 mod render_settings;
 pub mod scenario;
+pub mod search;
 pub mod subgoals;
 mod world;
 

@@ -1,12 +1,26 @@
 //! Planners: one interface, one outcome type, one statistics type.
 
+mod astar;
+mod bfs;
+mod bfs_tree;
 mod budget;
+pub mod exact;
 mod greedy;
+mod hybrid;
+mod iddfs;
 mod outcome;
 mod registry;
 mod stats;
+mod wastar;
 
+pub use astar::AStar;
+pub use bfs::Bfs;
+pub use bfs_tree::BfsTree;
 pub use budget::{Budget, Limit, Termination};
+pub use exact::HeuristicKind;
+pub use hybrid::Hybrid;
+pub use iddfs::Iddfs;
+pub use wastar::WAStar;
 pub use greedy::Greedy;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};

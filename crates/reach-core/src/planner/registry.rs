@@ -1,11 +1,13 @@
 //! Planners by name, as scenario files and the command line select them.
 
-use super::{Budget, Greedy, Planner};
+use super::{AStar, Bfs, BfsTree, Budget, Greedy, Hybrid, Iddfs, Planner, WAStar};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Names of the built-in planners.
-pub const PLANNER_NAMES: &[&str] = &["greedy"];
+pub const PLANNER_NAMES: &[&str] = &[
+    "greedy", "bfs-tree", "bfs", "iddfs", "astar", "wastar", "hybrid",
+];
 
 /// A planner choice and its parameters, as written in a scenario's `planner:` field.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -17,6 +19,11 @@ pub struct PlannerSettings {
     pub inflate: u32,
     /// Search limits.
     pub budget: Budget,
+    /// Heuristic weight of `wastar` (default 1.5; at least 1).
+    pub weight: Option<f64>,
+    /// Deepest plan `bfs-tree` (default 10), `iddfs` and `astar` (default: no limit) look
+    /// for.
+    pub max_depth: Option<u32>,
 }
 
 impl Default for PlannerSettings {
@@ -25,7 +32,27 @@ impl Default for PlannerSettings {
             name: "greedy".into(),
             inflate: 2,
             budget: Budget::default(),
+            weight: None,
+            max_depth: None,
         }
+    }
+}
+
+impl PlannerSettings {
+    /// `Err` with a one-line reason when a parameter is out of range (`weight` below 1 or
+    /// not finite, `max_depth` 0).
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(w) = self.weight {
+            if !w.is_finite() || w < 1.0 || w > 1000.0 {
+                return Err(format!(
+                    "`planner.weight` is {w}; it must be a number from 1 to 1000"
+                ));
+            }
+        }
+        if self.max_depth == Some(0) {
+            return Err("`planner.max_depth` must be at least 1".into());
+        }
+        Ok(())
     }
 }
 
@@ -44,6 +71,28 @@ pub fn planner_by_name(
     match settings.name.as_str() {
         "greedy" => Ok(Box::new(Greedy {
             inflate: settings.inflate,
+        })),
+        "bfs-tree" => Ok(Box::new(BfsTree {
+            max_depth: settings
+                .max_depth
+                .unwrap_or(BfsTree::default().max_depth),
+        })),
+        "bfs" => Ok(Box::new(Bfs)),
+        "iddfs" => Ok(Box::new(Iddfs {
+            max_depth: settings.max_depth,
+        })),
+        "astar" => Ok(Box::new(AStar {
+            max_depth: settings.max_depth,
+            ..AStar::default()
+        })),
+        "wastar" => Ok(Box::new(WAStar {
+            weight: settings.weight.unwrap_or(WAStar::default().weight),
+            inflate: settings.inflate,
+            ..WAStar::default()
+        })),
+        "hybrid" => Ok(Box::new(Hybrid {
+            inflate: settings.inflate,
+            ..Hybrid::default()
         })),
         other => Err(UnknownPlanner {
             name: other.to_string(),

@@ -1,0 +1,351 @@
+//! Successor generation: every legal single-part move from a packed configuration.
+//!
+//! Two implementations with one contract, "exactly the moves `Profile::check_move`
+//! accepts" (tested against each other exhaustively on small worlds):
+//! - the fast path, for the paper profile as built by `Profile::paper()` on worlds without
+//!   anchors. Every paper rule except "inside the grid" and "not blocked" is invariant under
+//!   translation, so it is a property of the four foot offsets from the body alone. Tables
+//!   over offsets answer "leg i clear of the body" and "legs i and j cross" by lookup, and a
+//!   foot move re-checks only the moved foot's pairs;
+//! - the generic path for any other profile: candidate cells within reach, then
+//!   `Profile::check_move`.
+
+use super::packing::{Node, Packing};
+use crate::geometry::{body_plus, segments_intersect, Segment, P2};
+use crate::planner::Problem;
+use crate::{Cell, Limb, CORNER_OFFSETS};
+
+/// The six unordered pairs of feet, in table order.
+pub const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+
+/// Index of the pair `{i, j}` in [`PAIRS`].
+pub fn pair_index(i: usize, j: usize) -> usize {
+    let (a, b) = if i < j { (i, j) } else { (j, i) };
+    PAIRS.iter().position(|&p| p == (a, b)).expect("i != j")
+}
+
+/// Translation-invariant tables of the paper profile over foot offsets from the body.
+#[derive(Clone, Debug)]
+pub struct ShapeTables {
+    pk: Packing,
+    n: usize,
+    reach: Vec<bool>,
+    plus_ok: [Vec<bool>; 4],
+    cross: Vec<Vec<u64>>,
+    /// Offsets within reach (not the body's own cell), in index order.
+    pub disc: Vec<u32>,
+}
+
+/// Most offsets the cross tables are built for (`(2R+1)^2`, reach up to 31 cells).
+const MAX_OFFSETS: usize = 4096;
+
+impl ShapeTables {
+    /// The tables, or `None` when the reach is too long for them.
+    pub fn new(pk: Packing, reach_sq: i64) -> Option<Self> {
+        let n = pk.offsets();
+        if n > MAX_OFFSETS {
+            return None;
+        }
+        let off = |i: u32| pk.offset(i);
+        let reach: Vec<bool> = (0..n as u32)
+            .map(|i| {
+                let (dx, dy) = off(i);
+                (dx, dy) != (0, 0) && i64::from(dx * dx + dy * dy) <= reach_sq
+            })
+            .collect();
+        let disc: Vec<u32> = (0..n as u32).filter(|&i| reach[i as usize]).collect();
+        // Legs relative to a body at the origin, in doubled coordinates.
+        let leg = |foot: usize, i: u32| {
+            let (cx, cy) = CORNER_OFFSETS[foot];
+            let (dx, dy) = off(i);
+            Segment::new(
+                P2::new(2 * i64::from(cx), 2 * i64::from(cy)),
+                P2::new(2 * i64::from(dx) + 1, 2 * i64::from(dy) + 1),
+            )
+        };
+        let plus = body_plus(Cell::new(0, 0));
+        let plus_ok = std::array::from_fn(|foot| {
+            (0..n as u32)
+                .map(|i| !plus.iter().any(|&p| segments_intersect(leg(foot, i), p)))
+                .collect()
+        });
+        let words = (n * n).div_ceil(64);
+        let cross = PAIRS
+            .iter()
+            .map(|&(a, b)| {
+                let mut bits = vec![0u64; words];
+                for &i in &disc {
+                    for &j in &disc {
+                        if segments_intersect(leg(a, i), leg(b, j)) {
+                            let k = i as usize * n + j as usize;
+                            bits[k / 64] |= 1 << (k % 64);
+                        }
+                    }
+                }
+                bits
+            })
+            .collect();
+        Some(Self {
+            pk,
+            n,
+            reach,
+            plus_ok,
+            cross,
+            disc,
+        })
+    }
+
+    /// Whether offset `o` is within reach of the body (and not the body's cell).
+    pub fn in_reach(&self, o: u32) -> bool {
+        self.reach[o as usize]
+    }
+
+    /// Whether the leg of foot `i` at offset `o` stays clear of the body's centre lines.
+    pub fn plus_ok(&self, i: usize, o: u32) -> bool {
+        self.plus_ok[i][o as usize]
+    }
+
+    /// Whether the legs of feet `i < j` at offsets `oi`, `oj` intersect.
+    pub fn crosses(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
+        let (p, a, b) = if i < j {
+            (pair_index(i, j), oi, oj)
+        } else {
+            (pair_index(j, i), oj, oi)
+        };
+        let k = a as usize * self.n + b as usize;
+        self.cross[p][k / 64] >> (k % 64) & 1 == 1
+    }
+
+    /// Whether two feet at these offsets are compatible: both within reach, different
+    /// cells, legs clear of the body and of each other.
+    pub fn pair_ok(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
+        oi != oj
+            && self.in_reach(oi)
+            && self.in_reach(oj)
+            && self.plus_ok(i, oi)
+            && self.plus_ok(j, oj)
+            && !self.crosses(i, oi, j, oj)
+    }
+
+    /// The bounding-box tension rule on offsets: some foot left of, right of, below and
+    /// above the body.
+    pub fn tension_ok(&self, offs: &[u32; 4]) -> bool {
+        let (mut l, mut r, mut d, mut u) = (false, false, false, false);
+        for &o in offs {
+            let (dx, dy) = self.pk.offset(o);
+            l |= dx < 0;
+            r |= dx > 0;
+            d |= dy < 0;
+            u |= dy > 0;
+        }
+        l && r && d && u
+    }
+
+    /// Every translation-invariant paper rule on four offsets.
+    pub fn shape_ok(&self, offs: &[u32; 4]) -> bool {
+        PAIRS
+            .iter()
+            .all(|&(i, j)| self.pair_ok(i, offs[i], j, offs[j]))
+            && self.tension_ok(offs)
+    }
+}
+
+/// The successor generator of one problem.
+#[derive(Debug)]
+pub struct MoveGen<'a> {
+    problem: &'a Problem,
+    pk: Packing,
+    shapes: Option<ShapeTables>,
+    free: Vec<bool>,
+    window: Option<(Cell, Cell)>,
+}
+
+/// Whether the profile is exactly the paper's (the rules the fast path implements).
+fn is_paper_profile(problem: &Problem) -> bool {
+    let names: Vec<&str> = problem.profile.state_rules().map(|r| r.name()).collect();
+    problem.profile.name() == crate::ProfileName::Paper
+        && !problem.profile.has_motion_rules()
+        && names
+            == [
+                "in_grid",
+                "not_blocked",
+                "distinct_cells",
+                "reach",
+                "tension_box",
+                "legs_clear_of_body",
+                "legs_do_not_cross",
+            ]
+        && problem.env.world.anchors.is_none()
+}
+
+impl<'a> MoveGen<'a> {
+    /// The generator for a problem, using the fast path where it applies.
+    pub fn new(problem: &'a Problem, pk: Packing) -> Self {
+        let shapes = if is_paper_profile(problem) {
+            ShapeTables::new(pk, problem.env.reach_sq())
+        } else {
+            None
+        };
+        Self::with_tables(problem, pk, shapes)
+    }
+
+    /// The generic generator (every move checked by the profile), for tests and benches.
+    pub fn generic(problem: &'a Problem, pk: Packing) -> Self {
+        Self::with_tables(problem, pk, None)
+    }
+
+    fn with_tables(problem: &'a Problem, pk: Packing, shapes: Option<ShapeTables>) -> Self {
+        let env = &problem.env;
+        let free = (0..pk.cells() as u32)
+            .map(|i| !env.blocked(pk.cell(i)))
+            .collect();
+        Self {
+            problem,
+            pk,
+            shapes,
+            free,
+            window: None,
+        }
+    }
+
+    /// Keeps the body inside the closed rectangle `lo..=hi` (the hybrid planner's segment
+    /// window): body moves leaving it are not generated.
+    pub fn set_window(&mut self, window: Option<(Cell, Cell)>) {
+        self.window = window;
+    }
+
+    /// The packing.
+    pub fn packing(&self) -> Packing {
+        self.pk
+    }
+
+    /// Width and height of the grid.
+    pub fn world_size(&self) -> (i32, i32) {
+        (self.problem.env.world.width, self.problem.env.world.height)
+    }
+
+    /// The shape tables, when the fast path is in use.
+    pub fn shapes(&self) -> Option<&ShapeTables> {
+        self.shapes.as_ref()
+    }
+
+    /// Whether a cell inside the grid is free (not blocked).
+    pub fn free_index(&self, i: u32) -> bool {
+        self.free[i as usize]
+    }
+
+    fn in_window(&self, c: Cell) -> bool {
+        self.window
+            .map_or(true, |(lo, hi)| {
+                c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y
+            })
+    }
+
+    /// Appends to `out` every configuration one legal move away from `key`, skipping moves
+    /// of `skip`; each node carries the part moved. Order: foot1..foot4, then the body.
+    pub fn successors(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        match &self.shapes {
+            Some(t) => self.fast(t, key, skip, out),
+            None => self.slow(key, skip, out),
+        }
+    }
+
+    fn fast(&self, t: &ShapeTables, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        let pk = &self.pk;
+        let (body, offs) = pk.unpack(key);
+        let b = pk.cell(body);
+        let (w, h) = (self.problem.env.world.width, self.problem.env.world.height);
+        let inside_free = |c: Cell| {
+            c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && self.free[pk.cell_index(c) as usize]
+        };
+        for i in 0..4 {
+            let limb = Limb::foot(i);
+            if skip == Some(limb) {
+                continue;
+            }
+            for &o in &t.disc {
+                if o == offs[i] || offs.contains(&o) || !t.plus_ok(i, o) {
+                    continue;
+                }
+                let (dx, dy) = pk.offset(o);
+                if !inside_free(b.offset(dx, dy)) {
+                    continue;
+                }
+                if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
+                    continue;
+                }
+                let mut next = offs;
+                next[i] = o;
+                if !t.tension_ok(&next) {
+                    continue;
+                }
+                out.push(Node::new(pk.pack(body, next), Some(limb)));
+            }
+        }
+        if skip == Some(Limb::Body) {
+            return;
+        }
+        let (f0x, f0y) = pk.offset(offs[0]);
+        let f0 = b.offset(f0x, f0y);
+        for &e in &t.disc {
+            // New body nb = f0 - e, so foot1's new offset is e.
+            let (ex, ey) = pk.offset(e);
+            let nb = f0.offset(-ex, -ey);
+            if nb == b || !inside_free(nb) || !self.in_window(nb) {
+                continue;
+            }
+            let (ddx, ddy) = (nb.x - b.x, nb.y - b.y);
+            let mut next = [0u32; 4];
+            let mut ok = true;
+            for k in 0..4 {
+                let (ox, oy) = pk.offset(offs[k]);
+                let (nx, ny) = (ox - ddx, oy - ddy);
+                if !pk.in_square(nx, ny) {
+                    ok = false;
+                    break;
+                }
+                next[k] = pk.offset_index(nx, ny);
+                if !t.in_reach(next[k]) || !t.plus_ok(k, next[k]) {
+                    ok = false;
+                    break;
+                }
+            }
+            if !ok || !t.tension_ok(&next) {
+                continue;
+            }
+            if PAIRS.iter().any(|&(i, j)| t.crosses(i, next[i], j, next[j])) {
+                continue;
+            }
+            out.push(Node::new(pk.pack(pk.cell_index(nb), next), Some(Limb::Body)));
+        }
+    }
+
+    fn slow(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        let env = &self.problem.env;
+        let profile = &self.problem.profile;
+        let cur = self.pk.decode(key);
+        for limb in Limb::ALL {
+            if skip == Some(limb) {
+                continue;
+            }
+            let here = cur.get(limb);
+            let mut consider = |c: Cell| {
+                if c == here || (limb == Limb::Body && !self.in_window(c)) {
+                    return;
+                }
+                if profile.check_move(env, &cur, limb, c).is_ok() {
+                    if let Some(k) = self.pk.encode(&cur.with(limb, c)) {
+                        out.push(Node::new(k, Some(limb)));
+                    }
+                }
+            };
+            match limb {
+                Limb::Body => env
+                    .cells_within_reach(cur.feet[0])
+                    .filter(|&c| cur.feet[1..].iter().all(|&f| env.within_reach(c, f)))
+                    .for_each(&mut consider),
+                _ => env.cells_within_reach(cur.body).for_each(&mut consider),
+            }
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! Search kernels: generic functions over `successors`, `heuristic` and `success` closures,
+//! one algorithm per file (as the `pathfinding` crate lays them out), all driven by one
+//! budgeted loop, [`drive`].
+//!
+//! Each kernel is a state machine implementing [`Search`]: one [`Search::step`] is one node
+//! expansion. [`drive`] asks the [`Termination`] before every step whether a limit of the
+//! [`Budget`](crate::planner::Budget) (expansions, seconds, bytes held by the visited set and
+//! open list) is exceeded, so every search stops the same way, with the same statistics
+//! ([`Stats`]). The functions [`bfs`](bfs::bfs), [`bfs_tree`](bfs_tree::bfs_tree),
+//! [`iddfs`](iddfs::iddfs) and [`best_first`](astar::best_first) build the state machine and
+//! drive it.
+//!
+//! Why not the `pathfinding` crate's own `bfs`, `iddfs` and `astar` for the configuration
+//! search: they cannot be stopped by a budget (their `iddfs` loops forever when no plan
+//! exists), they do not report the statistics the planners must report, and their visited
+//! sets hold the full node plus an `IndexMap` slot per state. See `docs/search.md` for the
+//! measurement. The body path (`body_path.rs`) still uses `pathfinding::astar`, where none of
+//! this matters.
+
+pub mod astar;
+pub mod bfs;
+pub mod bfs_tree;
+pub mod iddfs;
+mod hash;
+
+pub use hash::{KeyHasher, KeyMap, KeySet};
+
+use crate::planner::{Limit, Stats, Termination};
+
+/// What one step of a search did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Progress<N> {
+    /// Still searching.
+    Running,
+    /// A path from the start to a node that satisfies `success`, both ends included.
+    Found(Vec<N>),
+    /// Nothing left to search.
+    Exhausted {
+        /// `true` when the whole reachable space was searched; `false` when some nodes were
+        /// left unexpanded because of a depth limit.
+        complete: bool,
+    },
+}
+
+/// How a driven search ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SearchEnd<N> {
+    /// A path from the start to a goal node, both ends included.
+    Found(Vec<N>),
+    /// No goal is reachable (`complete`), or none within the depth limit (`!complete`).
+    Exhausted {
+        /// Whether the proof covers every depth.
+        complete: bool,
+    },
+    /// A budget limit stopped the search.
+    Stopped {
+        /// The limit that was hit.
+        limit: Limit,
+        /// A lower bound on the number of edges of any path to a goal, when known.
+        lower_bound: Option<u32>,
+    },
+}
+
+/// A search as a state machine, one expansion per step.
+pub trait Search {
+    /// The node type.
+    type Node;
+    /// Expands one node (or finishes).
+    fn step(&mut self, stats: &mut Stats) -> Progress<Self::Node>;
+    /// Bytes held by the visited set and open list, counting a container that is about to
+    /// grow at its grown size, so a limit is hit before the allocation rather than after.
+    fn memory_bytes(&self) -> u64;
+    /// A lower bound on the number of edges of any path to a goal, from what has been
+    /// searched so far.
+    fn lower_bound(&self) -> Option<u32> {
+        None
+    }
+}
+
+/// The one budgeted driver loop: steps `search` until it finds a goal, runs out of nodes, or
+/// `term` says a limit is exceeded (checked before every step). `stats.peak_visited` and
+/// `stats.seconds` are left to the kernels and the caller.
+pub fn drive<S: Search>(
+    search: &mut S,
+    term: &Termination,
+    stats: &mut Stats,
+) -> SearchEnd<S::Node> {
+    loop {
+        if let Some(limit) = term.exceeded(stats.expanded, search.memory_bytes()) {
+            return SearchEnd::Stopped {
+                limit,
+                lower_bound: search.lower_bound(),
+            };
+        }
+        match search.step(stats) {
+            Progress::Running => {}
+            Progress::Found(path) => return SearchEnd::Found(path),
+            Progress::Exhausted { complete } => return SearchEnd::Exhausted { complete },
+        }
+    }
+}
+
+/// Bytes of a `Vec` of `cap` elements of `elem` bytes holding `len`, counted at twice its
+/// capacity when fewer than `slack` more elements fit.
+pub(crate) fn vec_bytes(len: usize, cap: usize, elem: usize, slack: usize) -> u64 {
+    let cap = if len + slack > cap {
+        (2 * cap).max(len + slack)
+    } else {
+        cap
+    };
+    (cap * elem) as u64
+}
+
+/// Bytes of a hash table (hashbrown layout: one control byte per slot, 8 slots per 7 items),
+/// counted at its grown size when fewer than `slack` more items fit.
+pub(crate) fn table_bytes(len: usize, cap: usize, item: usize, slack: usize) -> u64 {
+    let cap = if len + slack > cap {
+        (2 * cap).max(len + slack)
+    } else {
+        cap
+    };
+    (cap as u64 * 8 / 7) * (item as u64 + 1)
+}
+
+/// Most successors a kernel assumes one expansion adds, for the growth projection above.
+pub(crate) const GROWTH_SLACK: usize = 4096;
+
+/// Follows parent links from `idx` back to the root (whose parent is itself).
+pub(crate) fn trace<N: Clone>(nodes: &[N], parents: &[u32], mut idx: u32) -> Vec<N> {
+    let mut path = vec![nodes[idx as usize].clone()];
+    while parents[idx as usize] != idx {
+        idx = parents[idx as usize];
+        path.push(nodes[idx as usize].clone());
+    }
+    path.reverse();
+    path
+}
