@@ -27,11 +27,16 @@ pub fn pair_index(i: usize, j: usize) -> usize {
 /// Translation-invariant tables of the paper profile over foot offsets from the body.
 #[derive(Clone, Debug)]
 pub struct ShapeTables {
-    pk: Packing,
     n: usize,
     reach: Vec<bool>,
     plus_ok: [Vec<bool>; 4],
     cross: Vec<Vec<u64>>,
+    /// `(dx, dy)` of each offset index.
+    dxy: Vec<(i32, i32)>,
+    /// Sides of the body each offset lies on: bit 0 left, 1 right, 2 below, 3 above.
+    dirs: Vec<u8>,
+    /// Per foot, the offsets within reach whose leg clears the body.
+    foot_cands: [Vec<u32>; 4],
     /// Offsets within reach (not the body's own cell), in index order.
     pub disc: Vec<u32>,
 }
@@ -64,7 +69,7 @@ impl ShapeTables {
             )
         };
         let plus = body_plus(Cell::new(0, 0));
-        let plus_ok = std::array::from_fn(|foot| {
+        let plus_ok: [Vec<bool>; 4] = std::array::from_fn(|foot| {
             (0..n as u32)
                 .map(|i| !plus.iter().any(|&p| segments_intersect(leg(foot, i), p)))
                 .collect()
@@ -85,12 +90,30 @@ impl ShapeTables {
                 bits
             })
             .collect();
+        let dxy: Vec<(i32, i32)> = (0..n as u32).map(off).collect();
+        let dirs = dxy
+            .iter()
+            .map(|&(dx, dy)| {
+                u8::from(dx < 0)
+                    | u8::from(dx > 0) << 1
+                    | u8::from(dy < 0) << 2
+                    | u8::from(dy > 0) << 3
+            })
+            .collect();
+        let foot_cands = std::array::from_fn(|i| {
+            disc.iter()
+                .copied()
+                .filter(|&o| plus_ok[i][o as usize])
+                .collect()
+        });
         Some(Self {
-            pk,
             n,
             reach,
             plus_ok,
             cross,
+            dxy,
+            dirs,
+            foot_cands,
             disc,
         })
     }
@@ -130,15 +153,12 @@ impl ShapeTables {
     /// The bounding-box tension rule on offsets: some foot left of, right of, below and
     /// above the body.
     pub fn tension_ok(&self, offs: &[u32; 4]) -> bool {
-        let (mut l, mut r, mut d, mut u) = (false, false, false, false);
-        for &o in offs {
-            let (dx, dy) = self.pk.offset(o);
-            l |= dx < 0;
-            r |= dx > 0;
-            d |= dy < 0;
-            u |= dy > 0;
-        }
-        l && r && d && u
+        offs.iter().fold(0u8, |m, &o| m | self.dirs[o as usize]) == 0b1111
+    }
+
+    /// `(dx, dy)` of an offset index.
+    pub fn dxy(&self, o: u32) -> (i32, i32) {
+        self.dxy[o as usize]
     }
 
     /// Every translation-invariant paper rule on four offsets.
@@ -157,6 +177,12 @@ pub struct MoveGen<'a> {
     pk: Packing,
     shapes: Option<ShapeTables>,
     free: Vec<bool>,
+    /// Free cells of the grid padded by `2R` on every side (padding is not free), so the
+    /// fast path looks a foot's or body's cell up without bounds checks.
+    padded: Vec<bool>,
+    pad_w: i32,
+    /// Per offset index, its step in `padded`.
+    lin: Vec<isize>,
     window: Option<(Cell, Cell)>,
 }
 
@@ -196,14 +222,32 @@ impl<'a> MoveGen<'a> {
 
     fn with_tables(problem: &'a Problem, pk: Packing, shapes: Option<ShapeTables>) -> Self {
         let env = &problem.env;
-        let free = (0..pk.cells() as u32)
+        let free: Vec<bool> = (0..pk.cells() as u32)
             .map(|i| !env.blocked(pk.cell(i)))
+            .collect();
+        let (w, h) = (env.world.width, env.world.height);
+        let p = 2 * pk.reach_cells();
+        let pad_w = w + 2 * p;
+        let mut padded = vec![false; (pad_w * (h + 2 * p)) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                padded[((y + p) * pad_w + x + p) as usize] = free[(y * w + x) as usize];
+            }
+        }
+        let lin = (0..pk.offsets() as u32)
+            .map(|o| {
+                let (dx, dy) = pk.offset(o);
+                (dy * pad_w + dx) as isize
+            })
             .collect();
         Self {
             problem,
             pk,
             shapes,
             free,
+            padded,
+            pad_w,
+            lin,
             window: None,
         }
     }
@@ -235,10 +279,9 @@ impl<'a> MoveGen<'a> {
     }
 
     fn in_window(&self, c: Cell) -> bool {
-        self.window
-            .map_or(true, |(lo, hi)| {
-                c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y
-            })
+        self.window.map_or(true, |(lo, hi)| {
+            c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y
+        })
     }
 
     /// Appends to `out` every configuration one legal move away from `key`, skipping moves
@@ -254,21 +297,21 @@ impl<'a> MoveGen<'a> {
         let pk = &self.pk;
         let (body, offs) = pk.unpack(key);
         let b = pk.cell(body);
-        let (w, h) = (self.problem.env.world.width, self.problem.env.world.height);
-        let inside_free = |c: Cell| {
-            c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && self.free[pk.cell_index(c) as usize]
-        };
+        let p = 2 * pk.reach_cells();
+        let base = ((b.y + p) * self.pad_w + b.x + p) as isize;
+        let free_at = |o: u32| self.padded[(base + self.lin[o as usize]) as usize];
         for i in 0..4 {
             let limb = Limb::foot(i);
             if skip == Some(limb) {
                 continue;
             }
-            for &o in &t.disc {
-                if o == offs[i] || offs.contains(&o) || !t.plus_ok(i, o) {
-                    continue;
-                }
-                let (dx, dy) = pk.offset(o);
-                if !inside_free(b.offset(dx, dy)) {
+            // Sides of the body the other three feet leave uncovered: foot i must cover them.
+            let have = (0..4)
+                .filter(|&j| j != i)
+                .fold(0u8, |m, j| m | t.dirs[offs[j] as usize]);
+            let need = 0b1111 & !have;
+            for &o in &t.foot_cands[i] {
+                if t.dirs[o as usize] & need != need || offs.contains(&o) || !free_at(o) {
                     continue;
                 }
                 if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
@@ -276,47 +319,55 @@ impl<'a> MoveGen<'a> {
                 }
                 let mut next = offs;
                 next[i] = o;
-                if !t.tension_ok(&next) {
-                    continue;
-                }
                 out.push(Node::new(pk.pack(body, next), Some(limb)));
             }
         }
         if skip == Some(Limb::Body) {
             return;
         }
-        let (f0x, f0y) = pk.offset(offs[0]);
-        let f0 = b.offset(f0x, f0y);
+        let (f0x, f0y) = t.dxy(offs[0]);
+        let rel = offs.map(|o| t.dxy(o));
         for &e in &t.disc {
-            // New body nb = f0 - e, so foot1's new offset is e.
-            let (ex, ey) = pk.offset(e);
-            let nb = f0.offset(-ex, -ey);
-            if nb == b || !inside_free(nb) || !self.in_window(nb) {
+            // New body at foot1's cell minus e, so foot1's new offset is e and the body moves
+            // by d = offset(foot1) - e.
+            let (ex, ey) = t.dxy(e);
+            let (ddx, ddy) = (f0x - ex, f0y - ey);
+            if (ddx, ddy) == (0, 0) {
                 continue;
             }
-            let (ddx, ddy) = (nb.x - b.x, nb.y - b.y);
-            let mut next = [0u32; 4];
-            let mut ok = true;
-            for k in 0..4 {
-                let (ox, oy) = pk.offset(offs[k]);
-                let (nx, ny) = (ox - ddx, oy - ddy);
+            let nb = b.offset(ddx, ddy);
+            if !self.padded[(base + (ddy * self.pad_w + ddx) as isize) as usize]
+                || !self.in_window(nb)
+            {
+                continue;
+            }
+            let mut next = [e, 0, 0, 0];
+            let mut ok = t.plus_ok(0, e);
+            for k in 1..4 {
+                if !ok {
+                    break;
+                }
+                let (nx, ny) = (rel[k].0 - ddx, rel[k].1 - ddy);
                 if !pk.in_square(nx, ny) {
                     ok = false;
                     break;
                 }
                 next[k] = pk.offset_index(nx, ny);
-                if !t.in_reach(next[k]) || !t.plus_ok(k, next[k]) {
-                    ok = false;
-                    break;
-                }
+                ok = t.in_reach(next[k]) && t.plus_ok(k, next[k]);
             }
             if !ok || !t.tension_ok(&next) {
                 continue;
             }
-            if PAIRS.iter().any(|&(i, j)| t.crosses(i, next[i], j, next[j])) {
+            if PAIRS
+                .iter()
+                .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
+            {
                 continue;
             }
-            out.push(Node::new(pk.pack(pk.cell_index(nb), next), Some(Limb::Body)));
+            out.push(Node::new(
+                pk.pack(pk.cell_index(nb), next),
+                Some(Limb::Body),
+            ));
         }
     }
 

@@ -197,7 +197,12 @@ mod tests {
         let p = Packing::new(&env).expect("fits");
         assert_eq!((p.body_bits, p.off_bits), (11, 7));
         let cfg = Config::new(
-            [Cell::new(0, 9), Cell::new(9, 9), Cell::new(0, 0), Cell::new(9, 4)],
+            [
+                Cell::new(0, 9),
+                Cell::new(9, 9),
+                Cell::new(0, 0),
+                Cell::new(9, 4),
+            ],
             Cell::new(5, 5),
         );
         let key = p.encode(&cfg).expect("encodes");

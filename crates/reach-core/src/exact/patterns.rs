@@ -63,6 +63,8 @@ pub struct Patterns {
     wh: i32,
     pats: Vec<Pattern>,
     bytes: u64,
+    /// Whether the window is the whole grid (window index = cell index).
+    whole: bool,
     /// Projected states settled while building (all six patterns).
     pub settled: u64,
 }
@@ -106,7 +108,10 @@ impl Ctx<'_> {
     }
 
     fn cell(&self, l: usize) -> Cell {
-        Cell::new(self.lo.x + l as i32 % self.ww, self.lo.y + l as i32 / self.ww)
+        Cell::new(
+            self.lo.x + l as i32 % self.ww,
+            self.lo.y + l as i32 / self.ww,
+        )
     }
 }
 
@@ -162,7 +167,11 @@ impl Patterns {
                 }
             }
         }
-        let all = if n == 128 { u128::MAX } else { (1u128 << n) - 1 };
+        let all = if n == 128 {
+            u128::MAX
+        } else {
+            (1u128 << n) - 1
+        };
         let colmask = (-2 * r..=2 * r)
             .map(|ddx| {
                 (0..n as u32)
@@ -216,6 +225,7 @@ impl Patterns {
             wh,
             pats: Vec::with_capacity(6),
             bytes: 0,
+            whole: lo == Cell::new(0, 0) && (ww, wh) == moves.world_size(),
             settled: 0,
         };
         for &(i, j) in &super::moves::PAIRS {
@@ -241,12 +251,16 @@ impl Patterns {
     /// projection cannot reach the goal (no plan from there).
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
         let (body, offs) = pk.unpack(key);
-        let b = pk.cell(body);
-        let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
-        if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-            return Some(0);
-        }
-        let l = (y * self.ww + x) as usize;
+        let l = if self.whole {
+            body as usize
+        } else {
+            let b = pk.cell(body);
+            let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
+            if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
+                return Some(0);
+            }
+            (y * self.ww + x) as usize
+        };
         let mut d = [0u32; 6];
         for (k, p) in self.pats.iter().enumerate() {
             let pid = p.pid[offs[p.i] as usize * self.n + offs[p.j] as usize];
@@ -282,7 +296,10 @@ fn build_pattern(
     let n = c.n;
     let (k, l) = {
         let mut rest = (0..4).filter(|&f| f != i && f != j);
-        (rest.next().expect("two left"), rest.next().expect("two left"))
+        (
+            rest.next().expect("two left"),
+            rest.next().expect("two left"),
+        )
     };
     // 1. Pairs (oi, oj) with at least one completion (ok, ol), and those completions.
     let mut pid = vec![NONE; n * n];
@@ -324,6 +341,7 @@ fn build_pattern(
         }
     }
     let np = pairs.len();
+    let t1 = term.elapsed();
     // 2. Body moves possible at the shape level (every cell free).
     let edge = |p1: usize, p2: usize, dx: i32, dy: i32, mb: u128| -> bool {
         let ks = nonempty[p1] & mb & c.shift(nonempty[p2], dx, dy);
@@ -362,6 +380,7 @@ fn build_pattern(
         }
     }
     moves_start.push(moves.len());
+    let t2 = term.elapsed();
     // 3. Valid projected states per window cell.
     let cells = (c.ww * c.wh) as usize;
     let words = (cells * np).div_ceil(64);
@@ -382,11 +401,12 @@ fn build_pattern(
         }
     }
     let is_valid = |s: usize| valid[s / 64] >> (s % 64) & 1 == 1;
-    let bytes = held
-        + (cells * np * 2 + n * n * 4 + comp.len() * 16 + moves.len() * 8 + words * 8) as u64;
+    let bytes =
+        held + (cells * np * 2 + n * n * 4 + comp.len() * 16 + moves.len() * 8 + words * 8) as u64;
     if let Some(limit) = term.exceeded(0, bytes) {
         return Err(limit);
     }
+    let t3 = term.elapsed();
     // 4. Dijkstra from the goal states.
     let mut dist = vec![FAR; cells * np];
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); 3];
@@ -495,6 +515,9 @@ fn build_pattern(
                 buckets[g + 1].push(s2 as u32);
             }
         }
+    }
+    if std::env::var_os("REACH_DEBUG").is_some() {
+        eprintln!("pattern {i}{j}: pairs {np} moves {} (avg {:.1}) cells {cells} settled {settled} t {t1:.3} {t2:.3} {t3:.3} {:.3}", moves.len(), moves.len() as f64 / np as f64, term.elapsed());
     }
     Ok((
         Pattern {

@@ -28,7 +28,15 @@ impl Planner for AStar {
             weight: 1.0,
             upper_bound: self.max_depth.map(|d| d.saturating_add(1)),
         };
-        solve_best_first(problem, &term, self.heuristic, opts, Quality::Optimal, self.max_depth).0
+        solve_best_first(
+            problem,
+            &term,
+            self.heuristic,
+            opts,
+            Quality::Optimal,
+            self.max_depth,
+        )
+        .0
     }
 }
 
@@ -69,5 +77,8 @@ pub(crate) fn solve_best_first(
     );
     search.extra_bytes = h.bytes();
     let end = drive(&mut search, term, &mut stats);
-    (finish(outcome(&setup, end, quality, max_depth, stats), term), h_start)
+    (
+        finish(outcome(&setup, end, quality, max_depth, stats), term),
+        h_start,
+    )
 }

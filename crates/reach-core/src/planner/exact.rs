@@ -107,7 +107,7 @@ impl<'a> Setup<'a> {
 pub(crate) enum Heuristic {
     Parts(crate::Config),
     Body(Cell),
-    Patterns(Box<Patterns>, Option<crate::Config>),
+    Patterns(Box<Patterns>),
 }
 
 impl Heuristic {
@@ -121,11 +121,7 @@ impl Heuristic {
     ) -> Result<Self, Limit> {
         if kind == HeuristicKind::Patterns {
             if let Some(built) = Patterns::build(&setup.moves, goal, window, term) {
-                let full = match goal {
-                    PatternGoal::Config(c) => Some(c),
-                    PatternGoal::Body(_) => None,
-                };
-                return built.map(|p| Heuristic::Patterns(Box::new(p), full));
+                return built.map(|p| Heuristic::Patterns(Box::new(p)));
             }
         }
         Ok(match goal {
@@ -140,20 +136,16 @@ impl Heuristic {
         match self {
             Heuristic::Parts(g) => heuristic::parts(env, &setup.pk.decode(key), g),
             Heuristic::Body(b) => heuristic::body_only(env, &setup.pk.decode(key), *b),
-            Heuristic::Patterns(p, full) => match p.h(&setup.pk, key) {
-                None => DEAD_END,
-                Some(h) => match full {
-                    Some(g) => h.max(heuristic::parts(env, &setup.pk.decode(key), g)),
-                    None => h,
-                },
-            },
+            // The per-part bound adds nothing measurable to the pattern bound and costs
+            // a decode per node, so it is left out.
+            Heuristic::Patterns(p) => p.h(&setup.pk, key).unwrap_or(DEAD_END),
         }
     }
 
     /// Bytes held by the tables.
     pub fn bytes(&self) -> u64 {
         match self {
-            Heuristic::Patterns(p, _) => p.bytes(),
+            Heuristic::Patterns(p) => p.bytes(),
             _ => 0,
         }
     }

@@ -35,6 +35,9 @@ impl Planner for Iddfs {
             &term,
             &mut stats,
         );
-        finish(outcome(&setup, end, Quality::Optimal, self.max_depth, stats), &term)
+        finish(
+            outcome(&setup, end, Quality::Optimal, self.max_depth, stats),
+            &term,
+        )
     }
 }

@@ -18,13 +18,13 @@ pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
 pub use budget::{Budget, Limit, Termination};
 pub use exact::HeuristicKind;
+pub use greedy::Greedy;
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
-pub use wastar::WAStar;
-pub use greedy::Greedy;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
 pub use stats::Stats;
+pub use wastar::WAStar;
 
 use crate::{Config, Env, Profile};
 

@@ -73,9 +73,7 @@ pub fn planner_by_name(
             inflate: settings.inflate,
         })),
         "bfs-tree" => Ok(Box::new(BfsTree {
-            max_depth: settings
-                .max_depth
-                .unwrap_or(BfsTree::default().max_depth),
+            max_depth: settings.max_depth.unwrap_or(BfsTree::default().max_depth),
         })),
         "bfs" => Ok(Box::new(Bfs)),
         "iddfs" => Ok(Box::new(Iddfs {

@@ -57,8 +57,14 @@ impl Planner for WAStar {
             weight: w,
             upper_bound: bound,
         };
-        let (o, h_start) =
-            solve_best_first(problem, &term, self.heuristic, opts, Quality::Feasible, None);
+        let (o, h_start) = solve_best_first(
+            problem,
+            &term,
+            self.heuristic,
+            opts,
+            Quality::Feasible,
+            None,
+        );
         let seeded = |mut o: Outcome, factor: Option<f64>| {
             o.status = Status::Solved {
                 quality: factor.map_or(Quality::Feasible, |factor| Quality::Bounded { factor }),

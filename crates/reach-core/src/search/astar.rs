@@ -1,7 +1,7 @@
 //! Best-first search on unit-cost edges: A* and weighted A*.
 
-use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
 use super::GROWTH_SLACK;
+use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
 use crate::planner::{Stats, Termination};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -155,7 +155,13 @@ where
     FH: FnMut(&N) -> u32,
 {
     /// A search from `start`.
-    pub fn new(start: N, successors: FN, mut heuristic: FH, success: FS, opts: BestFirstOptions) -> Self {
+    pub fn new(
+        start: N,
+        successors: FN,
+        mut heuristic: FH,
+        success: FS,
+        opts: BestFirstOptions,
+    ) -> Self {
         let h_start = heuristic(&start);
         let weight_milli = (opts.weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
         Self {
@@ -184,7 +190,10 @@ where
         if h == DEAD_END {
             return false;
         }
-        if self.upper_bound.is_some_and(|b| u64::from(g) + u64::from(h) >= u64::from(b)) {
+        if self
+            .upper_bound
+            .is_some_and(|b| u64::from(g) + u64::from(h) >= u64::from(b))
+        {
             self.pruned = true;
             return false;
         }
@@ -286,7 +295,12 @@ where
         let n = std::mem::size_of::<N>();
         let len = self.nodes.len();
         vec_bytes(len, self.nodes.capacity(), n, GROWTH_SLACK)
-            + vec_bytes(len, self.info.capacity(), std::mem::size_of::<Info>(), GROWTH_SLACK)
+            + vec_bytes(
+                len,
+                self.info.capacity(),
+                std::mem::size_of::<Info>(),
+                GROWTH_SLACK,
+            )
             + table_bytes(self.index.len(), self.index.capacity(), n + 4, GROWTH_SLACK)
             + vec_bytes(
                 self.open.len(),

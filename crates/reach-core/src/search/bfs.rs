@@ -1,7 +1,7 @@
 //! Breadth-first search with duplicate detection.
 
-use super::{drive, table_bytes, trace, vec_bytes, KeySet, Progress, Search, SearchEnd};
 use super::GROWTH_SLACK;
+use super::{drive, table_bytes, trace, vec_bytes, KeySet, Progress, Search, SearchEnd};
 use crate::planner::{Stats, Termination};
 use std::hash::Hash;
 

@@ -131,8 +131,12 @@ where
 
     fn memory_bytes(&self) -> u64 {
         let len = self.nodes.len();
-        vec_bytes(len, self.nodes.capacity(), std::mem::size_of::<N>(), GROWTH_SLACK)
-            + vec_bytes(len, self.parents.capacity(), 4, GROWTH_SLACK)
+        vec_bytes(
+            len,
+            self.nodes.capacity(),
+            std::mem::size_of::<N>(),
+            GROWTH_SLACK,
+        ) + vec_bytes(len, self.parents.capacity(), 4, GROWTH_SLACK)
     }
 
     fn lower_bound(&self) -> Option<u32> {

@@ -20,8 +20,8 @@
 pub mod astar;
 pub mod bfs;
 pub mod bfs_tree;
-pub mod iddfs;
 mod hash;
+pub mod iddfs;
 
 pub use hash::{KeyHasher, KeyMap, KeySet};
 

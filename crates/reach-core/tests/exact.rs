@@ -1,0 +1,694 @@
+//! The exact planners: independent counts, fast moves against the constraint checks,
+//! optimal lengths cross-checked, heuristic admissibility, bounds, budgets, pinned node
+//! counts, and every plan through the independent checker.
+
+use reach_core::check::check_plan;
+use reach_core::exact::moves::MoveGen;
+use reach_core::exact::packing::{Node, Packing};
+use reach_core::plan::{PlanFile, PLAN_FORMAT};
+use reach_core::planner::{
+    planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Limit,
+    Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar, PLANNER_NAMES,
+};
+use reach_core::scenario::Scenario;
+use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
+use std::collections::{HashMap, VecDeque};
+
+fn env(w: i32, h: i32, obstacles: &[((i32, i32), (i32, i32))], reach: f64) -> Env {
+    let world = World {
+        width: w,
+        height: h,
+        obstacles: obstacles
+            .iter()
+            .map(|&(a, b)| Rect::new(a.into(), b.into()))
+            .collect(),
+        anchors: None,
+    };
+    Env::new(world, Robot { max_reach: reach })
+}
+
+fn problem(env: Env, start: Config, goal: Config) -> Problem {
+    Problem::new(env, Profile::paper(), start, goal)
+}
+
+fn stance(x: i32, y: i32) -> Config {
+    Config::default_stance(Cell::new(x, y))
+}
+
+/// The plan file of an outcome, as the CLI would write it.
+fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
+    let last = o.steps.last().map_or(p.start, |s| s.state);
+    PlanFile {
+        format: PLAN_FORMAT.into(),
+        scenario: "test".into(),
+        world: p.env.world.clone(),
+        robot: p.env.robot,
+        constraints: ProfileName::Paper,
+        planner: planner.into(),
+        start: p.start,
+        goal: p.goal,
+        body_path: o.body_path.clone(),
+        subgoals: o.subgoals.clone(),
+        steps: o.steps.clone(),
+        reached_goal: last == p.goal,
+        status: o.status.code().into(),
+        message: o.status.to_string(),
+        stats: o.stats.clone(),
+        render: None,
+    }
+}
+
+/// Solves and checks the plan with the independent checker; returns the outcome.
+fn solve_checked(planner: &dyn Planner, p: &Problem, budget: &Budget) -> Outcome {
+    let o = planner.solve(p, budget);
+    let report = check_plan(&plan_file(p, planner.name(), &o))
+        .unwrap_or_else(|v| panic!("{} plan fails the checker: {v}", planner.name()));
+    assert_eq!(
+        report.reached_goal,
+        o.status.is_solved(),
+        "{}",
+        planner.name()
+    );
+    o
+}
+
+/// Legal configurations counted with the constraint checks only: every placement of four
+/// distinct feet within reach of the body, judged by `Profile::is_legal`.
+fn count_with_checks(env: &Env, body: Option<Cell>) -> u64 {
+    let profile = Profile::paper();
+    let mut n = 0;
+    for by in 0..env.world.height {
+        for bx in 0..env.world.width {
+            let b = Cell::new(bx, by);
+            if body.is_some_and(|c| c != b) {
+                continue;
+            }
+            let cells: Vec<Cell> = env.cells_within_reach(b).filter(|&c| c != b).collect();
+            for &f1 in &cells {
+                for &f2 in &cells {
+                    if f2 == f1 {
+                        continue;
+                    }
+                    for &f3 in &cells {
+                        if f3 == f1 || f3 == f2 {
+                            continue;
+                        }
+                        for &f4 in &cells {
+                            if f4 == f1 || f4 == f2 || f4 == f3 {
+                                continue;
+                            }
+                            let cfg = Config::new([f1, f2, f3, f4], b);
+                            n += u64::from(profile.is_legal(env, &cfg));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    n
+}
+
+/// The same count through the fast path's tables (pairwise compatibility, then the full
+/// shape and the cells' freedom).
+fn count_with_fast_tables(env: &Env, body: Option<Cell>) -> u64 {
+    let p = problem(env.clone(), stance(1, 1), stance(1, 1));
+    let pk = Packing::new(env).expect("packs");
+    let moves = MoveGen::new(&p, pk);
+    let t = moves.shapes().expect("fast path");
+    let mut n = 0;
+    for bi in 0..pk.cells() as u32 {
+        let b = pk.cell(bi);
+        if body.is_some_and(|c| c != b) || !moves.free_index(bi) {
+            continue;
+        }
+        let ok = |o: u32| {
+            let (dx, dy) = pk.offset(o);
+            let c = b.offset(dx, dy);
+            env.inside(c) && moves.free_index(pk.cell_index(c))
+        };
+        let d: Vec<u32> = t.disc.iter().copied().filter(|&o| ok(o)).collect();
+        for &o1 in &d {
+            for &o2 in d.iter().filter(|&&o| t.pair_ok(0, o1, 1, o)) {
+                for &o3 in d
+                    .iter()
+                    .filter(|&&o| t.pair_ok(0, o1, 2, o) && t.pair_ok(1, o2, 2, o))
+                {
+                    for &o4 in &d {
+                        n += u64::from(t.shape_ok(&[o1, o2, o3, o4]));
+                    }
+                }
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn legal_configuration_counts_match_the_issue_on_5x5() {
+    let e = env(5, 5, &[], 5.0);
+    assert_eq!(count_with_checks(&e, Some(Cell::new(2, 2))), 13_360);
+    assert_eq!(count_with_checks(&e, Some(Cell::new(1, 1))), 7_962);
+    assert_eq!(count_with_checks(&e, None), 86_648);
+    assert_eq!(count_with_fast_tables(&e, Some(Cell::new(2, 2))), 13_360);
+    assert_eq!(count_with_fast_tables(&e, Some(Cell::new(1, 1))), 7_962);
+    assert_eq!(count_with_fast_tables(&e, None), 86_648);
+}
+
+#[test]
+fn legal_configuration_count_6x6_fast_tables() {
+    assert_eq!(count_with_fast_tables(&env(6, 6, &[], 5.0), None), 709_332);
+}
+
+/// About a minute in a debug build: `cargo test --release -- --ignored`.
+#[test]
+#[ignore = "slow in debug builds; the fast-table count of the same world runs always"]
+fn legal_configuration_count_6x6_with_checks() {
+    assert_eq!(count_with_checks(&env(6, 6, &[], 5.0), None), 709_332);
+}
+
+/// Configurations reachable from `start` (breadth-first; the fast moves, which the test
+/// below compares with the profile), in order.
+fn reachable(p: &Problem, limit: usize) -> Vec<u64> {
+    let pk = Packing::new(&p.env).expect("packs");
+    let moves = MoveGen::new(p, pk);
+    let start = pk.encode(&p.start).expect("encodes");
+    let mut seen = HashMap::from([(start, ())]);
+    let mut order = vec![start];
+    let mut queue = VecDeque::from([start]);
+    let mut out = Vec::new();
+    while let Some(k) = queue.pop_front() {
+        if order.len() >= limit {
+            break;
+        }
+        out.clear();
+        moves.successors(k, None, &mut out);
+        for n in &out {
+            if seen.insert(n.key(), ()).is_none() {
+                order.push(n.key());
+                queue.push_back(n.key());
+            }
+        }
+    }
+    order
+}
+
+/// The fast successor generator gives exactly the moves `Profile::check_move` accepts, over
+/// every cell of the grid (not only the candidates either generator considers).
+#[test]
+fn fast_moves_agree_with_the_profile() {
+    let worlds = [
+        env(7, 7, &[((3, 3), (4, 4))], 3.0),
+        env(8, 6, &[((0, 4), (2, 6))], 2.5),
+        env(9, 9, &[((5, 1), (6, 3))], 5.0),
+    ];
+    let mut checked = 0;
+    for e in worlds {
+        let p = problem(e, stance(1, 1), stance(1, 1));
+        let pk = Packing::new(&p.env).expect("packs");
+        let fast = MoveGen::new(&p, pk);
+        assert!(fast.shapes().is_some(), "paper profile uses the fast path");
+        let states = reachable(&p, 20_000);
+        for (i, &key) in states.iter().enumerate() {
+            if i % 37 != 0 {
+                continue;
+            }
+            let cur = pk.decode(key);
+            let mut got = Vec::new();
+            fast.successors(key, None, &mut got);
+            let mut got: Vec<u64> = got.iter().map(|n| n.key()).collect();
+            got.sort_unstable();
+            let mut want = Vec::new();
+            for limb in Limb::ALL {
+                for y in -1..=p.env.world.height {
+                    for x in -1..=p.env.world.width {
+                        let c = Cell::new(x, y);
+                        if c != cur.get(limb) && p.profile.check_move(&p.env, &cur, limb, c).is_ok()
+                        {
+                            want.push(pk.encode(&cur.with(limb, c)).expect("legal packs"));
+                        }
+                    }
+                }
+            }
+            want.sort_unstable();
+            assert_eq!(got, want, "successors of {cur}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "{checked}");
+}
+
+#[test]
+fn skipping_the_last_part_drops_only_that_part() {
+    let p = problem(env(7, 7, &[], 3.0), stance(2, 2), stance(2, 2));
+    let pk = Packing::new(&p.env).expect("packs");
+    let m = MoveGen::new(&p, pk);
+    let key = pk.encode(&p.start).expect("packs");
+    let (mut all, mut some) = (Vec::new(), Vec::new());
+    m.successors(key, None, &mut all);
+    m.successors(key, Some(Limb::Foot1), &mut some);
+    let others = all.iter().filter(|n| n.last() != Some(Limb::Foot1)).count();
+    assert_eq!(some.len(), others);
+    assert!(some.len() < all.len());
+}
+
+/// Exact distance to the goal of every configuration that can reach it (moves are
+/// reversible under the paper's state-only rules, so a search from the goal gives them;
+/// the fast moves are used, checked against the profile above).
+fn distances_to_goal(p: &Problem) -> HashMap<u64, u32> {
+    let pk = Packing::new(&p.env).expect("packs");
+    let moves = MoveGen::new(p, pk);
+    let goal = pk.encode(&p.goal).expect("packs");
+    let mut d = HashMap::from([(goal, 0u32)]);
+    let mut queue = VecDeque::from([goal]);
+    let mut out = Vec::new();
+    while let Some(k) = queue.pop_front() {
+        let dk = d[&k];
+        out.clear();
+        moves.successors(k, None, &mut out);
+        for n in &out {
+            d.entry(n.key()).or_insert_with(|| {
+                queue.push_back(n.key());
+                dk + 1
+            });
+        }
+    }
+    d
+}
+
+/// The first configuration at exactly `d` actions from `start`, in breadth-first order.
+fn goal_at_distance(e: &Env, start: Config, d: u32) -> Config {
+    let p = problem(e.clone(), start, start);
+    let pk = Packing::new(e).expect("packs");
+    let moves = MoveGen::new(&p, pk);
+    let s = pk.encode(&start).expect("packs");
+    let mut depth = HashMap::from([(s, 0u32)]);
+    let mut queue = VecDeque::from([s]);
+    let mut out = Vec::new();
+    while let Some(k) = queue.pop_front() {
+        let dk = depth[&k];
+        out.clear();
+        moves.successors(k, None, &mut out);
+        for n in &out {
+            if depth.contains_key(&n.key()) {
+                continue;
+            }
+            if dk + 1 == d {
+                return pk.decode(n.key());
+            }
+            depth.insert(n.key(), dk + 1);
+            queue.push_back(n.key());
+        }
+    }
+    panic!("nothing at distance {d}");
+}
+
+/// Small problems with known optima (reach 2 keeps iterative deepening quick).
+fn small_problems() -> Vec<(&'static str, Problem)> {
+    let e6 = env(6, 6, &[((4, 4), (5, 5))], 2.0);
+    let s6 = stance(2, 2);
+    let e7 = env(7, 7, &[], 3.0);
+    vec![
+        (
+            "6x6 r2 d3",
+            problem(e6.clone(), s6, goal_at_distance(&e6, s6, 3)),
+        ),
+        (
+            "6x6 r2 d5",
+            problem(e6.clone(), s6, goal_at_distance(&e6, s6, 5)),
+        ),
+        (
+            "7x7 r3 d4",
+            problem(
+                e7.clone(),
+                stance(3, 3),
+                goal_at_distance(&e7, stance(3, 3), 4),
+            ),
+        ),
+        (
+            "5x5 r2",
+            problem(env(5, 5, &[], 2.0), stance(1, 1), stance(2, 2)),
+        ),
+        (
+            "6x5 r2",
+            problem(env(6, 5, &[], 2.0), stance(1, 1), stance(4, 3)),
+        ),
+        (
+            "7x6 r2 wall",
+            problem(
+                env(7, 6, &[((3, 0), (4, 2))], 2.0),
+                stance(1, 1),
+                stance(5, 1),
+            ),
+        ),
+        (
+            "6x6 r3",
+            problem(env(6, 6, &[], 3.0), stance(1, 1), stance(3, 4)),
+        ),
+    ]
+}
+
+#[test]
+fn optimal_lengths_agree_across_bfs_iddfs_and_astar() {
+    let budget = Budget::default();
+    let mut lengths = Vec::new();
+    for (name, p) in small_problems() {
+        let exact = distances_to_goal(&p);
+        let start = Packing::new(&p.env).unwrap().encode(&p.start).unwrap();
+        let optimum = exact[&start] as usize;
+        let planners: Vec<Box<dyn Planner>> = vec![
+            Box::new(Bfs),
+            Box::new(Iddfs { max_depth: None }),
+            Box::new(AStar {
+                heuristic: HeuristicKind::Parts,
+                max_depth: None,
+            }),
+            Box::new(AStar::default()),
+            Box::new(BfsTree { max_depth: 6 }),
+        ];
+        for planner in &planners {
+            // The uninformed tree searches only where they finish quickly in debug builds.
+            let deep = match planner.name() {
+                "bfs-tree" => optimum > 4,
+                "iddfs" => optimum > 5,
+                _ => false,
+            };
+            if deep {
+                continue;
+            }
+            let o = solve_checked(planner.as_ref(), &p, &budget);
+            assert!(
+                matches!(
+                    o.status,
+                    Status::Solved {
+                        quality: Quality::Optimal
+                    }
+                ),
+                "{name} {}: {}",
+                planner.name(),
+                o.status
+            );
+            assert_eq!(o.steps.len(), optimum, "{name} {}", planner.name());
+        }
+        lengths.push(optimum);
+    }
+    assert_eq!(lengths, [3, 5, 4, 7, 17, 25, 9]);
+}
+
+/// Both heuristics never overestimate and drop by at most 1 per action, on every state
+/// that can reach the goal; the pattern bound is at least the per-part one on average.
+#[test]
+fn heuristics_are_admissible_and_consistent() {
+    use reach_core::exact::heuristic::parts;
+    use reach_core::exact::patterns::{PatternGoal, Patterns};
+    use reach_core::planner::Termination;
+    let mut problems = small_problems();
+    problems.push((
+        "5x5 r5",
+        problem(env(5, 5, &[], 5.0), stance(1, 1), stance(3, 3)),
+    ));
+    for (name, p) in problems {
+        let d = distances_to_goal(&p);
+        let pk = Packing::new(&p.env).unwrap();
+        let moves = MoveGen::new(&p, pk);
+        let w = &p.env.world;
+        let window = (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1));
+        let term = Termination::start(Budget::default());
+        let tables = Patterns::build(&moves, PatternGoal::Config(p.goal), window, &term)
+            .expect("paper profile")
+            .expect("within budget");
+        let (mut sum_p, mut sum_t, mut out) = (0u64, 0u64, Vec::new());
+        for (&k, &dk) in &d {
+            let cfg = pk.decode(k);
+            let hp = parts(&p.env, &cfg, &p.goal);
+            let ht = tables.h(&pk, k).expect("reaches the goal");
+            assert!(hp <= dk && ht <= dk, "{name}: {cfg}: h {hp}/{ht} > {dk}");
+            sum_p += u64::from(hp);
+            sum_t += u64::from(ht);
+            out.clear();
+            moves.successors(k, None, &mut out);
+            for n in &out {
+                let h2 = tables.h(&pk, n.key()).expect("reaches the goal");
+                assert!(ht <= h2 + 1, "{name}: inconsistent at {cfg}");
+            }
+        }
+        assert!(sum_t >= sum_p, "{name}: patterns {sum_t} < parts {sum_p}");
+    }
+}
+
+fn scenario(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).expect("scenario loads")
+}
+
+/// Pinned search effort on the paper's Figure 10 world (deterministic, never timed).
+#[test]
+fn astar_on_empty10_pins_its_counts() {
+    let p = scenario("empty10.ron").problem();
+    let o = solve_checked(&AStar::default(), &p, &Budget::default());
+    assert_eq!(
+        o.status,
+        Status::Solved {
+            quality: Quality::Optimal
+        }
+    );
+    assert_eq!(o.steps.len(), 13);
+    assert_eq!(
+        (o.stats.expanded, o.stats.generated, o.stats.duplicates),
+        (5_617, 427_083, 205_784)
+    );
+    let w = solve_checked(&WAStar::default(), &p, &Budget::default());
+    assert_eq!(w.steps.len(), 14);
+    assert!(
+        matches!(w.status, Status::Solved { quality: Quality::Bounded { factor } } if factor <= 1.5)
+    );
+    let hybrid = Hybrid {
+        inflate: 0,
+        ..Hybrid::default()
+    };
+    let h = solve_checked(&hybrid, &p, &Budget::default());
+    assert_eq!(h.steps.len(), 13);
+}
+
+#[test]
+fn wastar_stays_within_its_bound_and_never_loses_to_greedy() {
+    for (name, p) in small_problems() {
+        let optimum = Bfs.solve(&p, &Budget::default()).steps.len() as f64;
+        let greedy = Greedy { inflate: 0 }.solve(&p, &Budget::default());
+        for weight in [1.0, 1.5, 3.0] {
+            let planner = WAStar {
+                weight,
+                inflate: 0,
+                ..WAStar::default()
+            };
+            let o = solve_checked(&planner, &p, &Budget::default());
+            let len = o.steps.len() as f64;
+            assert!(
+                len <= weight * optimum,
+                "{name} w={weight}: {len} > {weight} x {optimum}"
+            );
+            if greedy.status.is_solved() {
+                assert!(
+                    o.steps.len() <= greedy.steps.len(),
+                    "{name}: worse than greedy"
+                );
+            }
+            if let Status::Solved {
+                quality: Quality::Bounded { factor },
+            } = o.status
+            {
+                assert!(factor <= weight && len <= factor * optimum + 1e-9, "{name}");
+            }
+        }
+    }
+}
+
+#[test]
+fn budgets_stop_every_search_and_say_so() {
+    let p = scenario("empty10.ron").problem();
+    let planners: Vec<Box<dyn Planner>> = vec![
+        Box::new(BfsTree::default()),
+        Box::new(Bfs),
+        Box::new(Iddfs::default()),
+        Box::new(AStar::default()),
+    ];
+    let few = Budget {
+        max_expansions: Some(50),
+        ..Budget::default()
+    };
+    let mut bounds = Vec::new();
+    for planner in &planners {
+        let o = planner.solve(&p, &few);
+        let Status::BudgetExhausted {
+            limit: Limit::Expansions,
+            lower_bound,
+        } = o.status
+        else {
+            panic!("{}: {}", planner.name(), o.status);
+        };
+        assert_eq!(o.stats.expanded, 50, "{}", planner.name());
+        assert!(o.steps.is_empty());
+        bounds.push(lower_bound);
+    }
+    // The breadth-first searches are still at depth 1, iterative deepening runs its
+    // second iteration, A* has expanded nodes with f = 12.
+    assert_eq!(bounds, [Some(2), Some(2), Some(2), Some(12)]);
+    let tiny = Budget {
+        max_memory_mb: Some(1),
+        ..Budget::default()
+    };
+    for planner in [&Bfs as &dyn Planner, &BfsTree::default()] {
+        let o = planner.solve(&p, &tiny);
+        assert!(
+            matches!(
+                o.status,
+                Status::BudgetExhausted {
+                    limit: Limit::Memory,
+                    ..
+                }
+            ),
+            "{}: {}",
+            planner.name(),
+            o.status
+        );
+    }
+    let instant = Budget {
+        max_seconds: Some(1e-9),
+        ..Budget::default()
+    };
+    let o = AStar::default().solve(&p, &instant);
+    assert!(matches!(
+        o.status,
+        Status::BudgetExhausted {
+            limit: Limit::Seconds,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn infeasible_and_invalid_problems_are_told_apart() {
+    // A wall across the grid: the goal side cannot be reached.
+    let walled = problem(
+        env(9, 5, &[((4, 0), (5, 5))], 2.0),
+        stance(1, 1),
+        stance(7, 2),
+    );
+    for planner in [&Bfs as &dyn Planner, &AStar::default()] {
+        let o = planner.solve(&walled, &Budget::default());
+        assert_eq!(
+            o.status,
+            Status::Infeasible { max_depth: None },
+            "{}",
+            planner.name()
+        );
+    }
+    let o = Iddfs { max_depth: Some(3) }.solve(&walled, &Budget::default());
+    assert_eq!(o.status, Status::Infeasible { max_depth: Some(3) });
+    let o = BfsTree { max_depth: 2 }.solve(&walled, &Budget::default());
+    assert_eq!(o.status, Status::Infeasible { max_depth: Some(2) });
+    let bad_start = problem(env(5, 5, &[], 2.0), stance(0, 0), stance(2, 2));
+    let bad_goal = problem(env(5, 5, &[], 2.0), stance(2, 2), stance(4, 4));
+    for name in PLANNER_NAMES {
+        let settings = PlannerSettings {
+            name: name.to_string(),
+            ..PlannerSettings::default()
+        };
+        let planner = planner_by_name(&settings).expect("registered");
+        assert_eq!(planner.name(), *name);
+        let o = planner.solve(&bad_start, &Budget::default());
+        assert!(
+            matches!(o.status, Status::InvalidStart(_)),
+            "{name}: {}",
+            o.status
+        );
+        let o = planner.solve(&bad_goal, &Budget::default());
+        assert!(
+            matches!(o.status, Status::InvalidGoal(_)),
+            "{name}: {}",
+            o.status
+        );
+    }
+}
+
+#[test]
+fn settings_parse_with_defaults_and_refuse_bad_values() {
+    let text = |planner: &str| {
+        format!(
+            "Scenario(name: \"s\", world: (width: 5, height: 5), robot: (max_reach: 2.0), \
+             start: (body: (1, 1)), goal: (body: (2, 2)), planner: {planner})"
+        )
+    };
+    let sc = Scenario::from_ron(&text("(name: \"wastar\", weight: 2.0, max_depth: 30)"), "s")
+        .expect("parses");
+    let s = &sc.planner;
+    assert_eq!((s.weight, s.max_depth, s.inflate), (Some(2.0), Some(30), 2));
+    assert!(s.validate().is_ok());
+    let typo = Scenario::from_ron(&text("(name: \"astar\", wieght: 2.0)"), "s");
+    assert!(typo.unwrap_err().to_string().contains("wieght"));
+    let bad = PlannerSettings {
+        weight: Some(0.5),
+        ..PlannerSettings::default()
+    };
+    assert_eq!(
+        bad.validate().unwrap_err(),
+        "`planner.weight` is 0.5; it must be a number from 1 to 1000"
+    );
+}
+
+#[test]
+fn bfs_tree_reproduces_the_blow_up() {
+    // Without duplicate detection the tree holds every path: same plan, more nodes.
+    let e = env(6, 6, &[], 2.0);
+    let p = problem(
+        e.clone(),
+        stance(2, 2),
+        goal_at_distance(&e, stance(2, 2), 4),
+    );
+    let o = solve_checked(&BfsTree { max_depth: 6 }, &p, &Budget::default());
+    let g = solve_checked(&Bfs, &p, &Budget::default());
+    assert_eq!((o.steps.len(), g.steps.len()), (4, 4));
+    assert_eq!(
+        (o.stats.expanded, o.stats.generated, o.stats.duplicates),
+        (179, 1_535, 0)
+    );
+    assert_eq!(
+        (g.stats.expanded, g.stats.generated, g.stats.duplicates),
+        (106, 910, 613)
+    );
+    // A goal beyond the depth limit: the whole tree to depth 4, against the distinct
+    // configurations within 4 actions.
+    let far = problem(
+        e.clone(),
+        stance(2, 2),
+        goal_at_distance(&e, stance(2, 2), 6),
+    );
+    let t = BfsTree { max_depth: 4 }.solve(&far, &Budget::default());
+    assert_eq!(t.status, Status::Infeasible { max_depth: Some(4) });
+    let within4 = distances_to_goal(&problem(e, stance(2, 2), stance(2, 2)))
+        .values()
+        .filter(|&&d| d <= 4)
+        .count();
+    assert_eq!((t.stats.generated, within4), (12_352, 481));
+}
+
+#[test]
+fn hybrid_segments_end_on_their_subgoal_bodies() {
+    let p = scenario("cluttered.ron").problem();
+    let o = solve_checked(&Hybrid::default(), &p, &Budget::default());
+    assert!(o.status.is_solved());
+    let bodies: Vec<Cell> = o.steps.iter().map(|s| s.state.body).collect();
+    for sg in &o.subgoals {
+        assert!(bodies.contains(&sg.body) || p.start.body == sg.body);
+    }
+    assert!(o.steps.len() <= 62, "{}", o.steps.len());
+    assert_eq!(o.steps.len(), 59);
+}
+
+#[test]
+fn nodes_carry_the_last_part_but_compare_by_configuration() {
+    let a = Node::new(42, Some(Limb::Foot3));
+    assert_eq!(a, Node::new(42, None));
+    assert_eq!(a.last(), Some(Limb::Foot3));
+}
