@@ -14,7 +14,10 @@ use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
 use std::collections::{HashMap, VecDeque};
 
-fn env(w: i32, h: i32, obstacles: &[((i32, i32), (i32, i32))], reach: f64) -> Env {
+/// An obstacle by its two corners.
+type Corners = ((i32, i32), (i32, i32));
+
+fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
     let world = World {
         width: w,
         height: h,
@@ -302,6 +305,88 @@ fn goal_at_distance(e: &Env, start: Config, d: u32) -> Config {
     panic!("nothing at distance {d}");
 }
 
+/// Exact distance of every reachable configuration to the nearest one with the body on
+/// `body` (breadth-first from all of those at once).
+fn distances_to_body(p: &Problem, body: Cell) -> HashMap<u64, u32> {
+    let pk = Packing::new(&p.env).expect("packs");
+    let moves = MoveGen::new(p, pk);
+    let all = distances_to_goal(p);
+    let mut d: HashMap<u64, u32> = all
+        .keys()
+        .filter(|&&k| pk.decode(k).body == body)
+        .map(|&k| (k, 0))
+        .collect();
+    let mut queue: VecDeque<u64> = d.keys().copied().collect();
+    let mut out = Vec::new();
+    while let Some(k) = queue.pop_front() {
+        let dk = d[&k];
+        out.clear();
+        moves.successors(k, None, &mut out);
+        for n in &out {
+            d.entry(n.key()).or_insert_with(|| {
+                queue.push_back(n.key());
+                dk + 1
+            });
+        }
+    }
+    d
+}
+
+/// The segment tables of `hybrid` (goal: any stance on a body cell; bodies kept in a
+/// window) never overestimate within the window either.
+#[test]
+fn body_goal_tables_are_admissible_in_their_window() {
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
+    use reach_core::planner::Termination;
+    let e = env(8, 6, &[((4, 0), (5, 2))], 2.0);
+    let p = problem(e, stance(2, 2), stance(6, 3));
+    let pk = Packing::new(&p.env).unwrap();
+    let moves = MoveGen::new(&p, pk);
+    let shapes = PatternShapes::new(&moves).expect("paper profile");
+    let term = Termination::start(Budget::default());
+    let whole = (Cell::new(0, 0), Cell::new(7, 5));
+    for window in [whole, (Cell::new(1, 1), Cell::new(7, 4))] {
+        let target = Cell::new(6, 3);
+        let tables = Patterns::build(&moves, &shapes, PatternGoal::Body(target), window, &term)
+            .expect("within budget");
+        let mut windowed = MoveGen::new(&p, pk);
+        windowed.set_window(Some(window));
+        let sub = problem(p.env.clone(), p.start, p.goal);
+        let d = if window == whole {
+            distances_to_body(&p, target)
+        } else {
+            // Distances with the body kept in the window, by a search over windowed moves.
+            let mut d = HashMap::new();
+            let (mut queue, mut out) = (VecDeque::new(), Vec::new());
+            for (&k, _) in distances_to_body(&sub, target).iter() {
+                if pk.decode(k).body == target {
+                    d.insert(k, 0u32);
+                    queue.push_back(k);
+                }
+            }
+            while let Some(k) = queue.pop_front() {
+                let dk = d[&k];
+                out.clear();
+                windowed.successors(k, None, &mut out);
+                for n in &out {
+                    d.entry(n.key()).or_insert_with(|| {
+                        queue.push_back(n.key());
+                        dk + 1
+                    });
+                }
+            }
+            d
+        };
+        let mut positive = 0;
+        for (&k, &dk) in &d {
+            let h = tables.h(&pk, k).expect("reaches the body cell");
+            assert!(h <= dk, "{}: h {h} > {dk}", pk.decode(k));
+            positive += usize::from(h > 0);
+        }
+        assert!(positive > d.len() / 2, "{positive} of {}", d.len());
+    }
+}
+
 /// Small problems with known optima (reach 2 keeps iterative deepening quick).
 fn small_problems() -> Vec<(&'static str, Problem)> {
     let e6 = env(6, 6, &[((4, 4), (5, 5))], 2.0);
@@ -399,7 +484,7 @@ fn optimal_lengths_agree_across_bfs_iddfs_and_astar() {
 #[test]
 fn heuristics_are_admissible_and_consistent() {
     use reach_core::exact::heuristic::parts;
-    use reach_core::exact::patterns::{PatternGoal, Patterns};
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
     use reach_core::planner::Termination;
     let mut problems = small_problems();
     problems.push((
@@ -413,8 +498,8 @@ fn heuristics_are_admissible_and_consistent() {
         let w = &p.env.world;
         let window = (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1));
         let term = Termination::start(Budget::default());
-        let tables = Patterns::build(&moves, PatternGoal::Config(p.goal), window, &term)
-            .expect("paper profile")
+        let shapes = PatternShapes::new(&moves).expect("paper profile");
+        let tables = Patterns::build(&moves, &shapes, PatternGoal::Config(p.goal), window, &term)
             .expect("within budget");
         let (mut sum_p, mut sum_t, mut out) = (0u64, 0u64, Vec::new());
         for (&k, &dk) in &d {
@@ -456,7 +541,7 @@ fn astar_on_empty10_pins_its_counts() {
     assert_eq!(o.steps.len(), 13);
     assert_eq!(
         (o.stats.expanded, o.stats.generated, o.stats.duplicates),
-        (5_617, 427_083, 205_784)
+        (5_617, 422_292, 198_125)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
     assert_eq!(w.steps.len(), 14);
@@ -683,7 +768,7 @@ fn hybrid_segments_end_on_their_subgoal_bodies() {
         assert!(bodies.contains(&sg.body) || p.start.body == sg.body);
     }
     assert!(o.steps.len() <= 62, "{}", o.steps.len());
-    assert_eq!(o.steps.len(), 59);
+    assert_eq!(o.steps.len(), 57);
 }
 
 #[test]

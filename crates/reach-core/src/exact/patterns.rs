@@ -18,7 +18,7 @@
 //! for a world window (the whole grid for `astar`, a box around a segment for `hybrid`) and
 //! a goal: a full configuration, or every valid state whose body is on a cell.
 
-use super::moves::{MoveGen, ShapeTables};
+use super::moves::{MoveGen, PAIRS};
 use super::packing::Packing;
 use crate::planner::{Limit, Termination};
 use crate::{Cell, Config};
@@ -35,6 +35,9 @@ pub enum PatternGoal {
 const NONE: u32 = u32::MAX;
 const FAR: u16 = u16::MAX;
 
+/// The three ways to split four feet into two pairs, as indices into `PAIRS`.
+const PAIRINGS: [(usize, usize); 3] = [(0, 5), (1, 4), (2, 3)];
+
 #[derive(Clone, Copy, Debug)]
 struct BodyMove {
     dx: i8,
@@ -42,77 +45,37 @@ struct BodyMove {
     pid2: u32,
 }
 
-/// One projection (body, foot i, foot j).
+/// The world-independent part of one projection (body, foot i, foot j): the pairs of
+/// offsets `(oi, oj)` that some `(ok, ol)` completes to a legal shape, those completions as
+/// bit masks, and the body moves some completion allows at both ends.
 #[derive(Debug)]
-struct Pattern {
+struct ShapePattern {
     i: usize,
     j: usize,
     /// Pair id of `(oi, oj)` (index `oi * n + oj`), or `NONE`.
     pid: Vec<u32>,
-    npairs: usize,
-    /// Distance (doubled units) per window cell and pair id.
-    dist: Vec<u16>,
+    pairs: Vec<(u32, u32)>,
+    /// `comp[pid * n + ok]`: the `ol` completing `(oi, oj, ok)`.
+    comp: Vec<u128>,
+    /// Per pair, the `ok` with some completion.
+    nonempty: Vec<u128>,
+    moves_start: Vec<usize>,
+    moves: Vec<BodyMove>,
 }
 
-/// The pattern tables for one goal and window.
+/// Everything about the projections that depends only on the reach, built once per
+/// problem and shared by every table built for it (the `hybrid` planner builds one set of
+/// tables per segment).
 #[derive(Debug)]
-pub struct Patterns {
-    n: usize,
-    lo: Cell,
-    ww: i32,
-    wh: i32,
-    pats: Vec<Pattern>,
-    bytes: u64,
-    /// Whether the window is the whole grid (window index = cell index).
-    whole: bool,
-    /// Projected states settled while building (all six patterns).
-    pub settled: u64,
-}
-
-/// The three ways to split four feet into two pairs, as pattern indices (see `PAIRS`).
-const PAIRINGS: [(usize, usize); 3] = [(0, 5), (1, 4), (2, 3)];
-
-/// Shared inputs of the six builds.
-struct Ctx<'a> {
-    t: &'a ShapeTables,
-    pk: Packing,
+pub struct PatternShapes {
     n: usize,
     r: i32,
     side: i32,
-    /// `cm[a][oa][b]`: offsets of foot b compatible with foot a at `oa`.
+    /// `cm[(a * n + oa) * 4 + b]`: offsets of foot b compatible with foot a at `oa`.
     cm: Vec<u128>,
-    /// Offsets left of, right of, below, above the body.
-    dir: [u128; 4],
     colmask: Vec<u128>,
-    /// Free, in-reach offsets per window cell (0 when the cell itself is not free).
-    free: Vec<u128>,
-    lo: Cell,
-    ww: i32,
-    wh: i32,
-}
-
-impl Ctx<'_> {
-    fn cm(&self, a: usize, oa: u32, b: usize) -> u128 {
-        self.cm[(a * self.n + oa as usize) * 4 + b]
-    }
-
-    fn shift(&self, x: u128, dx: i32, dy: i32) -> u128 {
-        let k = dy * self.side + dx;
-        let y = if k >= 0 { x << k } else { x >> -k };
-        y & self.colmask[(dx + 2 * self.r) as usize]
-    }
-
-    fn local(&self, c: Cell) -> Option<usize> {
-        let (x, y) = (c.x - self.lo.x, c.y - self.lo.y);
-        (x >= 0 && y >= 0 && x < self.ww && y < self.wh).then(|| (y * self.ww + x) as usize)
-    }
-
-    fn cell(&self, l: usize) -> Cell {
-        Cell::new(
-            self.lo.x + l as i32 % self.ww,
-            self.lo.y + l as i32 / self.ww,
-        )
-    }
+    disc: Vec<u32>,
+    pats: Vec<ShapePattern>,
 }
 
 fn bits(mut m: u128) -> impl Iterator<Item = u32> {
@@ -125,15 +88,10 @@ fn bits(mut m: u128) -> impl Iterator<Item = u32> {
     })
 }
 
-impl Patterns {
-    /// Builds the six tables, or `None` when the fast move tables are not in use (another
-    /// profile, anchors) or the reach is longer than 5 cells. `Err` when the budget ran out.
-    pub fn build(
-        moves: &MoveGen<'_>,
-        goal: PatternGoal,
-        window: (Cell, Cell),
-        term: &Termination,
-    ) -> Option<Result<Self, Limit>> {
+impl PatternShapes {
+    /// The shapes for a problem's fast move tables, or `None` when the fast path is not in
+    /// use (another profile, anchors) or the reach is longer than 5 cells.
+    pub fn new(moves: &MoveGen<'_>) -> Option<Self> {
         let t = moves.shapes()?;
         let pk = moves.packing();
         let n = pk.offsets();
@@ -144,17 +102,12 @@ impl Patterns {
         let mut cm = vec![0u128; 4 * n * 4];
         for a in 0..4 {
             for &oa in &t.disc {
-                for b in 0..4 {
-                    if a == b {
-                        continue;
-                    }
-                    let mut m = 0u128;
-                    for &ob in &t.disc {
-                        if t.pair_ok(a, oa, b, ob) {
-                            m |= 1 << ob;
-                        }
-                    }
-                    cm[(a * n + oa as usize) * 4 + b] = m;
+                for b in (0..4).filter(|&b| b != a) {
+                    cm[(a * n + oa as usize) * 4 + b] = t
+                        .disc
+                        .iter()
+                        .filter(|&&ob| t.pair_ok(a, oa, b, ob))
+                        .fold(0u128, |m, &ob| m | 1 << ob);
                 }
             }
         }
@@ -180,11 +133,200 @@ impl Patterns {
                     & all
             })
             .collect();
-        let (lo, hi) = window;
-        let (ww, wh) = (hi.x - lo.x + 1, hi.y - lo.y + 1);
-        if ww <= 0 || wh <= 0 {
-            return None;
+        let mut shapes = Self {
+            n,
+            r,
+            side,
+            cm,
+            colmask,
+            disc: t.disc.clone(),
+            pats: Vec::with_capacity(6),
+        };
+        for &(i, j) in &PAIRS {
+            let p = shapes.shape_pattern(&pk, &dir, i, j);
+            shapes.pats.push(p);
         }
+        Some(shapes)
+    }
+
+    fn cm(&self, a: usize, oa: u32, b: usize) -> u128 {
+        self.cm[(a * self.n + oa as usize) * 4 + b]
+    }
+
+    /// `x` over offsets from `b + d` as a mask over offsets from `b`.
+    fn shift(&self, x: u128, dx: i32, dy: i32) -> u128 {
+        let k = dy * self.side + dx;
+        let y = if k >= 0 { x << k } else { x >> -k };
+        y & self.colmask[(dx + 2 * self.r) as usize]
+    }
+
+    /// Whether some completion `(ok, ol)` with cells free (`mb`, offsets from `b`) is legal
+    /// with pair `p1` at `b` and with pair `p2` at `b + d`.
+    fn edge(&self, sp: &ShapePattern, p1: usize, p2: usize, dx: i32, dy: i32, mb: u128) -> bool {
+        let n = self.n;
+        let ks = sp.nonempty[p1] & mb & self.shift(sp.nonempty[p2], dx, dy);
+        let didx = dy * self.side + dx;
+        bits(ks).any(|ok| {
+            let other = sp.comp[p2 * n + (ok as i32 - didx) as usize];
+            sp.comp[p1 * n + ok as usize] & mb & self.shift(other, dx, dy) != 0
+        })
+    }
+
+    fn shape_pattern(&self, pk: &Packing, dir: &[u128; 4], i: usize, j: usize) -> ShapePattern {
+        let n = self.n;
+        let mut rest = (0..4).filter(|&f| f != i && f != j);
+        let (k, l) = (
+            rest.next().expect("two left"),
+            rest.next().expect("two left"),
+        );
+        let mut sp = ShapePattern {
+            i,
+            j,
+            pid: vec![NONE; n * n],
+            pairs: Vec::new(),
+            comp: Vec::new(),
+            nonempty: Vec::new(),
+            moves_start: Vec::new(),
+            moves: Vec::new(),
+        };
+        let mut row = vec![0u128; n];
+        for &oi in &self.disc {
+            for oj in bits(self.cm(i, oi, j)) {
+                let mut ne = 0u128;
+                row.fill(0);
+                for ok in bits(self.cm(i, oi, k) & self.cm(j, oj, k)) {
+                    let mut ml = self.cm(i, oi, l) & self.cm(j, oj, l) & self.cm(k, ok, l);
+                    // The tension box: whatever side the three feet leave empty, foot l fills.
+                    let mut have = [false; 4];
+                    for o in [oi, oj, ok] {
+                        let (dx, dy) = pk.offset(o);
+                        have[0] |= dx < 0;
+                        have[1] |= dx > 0;
+                        have[2] |= dy < 0;
+                        have[3] |= dy > 0;
+                    }
+                    for (side, &h) in have.iter().enumerate() {
+                        if !h {
+                            ml &= dir[side];
+                        }
+                    }
+                    if ml != 0 {
+                        row[ok as usize] = ml;
+                        ne |= 1 << ok;
+                    }
+                }
+                if ne != 0 {
+                    sp.pid[oi as usize * n + oj as usize] = sp.pairs.len() as u32;
+                    sp.pairs.push((oi, oj));
+                    sp.comp.extend_from_slice(&row);
+                    sp.nonempty.push(ne);
+                }
+            }
+        }
+        for p1 in 0..sp.pairs.len() {
+            sp.moves_start.push(sp.moves.len());
+            let (oi, oj) = sp.pairs[p1];
+            let ((ix, iy), (jx, jy)) = (pk.offset(oi), pk.offset(oj));
+            for dy in -2 * self.r..=2 * self.r {
+                for dx in -2 * self.r..=2 * self.r {
+                    if (dx, dy) == (0, 0)
+                        || !pk.in_square(ix - dx, iy - dy)
+                        || !pk.in_square(jx - dx, jy - dy)
+                    {
+                        continue;
+                    }
+                    let q = pk.offset_index(ix - dx, iy - dy) as usize * n
+                        + pk.offset_index(jx - dx, jy - dy) as usize;
+                    let p2 = sp.pid[q];
+                    if p2 != NONE && self.edge(&sp, p1, p2 as usize, dx, dy, u128::MAX) {
+                        sp.moves.push(BodyMove {
+                            dx: dx as i8,
+                            dy: dy as i8,
+                            pid2: p2,
+                        });
+                    }
+                }
+            }
+        }
+        sp.moves_start.push(sp.moves.len());
+        sp
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> u64 {
+        self.pats
+            .iter()
+            .map(|p| (p.pid.len() * 4 + p.comp.len() * 16 + p.moves.len() * 8) as u64)
+            .sum()
+    }
+}
+
+/// One projection's distances.
+#[derive(Debug)]
+struct Pattern {
+    i: usize,
+    j: usize,
+    pid: Vec<u32>,
+    npairs: usize,
+    /// Distance (doubled units) per window cell and pair id; 0 for invalid states (never
+    /// asked for: legal configurations project to valid states).
+    dist: Vec<u16>,
+}
+
+/// The pattern tables for one goal and window.
+#[derive(Debug)]
+pub struct Patterns {
+    n: usize,
+    lo: Cell,
+    ww: i32,
+    wh: i32,
+    whole: bool,
+    pats: Vec<Pattern>,
+    bytes: u64,
+    /// Projected states settled while building (all six patterns).
+    pub settled: u64,
+}
+
+/// The world, window and goal of one build.
+struct Frame<'a> {
+    shapes: &'a PatternShapes,
+    pk: Packing,
+    /// Free, in-reach offsets per window cell (0 when the cell itself is not free).
+    free: Vec<u128>,
+    lo: Cell,
+    ww: i32,
+    wh: i32,
+    goal: PatternGoal,
+}
+
+impl Frame<'_> {
+    fn local(&self, c: Cell) -> Option<usize> {
+        let (x, y) = (c.x - self.lo.x, c.y - self.lo.y);
+        (x >= 0 && y >= 0 && x < self.ww && y < self.wh).then(|| (y * self.ww + x) as usize)
+    }
+
+    fn cell(&self, l: usize) -> Cell {
+        Cell::new(
+            self.lo.x + l as i32 % self.ww,
+            self.lo.y + l as i32 / self.ww,
+        )
+    }
+}
+
+impl Patterns {
+    /// Builds the six tables toward `goal` for bodies inside `window`; `Err` when the
+    /// budget ran out. The six are built on up to two threads (the result does not depend
+    /// on it).
+    pub fn build(
+        moves: &MoveGen<'_>,
+        shapes: &PatternShapes,
+        goal: PatternGoal,
+        window: (Cell, Cell),
+        term: &Termination,
+    ) -> Result<Self, Limit> {
+        let pk = moves.packing();
+        let (lo, hi) = window;
+        let (ww, wh) = ((hi.x - lo.x + 1).max(1), (hi.y - lo.y + 1).max(1));
         let (w, h) = moves.world_size();
         let free_cell = |c: Cell| {
             c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && moves.free_index(pk.cell_index(c))
@@ -195,7 +337,8 @@ impl Patterns {
                 if !free_cell(b) {
                     return 0;
                 }
-                t.disc
+                shapes
+                    .disc
                     .iter()
                     .filter(|&&o| {
                         let (dx, dy) = pk.offset(o);
@@ -204,42 +347,61 @@ impl Patterns {
                     .fold(0u128, |m, &o| m | 1 << o)
             })
             .collect();
-        let ctx = Ctx {
-            t,
+        let frame = Frame {
+            shapes,
             pk,
-            n,
-            r,
-            side,
-            cm,
-            dir,
-            colmask,
             free,
             lo,
             ww,
             wh,
+            goal,
+        };
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+        let results: Vec<Result<(Pattern, u64), Limit>> = if threads > 1 {
+            let mut slots: Vec<Option<Result<(Pattern, u64), Limit>>> =
+                (0..6).map(|_| None).collect();
+            std::thread::scope(|scope| {
+                let frame = &frame;
+                let handles: Vec<_> = (0..threads)
+                    .map(|t| {
+                        scope.spawn(move || {
+                            (t..6)
+                                .step_by(threads)
+                                .map(|p| (p, build_pattern(frame, p, term)))
+                                .collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                for h in handles {
+                    for (p, r) in h.join().unwrap_or_default() {
+                        slots[p] = Some(r);
+                    }
+                }
+            });
+            slots
+                .into_iter()
+                .map(|r| r.unwrap_or(Err(Limit::Memory)))
+                .collect()
+        } else {
+            (0..6).map(|p| build_pattern(&frame, p, term)).collect()
         };
         let mut out = Self {
-            n,
+            n: shapes.n,
             lo,
             ww,
             wh,
+            whole: lo == Cell::new(0, 0) && (ww, wh) == (w, h),
             pats: Vec::with_capacity(6),
-            bytes: 0,
-            whole: lo == Cell::new(0, 0) && (ww, wh) == moves.world_size(),
+            bytes: shapes.bytes(),
             settled: 0,
         };
-        for &(i, j) in &super::moves::PAIRS {
-            match build_pattern(&ctx, i, j, goal, term, out.bytes) {
-                Ok((p, settled, bytes)) => {
-                    out.bytes += (p.dist.len() * 2 + p.pid.len() * 4) as u64;
-                    let _ = bytes;
-                    out.settled += settled;
-                    out.pats.push(p);
-                }
-                Err(limit) => return Some(Err(limit)),
-            }
+        for r in results {
+            let (p, settled) = r?;
+            out.bytes += (p.dist.len() * 2 + p.pid.len() * 4) as u64;
+            out.settled += settled;
+            out.pats.push(p);
         }
-        Some(Ok(out))
+        Ok(out)
     }
 
     /// Bytes the tables hold.
@@ -247,8 +409,8 @@ impl Patterns {
         self.bytes
     }
 
-    /// The bound for a packed configuration (body inside the window), or `None` when some
-    /// projection cannot reach the goal (no plan from there).
+    /// The bound for a packed configuration (0 for a body outside the window), or `None`
+    /// when some projection cannot reach the goal (no plan from there).
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
         let (body, offs) = pk.unpack(key);
         let l = if self.whole {
@@ -283,157 +445,59 @@ impl Patterns {
     }
 }
 
-/// Builds one pattern: pairs and their completions, body moves, validity, then a
+/// Distances of pattern `which`: validity of every projected state of the window, then a
 /// Dijkstra (bucketed, costs 1 and 2) from the goal states.
-fn build_pattern(
-    c: &Ctx<'_>,
-    i: usize,
-    j: usize,
-    goal: PatternGoal,
-    term: &Termination,
-    held: u64,
-) -> Result<(Pattern, u64, u64), Limit> {
-    let n = c.n;
-    let (k, l) = {
-        let mut rest = (0..4).filter(|&f| f != i && f != j);
-        (
-            rest.next().expect("two left"),
-            rest.next().expect("two left"),
-        )
-    };
-    // 1. Pairs (oi, oj) with at least one completion (ok, ol), and those completions.
-    let mut pid = vec![NONE; n * n];
-    let mut pairs: Vec<(u32, u32)> = Vec::new();
-    let mut comp: Vec<u128> = Vec::new();
-    let mut nonempty: Vec<u128> = Vec::new();
-    let mut row = vec![0u128; n];
-    for &oi in &c.t.disc {
-        for oj in bits(c.cm(i, oi, j)) {
-            let mut ne = 0u128;
-            row.fill(0);
-            for ok in bits(c.cm(i, oi, k) & c.cm(j, oj, k)) {
-                let mut ml = c.cm(i, oi, l) & c.cm(j, oj, l) & c.cm(k, ok, l);
-                // The tension box: whatever side the three feet leave empty, foot l fills.
-                let mut have = [false; 4];
-                for o in [oi, oj, ok] {
-                    let (dx, dy) = c.pk.offset(o);
-                    have[0] |= dx < 0;
-                    have[1] |= dx > 0;
-                    have[2] |= dy < 0;
-                    have[3] |= dy > 0;
-                }
-                for (s, &h) in have.iter().enumerate() {
-                    if !h {
-                        ml &= c.dir[s];
-                    }
-                }
-                if ml != 0 {
-                    row[ok as usize] = ml;
-                    ne |= 1 << ok;
-                }
-            }
-            if ne != 0 {
-                pid[oi as usize * n + oj as usize] = pairs.len() as u32;
-                pairs.push((oi, oj));
-                comp.extend_from_slice(&row);
-                nonempty.push(ne);
-            }
-        }
-    }
-    let np = pairs.len();
-    let t1 = term.elapsed();
-    // 2. Body moves possible at the shape level (every cell free).
-    let edge = |p1: usize, p2: usize, dx: i32, dy: i32, mb: u128| -> bool {
-        let ks = nonempty[p1] & mb & c.shift(nonempty[p2], dx, dy);
-        let didx = dy * c.side + dx;
-        bits(ks).any(|ok| {
-            let other = comp[p2 * n + (ok as i32 - didx) as usize];
-            comp[p1 * n + ok as usize] & mb & c.shift(other, dx, dy) != 0
-        })
-    };
-    let mut moves_start = Vec::with_capacity(np + 1);
-    let mut moves: Vec<BodyMove> = Vec::new();
-    let all = u128::MAX;
-    for (p1, &(oi, oj)) in pairs.iter().enumerate() {
-        moves_start.push(moves.len());
-        let (ix, iy) = c.pk.offset(oi);
-        let (jx, jy) = c.pk.offset(oj);
-        for dy in -2 * c.r..=2 * c.r {
-            for dx in -2 * c.r..=2 * c.r {
-                if (dx, dy) == (0, 0)
-                    || !c.pk.in_square(ix - dx, iy - dy)
-                    || !c.pk.in_square(jx - dx, jy - dy)
-                {
-                    continue;
-                }
-                let q = c.pk.offset_index(ix - dx, iy - dy) as usize * n
-                    + c.pk.offset_index(jx - dx, jy - dy) as usize;
-                let p2 = pid[q];
-                if p2 != NONE && edge(p1, p2 as usize, dx, dy, all) {
-                    moves.push(BodyMove {
-                        dx: dx as i8,
-                        dy: dy as i8,
-                        pid2: p2,
-                    });
-                }
-            }
-        }
-    }
-    moves_start.push(moves.len());
-    let t2 = term.elapsed();
-    // 3. Valid projected states per window cell.
-    let cells = (c.ww * c.wh) as usize;
-    let words = (cells * np).div_ceil(64);
-    let mut valid = vec![0u64; words];
-    for (cell, &mb) in c.free.iter().enumerate() {
-        if mb == 0 {
-            continue;
-        }
-        for (p, &(oi, oj)) in pairs.iter().enumerate() {
-            if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
-                continue;
-            }
-            let ok = bits(nonempty[p] & mb).any(|ok| comp[p * n + ok as usize] & mb != 0);
-            if ok {
-                let s = cell * np + p;
-                valid[s / 64] |= 1 << (s % 64);
-            }
-        }
-    }
-    let is_valid = |s: usize| valid[s / 64] >> (s % 64) & 1 == 1;
-    let bytes =
-        held + (cells * np * 2 + n * n * 4 + comp.len() * 16 + moves.len() * 8 + words * 8) as u64;
+fn build_pattern(f: &Frame<'_>, which: usize, term: &Termination) -> Result<(Pattern, u64), Limit> {
+    let sh = f.shapes;
+    let sp = &sh.pats[which];
+    let (i, j, n) = (sp.i, sp.j, sh.n);
+    let np = sp.pairs.len();
+    let cells = (f.ww * f.wh) as usize;
+    let bytes = (cells * np * 2 + cells * n / 4) as u64 + sh.bytes();
     if let Some(limit) = term.exceeded(0, bytes) {
         return Err(limit);
     }
-    let t3 = term.elapsed();
-    // 4. Dijkstra from the goal states.
-    let mut dist = vec![FAR; cells * np];
+    // Valid states start FAR (unreached), invalid ones 0 (so nothing relaxes them).
+    let mut dist = vec![0u16; cells * np];
+    for (cell, &mb) in f.free.iter().enumerate() {
+        if mb == 0 {
+            continue;
+        }
+        for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
+            if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
+                continue;
+            }
+            if bits(sp.nonempty[p] & mb).any(|ok| sp.comp[p * n + ok as usize] & mb != 0) {
+                dist[cell * np + p] = FAR;
+            }
+        }
+    }
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); 3];
-    match goal {
+    let mut seed = |cell: usize, p: usize, dist: &mut Vec<u16>| {
+        let s = cell * np + p;
+        if dist[s] == FAR {
+            dist[s] = 0;
+            buckets[0].push(s as u32);
+        }
+    };
+    match f.goal {
         PatternGoal::Config(g) => {
             let (dxi, dyi) = (g.feet[i].x - g.body.x, g.feet[i].y - g.body.y);
             let (dxj, dyj) = (g.feet[j].x - g.body.x, g.feet[j].y - g.body.y);
-            if let Some(cell) = c.local(g.body) {
-                if c.pk.in_square(dxi, dyi) && c.pk.in_square(dxj, dyj) {
-                    let q = c.pk.offset_index(dxi, dyi) as usize * n
-                        + c.pk.offset_index(dxj, dyj) as usize;
-                    if pid[q] != NONE && is_valid(cell * np + pid[q] as usize) {
-                        let s = cell * np + pid[q] as usize;
-                        dist[s] = 0;
-                        buckets[0].push(s as u32);
+            if let Some(cell) = f.local(g.body) {
+                if f.pk.in_square(dxi, dyi) && f.pk.in_square(dxj, dyj) {
+                    let q = f.pk.offset_index(dxi, dyi) as usize * n
+                        + f.pk.offset_index(dxj, dyj) as usize;
+                    if sp.pid[q] != NONE {
+                        seed(cell, sp.pid[q] as usize, &mut dist);
                     }
                 }
             }
         }
         PatternGoal::Body(b) => {
-            if let Some(cell) = c.local(b) {
+            if let Some(cell) = f.local(b) {
                 for p in 0..np {
-                    let s = cell * np + p;
-                    if is_valid(s) {
-                        dist[s] = 0;
-                        buckets[0].push(s as u32);
-                    }
+                    seed(cell, p, &mut dist);
                 }
             }
         }
@@ -442,14 +506,8 @@ fn build_pattern(
     let mut clique_j = vec![false; cells * n];
     let mut settled = 0u64;
     let mut g = 0usize;
-    loop {
-        if g >= buckets.len() {
-            break;
-        }
+    while g < buckets.len() {
         let Some(s) = buckets[g].pop() else {
-            if buckets[g..].iter().all(|b| b.is_empty()) {
-                break;
-            }
             g += 1;
             continue;
         };
@@ -467,20 +525,18 @@ fn build_pattern(
             buckets.resize_with(g + 3, Vec::new);
         }
         let (cell, p) = (s / np, s % np);
-        let (oi, oj) = pairs[p];
-        let mb = c.free[cell];
+        let (oi, oj) = sp.pairs[p];
+        let mb = f.free[cell];
         let g1 = (g + 1).min(usize::from(FAR - 1)) as u16;
         let g2 = (g + 2).min(usize::from(FAR - 1)) as u16;
-        // Foot i anywhere that keeps the state valid (foot j fixed): one clique per (b, oj).
+        // Foot i anywhere that keeps the state valid (foot j fixed): one clique per (b, oj);
+        // the first member settled is the nearest, so each clique is relaxed once.
         if !clique_i[cell * n + oj as usize] {
             clique_i[cell * n + oj as usize] = true;
-            for oi2 in bits(c.cm(j, oj, i) & mb) {
-                let p2 = pid[oi2 as usize * n + oj as usize];
-                if p2 == NONE {
-                    continue;
-                }
+            for oi2 in bits(sh.cm(j, oj, i) & mb) {
+                let p2 = sp.pid[oi2 as usize * n + oj as usize];
                 let s2 = cell * np + p2 as usize;
-                if is_valid(s2) && dist[s2] > g2 {
+                if p2 != NONE && dist[s2] > g2 {
                     dist[s2] = g2;
                     buckets[g + 2].push(s2 as u32);
                 }
@@ -488,46 +544,40 @@ fn build_pattern(
         }
         if !clique_j[cell * n + oi as usize] {
             clique_j[cell * n + oi as usize] = true;
-            for oj2 in bits(c.cm(i, oi, j) & mb) {
-                let p2 = pid[oi as usize * n + oj2 as usize];
-                if p2 == NONE {
-                    continue;
-                }
+            for oj2 in bits(sh.cm(i, oi, j) & mb) {
+                let p2 = sp.pid[oi as usize * n + oj2 as usize];
                 let s2 = cell * np + p2 as usize;
-                if is_valid(s2) && dist[s2] > g2 {
+                if p2 != NONE && dist[s2] > g2 {
                     dist[s2] = g2;
                     buckets[g + 2].push(s2 as u32);
                 }
             }
         }
         // The body, feet fixed, when one completion is legal at both ends.
-        let b = c.cell(cell);
-        for m in &moves[moves_start[p]..moves_start[p + 1]] {
-            let Some(cell2) = c.local(b.offset(i32::from(m.dx), i32::from(m.dy))) else {
+        let b = f.cell(cell);
+        for m in &sp.moves[sp.moves_start[p]..sp.moves_start[p + 1]] {
+            let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
+            let Some(cell2) = f.local(b.offset(dx, dy)) else {
                 continue;
             };
             let s2 = cell2 * np + m.pid2 as usize;
-            if dist[s2] <= g1 || !is_valid(s2) {
+            if dist[s2] <= g1 {
                 continue;
             }
-            if edge(p, m.pid2 as usize, i32::from(m.dx), i32::from(m.dy), mb) {
+            if sh.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
                 dist[s2] = g1;
                 buckets[g + 1].push(s2 as u32);
             }
         }
     }
-    if std::env::var_os("REACH_DEBUG").is_some() {
-        eprintln!("pattern {i}{j}: pairs {np} moves {} (avg {:.1}) cells {cells} settled {settled} t {t1:.3} {t2:.3} {t3:.3} {:.3}", moves.len(), moves.len() as f64 / np as f64, term.elapsed());
-    }
     Ok((
         Pattern {
             i,
             j,
-            pid,
+            pid: sp.pid.clone(),
             npairs: np,
             dist,
         },
         settled,
-        bytes,
     ))
 }

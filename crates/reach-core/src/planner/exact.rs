@@ -5,10 +5,11 @@ use super::{Budget, Limit, Outcome, Problem, Quality, Stats, Status, Step, Termi
 use crate::exact::heuristic;
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::{Node, Packing};
-use crate::exact::patterns::{PatternGoal, Patterns};
+use crate::exact::patterns::{PatternGoal, PatternShapes, Patterns};
 use crate::search::astar::DEAD_END;
 use crate::search::SearchEnd;
 use crate::Cell;
+use std::cell::OnceCell;
 
 /// Memory cap (MiB) of an exact search whose budget sets none: the visited set and open
 /// list (and heuristic tables) stop growing there, so no default run can exhaust the
@@ -45,6 +46,7 @@ pub(crate) struct Setup<'a> {
     pub moves: MoveGen<'a>,
     pub start: u64,
     pub goal: u64,
+    shapes: OnceCell<Option<PatternShapes>>,
 }
 
 impl<'a> Setup<'a> {
@@ -64,7 +66,15 @@ impl<'a> Setup<'a> {
             moves: MoveGen::new(problem, pk),
             start,
             goal,
+            shapes: OnceCell::new(),
         })
+    }
+
+    /// The world-independent pattern shapes, built on first use.
+    pub fn pattern_shapes(&self) -> Option<&PatternShapes> {
+        self.shapes
+            .get_or_init(|| PatternShapes::new(&self.moves))
+            .as_ref()
     }
 
     /// Whether skipping the part moved last loses no plan: true without motion rules,
@@ -120,8 +130,9 @@ impl Heuristic {
         term: &Termination,
     ) -> Result<Self, Limit> {
         if kind == HeuristicKind::Patterns {
-            if let Some(built) = Patterns::build(&setup.moves, goal, window, term) {
-                return built.map(|p| Heuristic::Patterns(Box::new(p)));
+            if let Some(shapes) = setup.pattern_shapes() {
+                let p = Patterns::build(&setup.moves, shapes, goal, window, term)?;
+                return Ok(Heuristic::Patterns(Box::new(p)));
             }
         }
         Ok(match goal {

@@ -1,10 +1,10 @@
 //! Best-first search on unit-cost edges: A* and weighted A*.
 
+use super::open_list::OpenList;
 use super::GROWTH_SLACK;
 use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
 use crate::planner::{Stats, Termination};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::hash_map::Entry;
 use std::hash::Hash;
 
 /// The heuristic value that marks a node from which no goal can be reached: it is dropped.
@@ -120,20 +120,12 @@ struct Info {
     closed: bool,
 }
 
-/// An open-list entry: max-heap order is smallest `f`, then largest `g`, then newest.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-struct Open {
-    f: Reverse<u64>,
-    g: u32,
-    idx: u32,
-}
-
 /// The state machine behind [`best_first`].
 pub struct BestFirst<N, FN, FH, FS> {
     nodes: Vec<N>,
     info: Vec<Info>,
     index: KeyMap<N, u32>,
-    open: BinaryHeap<Open>,
+    open: OpenList,
     weight_milli: u64,
     upper_bound: Option<u32>,
     pruned: bool,
@@ -168,7 +160,7 @@ where
             nodes: Vec::new(),
             info: Vec::new(),
             index: KeyMap::default(),
-            open: BinaryHeap::new(),
+            open: OpenList::default(),
             weight_milli,
             upper_bound: opts.upper_bound,
             pruned: false,
@@ -210,11 +202,7 @@ where
             closed: false,
         });
         self.index.insert(node, idx);
-        self.open.push(Open {
-            f: Reverse(self.f(g, h)),
-            g,
-            idx,
-        });
+        self.open.push(self.f(g, h), g, idx);
     }
 }
 
@@ -236,18 +224,18 @@ where
             }
         }
         let (idx, g) = loop {
-            let Some(top) = self.open.pop() else {
+            let Some((top_g, top_idx)) = self.open.pop() else {
                 return Progress::Exhausted {
                     complete: !self.pruned,
                 };
             };
-            let info = &mut self.info[top.idx as usize];
-            if info.closed || info.g != top.g {
+            let info = &mut self.info[top_idx as usize];
+            if info.closed || info.g != top_g {
                 continue; // stale entry: the node was reached more cheaply since
             }
             info.closed = true;
             self.best_f = self.best_f.max(info.g + info.h);
-            break (top.idx, info.g);
+            break (top_idx, info.g);
         };
         let node = self.nodes[idx as usize].clone();
         if (self.success)(&node) {
@@ -259,30 +247,45 @@ where
         let g1 = g + 1;
         for child in (self.successors)(&node) {
             stats.generated += 1;
-            if let Some(&seen) = self.index.get(&child) {
-                let info = &mut self.info[seen as usize];
-                if info.closed || info.g <= g1 {
-                    stats.duplicates += 1;
-                    continue;
+            let next = self.nodes.len() as u32;
+            match self.index.entry(child.clone()) {
+                Entry::Occupied(seen) => {
+                    let seen = *seen.get();
+                    let info = &mut self.info[seen as usize];
+                    if info.closed || info.g <= g1 {
+                        stats.duplicates += 1;
+                        continue;
+                    }
+                    // A shorter way to a node still open: re-parent it and queue it again.
+                    info.g = g1;
+                    info.parent = idx;
+                    let h = info.h;
+                    self.nodes[seen as usize] = child;
+                    let f = self.f(g1, h);
+                    self.open.push(f, g1, seen);
                 }
-                // A shorter way to a node still open: re-parent it and queue it again.
-                info.g = g1;
-                info.parent = idx;
-                let h = info.h;
-                self.nodes[seen as usize] = child;
-                let f = self.f(g1, h);
-                self.open.push(Open {
-                    f: Reverse(f),
-                    g: g1,
-                    idx: seen,
-                });
-                continue;
+                Entry::Vacant(slot) => {
+                    let h = (self.heuristic)(&child);
+                    let bound = self.upper_bound;
+                    if h == DEAD_END {
+                        continue;
+                    }
+                    if bound.is_some_and(|b| u64::from(g1) + u64::from(h) >= u64::from(b)) {
+                        self.pruned = true;
+                        continue;
+                    }
+                    slot.insert(next);
+                    self.nodes.push(child);
+                    self.info.push(Info {
+                        parent: idx,
+                        g: g1,
+                        h,
+                        closed: false,
+                    });
+                    let f = 1000 * u64::from(g1) + self.weight_milli * u64::from(h);
+                    self.open.push(f, g1, next);
+                }
             }
-            let h = (self.heuristic)(&child);
-            if !self.admit(g1, h) {
-                continue;
-            }
-            self.push(child, Some(idx), g1, h);
         }
         stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
         if self.nodes.len() >= u32::MAX as usize - GROWTH_SLACK {
@@ -302,12 +305,7 @@ where
                 GROWTH_SLACK,
             )
             + table_bytes(self.index.len(), self.index.capacity(), n + 4, GROWTH_SLACK)
-            + vec_bytes(
-                self.open.len(),
-                self.open.capacity(),
-                std::mem::size_of::<Open>(),
-                GROWTH_SLACK,
-            )
+            + self.open.bytes() * 2
             + self.extra_bytes
     }
 

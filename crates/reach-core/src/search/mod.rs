@@ -22,8 +22,10 @@ pub mod bfs;
 pub mod bfs_tree;
 mod hash;
 pub mod iddfs;
+mod open_list;
 
 pub use hash::{KeyHasher, KeyMap, KeySet};
+pub use open_list::OpenList;
 
 use crate::planner::{Limit, Stats, Termination};
 
