@@ -14,7 +14,8 @@ use reach_core::{Cell, Robot, World};
 fn empty(n: i32) -> Scenario {
     let text = format!(
         "Scenario(name: \"empty{n}\", world: (width: {n}, height: {n}, obstacles: []), \
-         robot: (max_reach: 5.0), start: (body: (1, 1)), goal: (body: ({m}, {m})))",
+         robot: (max_reach: 5.0), start: (body: (1, 1)), goal: (body: ({m}, {m})), \
+         planner: (name: \"greedy\", inflate: 0))",
         m = n - 2
     );
     let mut sc = Scenario::from_ron(&text, "empty").expect("empty scenario");
@@ -35,6 +36,19 @@ fn peak_rss_mb() -> f64 {
                 .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
         })
         .map_or(0.0, |kb| kb / 1024.0)
+}
+
+/// CPU seconds (user + system) used by this process so far.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = s.rsplit_once(')')?.1.split_whitespace().collect::<Vec<_>>();
+            let ticks: f64 =
+                rest.get(11)?.parse::<f64>().ok()? + rest.get(12)?.parse::<f64>().ok()?;
+            Some(ticks / 100.0)
+        })
+        .unwrap_or(0.0)
 }
 
 fn main() {
@@ -67,7 +81,9 @@ fn main() {
             };
             let planner = planner_by_name(&settings).expect("planner");
             let problem = sc.problem();
+            let cpu = cpu_seconds();
             let o = planner.solve(&problem, &budget);
+            let cpu = cpu_seconds() - cpu;
             let plan = PlanFile::from_outcome(sc, name, &o);
             let check = match check_plan(&plan) {
                 Ok(r) => format!("ok reached={}", r.reached_goal),
@@ -75,7 +91,7 @@ fn main() {
             };
             let s = &o.stats;
             println!(
-                "{} {name}: {} | actions {} | expanded {} generated {} duplicates {} depth {} peak_visited {} | {:.3} s | rss {:.0} MB | check {check}",
+                "{} {name}: {} | actions {} | expanded {} generated {} duplicates {} depth {} peak_visited {} | {:.3} s (cpu {cpu:.2} s) | rss {:.0} MB | check {check}",
                 sc.name, o.status, o.steps.len(), s.expanded, s.generated, s.duplicates, s.depth,
                 s.peak_visited, s.seconds, peak_rss_mb()
             );

@@ -530,7 +530,21 @@ fn scenario(name: &str) -> Scenario {
 /// Pinned search effort on the paper's Figure 10 world (deterministic, never timed).
 #[test]
 fn astar_on_empty10_pins_its_counts() {
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
     let p = scenario("empty10.ron").problem();
+    let pk = Packing::new(&p.env).unwrap();
+    let moves = MoveGen::new(&p, pk);
+    let shapes = PatternShapes::new(&moves).expect("paper profile");
+    let window = (Cell::new(0, 0), Cell::new(9, 9));
+    let term = reach_core::planner::Termination::start(Budget::default());
+    let tables = Patterns::build(&moves, &shapes, PatternGoal::Config(p.goal), window, &term)
+        .expect("within budget");
+    let start = pk.encode(&p.start).unwrap();
+    assert_eq!(
+        tables.h(&pk, start),
+        Some(11),
+        "h(start), as the issue says"
+    );
     let o = solve_checked(&AStar::default(), &p, &Budget::default());
     assert_eq!(
         o.status,

@@ -67,7 +67,11 @@ impl Planner for WAStar {
         );
         let seeded = |mut o: Outcome, factor: Option<f64>| {
             o.status = Status::Solved {
-                quality: factor.map_or(Quality::Feasible, |factor| Quality::Bounded { factor }),
+                quality: match factor {
+                    None => Quality::Feasible,
+                    Some(f) if f <= 1.0 => Quality::Optimal,
+                    Some(factor) => Quality::Bounded { factor },
+                },
             };
             o.steps = seed.steps.clone();
             o.body_path = seed.body_path.clone();

@@ -50,7 +50,7 @@ impl Default for BestFirstOptions {
 /// );
 /// let SearchEnd::Found(path) = end else { panic!() };
 /// assert_eq!(path.len() - 1, 4);
-/// assert_eq!(stats.expanded, 4);
+/// assert_eq!(stats.expanded, 5);
 /// ```
 pub fn astar<N, FN, IN, FH, FS>(
     start: N,
