@@ -2,11 +2,12 @@
 //! crate's, on the same successors and heuristic: time, peak memory, expansions.
 //! One kernel per process so the peak resident size is its own:
 //! `cargo run --release -p reach-core --example kernels -- {ours,pathfinding}-{astar,bfs}`
-//! (A* on empty10 with the pattern heuristic; breadth-first search on an empty 6x6).
+//! (A* on empty10 with the pattern heuristic; breadth-first search on an empty 6x6); add
+//! `-cluttered` to an A* kernel for the cluttered 40x40 scenario.
 
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::{Node, Packing};
-use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
+use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
 use reach_core::planner::{Budget, Problem, Stats, Termination};
 use reach_core::search::{astar::astar, bfs::bfs, SearchEnd};
 use reach_core::{Cell, Config, Env, Profile, Robot, World};
@@ -24,14 +25,26 @@ fn peak_rss_mb() -> f64 {
 }
 
 fn main() {
-    let which = std::env::args()
+    let arg = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "ours-astar".into());
-    let n = if which.ends_with("bfs") { 6 } else { 10 };
-    let env = Env::new(World::empty(n, n), Robot { max_reach: 5.0 });
-    let start = Config::default_stance(Cell::new(1, 1));
-    let goal = Config::default_stance(Cell::new(n - 2, n - 2));
-    let problem = Problem::new(env, Profile::paper(), start, goal);
+    let (which, problem) = match arg.strip_suffix("-cluttered") {
+        Some(w) => {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../scenarios/cluttered.ron");
+            let sc = reach_core::scenario::Scenario::load(&path).expect("scenario");
+            (w.to_string(), sc.problem())
+        }
+        None => {
+            let n = if arg.ends_with("bfs") { 6 } else { 10 };
+            let env = Env::new(World::empty(n, n), Robot { max_reach: 5.0 });
+            let start = Config::default_stance(Cell::new(1, 1));
+            let goal = Config::default_stance(Cell::new(n - 2, n - 2));
+            (arg.clone(), Problem::new(env, Profile::paper(), start, goal))
+        }
+    };
+    let (start, goal) = (problem.start, problem.goal);
+    let (w, h) = (problem.env.world.width, problem.env.world.height);
     let pk = Packing::new(&problem.env).expect("packs");
     let moves = MoveGen::new(&problem, pk);
     let term = Termination::start(Budget::default());
@@ -46,9 +59,16 @@ fn main() {
     let (len, label) = match which.as_str() {
         "ours-astar" | "pathfinding-astar" => {
             let shapes = PatternShapes::new(&moves).expect("paper profile");
-            let window = (Cell::new(0, 0), Cell::new(n - 1, n - 1));
-            let tables = Patterns::build(&moves, &shapes, PatternGoal::Config(goal), window, &term)
-                .expect("tables");
+            let window = (Cell::new(0, 0), Cell::new(w - 1, h - 1));
+            let tables = Patterns::build(
+                &moves,
+                &shapes,
+                PatternGoal::Config(goal),
+                window,
+                ALL_PAIRINGS,
+                &term,
+            )
+            .expect("tables");
             let h = |k: &u64| tables.h(&pk, *k).unwrap_or(u32::MAX);
             if which == "ours-astar" {
                 let mut stats = Stats::default();
@@ -96,7 +116,7 @@ fn main() {
         other => panic!("unknown kernel {other}"),
     };
     println!(
-        "{label} on empty{n}: plan {len}, expanded {expanded}, {:.3} s, peak rss {:.0} MB",
+        "{label} on {arg}: plan {len}, expanded {expanded}, {:.3} s, peak rss {:.0} MB",
         t0.elapsed().as_secs_f64(),
         peak_rss_mb()
     );

@@ -336,7 +336,7 @@ fn distances_to_body(p: &Problem, body: Cell) -> HashMap<u64, u32> {
 /// window) never overestimate within the window either.
 #[test]
 fn body_goal_tables_are_admissible_in_their_window() {
-    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
     use reach_core::planner::Termination;
     let e = env(8, 6, &[((4, 0), (5, 2))], 2.0);
     let p = problem(e, stance(2, 2), stance(6, 3));
@@ -347,8 +347,15 @@ fn body_goal_tables_are_admissible_in_their_window() {
     let whole = (Cell::new(0, 0), Cell::new(7, 5));
     for window in [whole, (Cell::new(1, 1), Cell::new(7, 4))] {
         let target = Cell::new(6, 3);
-        let tables = Patterns::build(&moves, &shapes, PatternGoal::Body(target), window, &term)
-            .expect("within budget");
+        let tables = Patterns::build(
+            &moves,
+            &shapes,
+            PatternGoal::Body(target),
+            window,
+            ALL_PAIRINGS,
+            &term,
+        )
+        .expect("within budget");
         let mut windowed = MoveGen::new(&p, pk);
         windowed.set_window(Some(window));
         let sub = problem(p.env.clone(), p.start, p.goal);
@@ -484,7 +491,7 @@ fn optimal_lengths_agree_across_bfs_iddfs_and_astar() {
 #[test]
 fn heuristics_are_admissible_and_consistent() {
     use reach_core::exact::heuristic::parts;
-    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
     use reach_core::planner::Termination;
     let mut problems = small_problems();
     problems.push((
@@ -499,8 +506,15 @@ fn heuristics_are_admissible_and_consistent() {
         let window = (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1));
         let term = Termination::start(Budget::default());
         let shapes = PatternShapes::new(&moves).expect("paper profile");
-        let tables = Patterns::build(&moves, &shapes, PatternGoal::Config(p.goal), window, &term)
-            .expect("within budget");
+        let tables = Patterns::build(
+            &moves,
+            &shapes,
+            PatternGoal::Config(p.goal),
+            window,
+            ALL_PAIRINGS,
+            &term,
+        )
+        .expect("within budget");
         let (mut sum_p, mut sum_t, mut out) = (0u64, 0u64, Vec::new());
         for (&k, &dk) in &d {
             let cfg = pk.decode(k);
@@ -530,15 +544,22 @@ fn scenario(name: &str) -> Scenario {
 /// Pinned search effort on the paper's Figure 10 world (deterministic, never timed).
 #[test]
 fn astar_on_empty10_pins_its_counts() {
-    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns};
+    use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
     let p = scenario("empty10.ron").problem();
     let pk = Packing::new(&p.env).unwrap();
     let moves = MoveGen::new(&p, pk);
     let shapes = PatternShapes::new(&moves).expect("paper profile");
     let window = (Cell::new(0, 0), Cell::new(9, 9));
     let term = reach_core::planner::Termination::start(Budget::default());
-    let tables = Patterns::build(&moves, &shapes, PatternGoal::Config(p.goal), window, &term)
-        .expect("within budget");
+    let tables = Patterns::build(
+        &moves,
+        &shapes,
+        PatternGoal::Config(p.goal),
+        window,
+        ALL_PAIRINGS,
+        &term,
+    )
+    .expect("within budget");
     let start = pk.encode(&p.start).unwrap();
     assert_eq!(
         tables.h(&pk, start),
@@ -558,7 +579,7 @@ fn astar_on_empty10_pins_its_counts() {
         (5_617, 422_292, 198_125)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
-    assert_eq!(w.steps.len(), 14);
+    assert_eq!(w.steps.len(), 13);
     assert!(
         matches!(w.status, Status::Solved { quality: Quality::Bounded { factor } } if factor <= 1.5)
     );

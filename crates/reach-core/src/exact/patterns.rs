@@ -35,8 +35,12 @@ pub enum PatternGoal {
 const NONE: u32 = u32::MAX;
 const FAR: u16 = u16::MAX;
 
-/// The three ways to split four feet into two pairs, as indices into `PAIRS`.
-const PAIRINGS: [(usize, usize); 3] = [(0, 5), (1, 4), (2, 3)];
+/// The three ways to split four feet into two pairs, as indices into `PAIRS`: top and
+/// bottom feet, left and right feet, the diagonals.
+pub const PAIRINGS: [(usize, usize); 3] = [(0, 5), (1, 4), (2, 3)];
+
+/// Every pairing, the strongest bound.
+pub const ALL_PAIRINGS: &[usize] = &[0, 1, 2];
 
 #[derive(Clone, Copy, Debug)]
 struct BodyMove {
@@ -282,8 +286,10 @@ pub struct Patterns {
     wh: i32,
     whole: bool,
     pats: Vec<Pattern>,
+    /// Pairs of positions in `pats` that make a pairing.
+    pairings: Vec<(usize, usize)>,
     bytes: u64,
-    /// Projected states settled while building (all six patterns).
+    /// Projected states settled while building (all patterns).
     pub settled: u64,
 }
 
@@ -314,16 +320,22 @@ impl Frame<'_> {
 }
 
 impl Patterns {
-    /// Builds the six tables toward `goal` for bodies inside `window`; `Err` when the
-    /// budget ran out. The six are built on up to two threads (the result does not depend
-    /// on it).
+    /// Builds the tables of the given pairings (indices into [`PAIRINGS`]; two tables
+    /// each) toward `goal` for bodies inside `window`; `Err` when the budget ran out. They
+    /// are built on up to two threads (the result does not depend on it).
     pub fn build(
         moves: &MoveGen<'_>,
         shapes: &PatternShapes,
         goal: PatternGoal,
         window: (Cell, Cell),
+        pairings: &[usize],
         term: &Termination,
     ) -> Result<Self, Limit> {
+        let which: Vec<usize> = pairings
+            .iter()
+            .filter_map(|&p| PAIRINGS.get(p))
+            .flat_map(|&(a, b)| [a, b])
+            .collect();
         let pk = moves.packing();
         let (lo, hi) = window;
         let (ww, wh) = ((hi.x - lo.x + 1).max(1), (hi.y - lo.y + 1).max(1));
@@ -359,15 +371,15 @@ impl Patterns {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
         let results: Vec<Result<(Pattern, u64), Limit>> = if threads > 1 {
             let mut slots: Vec<Option<Result<(Pattern, u64), Limit>>> =
-                (0..6).map(|_| None).collect();
+                which.iter().map(|_| None).collect();
             std::thread::scope(|scope| {
-                let frame = &frame;
+                let (frame, which) = (&frame, &which);
                 let handles: Vec<_> = (0..threads)
                     .map(|t| {
                         scope.spawn(move || {
-                            (t..6)
+                            (t..which.len())
                                 .step_by(threads)
-                                .map(|p| (p, build_pattern(frame, p, term)))
+                                .map(|k| (k, build_pattern(frame, which[k], term)))
                                 .collect::<Vec<_>>()
                         })
                     })
@@ -383,7 +395,10 @@ impl Patterns {
                 .map(|r| r.unwrap_or(Err(Limit::Memory)))
                 .collect()
         } else {
-            (0..6).map(|p| build_pattern(&frame, p, term)).collect()
+            which
+                .iter()
+                .map(|&p| build_pattern(&frame, p, term))
+                .collect()
         };
         let mut out = Self {
             n: shapes.n,
@@ -391,7 +406,8 @@ impl Patterns {
             ww,
             wh,
             whole: lo == Cell::new(0, 0) && (ww, wh) == (w, h),
-            pats: Vec::with_capacity(6),
+            pats: Vec::with_capacity(which.len()),
+            pairings: (0..which.len() / 2).map(|k| (2 * k, 2 * k + 1)).collect(),
             bytes: shapes.bytes(),
             settled: 0,
         };
@@ -436,7 +452,7 @@ impl Patterns {
             d[k] = u32::from(v);
         }
         Some(
-            PAIRINGS
+            self.pairings
                 .iter()
                 .map(|&(a, b)| (d[a] + d[b]).div_ceil(2))
                 .max()

@@ -3,7 +3,7 @@
 use super::exact::{finish, outcome, whole_grid, with_defaults, Heuristic, HeuristicKind, Setup};
 use super::{Budget, Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::packing::Node;
-use crate::exact::patterns::PatternGoal;
+use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::search::astar::{BestFirst, BestFirstOptions, DEAD_END};
 use crate::search::drive;
 
@@ -32,6 +32,7 @@ impl Planner for AStar {
             problem,
             &term,
             self.heuristic,
+            ALL_PAIRINGS,
             opts,
             Quality::Optimal,
             self.max_depth,
@@ -46,6 +47,7 @@ pub(crate) fn solve_best_first(
     problem: &Problem,
     term: &Termination,
     kind: HeuristicKind,
+    pairings: &[usize],
     opts: BestFirstOptions,
     quality: Quality,
     max_depth: Option<u32>,
@@ -56,7 +58,7 @@ pub(crate) fn solve_best_first(
         Err(status) => return (finish(Outcome::failed(status, stats), term), None),
     };
     let goal = PatternGoal::Config(problem.goal);
-    let h = match Heuristic::build(kind, &setup, goal, whole_grid(problem), term) {
+    let h = match Heuristic::build(kind, &setup, goal, whole_grid(problem), pairings, term) {
         Ok(h) => h,
         Err(limit) => {
             let status = Status::BudgetExhausted {

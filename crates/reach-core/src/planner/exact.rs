@@ -127,11 +127,12 @@ impl Heuristic {
         setup: &Setup<'_>,
         goal: PatternGoal,
         window: (Cell, Cell),
+        pairings: &[usize],
         term: &Termination,
     ) -> Result<Self, Limit> {
         if kind == HeuristicKind::Patterns {
             if let Some(shapes) = setup.pattern_shapes() {
-                let p = Patterns::build(&setup.moves, shapes, goal, window, term)?;
+                let p = Patterns::build(&setup.moves, shapes, goal, window, pairings, term)?;
                 return Ok(Heuristic::Patterns(Box::new(p)));
             }
         }

@@ -4,7 +4,7 @@ use super::exact::{finish, with_defaults, Heuristic, HeuristicKind, Setup};
 use super::greedy::plan_subgoals;
 use super::{Budget, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
-use crate::exact::patterns::PatternGoal;
+use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::search::astar::{BestFirst, BestFirstOptions};
 use crate::search::{drive, SearchEnd};
 use crate::Cell;
@@ -26,14 +26,18 @@ pub struct Hybrid {
     pub margin: i32,
     /// The heuristic of the segment searches.
     pub heuristic: HeuristicKind,
+    /// Pattern tables of all three pairings of the feet per segment (default), rather than
+    /// only the one splitting them into front and hind pairs.
+    pub all_pairings: bool,
 }
 
 impl Default for Hybrid {
     fn default() -> Self {
         Self {
             inflate: 2,
-            margin: 5,
+            margin: 1,
             heuristic: HeuristicKind::Patterns,
+            all_pairings: true,
         }
     }
 }
@@ -73,7 +77,17 @@ impl Planner for Hybrid {
             } else {
                 PatternGoal::Body(sg.body)
             };
-            let h = match Heuristic::build(self.heuristic, &setup, goal, window, &term) {
+            // All three pairings by default; with `all_pairings: false` only the one that
+            // splits the feet into front and hind pairs along the segment (a third of the
+            // tables' cost, but on cluttered 350 times the expansions: slower overall).
+            let d = (sg.body.x - here.x, sg.body.y - here.y);
+            let one = [if d.1.abs() >= d.0.abs() { 0 } else { 1 }];
+            let pairings = if self.all_pairings {
+                ALL_PAIRINGS
+            } else {
+                &one[..]
+            };
+            let h = match Heuristic::build(self.heuristic, &setup, goal, window, pairings, &term) {
                 Ok(h) => h,
                 Err(limit) => {
                     status = Status::BudgetExhausted {

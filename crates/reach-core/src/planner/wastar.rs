@@ -3,6 +3,7 @@
 use super::astar::solve_best_first;
 use super::exact::{finish, with_defaults, HeuristicKind};
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
+use crate::exact::patterns::ALL_PAIRINGS;
 use crate::search::astar::BestFirstOptions;
 
 /// Weighted A* (`f = g + w * h`, no reopening) with the pattern heuristic, seeded by the
@@ -23,6 +24,11 @@ pub struct WAStar {
     pub inflate: u32,
     /// The heuristic.
     pub heuristic: HeuristicKind,
+    /// Pattern tables of all three pairings of the feet, rather than only the top and
+    /// bottom pairs (the default: a third of the tables' cost for a weaker bound, which the
+    /// weighted search hardly needs; on cluttered 52 actions in a third of the time of all
+    /// three's 51).
+    pub all_pairings: bool,
 }
 
 impl Default for WAStar {
@@ -31,6 +37,7 @@ impl Default for WAStar {
             weight: 1.5,
             inflate: 2,
             heuristic: HeuristicKind::Patterns,
+            all_pairings: false,
         }
     }
 }
@@ -53,6 +60,12 @@ impl Planner for WAStar {
         }
         .solve(problem, &budget);
         let bound = seed.status.is_solved().then_some(seed.steps.len() as u32);
+        let one = [0];
+        let pairings = if self.all_pairings {
+            ALL_PAIRINGS
+        } else {
+            &one[..]
+        };
         let opts = BestFirstOptions {
             weight: w,
             upper_bound: bound,
@@ -61,6 +74,7 @@ impl Planner for WAStar {
             problem,
             &term,
             self.heuristic,
+            pairings,
             opts,
             Quality::Feasible,
             None,
