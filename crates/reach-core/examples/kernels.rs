@@ -40,7 +40,10 @@ fn main() {
             let env = Env::new(World::empty(n, n), Robot { max_reach: 5.0 });
             let start = Config::default_stance(Cell::new(1, 1));
             let goal = Config::default_stance(Cell::new(n - 2, n - 2));
-            (arg.clone(), Problem::new(env, Profile::paper(), start, goal))
+            (
+                arg.clone(),
+                Problem::new(env, Profile::paper(), start, goal),
+            )
         }
     };
     let (start, goal) = (problem.start, problem.goal);

@@ -162,6 +162,22 @@ fn legal_configuration_count_6x6_fast_tables() {
     assert_eq!(count_with_fast_tables(&env(6, 6, &[], 5.0), None), 709_332);
 }
 
+/// The third count, from the pattern tables' completion masks; and the figure for
+/// the cluttered world.
+#[test]
+fn legal_configuration_counts_from_completion_masks() {
+    use reach_core::exact::patterns::PatternShapes;
+    let count = |e: Env| {
+        let p = problem(e, stance(1, 1), stance(1, 1));
+        let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
+        PatternShapes::new(&moves).unwrap().count_legal(&moves)
+    };
+    assert_eq!(count(env(5, 5, &[], 5.0)), 86_648);
+    assert_eq!(count(env(6, 6, &[], 5.0)), 709_332);
+    let cluttered = scenario("cluttered.ron").problem();
+    assert_eq!(count(cluttered.env), 1_333_700_484);
+}
+
 /// About a minute in a debug build: `cargo test --release -- --ignored`.
 #[test]
 #[ignore = "slow in debug builds; the fast-table count of the same world runs always"]

@@ -256,6 +256,43 @@ impl PatternShapes {
         sp
     }
 
+    /// The number of legal configurations of the world, from the completion masks of the
+    /// first projection (body, foot1, foot2): per free body cell, per pair of free offsets,
+    /// per free `o3`, the free `o4` completing them. A third way to count them (the tests
+    /// also count with the constraint checks and with the move tables).
+    pub fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
+        let pk = moves.packing();
+        let (w, h) = moves.world_size();
+        let sp = &self.pats[0];
+        let free_cell = |c: Cell| {
+            c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && moves.free_index(pk.cell_index(c))
+        };
+        let mut total = 0u64;
+        for bi in 0..pk.cells() as u32 {
+            let b = pk.cell(bi);
+            if !free_cell(b) {
+                continue;
+            }
+            let mb = self
+                .disc
+                .iter()
+                .filter(|&&o| {
+                    let (dx, dy) = pk.offset(o);
+                    free_cell(b.offset(dx, dy))
+                })
+                .fold(0u128, |m, &o| m | 1 << o);
+            for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
+                if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
+                    continue;
+                }
+                for ok in bits(sp.nonempty[p] & mb) {
+                    total += u64::from((sp.comp[p * self.n + ok as usize] & mb).count_ones());
+                }
+            }
+        }
+        total
+    }
+
     /// Bytes held.
     pub fn bytes(&self) -> u64 {
         self.pats

@@ -10,6 +10,7 @@ use crate::search::astar::DEAD_END;
 use crate::search::SearchEnd;
 use crate::Cell;
 use std::cell::OnceCell;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Memory cap (MiB) of an exact search whose budget sets none: the visited set and open
 /// list (and heuristic tables) stop growing there, so no default run can exhaust the
@@ -46,7 +47,7 @@ pub(crate) struct Setup<'a> {
     pub moves: MoveGen<'a>,
     pub start: u64,
     pub goal: u64,
-    shapes: OnceCell<Option<PatternShapes>>,
+    shapes: OnceCell<Option<Arc<PatternShapes>>>,
 }
 
 impl<'a> Setup<'a> {
@@ -70,11 +71,32 @@ impl<'a> Setup<'a> {
         })
     }
 
-    /// The world-independent pattern shapes, built on first use.
+    /// The world-independent pattern shapes: built once per reach in a process (about
+    /// 50 ms for reach 5) and shared by every later problem with that reach.
     pub fn pattern_shapes(&self) -> Option<&PatternShapes> {
         self.shapes
-            .get_or_init(|| PatternShapes::new(&self.moves))
-            .as_ref()
+            .get_or_init(|| {
+                type Cache = Mutex<Vec<((i32, i64), Arc<PatternShapes>)>>;
+                static CACHE: OnceLock<Cache> = OnceLock::new();
+                let key = (self.pk.reach_cells(), self.problem.env.reach_sq());
+                let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
+                let cached = |c: &Cache| {
+                    c.lock()
+                        .ok()?
+                        .iter()
+                        .find(|(k, _)| *k == key)
+                        .map(|(_, s)| Arc::clone(s))
+                };
+                if let Some(s) = cached(cache) {
+                    return Some(s);
+                }
+                let built = Arc::new(PatternShapes::new(&self.moves)?);
+                if let Ok(mut c) = cache.lock() {
+                    c.push((key, Arc::clone(&built)));
+                }
+                Some(built)
+            })
+            .as_deref()
     }
 
     /// Whether skipping the part moved last loses no plan: true without motion rules,
