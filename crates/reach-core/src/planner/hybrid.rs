@@ -1,6 +1,6 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
-use super::exact::{finish, with_defaults, Heuristic, HeuristicKind, Setup};
+use super::exact::{finish, whole_grid, with_defaults, Heuristic, HeuristicKind, Setup};
 use super::greedy::plan_subgoals;
 use super::{Budget, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
@@ -17,7 +17,9 @@ use crate::Cell;
 /// Each segment's search keeps the body inside a window: the box around the segment's two
 /// body cells grown by `margin` cells (clipped to the grid). A segment's plan is the
 /// fewest actions among plans that keep the body in that window; the whole plan has no
-/// bound (the split itself is a heuristic), so it is reported as feasible.
+/// bound (the split itself is a heuristic), so it is reported as feasible. When no plan
+/// keeps the body in the window, the segment is searched again over the whole grid; only
+/// when that fails too is the plan `Stuck` there.
 #[derive(Clone, Copy, Debug)]
 pub struct Hybrid {
     /// Cells by which obstacles and the border grow for the body path (paper: 2).
@@ -62,7 +64,6 @@ impl Planner for Hybrid {
         let mut status = Status::Solved {
             quality: Quality::Feasible,
         };
-        let skip = setup.skip_last_is_safe();
         let last = subgoals.len().saturating_sub(1);
         for (k, sg) in subgoals.iter().enumerate() {
             let final_goal = k == last;
@@ -70,8 +71,6 @@ impl Planner for Hybrid {
             if final_goal && cur == setup.goal || !final_goal && here == sg.body {
                 continue;
             }
-            let window = self.window(problem, here, sg.body);
-            setup.moves.set_window(Some(window));
             let goal = if final_goal {
                 PatternGoal::Config(problem.goal)
             } else {
@@ -87,43 +86,22 @@ impl Planner for Hybrid {
             } else {
                 &one[..]
             };
-            let h = match Heuristic::build(self.heuristic, &setup, goal, window, pairings, &term) {
-                Ok(h) => h,
-                Err(limit) => {
-                    status = Status::BudgetExhausted {
-                        limit,
-                        lower_bound: None,
-                    };
+            // The segment's window first; if no plan keeps the body in it, the whole grid.
+            let small = self.window(problem, here, sg.body);
+            let mut end = SearchEnd::Exhausted { complete: false };
+            for window in [small, whole_grid(problem)] {
+                if window != small && !matches!(end, SearchEnd::Exhausted { .. }) {
                     break;
                 }
-            };
-            let (goal_key, goal_body) = (setup.goal, sg.body);
-            let setup_ref = &setup;
-            let mut search = BestFirst::new(
-                Node::new(cur, None),
-                |n: &Node| setup_ref.successors(n, skip),
-                |n: &Node| h.h(setup_ref, n.key()),
-                |n: &Node| {
-                    if final_goal {
-                        n.key() == goal_key
-                    } else {
-                        setup_ref.body(n.key()) == goal_body
-                    }
-                },
-                BestFirstOptions::default(),
-            );
-            search.extra_bytes = h.bytes();
-            // The expansion budget counts over all segments.
-            let mut seg = Stats {
-                expanded: stats.expanded,
-                ..Stats::default()
-            };
-            let end = drive(&mut search, &term, &mut seg);
-            stats.generated += seg.generated;
-            stats.duplicates += seg.duplicates;
-            stats.expanded = seg.expanded;
-            stats.depth = stats.depth.max(seg.depth);
-            stats.peak_visited = stats.peak_visited.max(seg.peak_visited);
+                setup.moves.set_window(Some(window));
+                end = match self.segment(&setup, cur, goal, window, pairings, &term, &mut stats) {
+                    Ok(end) => end,
+                    Err(limit) => SearchEnd::Stopped {
+                        limit,
+                        lower_bound: None,
+                    },
+                };
+            }
             match end {
                 SearchEnd::Found(path) => {
                     steps.extend(setup.steps(&path));
@@ -159,6 +137,46 @@ impl Planner for Hybrid {
 }
 
 impl Hybrid {
+    /// One segment's A* from `cur` toward `goal`, bodies kept in `window`.
+    #[allow(clippy::too_many_arguments)]
+    fn segment(
+        &self,
+        setup: &Setup<'_>,
+        cur: u64,
+        goal: PatternGoal,
+        window: (Cell, Cell),
+        pairings: &[usize],
+        term: &Termination,
+        stats: &mut Stats,
+    ) -> Result<SearchEnd<Node>, super::Limit> {
+        let h = Heuristic::build(self.heuristic, setup, goal, window, pairings, term)?;
+        let skip = setup.skip_last_is_safe();
+        let goal_key = setup.goal;
+        let mut search = BestFirst::new(
+            Node::new(cur, None),
+            |n: &Node| setup.successors(n, skip),
+            |n: &Node| h.h(setup, n.key()),
+            |n: &Node| match goal {
+                PatternGoal::Config(_) => n.key() == goal_key,
+                PatternGoal::Body(b) => setup.body(n.key()) == b,
+            },
+            BestFirstOptions::default(),
+        );
+        search.extra_bytes = h.bytes();
+        // The expansion budget counts over all segments.
+        let mut seg = Stats {
+            expanded: stats.expanded,
+            ..Stats::default()
+        };
+        let end = drive(&mut search, term, &mut seg);
+        stats.generated += seg.generated;
+        stats.duplicates += seg.duplicates;
+        stats.expanded = seg.expanded;
+        stats.depth = stats.depth.max(seg.depth);
+        stats.peak_visited = stats.peak_visited.max(seg.peak_visited);
+        Ok(end)
+    }
+
     fn window(&self, problem: &Problem, a: Cell, b: Cell) -> (Cell, Cell) {
         let w = &problem.env.world;
         let m = self.margin.max(0);
