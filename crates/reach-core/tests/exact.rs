@@ -828,3 +828,57 @@ fn nodes_carry_the_last_part_but_compare_by_configuration() {
     assert_eq!(a, Node::new(42, None));
     assert_eq!(a.last(), Some(Limb::Foot3));
 }
+
+mod random_worlds {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+        /// On random worlds (size, one obstacle, reach), along a random walk, the fast
+        /// successors are exactly the moves `Profile::check_move` accepts.
+        #[test]
+        fn fast_moves_agree_with_the_profile_on_random_worlds(
+            w in 5i32..9, h in 5i32..9,
+            ox in 0i32..9, oy in 0i32..9, ow in 0i32..3, oh in 0i32..3,
+            reach in prop::sample::select(vec![2.0, 2.5, 3.0, 4.0, 5.0]),
+            walk in prop::collection::vec(any::<u16>(), 1..8),
+        ) {
+            let e = env(w, h, &[((ox, oy), (ox + ow, oy + oh))], reach);
+            let start = stance(w / 2, h / 2);
+            let p = problem(e, start, start);
+            prop_assume!(p.profile.is_legal(&p.env, &start));
+            let pk = Packing::new(&p.env).expect("packs");
+            let fast = MoveGen::new(&p, pk);
+            prop_assert!(fast.shapes().is_some());
+            let mut key = pk.encode(&start).expect("packs");
+            for step in walk {
+                let cur = pk.decode(key);
+                let mut got = Vec::new();
+                fast.successors(key, None, &mut got);
+                let mut keys: Vec<u64> = got.iter().map(|n| n.key()).collect();
+                keys.sort_unstable();
+                let mut want = Vec::new();
+                for limb in Limb::ALL {
+                    for y in 0..h {
+                        for x in 0..w {
+                            let c = Cell::new(x, y);
+                            if c != cur.get(limb)
+                                && p.profile.check_move(&p.env, &cur, limb, c).is_ok()
+                            {
+                                want.push(pk.encode(&cur.with(limb, c)).expect("packs"));
+                            }
+                        }
+                    }
+                }
+                want.sort_unstable();
+                prop_assert_eq!(&keys, &want, "successors of {}", cur);
+                if got.is_empty() {
+                    break;
+                }
+                key = got[step as usize % got.len()].key();
+            }
+        }
+    }
+}
