@@ -340,6 +340,8 @@ struct Frame<'a> {
     ww: i32,
     wh: i32,
     goal: PatternGoal,
+    /// Number of tables in the build.
+    tables: usize,
 }
 
 impl Frame<'_> {
@@ -404,6 +406,7 @@ impl Patterns {
             ww,
             wh,
             goal,
+            tables: which.len(),
         };
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
         let results: Vec<Result<(Pattern, u64), Limit>> = if threads > 1 {
@@ -506,7 +509,11 @@ fn build_pattern(f: &Frame<'_>, which: usize, term: &Termination) -> Result<(Pat
     let (i, j, n) = (sp.i, sp.j, sh.n);
     let np = sp.pairs.len();
     let cells = (f.ww * f.wh) as usize;
-    let bytes = (cells * np * 2 + cells * n / 4) as u64 + sh.bytes();
+    // This pattern's distances and clique flags, counted once for every table of the build
+    // (all are kept, two are built at a time), plus the shared shapes: checked before
+    // anything large is allocated.
+    let per = (cells * np * 2 + 2 * cells * n + cells * 16) as u64;
+    let bytes = per * f.tables as u64 + sh.bytes();
     if let Some(limit) = term.exceeded(0, bytes) {
         return Err(limit);
     }
