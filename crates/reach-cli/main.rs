@@ -1,1 +1,90 @@
-fn main() {}
+//! `reach`: plan ReachBot motions on a grid, check plans, render them.
+//!
+//! Thin by design: argument parsing and wiring; the work is in `reach-core` and
+//! `reach-render`. Every error is printed once, as one paragraph, with exit code 2.
+
+mod check_cmd;
+mod exit;
+mod gen_cmd;
+mod plan_cmd;
+mod render_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Task-and-motion planner for ReachBot, a climbing robot with four extendable booms.
+#[derive(Parser, Debug)]
+#[command(name = "reach", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan a scenario; write the plan (-o FILE.json|.ron) and print a summary.
+    /// Exit 0 plan found, 1 no plan, 2 bad input, 3 budget exhausted.
+    Plan(plan_cmd::PlanArgs),
+    /// Replay a plan file against its world and rules. Exit 0 valid, 1 invalid, 2 bad input.
+    Check(check_cmd::CheckArgs),
+    /// Draw a plan (or a scenario, planned first) as a GIF (-o), frame PNGs (--frames) and
+    /// an SVG overview figure (--svg).
+    Render(render_cmd::RenderArgs),
+    /// Plan and render a scenario: out/NAME.gif, out/NAME/frames/, out/NAME.plan.json.
+    Run(render_cmd::RunArgs),
+    /// Compare two folders of frame PNGs. Exit 0 same, 1 pixels differ, 2 frames missing,
+    /// extra, of another size or unreadable.
+    Diff(render_cmd::DiffArgs),
+    /// Write seeded random scenarios (the same seed gives the same file). Exit 0, 2 bad input.
+    Gen(gen_cmd::GenArgs),
+}
+
+fn run(cli: Cli) -> anyhow::Result<u8> {
+    match &cli.command {
+        Command::Plan(a) => plan_cmd::run(a),
+        Command::Check(a) => check_cmd::run(a),
+        Command::Render(a) => render_cmd::render(a),
+        Command::Run(a) => render_cmd::run(a),
+        Command::Diff(a) => render_cmd::diff(a),
+        Command::Gen(a) => gen_cmd::run(a),
+    }
+}
+
+/// The error and its causes as one line, each cause once: library errors already quote
+/// their cause in their own message, so a cause whose text is already there is skipped.
+fn one_paragraph(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with exit 0; usage errors exit 2.
+            let _ = e.print();
+            return exit::code(if e.use_stderr() {
+                exit::BAD_INPUT
+            } else {
+                exit::SUCCESS
+            });
+        }
+    };
+    match run(cli) {
+        Ok(code) => exit::code(code),
+        Err(e) => {
+            eprintln!("reach: error: {}", one_paragraph(&e));
+            exit::code(exit::BAD_INPUT)
+        }
+    }
+}

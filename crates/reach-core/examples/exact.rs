@@ -78,6 +78,7 @@ fn main() {
                 budget,
                 weight,
                 max_depth,
+                ..sc.planner.clone()
             };
             let planner = planner_by_name(&settings).expect("planner");
             let problem = sc.problem();

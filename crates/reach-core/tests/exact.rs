@@ -215,10 +215,19 @@ fn reachable(p: &Problem, limit: usize) -> Vec<u64> {
 /// every cell of the grid (not only the candidates either generator considers).
 #[test]
 fn fast_moves_agree_with_the_profile() {
+    // Sparse anchors: about two cells in three, and the start's feet.
+    let mut sparse = World::empty(8, 8);
+    let mut anchors: Vec<Cell> = (0..64)
+        .map(|i| Cell::new(i % 8, i / 8))
+        .filter(|c| (c.x * 7 + c.y * 3) % 3 != 0)
+        .collect();
+    anchors.extend(stance(1, 1).feet);
+    sparse.anchors = Some(anchors);
     let worlds = [
         env(7, 7, &[((3, 3), (4, 4))], 3.0),
         env(8, 6, &[((0, 4), (2, 6))], 2.5),
         env(9, 9, &[((5, 1), (6, 3))], 5.0),
+        Env::new(sparse, Robot { max_reach: 3.0 }),
     ];
     let mut checked = 0;
     for e in worlds {
@@ -611,7 +620,11 @@ fn astar_on_empty10_pins_its_counts() {
 fn wastar_stays_within_its_bound_and_never_loses_to_greedy() {
     for (name, p) in small_problems() {
         let optimum = Bfs.solve(&p, &Budget::default()).steps.len() as f64;
-        let greedy = Greedy { inflate: 0 }.solve(&p, &Budget::default());
+        let greedy = Greedy {
+            inflate: 0,
+            ..Greedy::default()
+        }
+        .solve(&p, &Budget::default());
         for weight in [1.0, 1.5, 3.0] {
             let planner = WAStar {
                 weight,

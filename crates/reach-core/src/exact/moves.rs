@@ -2,8 +2,8 @@
 //!
 //! Two implementations with one contract, "exactly the moves `Profile::check_move`
 //! accepts" (tested against each other exhaustively on small worlds):
-//! - the fast path, for the paper profile as built by `Profile::paper()` on worlds without
-//!   anchors. Every paper rule except "inside the grid" and "not blocked" is invariant under
+//! - the fast path, for the paper profile as built by `Profile::paper()` (with or without
+//!   anchor points). Every paper rule except "inside the grid" and "not blocked" is invariant under
 //!   translation, so it is a property of the four foot offsets from the body alone. Tables
 //!   over offsets answer "leg i clear of the body" and "legs i and j cross" by lookup, and a
 //!   foot move re-checks only the moved foot's pairs;
@@ -177,6 +177,9 @@ pub struct MoveGen<'a> {
     pk: Packing,
     shapes: Option<ShapeTables>,
     free: Vec<bool>,
+    /// Cells a foot may stand on: free, and an anchor when the profile asks for anchors.
+    foot_free: Vec<bool>,
+    padded_foot: Vec<bool>,
     /// Free cells of the grid padded by `2R` on every side (padding is not free), so the
     /// fast path looks a foot's or body's cell up without bounds checks.
     padded: Vec<bool>,
@@ -186,12 +189,15 @@ pub struct MoveGen<'a> {
     window: Option<(Cell, Cell)>,
 }
 
-/// Whether the profile is exactly the paper's (the rules the fast path implements).
-fn is_paper_profile(problem: &Problem) -> bool {
+/// Whether the profile is the paper's (the rules the fast path implements), and whether it
+/// holds feet to anchor points.
+fn paper_profile(problem: &Problem) -> Option<bool> {
     let names: Vec<&str> = problem.profile.state_rules().map(|r| r.name()).collect();
-    problem.profile.name() == crate::ProfileName::Paper
+    let anchors = names.contains(&"on_anchors");
+    let rest: Vec<&str> = names.into_iter().filter(|&n| n != "on_anchors").collect();
+    let paper = problem.profile.name() == crate::ProfileName::Paper
         && !problem.profile.has_motion_rules()
-        && names
+        && rest
             == [
                 "in_grid",
                 "not_blocked",
@@ -200,19 +206,38 @@ fn is_paper_profile(problem: &Problem) -> bool {
                 "tension_box",
                 "legs_clear_of_body",
                 "legs_do_not_cross",
-            ]
-        && problem.env.world.anchors.is_none()
+            ];
+    paper.then_some(anchors)
 }
 
 impl<'a> MoveGen<'a> {
     /// The generator for a problem, using the fast path where it applies.
     pub fn new(problem: &'a Problem, pk: Packing) -> Self {
-        let shapes = if is_paper_profile(problem) {
-            ShapeTables::new(pk, problem.env.reach_sq())
-        } else {
-            None
-        };
-        Self::with_tables(problem, pk, shapes)
+        match paper_profile(problem) {
+            Some(anchors) => {
+                let shapes = ShapeTables::new(pk, problem.env.reach_sq());
+                let mut m = Self::with_tables(problem, pk, shapes);
+                if anchors {
+                    m.hold_feet_to_anchors();
+                }
+                m
+            }
+            None => Self::with_tables(problem, pk, None),
+        }
+    }
+
+    /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).
+    fn hold_feet_to_anchors(&mut self) {
+        let env = &self.problem.env;
+        let (w, h) = (env.world.width, env.world.height);
+        let p = 2 * self.pk.reach_cells();
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                self.foot_free[i] = self.free[i] && env.graspable(Cell::new(x, y));
+                self.padded_foot[((y + p) * self.pad_w + x + p) as usize] = self.foot_free[i];
+            }
+        }
     }
 
     /// The generic generator (every move checked by the profile), for tests and benches.
@@ -244,7 +269,9 @@ impl<'a> MoveGen<'a> {
             problem,
             pk,
             shapes,
+            foot_free: free.clone(),
             free,
+            padded_foot: padded.clone(),
             padded,
             pad_w,
             lin,
@@ -273,9 +300,15 @@ impl<'a> MoveGen<'a> {
         self.shapes.as_ref()
     }
 
-    /// Whether a cell inside the grid is free (not blocked).
+    /// Whether a cell inside the grid is free (not blocked): the body may stand there.
     pub fn free_index(&self, i: u32) -> bool {
         self.free[i as usize]
+    }
+
+    /// Whether a foot may stand on a cell inside the grid (free, and an anchor where the
+    /// profile holds feet to anchors).
+    pub fn foot_free_index(&self, i: u32) -> bool {
+        self.foot_free[i as usize]
     }
 
     fn in_window(&self, c: Cell) -> bool {
@@ -299,7 +332,7 @@ impl<'a> MoveGen<'a> {
         let b = pk.cell(body);
         let p = 2 * pk.reach_cells();
         let base = ((b.y + p) * self.pad_w + b.x + p) as isize;
-        let free_at = |o: u32| self.padded[(base + self.lin[o as usize]) as usize];
+        let free_at = |o: u32| self.padded_foot[(base + self.lin[o as usize]) as usize];
         for i in 0..4 {
             let limb = Limb::foot(i);
             if skip == Some(limb) {

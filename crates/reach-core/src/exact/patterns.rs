@@ -264,13 +264,11 @@ impl PatternShapes {
         let pk = moves.packing();
         let (w, h) = moves.world_size();
         let sp = &self.pats[0];
-        let free_cell = |c: Cell| {
-            c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && moves.free_index(pk.cell_index(c))
-        };
+        let inside = |c: Cell| c.x >= 0 && c.y >= 0 && c.x < w && c.y < h;
         let mut total = 0u64;
         for bi in 0..pk.cells() as u32 {
             let b = pk.cell(bi);
-            if !free_cell(b) {
+            if !moves.free_index(bi) {
                 continue;
             }
             let mb = self
@@ -278,7 +276,8 @@ impl PatternShapes {
                 .iter()
                 .filter(|&&o| {
                     let (dx, dy) = pk.offset(o);
-                    free_cell(b.offset(dx, dy))
+                    let c = b.offset(dx, dy);
+                    inside(c) && moves.foot_free_index(pk.cell_index(c))
                 })
                 .fold(0u128, |m, &o| m | 1 << o);
             for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
@@ -379,13 +378,13 @@ impl Patterns {
         let (lo, hi) = window;
         let (ww, wh) = ((hi.x - lo.x + 1).max(1), (hi.y - lo.y + 1).max(1));
         let (w, h) = moves.world_size();
-        let free_cell = |c: Cell| {
-            c.x >= 0 && c.y >= 0 && c.x < w && c.y < h && moves.free_index(pk.cell_index(c))
-        };
+        let inside = |c: Cell| c.x >= 0 && c.y >= 0 && c.x < w && c.y < h;
+        let body_ok = |c: Cell| inside(c) && moves.free_index(pk.cell_index(c));
+        let foot_ok = |c: Cell| inside(c) && moves.foot_free_index(pk.cell_index(c));
         let free = (0..(ww * wh) as usize)
             .map(|l| {
                 let b = Cell::new(lo.x + l as i32 % ww, lo.y + l as i32 / ww);
-                if !free_cell(b) {
+                if !body_ok(b) {
                     return 0;
                 }
                 shapes
@@ -393,7 +392,7 @@ impl Patterns {
                     .iter()
                     .filter(|&&o| {
                         let (dx, dy) = pk.offset(o);
-                        free_cell(b.offset(dx, dy))
+                        foot_ok(b.offset(dx, dy))
                     })
                     .fold(0u128, |m, &o| m | 1 << o)
             })

@@ -10,6 +10,7 @@ mod hybrid;
 mod iddfs;
 mod outcome;
 mod registry;
+mod stance;
 mod stats;
 mod wastar;
 
@@ -23,6 +24,7 @@ pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
+pub use stance::{SubgoalStance, TAILOR_STEPS};
 pub use stats::Stats;
 pub use wastar::WAStar;
 

@@ -1,6 +1,6 @@
 //! Planners by name, as scenario files and the command line select them.
 
-use super::{AStar, Bfs, BfsTree, Budget, Greedy, Hybrid, Iddfs, Planner, WAStar};
+use super::{AStar, Bfs, BfsTree, Budget, Greedy, Hybrid, Iddfs, Planner, SubgoalStance, WAStar};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -19,10 +19,16 @@ pub struct PlannerSettings {
     pub inflate: u32,
     /// Search limits.
     pub budget: Budget,
+    /// Which feet intermediate subgoals fix: `default` (the paper), `body_only` or
+    /// `tailored` (see [`SubgoalStance`]).
+    #[serde(skip_serializing_if = "SubgoalStance::is_default")]
+    pub stance: SubgoalStance,
     /// Heuristic weight of `wastar` (default 1.5; at least 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub weight: Option<f64>,
     /// Deepest plan `bfs-tree` (default 10), `iddfs` and `astar` (default: no limit) look
     /// for.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_depth: Option<u32>,
 }
 
@@ -32,6 +38,7 @@ impl Default for PlannerSettings {
             name: "greedy".into(),
             inflate: 2,
             budget: Budget::default(),
+            stance: SubgoalStance::Default,
             weight: None,
             max_depth: None,
         }
@@ -71,6 +78,7 @@ pub fn planner_by_name(
     match settings.name.as_str() {
         "greedy" => Ok(Box::new(Greedy {
             inflate: settings.inflate,
+            stance: settings.stance,
         })),
         "bfs-tree" => Ok(Box::new(BfsTree {
             max_depth: settings.max_depth.unwrap_or(BfsTree::default().max_depth),

@@ -57,6 +57,7 @@ impl Planner for WAStar {
         };
         let seed = Greedy {
             inflate: self.inflate,
+            ..Greedy::default()
         }
         .solve(problem, &budget);
         let bound = seed.status.is_solved().then_some(seed.steps.len() as u32);
