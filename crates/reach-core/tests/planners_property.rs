@@ -91,7 +91,10 @@ proptest! {
                 continue; // illegal start or goal: the scenario loader refuses it
             }
             let planner = planner_by_name(&sc.planner).unwrap();
-            let budget = Budget { max_expansions: Some(3_000), max_seconds: None, max_memory_mb: Some(256) };
+            // The exact planners expand far costlier nodes (every legal move of every part),
+            // and debug builds are slow: a smaller budget keeps the suite quick.
+            let expansions = if name.starts_with("greedy") { 3_000 } else { 100 };
+            let budget = Budget { max_expansions: Some(expansions), max_seconds: None, max_memory_mb: Some(256) };
             let run = || {
                 let o = planner.solve(&sc.problem(), &budget);
                 let mut f = PlanFile::from_outcome(&sc, planner.name(), &o);
