@@ -88,11 +88,14 @@ impl Planner for Hybrid {
             };
             // The segment's window first; if no plan keeps the body in it, the whole grid.
             let small = self.window(problem, here, sg.body);
+            let whole = whole_grid(problem);
+            let windows = if small == whole {
+                vec![small]
+            } else {
+                vec![small, whole]
+            };
             let mut end = SearchEnd::Exhausted { complete: false };
-            for window in [small, whole_grid(problem)] {
-                if window != small && !matches!(end, SearchEnd::Exhausted { .. }) {
-                    break;
-                }
+            for window in windows {
                 setup.moves.set_window(Some(window));
                 end = match self.segment(&setup, cur, goal, window, pairings, &term, &mut stats) {
                     Ok(end) => end,
@@ -101,6 +104,9 @@ impl Planner for Hybrid {
                         lower_bound: None,
                     },
                 };
+                if !matches!(end, SearchEnd::Exhausted { .. }) {
+                    break;
+                }
             }
             match end {
                 SearchEnd::Found(path) => {
