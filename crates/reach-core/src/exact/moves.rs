@@ -1,0 +1,435 @@
+//! Successor generation: every legal single-part move from a packed configuration.
+//!
+//! Two implementations with one contract, "exactly the moves `Profile::check_move`
+//! accepts" (tested against each other exhaustively on small worlds):
+//! - the fast path, for the paper profile as built by `Profile::paper()` (with or without
+//!   anchor points). Every paper rule except "inside the grid" and "not blocked" is invariant under
+//!   translation, so it is a property of the four foot offsets from the body alone. Tables
+//!   over offsets answer "leg i clear of the body" and "legs i and j cross" by lookup, and a
+//!   foot move re-checks only the moved foot's pairs;
+//! - the generic path for any other profile: candidate cells within reach, then
+//!   `Profile::check_move`.
+
+use super::packing::{Node, Packing};
+use crate::geometry::{body_plus, segments_intersect, Segment, P2};
+use crate::planner::Problem;
+use crate::{Cell, Limb, CORNER_OFFSETS};
+
+/// The six unordered pairs of feet, in table order.
+pub const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+
+/// Index of the pair `{i, j}` in [`PAIRS`].
+pub fn pair_index(i: usize, j: usize) -> usize {
+    let (a, b) = if i < j { (i, j) } else { (j, i) };
+    PAIRS.iter().position(|&p| p == (a, b)).expect("i != j")
+}
+
+/// Translation-invariant tables of the paper profile over foot offsets from the body.
+#[derive(Clone, Debug)]
+pub struct ShapeTables {
+    n: usize,
+    reach: Vec<bool>,
+    plus_ok: [Vec<bool>; 4],
+    cross: Vec<Vec<u64>>,
+    /// `(dx, dy)` of each offset index.
+    dxy: Vec<(i32, i32)>,
+    /// Sides of the body each offset lies on: bit 0 left, 1 right, 2 below, 3 above.
+    dirs: Vec<u8>,
+    /// Per foot, the offsets within reach whose leg clears the body.
+    foot_cands: [Vec<u32>; 4],
+    /// Offsets within reach (not the body's own cell), in index order.
+    pub disc: Vec<u32>,
+}
+
+/// Most offsets the cross tables are built for (`(2R+1)^2`, reach up to 31 cells).
+const MAX_OFFSETS: usize = 4096;
+
+impl ShapeTables {
+    /// The tables, or `None` when the reach is too long for them.
+    pub fn new(pk: Packing, reach_sq: i64) -> Option<Self> {
+        let n = pk.offsets();
+        if n > MAX_OFFSETS {
+            return None;
+        }
+        let off = |i: u32| pk.offset(i);
+        let reach: Vec<bool> = (0..n as u32)
+            .map(|i| {
+                let (dx, dy) = off(i);
+                (dx, dy) != (0, 0) && i64::from(dx * dx + dy * dy) <= reach_sq
+            })
+            .collect();
+        let disc: Vec<u32> = (0..n as u32).filter(|&i| reach[i as usize]).collect();
+        // Legs relative to a body at the origin, in doubled coordinates.
+        let leg = |foot: usize, i: u32| {
+            let (cx, cy) = CORNER_OFFSETS[foot];
+            let (dx, dy) = off(i);
+            Segment::new(
+                P2::new(2 * i64::from(cx), 2 * i64::from(cy)),
+                P2::new(2 * i64::from(dx) + 1, 2 * i64::from(dy) + 1),
+            )
+        };
+        let plus = body_plus(Cell::new(0, 0));
+        let plus_ok: [Vec<bool>; 4] = std::array::from_fn(|foot| {
+            (0..n as u32)
+                .map(|i| !plus.iter().any(|&p| segments_intersect(leg(foot, i), p)))
+                .collect()
+        });
+        let words = (n * n).div_ceil(64);
+        let cross = PAIRS
+            .iter()
+            .map(|&(a, b)| {
+                let mut bits = vec![0u64; words];
+                for &i in &disc {
+                    for &j in &disc {
+                        if segments_intersect(leg(a, i), leg(b, j)) {
+                            let k = i as usize * n + j as usize;
+                            bits[k / 64] |= 1 << (k % 64);
+                        }
+                    }
+                }
+                bits
+            })
+            .collect();
+        let dxy: Vec<(i32, i32)> = (0..n as u32).map(off).collect();
+        let dirs = dxy
+            .iter()
+            .map(|&(dx, dy)| {
+                u8::from(dx < 0)
+                    | u8::from(dx > 0) << 1
+                    | u8::from(dy < 0) << 2
+                    | u8::from(dy > 0) << 3
+            })
+            .collect();
+        let foot_cands = std::array::from_fn(|i| {
+            disc.iter()
+                .copied()
+                .filter(|&o| plus_ok[i][o as usize])
+                .collect()
+        });
+        Some(Self {
+            n,
+            reach,
+            plus_ok,
+            cross,
+            dxy,
+            dirs,
+            foot_cands,
+            disc,
+        })
+    }
+
+    /// Whether offset `o` is within reach of the body (and not the body's cell).
+    pub fn in_reach(&self, o: u32) -> bool {
+        self.reach[o as usize]
+    }
+
+    /// Whether the leg of foot `i` at offset `o` stays clear of the body's centre lines.
+    pub fn plus_ok(&self, i: usize, o: u32) -> bool {
+        self.plus_ok[i][o as usize]
+    }
+
+    /// Whether the legs of feet `i < j` at offsets `oi`, `oj` intersect.
+    pub fn crosses(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
+        let (p, a, b) = if i < j {
+            (pair_index(i, j), oi, oj)
+        } else {
+            (pair_index(j, i), oj, oi)
+        };
+        let k = a as usize * self.n + b as usize;
+        self.cross[p][k / 64] >> (k % 64) & 1 == 1
+    }
+
+    /// Whether two feet at these offsets are compatible: both within reach, different
+    /// cells, legs clear of the body and of each other.
+    pub fn pair_ok(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
+        oi != oj
+            && self.in_reach(oi)
+            && self.in_reach(oj)
+            && self.plus_ok(i, oi)
+            && self.plus_ok(j, oj)
+            && !self.crosses(i, oi, j, oj)
+    }
+
+    /// The bounding-box tension rule on offsets: some foot left of, right of, below and
+    /// above the body.
+    pub fn tension_ok(&self, offs: &[u32; 4]) -> bool {
+        offs.iter().fold(0u8, |m, &o| m | self.dirs[o as usize]) == 0b1111
+    }
+
+    /// `(dx, dy)` of an offset index.
+    pub fn dxy(&self, o: u32) -> (i32, i32) {
+        self.dxy[o as usize]
+    }
+
+    /// Every translation-invariant paper rule on four offsets.
+    pub fn shape_ok(&self, offs: &[u32; 4]) -> bool {
+        PAIRS
+            .iter()
+            .all(|&(i, j)| self.pair_ok(i, offs[i], j, offs[j]))
+            && self.tension_ok(offs)
+    }
+}
+
+/// The successor generator of one problem.
+#[derive(Debug)]
+pub struct MoveGen<'a> {
+    problem: &'a Problem,
+    pk: Packing,
+    shapes: Option<ShapeTables>,
+    free: Vec<bool>,
+    /// Cells a foot may stand on: free, and an anchor when the profile asks for anchors.
+    foot_free: Vec<bool>,
+    padded_foot: Vec<bool>,
+    /// Free cells of the grid padded by `2R` on every side (padding is not free), so the
+    /// fast path looks a foot's or body's cell up without bounds checks.
+    padded: Vec<bool>,
+    pad_w: i32,
+    /// Per offset index, its step in `padded`.
+    lin: Vec<isize>,
+    window: Option<(Cell, Cell)>,
+}
+
+/// Whether the profile is the paper's (the rules the fast path implements), and whether it
+/// holds feet to anchor points.
+fn paper_profile(problem: &Problem) -> Option<bool> {
+    let names: Vec<&str> = problem.profile.state_rules().map(|r| r.name()).collect();
+    let anchors = names.contains(&"on_anchors");
+    let rest: Vec<&str> = names.into_iter().filter(|&n| n != "on_anchors").collect();
+    let paper = problem.profile.name() == crate::ProfileName::Paper
+        && !problem.profile.has_motion_rules()
+        && rest
+            == [
+                "in_grid",
+                "not_blocked",
+                "distinct_cells",
+                "reach",
+                "tension_box",
+                "legs_clear_of_body",
+                "legs_do_not_cross",
+            ];
+    paper.then_some(anchors)
+}
+
+impl<'a> MoveGen<'a> {
+    /// The generator for a problem, using the fast path where it applies.
+    pub fn new(problem: &'a Problem, pk: Packing) -> Self {
+        match paper_profile(problem) {
+            Some(anchors) => {
+                let shapes = ShapeTables::new(pk, problem.env.reach_sq());
+                let mut m = Self::with_tables(problem, pk, shapes);
+                if anchors {
+                    m.hold_feet_to_anchors();
+                }
+                m
+            }
+            None => Self::with_tables(problem, pk, None),
+        }
+    }
+
+    /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).
+    fn hold_feet_to_anchors(&mut self) {
+        let env = &self.problem.env;
+        let (w, h) = (env.world.width, env.world.height);
+        let p = 2 * self.pk.reach_cells();
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                self.foot_free[i] = self.free[i] && env.graspable(Cell::new(x, y));
+                self.padded_foot[((y + p) * self.pad_w + x + p) as usize] = self.foot_free[i];
+            }
+        }
+    }
+
+    /// The generic generator (every move checked by the profile), for tests and benches.
+    pub fn generic(problem: &'a Problem, pk: Packing) -> Self {
+        Self::with_tables(problem, pk, None)
+    }
+
+    fn with_tables(problem: &'a Problem, pk: Packing, shapes: Option<ShapeTables>) -> Self {
+        let env = &problem.env;
+        let free: Vec<bool> = (0..pk.cells() as u32)
+            .map(|i| !env.blocked(pk.cell(i)))
+            .collect();
+        let (w, h) = (env.world.width, env.world.height);
+        let p = 2 * pk.reach_cells();
+        let pad_w = w + 2 * p;
+        let mut padded = vec![false; (pad_w * (h + 2 * p)) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                padded[((y + p) * pad_w + x + p) as usize] = free[(y * w + x) as usize];
+            }
+        }
+        let lin = (0..pk.offsets() as u32)
+            .map(|o| {
+                let (dx, dy) = pk.offset(o);
+                (dy * pad_w + dx) as isize
+            })
+            .collect();
+        Self {
+            problem,
+            pk,
+            shapes,
+            foot_free: free.clone(),
+            free,
+            padded_foot: padded.clone(),
+            padded,
+            pad_w,
+            lin,
+            window: None,
+        }
+    }
+
+    /// Keeps the body inside the closed rectangle `lo..=hi` (the hybrid planner's segment
+    /// window): body moves leaving it are not generated.
+    pub fn set_window(&mut self, window: Option<(Cell, Cell)>) {
+        self.window = window;
+    }
+
+    /// The packing.
+    pub fn packing(&self) -> Packing {
+        self.pk
+    }
+
+    /// Width and height of the grid.
+    pub fn world_size(&self) -> (i32, i32) {
+        (self.problem.env.world.width, self.problem.env.world.height)
+    }
+
+    /// The shape tables, when the fast path is in use.
+    pub fn shapes(&self) -> Option<&ShapeTables> {
+        self.shapes.as_ref()
+    }
+
+    /// Whether a cell inside the grid is free (not blocked): the body may stand there.
+    pub fn free_index(&self, i: u32) -> bool {
+        self.free[i as usize]
+    }
+
+    /// Whether a foot may stand on a cell inside the grid (free, and an anchor where the
+    /// profile holds feet to anchors).
+    pub fn foot_free_index(&self, i: u32) -> bool {
+        self.foot_free[i as usize]
+    }
+
+    fn in_window(&self, c: Cell) -> bool {
+        self.window.map_or(true, |(lo, hi)| {
+            c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y
+        })
+    }
+
+    /// Appends to `out` every configuration one legal move away from `key`, skipping moves
+    /// of `skip`; each node carries the part moved. Order: foot1..foot4, then the body.
+    pub fn successors(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        match &self.shapes {
+            Some(t) => self.fast(t, key, skip, out),
+            None => self.slow(key, skip, out),
+        }
+    }
+
+    fn fast(&self, t: &ShapeTables, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        let pk = &self.pk;
+        let (body, offs) = pk.unpack(key);
+        let b = pk.cell(body);
+        let p = 2 * pk.reach_cells();
+        let base = ((b.y + p) * self.pad_w + b.x + p) as isize;
+        let free_at = |o: u32| self.padded_foot[(base + self.lin[o as usize]) as usize];
+        for i in 0..4 {
+            let limb = Limb::foot(i);
+            if skip == Some(limb) {
+                continue;
+            }
+            // Sides of the body the other three feet leave uncovered: foot i must cover them.
+            let have = (0..4)
+                .filter(|&j| j != i)
+                .fold(0u8, |m, j| m | t.dirs[offs[j] as usize]);
+            let need = 0b1111 & !have;
+            for &o in &t.foot_cands[i] {
+                if t.dirs[o as usize] & need != need || offs.contains(&o) || !free_at(o) {
+                    continue;
+                }
+                if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
+                    continue;
+                }
+                let mut next = offs;
+                next[i] = o;
+                out.push(Node::new(pk.pack(body, next), Some(limb)));
+            }
+        }
+        if skip == Some(Limb::Body) {
+            return;
+        }
+        let (f0x, f0y) = t.dxy(offs[0]);
+        let rel = offs.map(|o| t.dxy(o));
+        for &e in &t.disc {
+            // New body at foot1's cell minus e, so foot1's new offset is e and the body moves
+            // by d = offset(foot1) - e.
+            let (ex, ey) = t.dxy(e);
+            let (ddx, ddy) = (f0x - ex, f0y - ey);
+            if (ddx, ddy) == (0, 0) {
+                continue;
+            }
+            let nb = b.offset(ddx, ddy);
+            if !self.padded[(base + (ddy * self.pad_w + ddx) as isize) as usize]
+                || !self.in_window(nb)
+            {
+                continue;
+            }
+            let mut next = [e, 0, 0, 0];
+            let mut ok = t.plus_ok(0, e);
+            for k in 1..4 {
+                if !ok {
+                    break;
+                }
+                let (nx, ny) = (rel[k].0 - ddx, rel[k].1 - ddy);
+                if !pk.in_square(nx, ny) {
+                    ok = false;
+                    break;
+                }
+                next[k] = pk.offset_index(nx, ny);
+                ok = t.in_reach(next[k]) && t.plus_ok(k, next[k]);
+            }
+            if !ok || !t.tension_ok(&next) {
+                continue;
+            }
+            if PAIRS
+                .iter()
+                .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
+            {
+                continue;
+            }
+            out.push(Node::new(
+                pk.pack(pk.cell_index(nb), next),
+                Some(Limb::Body),
+            ));
+        }
+    }
+
+    fn slow(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        let env = &self.problem.env;
+        let profile = &self.problem.profile;
+        let cur = self.pk.decode(key);
+        for limb in Limb::ALL {
+            if skip == Some(limb) {
+                continue;
+            }
+            let here = cur.get(limb);
+            let mut consider = |c: Cell| {
+                if c == here || (limb == Limb::Body && !self.in_window(c)) {
+                    return;
+                }
+                if profile.check_move(env, &cur, limb, c).is_ok() {
+                    if let Some(k) = self.pk.encode(&cur.with(limb, c)) {
+                        out.push(Node::new(k, Some(limb)));
+                    }
+                }
+            };
+            match limb {
+                Limb::Body => env
+                    .cells_within_reach(cur.feet[0])
+                    .filter(|&c| cur.feet[1..].iter().all(|&f| env.within_reach(c, f)))
+                    .for_each(&mut consider),
+                _ => env.cells_within_reach(cur.body).for_each(&mut consider),
+            }
+        }
+    }
+}
