@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 /// Options that choose and limit the planner, shared by every command that plans.
 #[derive(Args, Debug, Clone, Default)]
 pub struct PlannerArgs {
-    /// Planner to use instead of the scenario's (greedy, ...).
+    /// Planner to use instead of the scenario's: greedy, greedy-recover, bfs-tree, bfs,
+    /// iddfs, astar, wastar, hybrid.
     #[arg(long, value_name = "NAME")]
     pub planner: Option<String>,
     /// Constraint profile instead of the scenario's (paper, ...).
@@ -31,6 +32,12 @@ pub struct PlannerArgs {
     /// Most memory for the search's visited set and open list, in MiB.
     #[arg(long, value_name = "M")]
     pub max_memory_mb: Option<u64>,
+    /// Heuristic weight of `wastar` (1 to 1000; default 1.5).
+    #[arg(long, value_name = "W")]
+    pub weight: Option<f64>,
+    /// Deepest plan `bfs-tree`, `iddfs` and `astar` look for, in actions.
+    #[arg(long, value_name = "D")]
+    pub max_depth: Option<u32>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
     /// byte-identical from run to run and machine to machine.
     #[arg(long)]
@@ -56,6 +63,8 @@ impl PlannerArgs {
         if let Some(i) = self.inflate {
             scenario.planner.inflate = i;
         }
+        scenario.planner.weight = self.weight.or(scenario.planner.weight);
+        scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
         let b = &mut scenario.planner.budget;
         b.max_expansions = self.max_expansions.or(b.max_expansions);
         b.max_seconds = self.max_seconds.or(b.max_seconds);

@@ -184,6 +184,7 @@ impl Scenario {
             )));
         }
         validate_budget(&self.planner).map_err(invalid)?;
+        self.planner.validate().map_err(invalid)?;
         validate_render(&self.render).map_err(invalid)?;
         planner_by_name(&self.planner).map_err(|e| invalid(e.to_string()))?;
         let env = Env::new(self.world.clone(), self.robot);
