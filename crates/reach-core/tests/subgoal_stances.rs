@@ -17,7 +17,7 @@ fn load(name: &str) -> Scenario {
 
 fn solve(sc: &Scenario, stance: SubgoalStance) -> (Outcome, PlanFile) {
     let settings = PlannerSettings {
-        stance,
+        stance: Some(stance),
         ..sc.planner.clone()
     };
     let planner = planner_by_name(&settings).expect("planner");
@@ -29,7 +29,7 @@ fn solve(sc: &Scenario, stance: SubgoalStance) -> (Outcome, PlanFile) {
 #[test]
 fn default_stance_is_the_papers_planner() {
     let sc = load("cluttered.ron");
-    assert_eq!(sc.planner.stance, SubgoalStance::Default);
+    assert_eq!(sc.planner.stance, None);
     let (o, plan) = solve(&sc, SubgoalStance::Default);
     assert_eq!(o.steps.len(), 96);
     // Every intermediate subgoal is the default stance around its body.
@@ -86,7 +86,7 @@ fn stance_is_read_from_scenarios_and_left_out_when_default() {
         "planner: (name: \"greedy\", inflate: 2, stance: tailored)",
     );
     let sc = Scenario::from_ron(&text, "t.ron").expect("parses");
-    assert_eq!(sc.planner.stance, SubgoalStance::Tailored);
+    assert_eq!(sc.planner.stance, Some(SubgoalStance::Tailored));
     let bad = text.replace("stance: tailored", "stance: sideways");
     assert!(Scenario::from_ron(&bad, "t.ron").is_err());
     let ron = ron::to_string(&PlannerSettings::default()).expect("serialises");

@@ -1,12 +1,22 @@
 //! Planners by name, as scenario files and the command line select them.
 
-use super::{AStar, Bfs, BfsTree, Budget, Greedy, Hybrid, Iddfs, Planner, SubgoalStance, WAStar};
+use super::{
+    AStar, Bfs, BfsTree, Budget, Greedy, GreedyRecover, Hybrid, Iddfs, Planner, SubgoalStance,
+    WAStar,
+};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Names of the built-in planners.
 pub const PLANNER_NAMES: &[&str] = &[
-    "greedy", "bfs-tree", "bfs", "iddfs", "astar", "wastar", "hybrid",
+    "greedy",
+    "greedy-recover",
+    "bfs-tree",
+    "bfs",
+    "iddfs",
+    "astar",
+    "wastar",
+    "hybrid",
 ];
 
 /// A planner choice and its parameters, as written in a scenario's `planner:` field.
@@ -20,9 +30,10 @@ pub struct PlannerSettings {
     /// Search limits.
     pub budget: Budget,
     /// Which feet intermediate subgoals fix: `default` (the paper), `body_only` or
-    /// `tailored` (see [`SubgoalStance`]).
-    #[serde(skip_serializing_if = "SubgoalStance::is_default")]
-    pub stance: SubgoalStance,
+    /// `tailored` (see [`SubgoalStance`]). Unset: `greedy` uses `default`,
+    /// `greedy-recover` `tailored`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stance: Option<SubgoalStance>,
     /// Heuristic weight of `wastar` (default 1.5; at least 1).
     pub weight: Option<f64>,
     /// Deepest plan `bfs-tree` (default 10), `iddfs` and `astar` (default: no limit) look
@@ -36,7 +47,7 @@ impl Default for PlannerSettings {
             name: "greedy".into(),
             inflate: 2,
             budget: Budget::default(),
-            stance: SubgoalStance::Default,
+            stance: None,
             weight: None,
             max_depth: None,
         }
@@ -76,7 +87,12 @@ pub fn planner_by_name(
     match settings.name.as_str() {
         "greedy" => Ok(Box::new(Greedy {
             inflate: settings.inflate,
-            stance: settings.stance,
+            stance: settings.stance.unwrap_or(SubgoalStance::Default),
+        })),
+        "greedy-recover" => Ok(Box::new(GreedyRecover {
+            inflate: settings.inflate,
+            stance: settings.stance.unwrap_or(GreedyRecover::default().stance),
+            ..GreedyRecover::default()
         })),
         "bfs-tree" => Ok(Box::new(BfsTree {
             max_depth: settings.max_depth.unwrap_or(BfsTree::default().max_depth),

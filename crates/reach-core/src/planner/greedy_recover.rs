@@ -1,0 +1,332 @@
+//! `greedy-recover`: the paper's greedy gait, with stuck recovery by bounded exact search
+//! and (by default) tailored subgoal stances.
+//!
+//! The gait, the body path and the line-of-sight subgoals are the paper's ([`Greedy`]'s).
+//! Two things differ:
+//!
+//! - **Stuck recovery** (the paper's to-do). When a gait cycle changes nothing, or the gait
+//!   comes back to a configuration it ended a cycle on before (it would loop), a
+//!   breadth-first search over configurations starts from where the gait stopped. It uses
+//!   the exact planners' successor generator ([`MoveGen`](crate::exact::moves::MoveGen)),
+//!   so every move obeys the problem's profile, strict motion rules included. It stops at
+//!   the nearest configuration that either completes the subproblem or *makes progress*:
+//!   the body strictly nearer (L1) the subgoal's body than at any stuck point of this
+//!   subproblem so far, or, with the body there, the feet strictly nearer (summed L1) their
+//!   subgoal cells. The gait then resumes from there. Progress is strict, so a subproblem
+//!   recovers only finitely often; each search is capped at
+//!   [`recovery_expansions`](GreedyRecover::recovery_expansions) expansions, and when one
+//!   finds nothing the planner reports `stuck` with its partial plan.
+//! - **Subgoal stances** ([`SubgoalStance`]): `tailored` unless the scenario says otherwise
+//!   (measured best, `docs/bench.md`).
+//!
+//! [`Greedy`]: super::Greedy
+
+use super::exact::Setup;
+use super::greedy::{gait, greedy_move, plan_subgoals};
+use super::stance::{apply_stance, SubgoalStance};
+use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
+use crate::exact::packing::Node;
+use crate::search::bfs::Bfs;
+use crate::search::{drive, KeySet, SearchEnd};
+use crate::Config;
+
+/// Expansions one recovery search may use unless set otherwise.
+pub const DEFAULT_RECOVERY_EXPANSIONS: u64 = 2000;
+/// Memory (MiB) one recovery search may hold when the budget sets no limit.
+pub const RECOVERY_MEMORY_MB: u64 = 256;
+
+/// The greedy planner with stuck recovery and tailored subgoal stances.
+#[derive(Clone, Copy, Debug)]
+pub struct GreedyRecover {
+    /// Cells by which obstacles and the border are grown for the body path.
+    pub inflate: u32,
+    /// Which feet intermediate subgoals fix.
+    pub stance: SubgoalStance,
+    /// Most expansions of one recovery search (also bounded by the solve's budget).
+    pub recovery_expansions: u64,
+}
+
+impl Default for GreedyRecover {
+    fn default() -> Self {
+        Self {
+            inflate: 2,
+            stance: SubgoalStance::Tailored,
+            recovery_expansions: DEFAULT_RECOVERY_EXPANSIONS,
+        }
+    }
+}
+
+/// What a subproblem asks for: the body on a cell, or a whole configuration.
+#[derive(Clone, Copy, Debug)]
+struct Target {
+    goal: Config,
+    body_only: bool,
+}
+
+impl Target {
+    fn done(&self, c: &Config) -> bool {
+        if self.body_only {
+            c.body == self.goal.body
+        } else {
+            *c == self.goal
+        }
+    }
+
+    /// The progress measure, compared lexicographically: body distance, then (for a whole
+    /// configuration) the feet's summed distance.
+    fn potential(&self, c: &Config) -> (i64, i64) {
+        let body = c.body.l1(self.goal.body);
+        let feet = if self.body_only {
+            0
+        } else {
+            (0..4).map(|i| c.feet[i].l1(self.goal.feet[i])).sum()
+        };
+        (body, feet)
+    }
+}
+
+/// How one run of the gait ended.
+enum GaitStop {
+    Reached,
+    /// No progress in a cycle, or a cycle ended where an earlier one did.
+    Stuck,
+    OutOfBudget(Limit),
+}
+
+/// How one recovery search ended.
+enum Recovery {
+    /// The moves to a configuration that completes the subproblem or makes progress.
+    Found(Vec<Step>),
+    /// Nothing within the recovery's own limit.
+    Failed,
+    /// The solve's budget ran out.
+    OutOfBudget(Limit),
+}
+
+impl GreedyRecover {
+    /// Runs the gait from `cur` toward `target`, appending moves to `steps`.
+    fn gait(
+        problem: &Problem,
+        cur: &mut Config,
+        target: &Target,
+        steps: &mut Vec<Step>,
+        stats: &mut Stats,
+        term: &Termination,
+    ) -> GaitStop {
+        let order = gait(cur, target.goal.body);
+        let mut scratch = Vec::with_capacity(128);
+        let mut seen: KeySet<Config> = KeySet::default();
+        while !target.done(cur) {
+            let before = *cur;
+            for (pos, &limb) in order.iter().enumerate() {
+                if let Some(limit) = term.exceeded(stats.expanded, 0) {
+                    return GaitStop::OutOfBudget(limit);
+                }
+                stats.expanded += 1;
+                let next = greedy_move(
+                    problem,
+                    cur,
+                    limb,
+                    pos >= 3,
+                    &target.goal,
+                    &mut scratch,
+                    stats,
+                );
+                if let Some(to) = next.filter(|&to| to != cur.get(limb)) {
+                    *cur = cur.with(limb, to);
+                    steps.push(Step {
+                        limb,
+                        to,
+                        state: *cur,
+                    });
+                    if target.done(cur) {
+                        return GaitStop::Reached;
+                    }
+                }
+            }
+            if *cur == before || !seen.insert(*cur) {
+                return GaitStop::Stuck;
+            }
+        }
+        GaitStop::Reached
+    }
+
+    /// Breadth-first search from `from` for the nearest configuration that completes the
+    /// subproblem or has a potential below `best`.
+    fn recover(
+        &self,
+        setup: &Setup<'_>,
+        from: &Config,
+        target: &Target,
+        best: (i64, i64),
+        stats: &mut Stats,
+        term: &Termination,
+    ) -> Recovery {
+        let Some(start) = setup.pk.encode(from) else {
+            return Recovery::Failed;
+        };
+        let outer = term.budget();
+        let remaining = outer
+            .max_expansions
+            .map_or(u64::MAX, |m| m.saturating_sub(stats.expanded));
+        let own = self.recovery_expansions.min(remaining);
+        let sub = Termination::start(Budget {
+            max_expansions: Some(own),
+            max_seconds: outer.max_seconds.map(|s| (s - term.elapsed()).max(1e-9)),
+            max_memory_mb: Some(outer.max_memory_mb.unwrap_or(RECOVERY_MEMORY_MB)),
+        });
+        let pk = setup.pk;
+        let success = |n: &Node| {
+            let c = pk.decode(n.key());
+            target.done(&c) || target.potential(&c) < best
+        };
+        // Motion rules may make a part's second move in a row necessary, so nothing is
+        // skipped then (as in the exact planners).
+        let skip = setup.skip_last_is_safe();
+        let mut search = Bfs::new(
+            Node::new(start, None),
+            |n: &Node| setup.successors(n, skip),
+            success,
+        );
+        let mut own_stats = Stats::default();
+        let end = drive(&mut search, &sub, &mut own_stats);
+        stats.expanded += own_stats.expanded;
+        stats.generated += own_stats.generated;
+        stats.duplicates += own_stats.duplicates;
+        stats.depth = stats.depth.max(own_stats.depth);
+        stats.peak_visited = stats.peak_visited.max(own_stats.peak_visited);
+        match end {
+            SearchEnd::Found(path) => Recovery::Found(setup.steps(&path)),
+            SearchEnd::Exhausted { .. } => Recovery::Failed,
+            SearchEnd::Stopped { limit, .. } => {
+                // The recovery's own expansion cap is a failed recovery; anything else (or
+                // the solve's own cap) is the solve's budget running out.
+                let solve_cap = outer.max_expansions.is_some_and(|m| stats.expanded >= m);
+                if limit == Limit::Expansions && own == self.recovery_expansions && !solve_cap {
+                    Recovery::Failed
+                } else {
+                    Recovery::OutOfBudget(limit)
+                }
+            }
+        }
+    }
+
+    /// Solves one subproblem from `cur`, recovering when stuck. `None` on success, else the
+    /// status that ends the plan.
+    #[allow(clippy::too_many_arguments)]
+    fn subproblem(
+        &self,
+        problem: &Problem,
+        setup: Option<&Setup<'_>>,
+        k: usize,
+        target: &Target,
+        cur: &mut Config,
+        steps: &mut Vec<Step>,
+        stats: &mut Stats,
+        term: &Termination,
+    ) -> Option<Status> {
+        let mut best = (i64::MAX, i64::MAX);
+        loop {
+            match Self::gait(problem, cur, target, steps, stats, term) {
+                GaitStop::Reached => return None,
+                GaitStop::OutOfBudget(limit) => {
+                    return Some(Status::BudgetExhausted {
+                        limit,
+                        lower_bound: None,
+                    })
+                }
+                GaitStop::Stuck => {}
+            }
+            let stuck = Status::Stuck {
+                subproblem: k,
+                state: *cur,
+            };
+            let Some(setup) = setup else {
+                return Some(stuck);
+            };
+            best = best.min(target.potential(cur));
+            stats.recoveries += 1;
+            match self.recover(setup, cur, target, best, stats, term) {
+                Recovery::Found(moves) => {
+                    if let Some(last) = moves.last() {
+                        *cur = last.state;
+                    }
+                    steps.extend(moves);
+                    best = best.min(target.potential(cur));
+                    if target.done(cur) {
+                        return None;
+                    }
+                }
+                Recovery::Failed => return Some(stuck),
+                Recovery::OutOfBudget(limit) => {
+                    return Some(Status::BudgetExhausted {
+                        limit,
+                        lower_bound: None,
+                    })
+                }
+            }
+        }
+    }
+}
+
+impl Planner for GreedyRecover {
+    fn name(&self) -> &'static str {
+        "greedy-recover"
+    }
+
+    fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome {
+        let term = Termination::start(*budget);
+        let mut stats = Stats::default();
+        let finish = |mut o: Outcome, term: &Termination| {
+            o.stats.actions = o.steps.len();
+            o.stats.subgoals = o.subgoals.len();
+            o.stats.seconds = term.elapsed();
+            o
+        };
+        if let Err(status) = problem.validate() {
+            return finish(Outcome::failed(status, stats), &term);
+        }
+        let Some((body_path, mut subgoals)) = plan_subgoals(problem, self.inflate) else {
+            return finish(Outcome::failed(Status::NoBodyPath, stats), &term);
+        };
+        apply_stance(problem, self.stance, &mut subgoals);
+        // Without a packing (a world too large for 61 bits) there is no recovery.
+        let setup = Setup::new(problem).ok();
+        let last = subgoals.len().saturating_sub(1);
+        let mut cur = problem.start;
+        let mut steps = Vec::new();
+        let mut status = Status::Solved {
+            quality: Quality::Feasible,
+        };
+        for (k, goal) in subgoals.iter().enumerate() {
+            let target = Target {
+                goal: *goal,
+                body_only: self.stance != SubgoalStance::Default && k < last,
+            };
+            let end = self.subproblem(
+                problem,
+                setup.as_ref(),
+                k,
+                &target,
+                &mut cur,
+                &mut steps,
+                &mut stats,
+                &term,
+            );
+            if let Some(s) = end {
+                status = s;
+                break;
+            }
+        }
+        finish(
+            Outcome {
+                status,
+                steps,
+                body_path,
+                subgoals,
+                stats,
+            },
+            &term,
+        )
+    }
+}
