@@ -3,6 +3,7 @@
 //! Thin by design: argument parsing and wiring; the work is in `reach-core` and
 //! `reach-render`. Every error is printed once, as one paragraph, with exit code 2.
 
+mod bench_cmd;
 mod check_cmd;
 mod exit;
 mod gen_cmd;
@@ -37,6 +38,9 @@ enum Command {
     Diff(render_cmd::DiffArgs),
     /// Write seeded random scenarios (the same seed gives the same file). Exit 0, 2 bad input.
     Gen(gen_cmd::GenArgs),
+    /// Run planners on a suite of scenarios: CSV, summary table and plot. Exit 0, 1 when a
+    /// plan fails the checker, 2 bad input.
+    Bench(bench_cmd::BenchArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<u8> {
@@ -47,6 +51,7 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Run(a) => render_cmd::run(a),
         Command::Diff(a) => render_cmd::diff(a),
         Command::Gen(a) => gen_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(a),
     }
 }
 

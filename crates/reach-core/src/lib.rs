@@ -8,6 +8,7 @@
 //! ([`geometry`]). See `docs/model.md` for worked examples.
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod body_path;
 pub mod bresenham;
 mod cell;

@@ -475,7 +475,11 @@ fn astar_on_empty10_pins_its_counts() {
 fn wastar_stays_within_its_bound_and_never_loses_to_greedy() {
     for (name, p) in small_problems() {
         let optimum = Bfs.solve(&p, &Budget::default()).steps.len() as f64;
-        let greedy = Greedy { inflate: 0, ..Greedy::default() }.solve(&p, &Budget::default());
+        let greedy = Greedy {
+            inflate: 0,
+            ..Greedy::default()
+        }
+        .solve(&p, &Budget::default());
         for weight in [1.0, 1.5, 3.0] {
             let planner = WAStar {
                 weight,

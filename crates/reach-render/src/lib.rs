@@ -9,6 +9,7 @@
 //! is the bundled DejaVu Sans ([`font`]). See `docs/rendering.md`.
 #![deny(missing_docs)]
 
+pub mod bench_plot;
 pub mod diff;
 pub mod draw;
 mod error;
