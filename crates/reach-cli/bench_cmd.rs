@@ -64,9 +64,8 @@ pub struct BenchArgs {
 }
 
 fn parse_gen(s: &str) -> Result<(u64, u64)> {
-    let bad = || {
-        anyhow::anyhow!("--gen `{s}` must be SEED,COUNT with COUNT from 1 to {MAX_SCENARIOS}")
-    };
+    let bad =
+        || anyhow::anyhow!("--gen `{s}` must be SEED,COUNT with COUNT from 1 to {MAX_SCENARIOS}");
     let (a, b) = s.split_once(',').ok_or_else(bad)?;
     let seed: u64 = a.trim().parse().map_err(|_| bad())?;
     let count: u64 = b.trim().parse().map_err(|_| bad())?;
@@ -91,8 +90,8 @@ fn profile(name: &Option<String>) -> Result<Option<ProfileName>> {
 }
 
 fn load_dir(dir: &Path) -> Result<Vec<Scenario>> {
-    let entries =
-        std::fs::read_dir(dir).with_context(|| format!("{}: cannot read the folder", dir.display()))?;
+    let entries = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot read the folder", dir.display()))?;
     let mut paths: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "ron") && p.is_file())
@@ -148,7 +147,10 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     };
     spec.validate()?;
     if !(args.max_seconds.is_finite() && args.max_seconds > 0.0) {
-        bail!("--max-seconds {} must be a positive number", args.max_seconds);
+        bail!(
+            "--max-seconds {} must be a positive number",
+            args.max_seconds
+        );
     }
     if args.max_expansions == Some(0) || args.max_memory_mb == 0 {
         bail!("--max-expansions and --max-memory-mb must be at least 1");
@@ -178,9 +180,8 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         .build()
         .context("cannot start the worker threads")?;
     let started = std::time::Instant::now();
-    let mut rows: Vec<Row> = pool.install(|| {
-        run_suite(mine, &spec, |jobs, one| jobs.par_iter().map(one).collect())
-    });
+    let mut rows: Vec<Row> =
+        pool.install(|| run_suite(mine, &spec, |jobs, one| jobs.par_iter().map(one).collect()));
     let wall = started.elapsed().as_secs_f64();
     if args.no_timing {
         rows.iter_mut().for_each(|r| r.seconds = 0.0);
@@ -197,7 +198,10 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         let path = args.out.join(name);
         write_atomic(&path, bytes).with_context(|| format!("{}: cannot write", path.display()))
     };
-    write(format!("bench{suffix}.csv"), csv(&rows, shard.index == 1).as_bytes())?;
+    write(
+        format!("bench{suffix}.csv"),
+        csv(&rows, shard.index == 1).as_bytes(),
+    )?;
     let unchecked = summary.unchecked();
     let table = summary.markdown();
     let checked_line = format!(

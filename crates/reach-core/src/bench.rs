@@ -402,7 +402,9 @@ mod tests {
 
     #[test]
     fn shards_split_into_contiguous_blocks() {
-        let ranges: Vec<_> = (1..=3).map(|i| Shard { index: i, count: 3 }.range(10)).collect();
+        let ranges: Vec<_> = (1..=3)
+            .map(|i| Shard { index: i, count: 3 }.range(10))
+            .collect();
         assert_eq!(ranges, vec![0..3, 3..6, 6..10]);
         assert_eq!(Shard::parse("2/4"), Ok(Shard { index: 2, count: 4 }));
         for bad in ["0/4", "5/4", "1", "a/b", "1/0", ""] {

@@ -63,15 +63,26 @@ pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
         let bottom = (TOP + n * ROW) as i32;
         for k in 0..=4 {
             let x = x0 + PANEL * k / 4;
-            root.draw(&PathElement::new(vec![(x, TOP as i32 - 6), (x, bottom)], GRID))
-                .map_err(RenderError::draw)?;
-            text(&format!("{}%", 25 * k), 12.0, (x, bottom + 14), HPos::Center)?;
+            root.draw(&PathElement::new(
+                vec![(x, TOP as i32 - 6), (x, bottom)],
+                GRID,
+            ))
+            .map_err(RenderError::draw)?;
+            text(
+                &format!("{}%", 25 * k),
+                12.0,
+                (x, bottom + 14),
+                HPos::Center,
+            )?;
         }
         let mut d = lo.ceil() as i32;
         while f64::from(d) <= hi {
             let x = tx(10f64.powi(d));
-            root.draw(&PathElement::new(vec![(x, TOP as i32 - 6), (x, bottom)], GRID))
-                .map_err(RenderError::draw)?;
+            root.draw(&PathElement::new(
+                vec![(x, TOP as i32 - 6), (x, bottom)],
+                GRID,
+            ))
+            .map_err(RenderError::draw)?;
             text(&format!("1e{d}"), 12.0, (x, bottom + 14), HPos::Center)?;
             d += 1;
         }
@@ -85,14 +96,25 @@ pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
                 p.solved_of_solvable as f64 / summary.solvable as f64
             };
             let w = (frac * f64::from(PANEL)).round() as i32;
-            root.draw(&Rectangle::new([(x0, y + 8), (x0 + w, y + ROW as i32 - 8)], BAR.filled()))
-                .map_err(RenderError::draw)?;
-            text(&format!("{:.1}%", 100.0 * frac), 12.0, (x0 + w + 4, mid), HPos::Left)?;
+            root.draw(&Rectangle::new(
+                [(x0, y + 8), (x0 + w, y + ROW as i32 - 8)],
+                BAR.filled(),
+            ))
+            .map_err(RenderError::draw)?;
+            text(
+                &format!("{:.1}%", 100.0 * frac),
+                12.0,
+                (x0 + w + 4, mid),
+                HPos::Left,
+            )?;
             let (m, q) = (tx(p.median_seconds), tx(p.p95_seconds));
             root.draw(&Rectangle::new([(x1, y + 8), (q, mid)], P95.filled()))
                 .map_err(RenderError::draw)?;
-            root.draw(&Rectangle::new([(x1, mid), (m, y + ROW as i32 - 8)], BAR.filled()))
-                .map_err(RenderError::draw)?;
+            root.draw(&Rectangle::new(
+                [(x1, mid), (m, y + ROW as i32 - 8)],
+                BAR.filled(),
+            ))
+            .map_err(RenderError::draw)?;
         }
         root.present().map_err(RenderError::draw)?;
     }

@@ -1,0 +1,77 @@
+//! `greedy-recover`: where the paper's greedy gets stuck, recovery fires and the plan
+//! reaches the goal; every plan (partial ones included) passes the checker.
+
+use reach_core::check::check_plan;
+use reach_core::plan::PlanFile;
+use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, Status};
+use reach_core::scenario::Scenario;
+use std::path::Path;
+
+fn load(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).expect("scenario loads")
+}
+
+fn solve(sc: &Scenario, name: &str, budget: Budget) -> (Outcome, PlanFile) {
+    let settings = PlannerSettings {
+        name: name.into(),
+        ..sc.planner.clone()
+    };
+    let planner = planner_by_name(&settings).expect("planner");
+    let outcome = planner.solve(&sc.problem(), &budget);
+    let plan = PlanFile::from_outcome(sc, planner.name(), &outcome);
+    check_plan(&plan).unwrap_or_else(|v| panic!("{name} on {}: {v}", sc.name));
+    (outcome, plan)
+}
+
+#[test]
+fn recovery_fires_where_greedy_is_stuck_and_reaches_the_goal() {
+    // Under `strict` the paper's gait sticks in its first subproblem (docs/strict.md).
+    let sc = load("empty10-strict.ron");
+    let (g, _) = solve(&sc, "greedy", Budget::default());
+    assert!(
+        matches!(g.status, Status::Stuck { subproblem: 0, .. }),
+        "{}",
+        g.status
+    );
+    let (r, plan) = solve(&sc, "greedy-recover", Budget::default());
+    assert!(r.status.is_solved(), "{}", r.status);
+    assert!(plan.reached_goal);
+    // Pinned (deterministic): 10 recoveries, 46 actions, 175 expansions.
+    assert_eq!(
+        (r.stats.recoveries, r.steps.len(), r.stats.expanded),
+        (10, 46, 175)
+    );
+    // The plan starts with the greedy's moves up to where it got stuck.
+    assert_eq!(r.steps[..g.steps.len()], g.steps[..]);
+}
+
+#[test]
+fn without_getting_stuck_it_is_the_gait() {
+    // On the paper's empty10 nothing sticks: no recovery, greedy's 18 actions.
+    let sc = load("empty10.ron");
+    let (r, _) = solve(&sc, "greedy-recover", Budget::default());
+    assert!(r.status.is_solved());
+    assert_eq!((r.stats.recoveries, r.steps.len()), (0, 18));
+}
+
+#[test]
+fn budgets_are_respected_and_partial_plans_check() {
+    let sc = load("empty10-strict.ron");
+    let (r, _) = solve(
+        &sc,
+        "greedy-recover",
+        Budget {
+            max_expansions: Some(40),
+            ..Budget::default()
+        },
+    );
+    assert!(
+        matches!(r.status, Status::BudgetExhausted { .. }),
+        "{}",
+        r.status
+    );
+    assert!(r.stats.expanded <= 40, "{}", r.stats.expanded);
+}
