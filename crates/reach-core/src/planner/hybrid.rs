@@ -99,8 +99,10 @@ impl Planner for Hybrid {
                 BestFirstOptions::default(),
             );
             search.extra_bytes = h.bytes();
-            let mut seg = Stats::default();
-            seg.expanded = stats.expanded;
+            let mut seg = Stats {
+                expanded: stats.expanded,
+                ..Stats::default()
+            };
             let end = drive(&mut search, &term, &mut seg);
             stats.generated += seg.generated;
             stats.duplicates += seg.duplicates;

@@ -59,7 +59,7 @@ impl PlannerSettings {
     /// not finite, `max_depth` 0).
     pub fn validate(&self) -> Result<(), String> {
         if let Some(w) = self.weight {
-            if !w.is_finite() || w < 1.0 || w > 1000.0 {
+            if !w.is_finite() || !(1.0..=1000.0).contains(&w) {
                 return Err(format!(
                     "`planner.weight` is {w}; it must be a number from 1 to 1000"
                 ));
