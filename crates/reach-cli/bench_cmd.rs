@@ -218,9 +218,11 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     );
     write(format!("summary{suffix}.md"), md.as_bytes())?;
     let title = format!(
-        "reach bench: {} scenarios{}",
+        "reach bench: {} scenarios{}{}",
         mine.len(),
-        constraints.map_or(String::new(), |c| format!(", {} profile", c.as_str()))
+        constraints.map_or(String::new(), |c| format!(", {} profile", c.as_str())),
+        args.anchor_density
+            .map_or(String::new(), |d| format!(", anchor density {d}"))
     );
     let png_path = args.out.join(format!("bench{suffix}.png"));
     reach_render::bench_plot::write_plot(&png_path, &summary, &title)?;
