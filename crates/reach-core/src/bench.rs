@@ -4,7 +4,7 @@
 //! (the command line passes a rayon pool's parallel map), and results come back in job
 //! order, so the CSV ([`csv`]) is the same whatever the parallelism, apart from the
 //! `seconds` column. Every plan is replayed by the independent checker
-//! ([`check_plan`](crate::check::check_plan)); the row says whether it passed.
+//! ([`crate::check::check_plan`]); the row says whether it passed.
 //!
 //! Sharding ([`Shard`]) splits the scenario list into `N` contiguous blocks; block `I`
 //! (1-based) writes its rows, and only shard 1 writes the header, so `cat shard1.csv
