@@ -191,13 +191,7 @@ pub(crate) fn whole_grid(problem: &Problem) -> (Cell, Cell) {
     (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1))
 }
 
-/// Fills the statistics every outcome carries.
-pub(crate) fn finish(mut o: Outcome, term: &Termination) -> Outcome {
-    o.stats.actions = o.steps.len();
-    o.stats.subgoals = o.subgoals.len();
-    o.stats.seconds = term.elapsed();
-    o
-}
+pub(crate) use super::outcome::finish;
 
 /// The outcome of one search from the problem's start.
 pub(crate) fn outcome(

@@ -18,6 +18,7 @@
 //! put, then smaller x, then smaller y. Front and hind feet are ordered by distance to the
 //! body's subgoal, then by foot number.
 
+use super::outcome::finish;
 use super::stance::{apply_stance, SubgoalStance};
 use super::{Budget, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::body_path::{body_path, Inflated};
@@ -182,12 +183,6 @@ impl Planner for Greedy {
     fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome {
         let term = Termination::start(*budget);
         let mut stats = Stats::default();
-        let finish = |mut o: Outcome, term: &Termination| {
-            o.stats.actions = o.steps.len();
-            o.stats.subgoals = o.subgoals.len();
-            o.stats.seconds = term.elapsed();
-            o
-        };
         if let Err(status) = problem.validate() {
             return finish(Outcome::failed(status, stats), &term);
         }

@@ -23,6 +23,7 @@
 
 use super::exact::Setup;
 use super::greedy::{gait, greedy_move, plan_subgoals};
+use super::outcome::finish;
 use super::stance::{apply_stance, SubgoalStance};
 use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
@@ -277,12 +278,6 @@ impl Planner for GreedyRecover {
     fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome {
         let term = Termination::start(*budget);
         let mut stats = Stats::default();
-        let finish = |mut o: Outcome, term: &Termination| {
-            o.stats.actions = o.steps.len();
-            o.stats.subgoals = o.subgoals.len();
-            o.stats.seconds = term.elapsed();
-            o
-        };
         if let Err(status) = problem.validate() {
             return finish(Outcome::failed(status, stats), &term);
         }

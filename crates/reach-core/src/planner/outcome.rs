@@ -162,3 +162,12 @@ impl Outcome {
         }
     }
 }
+
+/// Fills the statistics every outcome carries (actions, subgoals, wall time): the last step
+/// of every planner's solve.
+pub(crate) fn finish(mut o: Outcome, term: &super::Termination) -> Outcome {
+    o.stats.actions = o.steps.len();
+    o.stats.subgoals = o.subgoals.len();
+    o.stats.seconds = term.elapsed();
+    o
+}
