@@ -175,6 +175,19 @@ pub(crate) fn plan_subgoals(problem: &Problem, inflate: u32) -> Option<(Vec<Cell
     Some((path, subgoals))
 }
 
+/// The start of every subgoal-driven solve: the problem checked, the body path planned and
+/// cut into subgoals, their stances applied; `Err` with the status that ends the solve.
+pub(crate) fn prepare(
+    problem: &Problem,
+    inflate: u32,
+    stance: SubgoalStance,
+) -> Result<(Vec<Cell>, Vec<Config>), Status> {
+    problem.validate()?;
+    let (body_path, mut subgoals) = plan_subgoals(problem, inflate).ok_or(Status::NoBodyPath)?;
+    apply_stance(problem, stance, &mut subgoals);
+    Ok((body_path, subgoals))
+}
+
 impl Planner for Greedy {
     fn name(&self) -> &'static str {
         "greedy"
@@ -183,13 +196,10 @@ impl Planner for Greedy {
     fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome {
         let term = Termination::start(*budget);
         let mut stats = Stats::default();
-        if let Err(status) = problem.validate() {
-            return finish(Outcome::failed(status, stats), &term);
-        }
-        let Some((body_path, mut subgoals)) = plan_subgoals(problem, self.inflate) else {
-            return finish(Outcome::failed(Status::NoBodyPath, stats), &term);
+        let (body_path, subgoals) = match prepare(problem, self.inflate, self.stance) {
+            Ok(p) => p,
+            Err(status) => return finish(Outcome::failed(status, stats), &term),
         };
-        apply_stance(problem, self.stance, &mut subgoals);
         let last = subgoals.len().saturating_sub(1);
         let mut cur = problem.start;
         let mut steps = Vec::new();

@@ -22,9 +22,9 @@
 //! [`Greedy`]: super::Greedy
 
 use super::exact::Setup;
-use super::greedy::{gait, greedy_move, plan_subgoals};
+use super::greedy::{gait, greedy_move, prepare};
 use super::outcome::finish;
-use super::stance::{apply_stance, SubgoalStance};
+use super::stance::SubgoalStance;
 use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::search::bfs::Bfs;
@@ -278,13 +278,10 @@ impl Planner for GreedyRecover {
     fn solve(&self, problem: &Problem, budget: &Budget) -> Outcome {
         let term = Termination::start(*budget);
         let mut stats = Stats::default();
-        if let Err(status) = problem.validate() {
-            return finish(Outcome::failed(status, stats), &term);
-        }
-        let Some((body_path, mut subgoals)) = plan_subgoals(problem, self.inflate) else {
-            return finish(Outcome::failed(Status::NoBodyPath, stats), &term);
+        let (body_path, subgoals) = match prepare(problem, self.inflate, self.stance) {
+            Ok(p) => p,
+            Err(status) => return finish(Outcome::failed(status, stats), &term),
         };
-        apply_stance(problem, self.stance, &mut subgoals);
         // Without a packing (a world too large for 61 bits) there is no recovery.
         let setup = Setup::new(problem).ok();
         let last = subgoals.len().saturating_sub(1);
