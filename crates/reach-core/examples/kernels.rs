@@ -47,7 +47,7 @@ fn main() {
         }
     };
     let (start, goal) = (problem.start, problem.goal);
-    let (w, h) = (problem.env.world.width, problem.env.world.height);
+    let (w, h) = (problem.env.world().width, problem.env.world().height);
     let pk = Packing::new(&problem.env).expect("packs");
     let moves = MoveGen::new(&problem, pk);
     let term = Termination::start(Budget::default());

@@ -128,7 +128,7 @@ impl<'a> Inflated<'a> {
     /// the reference's line-of-sight test uses this one).
     pub fn clear_of_obstacles(&self, c: Cell) -> bool {
         let b = self.inflate;
-        !self.env.world.obstacles.iter().any(|o| {
+        !self.env.world().obstacles.iter().any(|o| {
             c.x >= o.min.x.saturating_sub(b)
                 && c.x <= o.max.x.saturating_add(b)
                 && c.y >= o.min.y.saturating_sub(b)
@@ -139,7 +139,11 @@ impl<'a> Inflated<'a> {
     /// Whether the body may route through `c`: strictly inside the inflated border and clear
     /// of inflated obstacles.
     pub fn free(&self, c: Cell) -> bool {
-        let (w, h, b) = (self.env.world.width, self.env.world.height, self.inflate);
+        let (w, h, b) = (
+            self.env.world().width,
+            self.env.world().height,
+            self.inflate,
+        );
         c.x > b && c.y > b && c.x < w - b && c.y < h - b && self.clear_of_obstacles(c)
     }
 
@@ -346,14 +350,14 @@ impl BodyMoves {
 
     /// Whether the body may stand on `c` as far as these levels go.
     pub fn can_stand(&self, env: &Env, c: Cell) -> bool {
-        let (w, h) = (env.world.width, env.world.height);
+        let (w, h) = (env.world().width, env.world().height);
         let ring = i32::from(self.off_border);
         c.x >= ring && c.y >= ring && c.x < w - ring && c.y < h - ring && !env.blocked(c)
     }
 
     /// Whether the body may pass over `c` during a jump.
     fn can_pass(&self, env: &Env, c: Cell) -> bool {
-        let (w, h) = (env.world.width, env.world.height);
+        let (w, h) = (env.world().width, env.world().height);
         let ring = i32::from(self.off_border);
         c.x >= ring && c.y >= ring && c.x < w - ring && c.y < h - ring
     }
@@ -446,7 +450,7 @@ pub fn route_body_within(
     if best.is_some() {
         return Ok(best);
     }
-    let moves = BodyMoves::of(profile, env.robot.reach_cells());
+    let moves = BodyMoves::of(profile, env.robot().reach_cells());
     if let Some(path) = jump_path(env, &moves, start, goal, 0, &watch)? {
         return Ok(Some(RoutedPath {
             path,

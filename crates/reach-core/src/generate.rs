@@ -154,7 +154,7 @@ fn draw_body(
     near: impl Fn(Cell) -> bool,
     route: impl Fn(Cell) -> bool,
 ) -> Option<Config> {
-    let size = i64::from(env.world.width);
+    let size = i64::from(env.world().width);
     (0..BODY_TRIES).find_map(|_| {
         let body = Cell::new(rng.range(0, size - 1) as i32, rng.range(0, size - 1) as i32);
         if !near(body) {
@@ -205,7 +205,7 @@ pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError>
         };
         let scenario = Scenario {
             name: format!("rand-{seed}"),
-            world: env.world,
+            world: env.world().clone(),
             robot,
             start: stance(start),
             goal: stance(goal),

@@ -5,22 +5,19 @@
 //! Robots": a configuration is four foot cells and a body cell on a 2D grid; an action moves
 //! one of the five parts; a constraint profile says which configurations (and motions) are
 //! legal. All geometry is exact integer arithmetic on doubled coordinates
-//! ([`geometry`]). See `docs/model.md` for worked examples.
+//! ([`model::geometry`]). See `docs/model.md` for worked examples.
 #![deny(missing_docs)]
 
 pub mod bench;
 pub mod body_path;
 pub mod bresenham;
-mod cell;
 pub mod check;
-mod config;
 pub mod constraint;
 pub mod exact;
 pub mod fsutil;
 pub mod generate;
-pub mod geometry;
-mod limb;
 pub mod limits;
+pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod planner;
@@ -29,16 +26,11 @@ pub mod rng;
 pub mod scenario;
 pub mod search;
 pub mod sparse_anchors;
-pub mod statics;
 pub mod subgoals;
 pub mod sweep;
-mod world;
 
-pub use cell::Cell;
-pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use constraint::{
     Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
 };
-pub use limb::Limb;
+pub use model::{Cell, Config, Env, Limb, Rect, Robot, World, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use render_settings::RenderSettings;
-pub use world::{Env, Rect, Robot, World};

@@ -282,7 +282,7 @@ impl PlanFile {
 mod lenient {
     use super::PlanFile;
     use crate::body_path::BodyRoute;
-    use crate::config::four_cells;
+    use crate::model::four_cells;
     use crate::planner::{Stats, Step};
     use crate::subgoals::SubgoalKind;
     use crate::{Cell, Config, Limb, ProfileName, Rect, RenderSettings, Robot, World};

@@ -34,7 +34,7 @@ pub struct Stance {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        with = "crate::config::four_cells::option"
+        with = "crate::model::four_cells::option"
     )]
     pub feet: Option<[Cell; 4]>,
 }
@@ -288,7 +288,7 @@ pub fn validate_render(r: &crate::RenderSettings) -> Result<(), String> {
 /// Where a given body cell may not be: off the grid or on an obstacle.
 fn cell_error(env: &Env, c: Cell) -> Option<String> {
     if !env.inside(c) {
-        let w = &env.world;
+        let w = &env.world();
         return Some(format!("lies outside the {}x{} grid", w.width, w.height));
     }
     env.blocking_obstacle(c)

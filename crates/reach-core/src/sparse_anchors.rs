@@ -116,7 +116,7 @@ mod tests {
         );
         assert!(profile.is_legal(&env, &cfg));
         // Without an anchor down-right there is none.
-        let mut w = env.world.clone();
+        let mut w = env.world().clone();
         w.anchors.as_mut().expect("anchors").pop();
         let env = Env::new(w, Robot { max_reach: 5.0 });
         assert_eq!(stance_around(&env, &profile, body), None);

@@ -26,53 +26,18 @@
 //! the quantities below 2^26, so roots and mediants have denominators below 2^28, scaled
 //! coordinates below 2^41 and the products of the tests below 2^85, far inside `i128`.
 
-use crate::config::CORNER_OFFSETS;
-use crate::geometry::centre;
-use crate::statics::{cross, positively_span};
+use crate::model::geometry::{
+    centre, orient, rect_corners, segment_enters_open_rect, segments_intersect, Segment, V2,
+};
+use crate::model::statics::positively_span;
+use crate::model::CORNER_OFFSETS;
 use crate::{Cell, Config, Env, Limb, MotionCause};
 
-type Pt = [i128; 2];
+/// A point in doubled coordinates scaled by a parameter's denominator.
+type Pt = V2<i128>;
 
-fn sub(a: Pt, b: Pt) -> Pt {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-fn orient(a: Pt, b: Pt, c: Pt) -> i128 {
-    cross(sub(b, a), sub(c, a))
-}
-
-fn on_box(a: Pt, b: Pt, p: Pt) -> bool {
-    (0..2).all(|k| p[k] >= a[k].min(b[k]) && p[k] <= a[k].max(b[k]))
-}
-
-/// Closed segments `(a, b)` and `(c, d)` share a point (the same test as
-/// [`crate::geometry::segments_intersect`], in `i128`).
-fn segments_intersect(a: Pt, b: Pt, c: Pt, d: Pt) -> bool {
-    let d1 = orient(c, d, a).signum();
-    let d2 = orient(c, d, b).signum();
-    let d3 = orient(a, b, c).signum();
-    let d4 = orient(a, b, d).signum();
-    if d1 * d2 < 0 && d3 * d4 < 0 {
-        return true;
-    }
-    (d1 == 0 && on_box(c, d, a))
-        || (d2 == 0 && on_box(c, d, b))
-        || (d3 == 0 && on_box(a, b, c))
-        || (d4 == 0 && on_box(a, b, d))
-}
-
-/// The closed segment `(a, b)` meets the open rectangle `lo..hi`. Separating axes: the two
-/// box axes and the segment's normal (a closed convex polygon misses an open one exactly
-/// when one of their edge normals weakly separates them).
-fn segment_enters_open_rect(a: Pt, b: Pt, lo: Pt, hi: Pt) -> bool {
-    for k in 0..2 {
-        if a[k].max(b[k]) <= lo[k] || a[k].min(b[k]) >= hi[k] {
-            return false;
-        }
-    }
-    let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
-    let o = corners.map(|c| orient(a, b, c).signum());
-    !(o.iter().all(|&s| s >= 0) || o.iter().all(|&s| s <= 0))
+fn wide(p: V2<i64>) -> Pt {
+    p.map(i128::from)
 }
 
 /// A rational parameter `n / d` with `d > 0`.
@@ -117,61 +82,45 @@ struct Scene {
 
 impl BodyMove {
     fn new(env: &Env, from: &Config, to: Cell) -> Self {
-        let p = |c: Cell| [2 * i128::from(c.x), 2 * i128::from(c.y)];
-        let b0 = p(from.body);
-        let b1 = p(to);
-        let feet = from.feet.map(|f| {
-            let c = centre(f);
-            [i128::from(c.x), i128::from(c.y)]
-        });
+        let b0 = wide(crate::model::geometry::corner(from.body));
+        let b1 = wide(crate::model::geometry::corner(to));
+        let feet = from.feet.map(|f| wide(centre(f)));
         // Everything swept lies in the bounding box of the feet and both body squares.
-        let mut lo = [b0[0].min(b1[0]), b0[1].min(b1[1])];
-        let mut hi = [b0[0].max(b1[0]) + 2, b0[1].max(b1[1]) + 2];
+        let side = Pt::new(2, 2);
+        let mut lo = b0.inf(&b1);
+        let mut hi = b0.sup(&b1) + side;
         for f in feet {
-            for k in 0..2 {
-                lo[k] = lo[k].min(f[k]);
-                hi[k] = hi[k].max(f[k]);
-            }
+            lo = lo.inf(&f);
+            hi = hi.sup(&f);
         }
         let obstacles = env
-            .world
+            .world()
             .obstacles
             .iter()
             .enumerate()
             .filter_map(|(i, o)| {
-                let (l, h) = (o.lo2(), o.hi2());
-                let (l, h) = (
-                    [i128::from(l.x), i128::from(l.y)],
-                    [i128::from(h.x), i128::from(h.y)],
-                );
+                let (l, h) = (wide(o.lo2()), wide(o.hi2()));
                 let touches = (0..2).all(|k| l[k] < hi[k] && h[k] > lo[k]);
                 touches.then_some((i, l, h))
             })
             .collect();
         Self {
             b0,
-            delta: sub(b1, b0),
+            delta: b1 - b0,
             feet,
             obstacles,
         }
     }
 
     fn scene(&self, t: Param) -> Scene {
-        let body = [
-            self.b0[0] * t.d + self.delta[0] * t.n,
-            self.b0[1] * t.d + self.delta[1] * t.n,
-        ];
-        let shoulders = CORNER_OFFSETS.map(|(ox, oy)| {
-            [
-                body[0] + 2 * i128::from(ox) * t.d,
-                body[1] + 2 * i128::from(oy) * t.d,
-            ]
-        });
+        let body = self.b0 * t.d + self.delta * t.n;
+        let shoulders = CORNER_OFFSETS
+            .map(|(ox, oy)| body + Pt::new(2 * i128::from(ox), 2 * i128::from(oy)) * t.d);
         Scene {
             body,
             side: 2 * t.d,
             shoulders,
-            feet: self.feet.map(|f| [f[0] * t.d, f[1] * t.d]),
+            feet: self.feet.map(|f| f * t.d),
             scale: t.d,
         }
     }
@@ -244,7 +193,7 @@ impl BodyMove {
             // A leg enters the open body square exactly when it leaves its corner pointing
             // strictly inwards along both axes.
             let (ox, oy) = CORNER_OFFSETS[i];
-            let u = sub(f[i], a[i]);
+            let u = f[i] - a[i];
             let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
             let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
             if inward_x && inward_y {
@@ -255,7 +204,7 @@ impl BodyMove {
         }
         for i in 0..4 {
             for j in i + 1..4 {
-                if segments_intersect(a[i], f[i], a[j], f[j]) {
+                if segments_intersect(Segment::new(a[i], f[i]), Segment::new(a[j], f[j])) {
                     return Some(MotionCause::LegsCross {
                         a: Limb::foot(i),
                         b: Limb::foot(j),
@@ -264,13 +213,13 @@ impl BodyMove {
             }
         }
         for &(obstacle, lo, hi) in &self.obstacles {
-            let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+            let (lo, hi) = (lo * s.scale, hi * s.scale);
             let overlap = (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k]);
             if overlap {
                 return Some(MotionCause::BodyThroughObstacle { obstacle });
             }
             for i in 0..4 {
-                if segment_enters_open_rect(a[i], f[i], lo, hi) {
+                if segment_enters_open_rect(Segment::new(a[i], f[i]), lo, hi) {
                     return Some(MotionCause::LegThroughObstacle {
                         foot: Limb::foot(i),
                         obstacle,
@@ -278,16 +227,12 @@ impl BodyMove {
                 }
             }
         }
-        let u: [crate::statics::Dir; 4] = [0, 1, 2, 3].map(|i| sub(f[i], a[i]));
+        let u: [Pt; 4] = [0, 1, 2, 3].map(|i| f[i] - a[i]);
         if !positively_span(&u) {
             return Some(MotionCause::NoTensionEquilibrium);
         }
         None
     }
-}
-
-fn scaled(p: Pt, k: i128) -> Pt {
-    [p[0] * k, p[1] * k]
 }
 
 fn gcd(mut a: i128, mut b: i128) -> i128 {
@@ -304,14 +249,10 @@ fn leg_enters_body(s: &Scene, i: usize) -> bool {
     // A leg enters the open body square exactly when it leaves its corner pointing strictly
     // inwards along both axes.
     let (ox, oy) = CORNER_OFFSETS[i];
-    let u = sub(s.feet[i], s.shoulders[i]);
+    let u = s.feet[i] - s.shoulders[i];
     let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
     let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
     inward_x && inward_y
-}
-
-fn corners(lo: Pt, hi: Pt) -> [Pt; 4] {
-    [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]
 }
 
 /// The first failure along the move of the body of `from` to `to`, as the cause and the
@@ -339,13 +280,13 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
         }
     };
     let none = |_: &Scene, _: &mut Vec<i128>| {};
-    let u = |s: &Scene, i: usize| sub(s.feet[i], s.shoulders[i]);
+    let u = |s: &Scene, i: usize| s.feet[i] - s.shoulders[i];
     for i in 0..4 {
         consider(
             MotionCause::LegThroughBody {
                 foot: Limb::foot(i),
             },
-            &|s, out| out.extend_from_slice(&u(s, i)),
+            &|s, out| out.extend_from_slice(u(s, i).as_slice()),
             &none,
             &|s| leg_enters_body(s, i),
         );
@@ -367,11 +308,16 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
                 // Collinear legs: the overlap tests compare coordinates.
                 &|s, out| {
                     let (a, f) = (&s.shoulders, &s.feet);
-                    for d in [sub(f[i], a[j]), sub(f[j], a[i]), u(s, i), u(s, j)] {
-                        out.extend_from_slice(&d);
+                    for d in [f[i] - a[j], f[j] - a[i], u(s, i), u(s, j)] {
+                        out.extend_from_slice(d.as_slice());
                     }
                 },
-                &|s| segments_intersect(s.shoulders[i], s.feet[i], s.shoulders[j], s.feet[j]),
+                &|s| {
+                    segments_intersect(
+                        Segment::new(s.shoulders[i], s.feet[i]),
+                        Segment::new(s.shoulders[j], s.feet[j]),
+                    )
+                },
             );
         }
     }
@@ -379,7 +325,7 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
         consider(
             MotionCause::BodyThroughObstacle { obstacle },
             &|s, out| {
-                let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                let (lo, hi) = (lo * s.scale, hi * s.scale);
                 for k in 0..2 {
                     out.push(s.body[k] - hi[k]);
                     out.push(s.body[k] + s.side - lo[k]);
@@ -387,7 +333,7 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
             },
             &none,
             &|s| {
-                let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                let (lo, hi) = (lo * s.scale, hi * s.scale);
                 (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k])
             },
         );
@@ -400,20 +346,20 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
                     obstacle,
                 },
                 &|s, out| {
-                    let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
+                    let (lo, hi) = (lo * s.scale, hi * s.scale);
                     let (a, f) = (s.shoulders[i], s.feet[i]);
                     for k in 0..2 {
                         out.push(a[k] - lo[k]);
                         out.push(a[k] - hi[k]);
                     }
-                    for c in corners(lo, hi) {
+                    for c in rect_corners(lo, hi) {
                         out.push(orient(a, f, c));
                     }
                 },
                 &none,
                 &|s| {
-                    let (lo, hi) = (scaled(lo, s.scale), scaled(hi, s.scale));
-                    segment_enters_open_rect(s.shoulders[i], s.feet[i], lo, hi)
+                    let (lo, hi) = (lo * s.scale, hi * s.scale);
+                    segment_enters_open_rect(Segment::new(s.shoulders[i], s.feet[i]), lo, hi)
                 },
             );
         }
@@ -423,7 +369,7 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
         &|s, out| {
             for i in 0..4 {
                 for j in i + 1..4 {
-                    out.push(cross(u(s, i), u(s, j)));
+                    out.push(u(s, i).perp(&u(s, j)));
                 }
             }
         },
@@ -436,54 +382,6 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{self, P2};
-
-    #[test]
-    fn open_rect_test_agrees_with_geometry() {
-        // Every segment between lattice points of a small window against one box.
-        let (lo, hi) = (P2::new(2, 2), P2::new(6, 4));
-        let pts: Vec<P2> = (0..9)
-            .flat_map(|x| (0..7).map(move |y| P2::new(x, y)))
-            .collect();
-        let w = |p: P2| [i128::from(p.x), i128::from(p.y)];
-        let mut entered = 0;
-        for &a in &pts {
-            for &b in &pts {
-                if a == b {
-                    continue;
-                }
-                let g = geometry::segment_enters_open_rect(geometry::Segment::new(a, b), lo, hi);
-                assert_eq!(
-                    segment_enters_open_rect(w(a), w(b), w(lo), w(hi)),
-                    g,
-                    "{a:?} {b:?}"
-                );
-                entered += usize::from(g);
-            }
-        }
-        assert!(entered > 100);
-    }
-
-    #[test]
-    fn segment_test_agrees_with_geometry() {
-        let pts: Vec<P2> = (0..4)
-            .flat_map(|x| (0..4).map(move |y| P2::new(x, y)))
-            .collect();
-        let w = |p: P2| [i128::from(p.x), i128::from(p.y)];
-        for &a in &pts {
-            for &b in &pts {
-                for &c in &pts {
-                    for &d in &pts {
-                        let g = geometry::segments_intersect(
-                            geometry::Segment::new(a, b),
-                            geometry::Segment::new(c, d),
-                        );
-                        assert_eq!(segments_intersect(w(a), w(b), w(c), w(d)), g);
-                    }
-                }
-            }
-        }
-    }
 
     #[test]
     fn crossing_legs_are_seen_mid_move() {

@@ -154,7 +154,7 @@ fn under_paper_the_body_path_jumps_a_wall_one_body_move_can_jump() {
         Cell::new(6, 3),
     );
     let p = sc.problem();
-    let moves = BodyMoves::of(&p.profile, p.env.robot.reach_cells());
+    let moves = BodyMoves::of(&p.profile, p.env.robot().reach_cells());
     assert_eq!(moves.max_jump, 1);
     let routed = route_body(&p.env, &p.profile, p.start.body, p.goal.body, 2).expect("route");
     assert_eq!(routed.route, BodyRoute::Hops);

@@ -44,8 +44,8 @@ fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
     PlanFile {
         format: PLAN_FORMAT.into(),
         scenario: "test".into(),
-        world: p.env.world.clone(),
-        robot: p.env.robot,
+        world: p.env.world().clone(),
+        robot: *p.env.robot(),
         constraints: ProfileName::Paper,
         planner: planner.into(),
         start: p.start,
@@ -82,8 +82,8 @@ fn solve_checked(planner: &dyn Planner, p: &Problem, budget: &Budget) -> Outcome
 fn count_with_checks(env: &Env, body: Option<Cell>) -> u64 {
     let profile = Profile::paper();
     let mut n = 0;
-    for by in 0..env.world.height {
-        for bx in 0..env.world.width {
+    for by in 0..env.world().height {
+        for bx in 0..env.world().width {
             let b = Cell::new(bx, by);
             if body.is_some_and(|c| c != b) {
                 continue;
@@ -249,8 +249,8 @@ fn fast_moves_agree_with_the_profile() {
             got.sort_unstable();
             let mut want = Vec::new();
             for limb in Limb::ALL {
-                for y in -1..=p.env.world.height {
-                    for x in -1..=p.env.world.width {
+                for y in -1..=p.env.world().height {
+                    for x in -1..=p.env.world().width {
                         let c = Cell::new(x, y);
                         if c != cur.get(limb) && p.profile.check_move(&p.env, &cur, limb, c).is_ok()
                         {
@@ -529,7 +529,7 @@ fn heuristics_are_admissible_and_consistent() {
         let d = distances_to_goal(&p);
         let pk = Packing::new(&p.env).unwrap();
         let moves = MoveGen::new(&p, pk);
-        let w = &p.env.world;
+        let w = &p.env.world();
         let window = (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1));
         let term = Termination::start(Budget::default());
         let shapes = PatternShapes::new(&moves).expect("paper profile");

@@ -76,8 +76,8 @@ fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
     PlanFile {
         format: PLAN_FORMAT.into(),
         scenario: "claims".into(),
-        world: p.env.world.clone(),
-        robot: p.env.robot,
+        world: p.env.world().clone(),
+        robot: *p.env.robot(),
         constraints: p.profile.name(),
         planner: planner.into(),
         start: p.start,

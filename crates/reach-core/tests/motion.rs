@@ -236,7 +236,7 @@ fn a_stance_with_all_feet_on_one_side_is_reported() {
     );
     assert!(Profile::paper().is_legal(&env, &start));
     let next = start.with(Limb::Foot1, Cell::new(4, 10));
-    let tr = Trajectory::new(Limits::defaults(&env.robot), start, &[next]).unwrap();
+    let tr = Trajectory::new(Limits::defaults(&env.robot()), start, &[next]).unwrap();
     let v = tr.violations[0];
     assert_eq!(
         (v.step, v.limit, v.t_s),
@@ -479,13 +479,13 @@ fn gap_strict_stances_may_need_a_tension_ratio_of_64() {
         tension_min: Some(1.0),
         ..MotionModel::default()
     };
-    let tr = Trajectory::new(narrow.limits(&env.robot).unwrap(), c, &[next]).unwrap();
+    let tr = Trajectory::new(narrow.limits(&env.robot()).unwrap(), c, &[next]).unwrap();
     assert_eq!(
         tr.violations[0].limit,
         MotionLimit::Tension(TensionLimit::Max)
     );
     assert_eq!(tr.violations[0].step, 0);
-    let tr = Trajectory::new(Limits::defaults(&env.robot), c, &[next]).unwrap();
+    let tr = Trajectory::new(Limits::defaults(&env.robot()), c, &[next]).unwrap();
     assert!(
         tr.violations.iter().all(|v| v.step != 0),
         "{:?}",
@@ -518,9 +518,9 @@ fn gap_keeping_every_holding_boom_taut_pins_the_default_stance() {
         Profile::strict()
             .check_move(&env, &start, foot, next.get(foot))
             .expect("strict allows it");
-        let ok = Trajectory::new(Limits::defaults(&env.robot), start, &[next]).unwrap();
+        let ok = Trajectory::new(Limits::defaults(&env.robot()), start, &[next]).unwrap();
         assert_eq!(ok.violations, vec![]);
-        let tr = Trajectory::new(taut.limits(&env.robot).unwrap(), start, &[next]).unwrap();
+        let tr = Trajectory::new(taut.limits(&env.robot()).unwrap(), start, &[next]).unwrap();
         let v = tr.violations[0];
         assert_eq!(
             (v.step, v.limit),
@@ -553,7 +553,7 @@ fn gap_a_strict_body_move_may_shrink_a_boom_below_its_minimum() {
     strict
         .check_move(&env, &from, Limb::Body, to.body)
         .expect("strict accepts the move");
-    let tr = Trajectory::new(Limits::defaults(&env.robot), from, &[to]).unwrap();
+    let tr = Trajectory::new(Limits::defaults(&env.robot()), from, &[to]).unwrap();
     let v = tr.violations[0];
     assert_eq!(
         (v.step, v.limit, v.boom),
@@ -567,6 +567,6 @@ fn gap_a_strict_body_move_may_shrink_a_boom_below_its_minimum() {
         boom_min: Some(0.2),
         ..MotionModel::default()
     };
-    let tr = Trajectory::new(short.limits(&env.robot).unwrap(), from, &[to]).unwrap();
+    let tr = Trajectory::new(short.limits(&env.robot()).unwrap(), from, &[to]).unwrap();
     assert_eq!(tr.violations, vec![]);
 }

@@ -1,7 +1,7 @@
 //! Rule: no leg crosses the body square.
 
 use super::{Constraint, Violation, ViolationKind};
-use crate::geometry::{body_plus, leg, segments_intersect};
+use crate::model::geometry::{body_plus, leg, segments_intersect};
 use crate::{Config, Env, Limb};
 
 /// No leg meets either centre line of the body cell. A leg leaving its corner away from the

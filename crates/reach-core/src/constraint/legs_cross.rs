@@ -1,7 +1,7 @@
 //! Rule: no two legs intersect.
 
 use super::{Constraint, Violation, ViolationKind};
-use crate::geometry::{leg, segments_intersect};
+use crate::model::geometry::{leg, segments_intersect};
 use crate::{Config, Env, Limb};
 
 /// No two legs intersect, as closed segments (touching counts).

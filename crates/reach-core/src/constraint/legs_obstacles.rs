@@ -1,7 +1,7 @@
 //! Rule (strict): no leg passes through the interior of an obstacle.
 
 use super::{Constraint, Violation, ViolationKind};
-use crate::geometry::{leg, segment_enters_open_rect};
+use crate::model::geometry::{leg, segment_enters_open_rect};
 use crate::{Config, Env, Limb};
 
 /// No leg (body corner to foot-cell centre) passes through the open interior of an obstacle.
@@ -21,7 +21,7 @@ impl Constraint for LegsClearOfObstacles {
         for i in 0..4 {
             let l = leg(cfg, i);
             let hit = env
-                .world
+                .world()
                 .obstacles
                 .iter()
                 .position(|o| segment_enters_open_rect(l, o.lo2(), o.hi2()));

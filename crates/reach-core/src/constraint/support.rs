@@ -1,7 +1,7 @@
 //! Motion rule (strict): while a foot is in the air, the other three legs hold the body.
 
 use super::{MotionConstraint, Violation, ViolationKind};
-use crate::statics::{admit_equilibrium, leg_direction, Dir};
+use crate::model::statics::{admit_equilibrium, leg_direction, Dir};
 use crate::{Cell, Config, Env, Limb};
 
 /// While a foot moves (it lets go, swings and grips again) the other three legs alone must
@@ -36,7 +36,7 @@ impl MotionConstraint for SupportWhileLifted {
         let Some(lifted) = limb.foot_index() else {
             return Ok(());
         };
-        let mut dirs: [Dir; 3] = [[0, 0]; 3];
+        let mut dirs: [Dir; 3] = [Dir::zeros(); 3];
         for (slot, i) in (0..4).filter(|&i| i != lifted).enumerate() {
             dirs[slot] = leg_direction(from, i);
         }
@@ -59,7 +59,7 @@ impl MotionConstraint for SupportWhileLifted {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::statics::{leg_directions, positively_span};
+    use crate::model::statics::{leg_directions, positively_span};
     use crate::{Robot, World};
 
     fn env() -> Env {

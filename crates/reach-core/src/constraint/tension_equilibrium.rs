@@ -1,14 +1,14 @@
 //! Rule (strict): tension as physics: positive leg tensions hold the body in equilibrium.
 
 use super::{Constraint, Violation, ViolationKind};
-use crate::statics::{leg_directions, positively_span};
+use crate::model::statics::{leg_directions, positively_span};
 use crate::{Config, Env};
 
 /// With every boom pulling, the body is in equilibrium: positive tensions along the four leg
 /// directions (body corner to foot-cell centre) sum to zero, and the directions positively
 /// span the plane so the legs resist a push from any side. This replaces the paper's
 /// bounding-box approximation ([`TensionBox`](super::TensionBox)); the force model (forces
-/// only, no moment balance) is documented in [`crate::statics`]. Exact integer arithmetic on
+/// only, no moment balance) is documented in [`crate::model::statics`]. Exact integer arithmetic on
 /// doubled coordinates.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TensionEquilibrium;
@@ -105,14 +105,13 @@ mod tests {
 
     /// The null vector of four wrenches `(fx, fy, moment)`: the signed 3x3 minors.
     fn wrench_null_vector(c: &Config) -> [i128; 4] {
-        let dirs = crate::statics::leg_directions(c);
-        let centre = crate::geometry::centre(c.body);
+        let dirs = crate::model::statics::leg_directions(c);
+        let centre = crate::model::geometry::centre(c.body);
         let w: Vec<[i128; 3]> = (0..4)
             .map(|i| {
-                let s = crate::geometry::shoulder(c.body, i);
-                let r = [i128::from(s.x - centre.x), i128::from(s.y - centre.y)];
-                let u = dirs[i];
-                [u[0], u[1], r[0] * u[1] - r[1] * u[0]]
+                let s = crate::model::geometry::shoulder(c.body, i);
+                let (r, u) = ((s - centre).map(i128::from), dirs[i].map(i128::from));
+                [u.x, u.y, r.perp(&u)]
             })
             .collect();
         let det3 = |a: [i128; 3], b: [i128; 3], c: [i128; 3]| {
@@ -130,7 +129,7 @@ mod tests {
 
     #[test]
     fn known_limitation_moments_are_not_balanced() {
-        // The rule balances forces only (see `crate::statics`). With the moments about the
+        // The rule balances forces only (see `crate::model::statics`). With the moments about the
         // body centre balanced too, one ordinary step would already be illegal: foot2 of
         // the default stance moved from (7, 7) to (8, 9). The only balancing tensions
         // (the null vector of the 3x4 wrench matrix, up to scale) leave foot2 and foot3

@@ -11,7 +11,7 @@
 //!   `Profile::check_move`.
 
 use super::packing::{Node, Packing};
-use crate::geometry::{body_plus, segments_intersect, Segment, P2};
+use crate::model::geometry::{body_plus, segments_intersect, Segment, P2};
 use crate::planner::{Budget, Limit, Problem, Reservation, Termination};
 use crate::{Cell, Limb, CORNER_OFFSETS};
 
@@ -239,8 +239,8 @@ impl<'a> MoveGen<'a> {
         let paper = paper_profile(problem);
         let r = 2 * pk.reach_cells() as usize;
         let (w, h) = (
-            problem.env.world.width as usize,
-            problem.env.world.height as usize,
+            problem.env.world().width as usize,
+            problem.env.world().height as usize,
         );
         let grids = 2 * pk.cells() + 2 * (w + 2 * r) * (h + 2 * r) + 8 * pk.offsets();
         let tables = if paper.is_some() && pk.offsets() <= MAX_OFFSETS {
@@ -267,7 +267,7 @@ impl<'a> MoveGen<'a> {
     /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).
     fn hold_feet_to_anchors(&mut self) {
         let env = &self.problem.env;
-        let (w, h) = (env.world.width, env.world.height);
+        let (w, h) = (env.world().width, env.world().height);
         let p = 2 * self.pk.reach_cells();
         for y in 0..h {
             for x in 0..w {
@@ -288,7 +288,7 @@ impl<'a> MoveGen<'a> {
         let free: Vec<bool> = (0..pk.cells() as u32)
             .map(|i| !env.blocked(pk.cell(i)))
             .collect();
-        let (w, h) = (env.world.width, env.world.height);
+        let (w, h) = (env.world().width, env.world().height);
         let p = 2 * pk.reach_cells();
         let pad_w = w + 2 * p;
         let mut padded = vec![false; (pad_w * (h + 2 * p)) as usize];
@@ -331,7 +331,10 @@ impl<'a> MoveGen<'a> {
 
     /// Width and height of the grid.
     pub fn world_size(&self) -> (i32, i32) {
-        (self.problem.env.world.width, self.problem.env.world.height)
+        (
+            self.problem.env.world().width,
+            self.problem.env.world().height,
+        )
     }
 
     /// The shape tables, when the fast path is in use.

@@ -32,8 +32,8 @@ fn bits_for(n: u64) -> u32 {
 impl Packing {
     /// The packing for a world and robot, or `None` when configurations do not fit.
     pub fn new(env: &Env) -> Option<Self> {
-        let (w, h) = (env.world.width, env.world.height);
-        let r = env.robot.reach_cells();
+        let (w, h) = (env.world().width, env.world().height);
+        let r = env.robot().reach_cells();
         if w <= 0 || h <= 0 || r < 1 {
             return None;
         }

@@ -210,7 +210,7 @@ impl Heuristic {
 
 /// The whole grid as a window.
 pub(crate) fn whole_grid(problem: &Problem) -> (Cell, Cell) {
-    let w = &problem.env.world;
+    let w = &problem.env.world();
     (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1))
 }
 

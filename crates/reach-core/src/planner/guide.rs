@@ -54,7 +54,7 @@ pub(crate) fn plan_guide(
 ) -> Result<Guide, Status> {
     let env = &problem.env;
     let (start, goal) = (problem.start.body, problem.goal.body);
-    let moves = BodyMoves::of(&problem.profile, env.robot.reach_cells());
+    let moves = BodyMoves::of(&problem.profile, env.robot().reach_cells());
     let (body_path, route) = match (&given.body_path, &given.subgoals) {
         (Some(points), _) => (polyline(points), BodyRoute::Given),
         (None, Some(subgoals)) => {

@@ -189,7 +189,7 @@ impl Hybrid {
     }
 
     fn window(&self, problem: &Problem, a: Cell, b: Cell) -> (Cell, Cell) {
-        let w = &problem.env.world;
+        let w = &problem.env.world();
         let m = self.margin.max(0);
         (
             Cell::new((a.x.min(b.x) - m).max(0), (a.y.min(b.y) - m).max(0)),

@@ -25,23 +25,21 @@
 //!   the convex hull of the directions. Equivalently no open half-plane holds them all: no
 //!   angular gap exceeds 180 degrees.
 //!
-//! Both are decided with exact integer cross and dot products of the (doubled) direction
-//! vectors, no angles and no float tolerances: a set fails to positively span exactly when
+//! Both are decided with exact integer cross (`perp`) and dot products of the (doubled)
+//! direction vectors, in the model's one geometry ([`super::geometry`]), no angles and no float tolerances: a set fails to positively span exactly when
 //! one of its vectors `a` has every other vector on one closed side of it (all
 //! `cross(a, b) >= 0`, or all `<= 0`); it lies in an open half-plane exactly when one `a`
 //! has every `b` strictly to its left or pointing the same way as `a`.
 
-use crate::geometry::leg;
-use crate::Config;
+use super::geometry::{leg, Exact, V2};
+use super::Config;
 
 /// A direction vector in exact integer coordinates (doubled, possibly further scaled).
-pub type Dir = [i128; 2];
+pub type Dir<T = i64> = V2<T>;
 
 /// The direction of leg `i` of a configuration: shoulder to foot-cell centre, doubled.
 pub fn leg_direction(cfg: &Config, i: usize) -> Dir {
-    let l = leg(cfg, i);
-    let d = l.b - l.a;
-    [i128::from(d.x), i128::from(d.y)]
+    leg(cfg, i).direction()
 }
 
 /// The four leg directions of a configuration.
@@ -49,28 +47,18 @@ pub fn leg_directions(cfg: &Config) -> [Dir; 4] {
     [0, 1, 2, 3].map(|i| leg_direction(cfg, i))
 }
 
-/// `a.x * b.y - a.y * b.x`.
-pub fn cross(a: Dir, b: Dir) -> i128 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-/// `a.x * b.x + a.y * b.y`.
-pub fn dot(a: Dir, b: Dir) -> i128 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
 /// Whether the directions positively span the plane: positive tensions along all of them
 /// can balance (the body is held with every leg pulling). A zero vector never helps.
-pub fn positively_span(dirs: &[Dir]) -> bool {
+pub fn positively_span<T: Exact>(dirs: &[Dir<T>]) -> bool {
     // Fewer than three vectors never span the plane positively.
     dirs.len() >= 3
-        && dirs.iter().all(|&a| {
+        && dirs.iter().all(|a| {
             let (mut left, mut right) = (false, false);
-            for &b in dirs {
-                match cross(a, b).signum() {
-                    1 => left = true,
-                    -1 => right = true,
-                    _ => {}
+            for b in dirs {
+                match a.perp(b).cmp(&T::zero()) {
+                    std::cmp::Ordering::Greater => left = true,
+                    std::cmp::Ordering::Less => right = true,
+                    std::cmp::Ordering::Equal => {}
                 }
             }
             left && right
@@ -79,16 +67,17 @@ pub fn positively_span(dirs: &[Dir]) -> bool {
 
 /// Whether non-negative tensions, not all zero, along the directions can balance: the
 /// origin lies in their convex hull (no angular gap exceeds 180 degrees).
-pub fn admit_equilibrium(dirs: &[Dir]) -> bool {
-    if dirs.contains(&[0, 0]) {
+pub fn admit_equilibrium<T: Exact>(dirs: &[Dir<T>]) -> bool {
+    let zero = T::zero();
+    if dirs.iter().any(|d| d.x == zero && d.y == zero) {
         return true;
     }
     // They lie in an open half-plane exactly when some `a` sees every `b` strictly to its
     // left or along itself.
-    let in_open_half_plane = dirs.iter().any(|&a| {
-        dirs.iter().all(|&b| {
-            let c = cross(a, b);
-            c > 0 || (c == 0 && dot(a, b) > 0)
+    let in_open_half_plane = dirs.iter().any(|a| {
+        dirs.iter().all(|b| {
+            let c = a.perp(b);
+            c > zero || (c == zero && a.dot(b) > zero)
         })
     });
     !dirs.is_empty() && !in_open_half_plane
@@ -98,9 +87,13 @@ pub fn admit_equilibrium(dirs: &[Dir]) -> bool {
 mod tests {
     use super::*;
 
+    fn d(x: i64, y: i64) -> Dir {
+        Dir::new(x, y)
+    }
+
     #[test]
     fn default_stance_directions_span_but_any_three_only_balance() {
-        let all = [[-1, 1], [1, 1], [-1, -1], [1, -1]];
+        let all = [d(-1, 1), d(1, 1), d(-1, -1), d(1, -1)];
         assert!(positively_span(&all));
         assert!(admit_equilibrium(&all));
         for lifted in 0..4 {
@@ -113,21 +106,21 @@ mod tests {
     #[test]
     fn half_planes() {
         // All in the upper half-plane: neither.
-        let up = [[1, 1], [-1, 1], [3, 1]];
+        let up = [d(1, 1), d(-1, 1), d(3, 1)];
         assert!(!positively_span(&up));
         assert!(!admit_equilibrium(&up));
         // Three at 120 degrees (approximately): both.
-        let tri = [[2, 0], [-1, 2], [-1, -2]];
+        let tri = [d(2, 0), d(-1, 2), d(-1, -2)];
         assert!(positively_span(&tri));
         assert!(admit_equilibrium(&tri));
         // Two opposed: balance, but do not span.
-        let line = [[1, 3], [-1, -3]];
+        let line = [d(1, 3), d(-1, -3)];
         assert!(!positively_span(&line));
         assert!(admit_equilibrium(&line));
         // Two the same way: nothing.
-        let same = [[1, 3], [2, 6]];
+        let same = [d(1, 3), d(2, 6)];
         assert!(!admit_equilibrium(&same));
-        assert!(!admit_equilibrium(&[]));
-        assert!(!positively_span(&[[0, 0], [1, 0], [-1, 1], [-1, -1]]));
+        assert!(!admit_equilibrium::<i64>(&[]));
+        assert!(!positively_span(&[d(0, 0), d(1, 0), d(-1, 1), d(-1, -1)]));
     }
 }

@@ -1,6 +1,6 @@
 //! Robot configurations: four foot cells and a body cell.
 
-use crate::{Cell, Limb};
+use super::{Cell, Limb};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -87,7 +87,7 @@ impl fmt::Display for Config {
 /// Serde for four foot cells as a list (`[(x, y), ...]` in RON, `[[x, y], ...]` in JSON)
 /// rather than the tuple serde uses for fixed-size arrays.
 pub(crate) mod four_cells {
-    use crate::Cell;
+    use crate::model::Cell;
     use serde::de::Error;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 

@@ -1,109 +1,17 @@
-//! The grid world: its size, rectangular obstacles and (optionally) sparse anchor cells.
+//! The world and robot with their lookup tables, built once: what every rule and planner
+//! reads.
 
-use crate::geometry::{centre, P2};
-use crate::Cell;
-use serde::{Deserialize, Serialize};
-
-/// An axis-aligned obstacle rectangle with integer corners in continuous coordinates.
-///
-/// A cell is blocked by it when the cell's centre lies in the closed rectangle
-/// `[min.x, max.x] x [min.y, max.y]`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Rect {
-    /// Lower-left corner.
-    pub min: Cell,
-    /// Upper-right corner.
-    pub max: Cell,
-}
-
-impl Rect {
-    /// The rectangle between two corners.
-    pub const fn new(min: Cell, max: Cell) -> Self {
-        Self { min, max }
-    }
-
-    /// Doubled lower-left corner.
-    pub fn lo2(&self) -> P2 {
-        P2::new(2 * i64::from(self.min.x), 2 * i64::from(self.min.y))
-    }
-
-    /// Doubled upper-right corner.
-    pub fn hi2(&self) -> P2 {
-        P2::new(2 * i64::from(self.max.x), 2 * i64::from(self.max.y))
-    }
-
-    /// Whether the cell's centre lies in the closed rectangle.
-    pub fn blocks(&self, c: Cell) -> bool {
-        let p = centre(c);
-        let (lo, hi) = (self.lo2(), self.hi2());
-        p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y
-    }
-}
-
-/// The world as written in scenario and plan files.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct World {
-    /// Number of columns.
-    pub width: i32,
-    /// Number of rows.
-    pub height: i32,
-    /// Obstacle rectangles.
-    #[serde(default)]
-    pub obstacles: Vec<Rect>,
-    /// Graspable cells; `None` means every free cell is graspable (the paper's assumption).
-    #[serde(default)]
-    pub anchors: Option<Vec<Cell>>,
-}
-
-impl World {
-    /// An empty `width x height` world.
-    pub fn empty(width: i32, height: i32) -> Self {
-        Self {
-            width,
-            height,
-            obstacles: Vec::new(),
-            anchors: None,
-        }
-    }
-
-    /// Whether the cell lies inside the grid.
-    pub fn contains(&self, c: Cell) -> bool {
-        c.x >= 0 && c.y >= 0 && c.x < self.width && c.y < self.height
-    }
-}
-
-/// The robot's parameters.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Robot {
-    /// Maximum boom length, in cells: a foot cell may be at Euclidean distance at most this
-    /// from the body cell.
-    pub max_reach: f64,
-}
-
-impl Robot {
-    /// The largest integer squared distance within reach: `dx^2 + dy^2 <= max_reach^2` holds
-    /// for integers exactly when `dx^2 + dy^2 <= floor(max_reach^2)`.
-    pub fn reach_sq(&self) -> i64 {
-        // Saturating float-to-int cast; max_reach is validated to be small and positive.
-        (self.max_reach * self.max_reach).floor() as i64
-    }
-
-    /// The largest whole number of cells a foot can be from the body along one axis.
-    pub fn reach_cells(&self) -> i32 {
-        self.max_reach.floor() as i32
-    }
-}
+use super::{Cell, Robot, World};
 
 /// A world and robot with lookup tables built once, shared by every check and planner.
+///
+/// The fields are private so that the tables cannot fall out of step with the world: an
+/// `Env` is built from a world and a robot and never changes (build another for another
+/// world).
 #[derive(Clone, Debug)]
 pub struct Env {
-    /// The world.
-    pub world: World,
-    /// The robot.
-    pub robot: Robot,
+    world: World,
+    robot: Robot,
     reach_sq: i64,
     blocked: Vec<bool>,
     anchor: Option<Vec<bool>>,
@@ -147,6 +55,16 @@ impl Env {
             blocked,
             anchor,
         }
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
     }
 
     fn index(&self, c: Cell) -> Option<usize> {
@@ -203,6 +121,7 @@ impl Env {
 #[cfg(test)]
 mod blocked_tests {
     use super::*;
+    use crate::model::Rect;
 
     #[test]
     fn blocked_cells_match_the_centre_rule_for_every_cell() {

@@ -1,0 +1,20 @@
+//! The model: grid cells, the robot's five parts, configurations, the world and robot with
+//! their derived tables, the exact planar geometry every rule is decided in, and the statics
+//! of the body (when leg tensions can hold it).
+//!
+//! Nothing here knows a rule, a planner or a file format beyond the serde of its own types.
+
+mod cell;
+mod config;
+mod env;
+pub mod geometry;
+mod limb;
+pub mod statics;
+mod world;
+
+pub use cell::Cell;
+pub(crate) use config::four_cells;
+pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
+pub use env::Env;
+pub use limb::Limb;
+pub use world::{Rect, Robot, World};
