@@ -12,7 +12,6 @@ pub mod bench;
 pub mod body_path;
 pub mod bresenham;
 pub mod check;
-pub mod constraint;
 pub mod exact;
 pub mod fsutil;
 pub mod generate;
@@ -23,14 +22,14 @@ pub mod plan;
 pub mod planner;
 mod render_settings;
 pub mod rng;
+pub mod rules;
 pub mod scenario;
 pub mod search;
 pub mod sparse_anchors;
 pub mod subgoals;
-pub mod sweep;
 
-pub use constraint::{
-    Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
-};
 pub use model::{Cell, Config, Env, Limb, Rect, Robot, World, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use render_settings::RenderSettings;
+pub use rules::{
+    Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
+};

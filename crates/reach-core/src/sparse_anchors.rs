@@ -1,7 +1,7 @@
 //! Sparse anchor points (the paper's future work): generating them, and standing on them.
 //!
 //! A world may list its graspable cells (`world.anchors`); feet may then stand only there
-//! (the [`OnAnchors`](crate::constraint::OnAnchors) rule, in every profile).
+//! (the [`OnAnchors`](crate::rules::OnAnchors) rule, in every profile).
 
 use crate::rng::SplitMix64;
 use crate::{Cell, Config, Env, Profile, World, STANCE_OFFSETS};

@@ -1,7 +1,7 @@
 //! Legal and illegal examples for every rule of the paper profile, including the paper's
 //! Figure 4 cases, and the known limitation of its tension approximation (Figure 5a).
 
-use reach_core::constraint::*;
+use reach_core::rules::*;
 use reach_core::{Cell, Config, Env, Limb, Rect, Robot, World};
 
 fn env(w: i32, h: i32, reach: f64) -> Env {

@@ -3,6 +3,8 @@
 use super::*;
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::str::FromStr;
+use thiserror::Error;
 
 /// The name of a built-in constraint profile, as written in scenario and plan files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -32,6 +34,35 @@ impl ProfileName {
     /// Parses a name used in files and on the command line.
     pub fn parse(s: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|p| p.as_str() == s)
+    }
+}
+
+/// A profile name that is not built in.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[error(
+    "unknown constraint profile `{name}` (known: {})",
+    ProfileName::known()
+)]
+pub struct UnknownProfile {
+    /// The name asked for.
+    pub name: String,
+}
+
+impl ProfileName {
+    fn known() -> String {
+        let names: Vec<&str> = Self::ALL.iter().map(|p| p.as_str()).collect();
+        names.join(", ")
+    }
+}
+
+impl FromStr for ProfileName {
+    type Err = UnknownProfile;
+
+    /// [`parse`](ProfileName::parse), with an error that lists the known names.
+    fn from_str(s: &str) -> Result<Self, UnknownProfile> {
+        Self::parse(s).ok_or_else(|| UnknownProfile {
+            name: s.to_string(),
+        })
     }
 }
 

@@ -1,13 +1,16 @@
-//! Motion rule (strict): a body move is a straight translation that stays legal throughout.
+//! Motion rule (strict): a body move is a straight translation that stays legal throughout,
+//! decided exactly along the whole move ([`sweep`]).
+
+mod sweep;
 
 use super::{MotionConstraint, Violation, ViolationKind};
-use crate::sweep::body_move_failure;
 use crate::{Cell, Config, Env, Limb};
+use sweep::body_move_failure;
 
 /// A body move translates the body in a straight line with the feet fixed; every
 /// intermediate configuration keeps the legs uncrossed and out of the body square, the body
 /// square and the legs out of obstacle interiors, and the body held by positive tensions.
-/// Decided exactly, not sampled (see [`crate::sweep`]). Foot moves are not judged here: a
+/// Decided exactly, not sampled (the module's `sweep`). Foot moves are not judged here: a
 /// foot move retracts its boom, swivels and extends it, so only its end configuration and
 /// the [`SupportWhileLifted`](super::SupportWhileLifted) rule matter.
 #[derive(Clone, Copy, Debug, Default)]

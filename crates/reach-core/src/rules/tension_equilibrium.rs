@@ -35,7 +35,7 @@ impl Constraint for TensionEquilibrium {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::constraint::{Profile, TensionBox, ViolationKind};
+    use crate::rules::{Profile, TensionBox, ViolationKind};
     use crate::{Cell, Robot, World};
 
     fn cfg(feet: [(i32, i32); 4], body: (i32, i32)) -> Config {

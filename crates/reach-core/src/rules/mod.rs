@@ -1,33 +1,38 @@
-//! Task constraints: each rule is one named check that says why a configuration breaks it.
+//! The task constraints: each rule is one named check that says why a configuration (or a
+//! motion) breaks it, in a file named after the rule.
 //!
 //! A [`Constraint`] judges a single configuration; a [`MotionConstraint`] judges the
 //! transition of one action between two configurations. A [`Profile`] is a named list of
-//! both, so adding a rule is adding one item to a list.
+//! both ([`Profile::paper`], [`Profile::strict`]), so adding a rule is writing one file here
+//! and adding it to a list in `profile.rs`.
 
-mod anchors;
-mod blocked;
-mod body_motion;
-mod distinct;
+// State rules, in the order the profiles check them.
+mod distinct_cells;
 mod in_grid;
-mod legs_body;
-mod legs_cross;
-mod legs_obstacles;
-mod profile;
+mod legs_clear_of_body;
+mod legs_clear_of_obstacles;
+mod legs_do_not_cross;
+mod not_blocked;
+mod on_anchors;
 mod reach;
-mod support;
 mod tension_box;
 mod tension_equilibrium;
+// Motion rules.
+mod body_translation;
+mod support;
+// The lists and what a broken rule reports.
+mod profile;
 mod violation;
 
-pub use anchors::OnAnchors;
-pub use blocked::NotBlocked;
-pub use body_motion::BodyTranslation;
-pub use distinct::DistinctCells;
+pub use body_translation::BodyTranslation;
+pub use distinct_cells::DistinctCells;
 pub use in_grid::InGrid;
-pub use legs_body::LegsClearOfBody;
-pub use legs_cross::LegsDoNotCross;
-pub use legs_obstacles::LegsClearOfObstacles;
-pub use profile::{Profile, ProfileName};
+pub use legs_clear_of_body::LegsClearOfBody;
+pub use legs_clear_of_obstacles::LegsClearOfObstacles;
+pub use legs_do_not_cross::LegsDoNotCross;
+pub use not_blocked::NotBlocked;
+pub use on_anchors::OnAnchors;
+pub use profile::{Profile, ProfileName, UnknownProfile};
 pub use reach::Reach;
 pub use support::SupportWhileLifted;
 pub use tension_box::TensionBox;
