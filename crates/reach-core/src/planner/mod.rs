@@ -3,7 +3,6 @@
 mod astar;
 mod bfs;
 mod bfs_tree;
-mod budget;
 pub mod exact;
 mod greedy;
 mod greedy_recover;
@@ -13,13 +12,12 @@ mod iddfs;
 mod outcome;
 mod registry;
 mod stance;
-mod stats;
 mod wastar;
 
+pub use crate::search::{Budget, Clock, Limit, Reservation, Stats, Termination};
 pub use astar::AStar;
 pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
-pub use budget::{Budget, Clock, Limit, Reservation, Termination};
 pub use exact::HeuristicKind;
 pub use greedy::{Greedy, HindDistance};
 pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_MEMORY_MB};
@@ -29,7 +27,6 @@ pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
 pub use stance::{SubgoalStance, TAILOR_STEPS};
-pub use stats::Stats;
 pub use wastar::WAStar;
 
 use crate::{Config, Env, Profile};

@@ -3,7 +3,7 @@
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
 use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
-use crate::planner::{Limit, Stats, Termination};
+use super::{Limit, Stats, Termination};
 use std::collections::hash_map::Entry;
 use std::hash::Hash;
 
@@ -35,7 +35,7 @@ impl Default for BestFirstOptions {
 /// fewest edges.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
+/// use reach_core::search::{Budget, Stats, Termination};
 /// use reach_core::search::{astar::astar, SearchEnd};
 /// // Moves on a line by +1, -1 or +3; to reach 10 from 0 takes 4 (3+3+3+1).
 /// let term = Termination::start(Budget::default());
@@ -80,7 +80,7 @@ where
 /// the greedy plan's length).
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
+/// use reach_core::search::{Budget, Stats, Termination};
 /// use reach_core::search::astar::{best_first, BestFirstOptions};
 /// use reach_core::search::SearchEnd;
 /// let term = Termination::start(Budget::default());

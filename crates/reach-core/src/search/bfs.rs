@@ -2,7 +2,7 @@
 
 use super::GROWTH_SLACK;
 use super::{drive, table_bytes, trace, vec_bytes, KeySet, Progress, Search, SearchEnd};
-use crate::planner::{Limit, Stats, Termination};
+use super::{Limit, Stats, Termination};
 use std::hash::Hash;
 
 /// Breadth-first search from `start` for a node satisfying `success`, with a visited set:
@@ -13,7 +13,7 @@ use std::hash::Hash;
 /// so keep them small: the planners use a `u64` per configuration.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
+/// use reach_core::search::{Budget, Stats, Termination};
 /// use reach_core::search::{bfs::bfs, SearchEnd};
 /// // Integers, edges n -> n+1 and n -> 2n; fewest edges from 1 to 10: 1 2 4 5 10.
 /// let term = Termination::start(Budget::default());

@@ -1,7 +1,7 @@
 //! Breadth-first tree search: no duplicate detection, a depth limit.
 
 use super::{drive, trace, vec_bytes, Progress, Search, SearchEnd, GROWTH_SLACK};
-use crate::planner::{Limit, Stats, Termination};
+use super::{Limit, Stats, Termination};
 
 /// Breadth-first search of the tree of paths from `start` (the paper's STRIPS decision
 /// tree): every path is a node of its own, nothing is recognised as seen before, so the tree
@@ -12,7 +12,7 @@ use crate::planner::{Limit, Stats, Termination};
 /// which sees the node and may carry the last action in it.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
+/// use reach_core::search::{Budget, Stats, Termination};
 /// use reach_core::search::{bfs_tree::bfs_tree, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();

@@ -1,7 +1,7 @@
 //! Depth-first iterative deepening (Korf 1985): memory linear in the depth.
 
 use super::{drive, vec_bytes, Progress, Search, SearchEnd};
-use crate::planner::{Stats, Termination};
+use super::{Stats, Termination};
 
 /// Iterative-deepening depth-first search from `start` for a node satisfying `success`:
 /// depth-first searches to depth 1, 2, ... `max_depth`, each from scratch. Holds only the
@@ -14,7 +14,7 @@ use crate::planner::{Stats, Termination};
 /// (`Exhausted { complete: true }`: no goal is reachable), or when `term` says so.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
+/// use reach_core::search::{Budget, Stats, Termination};
 /// use reach_core::search::{iddfs::iddfs, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();

@@ -1,20 +1,24 @@
 //! Search kernels: generic functions over `successors`, `heuristic` and `success` closures,
 //! one algorithm per file (as the `pathfinding` crate lays them out), all driven by one
-//! budgeted loop, [`drive`].
+//! budgeted loop, [`drive`], and stopped by one termination condition, [`Termination`].
 //!
 //! Each kernel is a state machine implementing [`Search`]: one [`Search::step`] is one node
 //! expansion. [`drive`] asks the [`Termination`] before every step whether a limit of the
-//! [`Budget`](crate::planner::Budget) (expansions, seconds, the cancel flag, bytes held by
-//! the visited set and open list together with the solve's other reserved memory) is
-//! exceeded, so every search stops the same way, with the same statistics ([`Stats`]). The functions [`bfs`](bfs::bfs), [`bfs_tree`](bfs_tree::bfs_tree),
-//! [`iddfs`](iddfs::iddfs) and [`best_first`](astar::best_first) build the state machine and
-//! drive it.
+//! [`Budget`] (expansions, seconds, the caller's cancel flag, bytes held by the visited set
+//! and open list together with the solve's other reserved memory) is exceeded, so every
+//! search stops the same way, with the same statistics ([`Stats`]). The functions
+//! [`bfs`](bfs::bfs), [`bfs_tree`](bfs_tree::bfs_tree), [`iddfs`](iddfs::iddfs) and
+//! [`best_first`](astar::best_first) build the state machine and drive it.
+//!
+//! This is the lowest layer of the planners: it knows no configuration, rule or planner,
+//! only nodes, closures and the termination condition (the planners re-export
+//! [`Termination`], [`Budget`], [`Limit`] and [`Stats`]).
 //!
 //! Why not the `pathfinding` crate's own `bfs`, `iddfs` and `astar` for the configuration
 //! search: they cannot be stopped by a budget (their `iddfs` loops forever when no plan
 //! exists), they do not report the statistics the planners must report, and their visited
 //! sets hold the full node plus an `IndexMap` slot per state. See `docs/search.md` for the
-//! measurement. The body path (`body_path.rs`) still uses `pathfinding::astar`, where none of
+//! measurement. The body path ([`crate::guide`]) still uses `pathfinding::astar`, where none of
 //! this matters.
 
 pub mod astar;
@@ -23,11 +27,13 @@ pub mod bfs_tree;
 mod hash;
 pub mod iddfs;
 mod open_list;
+mod stats;
+mod termination;
 
 pub use hash::{KeyHasher, KeyMap, KeySet};
 pub use open_list::OpenList;
-
-use crate::planner::{Limit, Stats, Termination};
+pub use stats::Stats;
+pub use termination::{Budget, Clock, Limit, Reservation, Termination};
 
 /// What one step of a search did.
 #[derive(Clone, Debug, PartialEq, Eq)]

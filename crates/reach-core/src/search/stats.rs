@@ -25,3 +25,17 @@ pub struct Stats {
     /// Wall time of the solve, in seconds.
     pub seconds: f64,
 }
+
+impl Stats {
+    /// Adds what a sub-search did (its own count from zero, under its own caps) to these
+    /// statistics: counts add up, the deepest depth and the largest visited set are kept.
+    /// The one way a solve merges the statistics of the searches it runs.
+    pub fn absorb(&mut self, sub: &Stats) {
+        self.expanded += sub.expanded;
+        self.generated += sub.generated;
+        self.duplicates += sub.duplicates;
+        self.depth = self.depth.max(sub.depth);
+        self.peak_visited = self.peak_visited.max(sub.peak_visited);
+        self.recoveries += sub.recoveries;
+    }
+}
