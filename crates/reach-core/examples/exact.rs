@@ -8,7 +8,8 @@
 use reach_core::check::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, PlannerSettings};
-use reach_core::scenario::{Scenario, Stance};
+use reach_core::scenario::Scenario;
+use reach_core::Stance;
 use reach_core::{Cell, Robot, World};
 
 fn empty(n: i32) -> Scenario {

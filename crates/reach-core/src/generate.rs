@@ -24,12 +24,14 @@
 //! Integer arithmetic and the documented generator only, so a seed gives the same scenario
 //! on every machine.
 
-use crate::body_path::body_path;
+use crate::guide::body_path::body_path;
+use crate::guide::stance_around;
 use crate::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
 use crate::planner::{planner_by_name, PlannerSettings};
 use crate::rng::SplitMix64;
-use crate::scenario::{validate_robot, Scenario, Stance};
-use crate::sparse_anchors::{generate_anchors, stance_around};
+use crate::scenario::{validate_robot, Scenario};
+use crate::sparse_anchors::generate_anchors;
+use crate::Stance;
 use crate::{Cell, Config, Env, Profile, ProfileName, Rect, RenderSettings, Robot, World};
 use serde::Serialize;
 use thiserror::Error;

@@ -9,26 +9,27 @@
 #![deny(missing_docs)]
 
 pub mod bench;
-pub mod body_path;
-pub mod bresenham;
 pub mod check;
 pub mod exact;
 pub mod fsutil;
 pub mod generate;
+pub mod guide;
 pub mod limits;
 pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod planner;
+mod problem;
 mod render_settings;
 pub mod rng;
 pub mod rules;
 pub mod scenario;
 pub mod search;
 pub mod sparse_anchors;
-pub mod subgoals;
 
-pub use model::{Cell, Config, Env, Limb, Rect, Robot, World, CORNER_OFFSETS, STANCE_OFFSETS};
+pub use model::{
+    Cell, Config, Env, Limb, Rect, Robot, Stance, World, CORNER_OFFSETS, STANCE_OFFSETS,
+};
 pub use render_settings::RenderSettings;
 pub use rules::{
     Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,

@@ -8,11 +8,11 @@
 //! files stay strict (`crate::scenario`): they are written by hand, and a typo there must
 //! not silently fall back to a default.
 
-use crate::body_path::BodyRoute;
+use crate::guide::BodyRoute;
+use crate::guide::SubgoalKind;
 use crate::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
 use crate::planner::{Outcome, Stats, Step};
 use crate::scenario::{ron_options, Scenario};
-use crate::subgoals::SubgoalKind;
 use crate::{Cell, Config, ProfileName, RenderSettings, Robot, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -281,10 +281,10 @@ impl PlanFile {
 /// compile here until it is added, rather than going missing from plan files silently.
 mod lenient {
     use super::PlanFile;
-    use crate::body_path::BodyRoute;
+    use crate::guide::BodyRoute;
+    use crate::guide::SubgoalKind;
     use crate::model::four_cells;
     use crate::planner::{Stats, Step};
-    use crate::subgoals::SubgoalKind;
     use crate::{Cell, Config, Limb, ProfileName, Rect, RenderSettings, Robot, World};
     use serde::{Deserialize, Deserializer};
 

@@ -19,35 +19,10 @@
 
 use crate::limits::*;
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
-use crate::{Cell, Config, Env, Profile, ProfileName, RenderSettings, Robot, Violation, World};
+use crate::{Cell, Env, Profile, ProfileName, RenderSettings, Robot, Stance, Violation, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
-
-/// A start or goal: a body cell and, optionally, the four foot cells.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Stance {
-    /// The body cell.
-    pub body: Cell,
-    /// Foot cells foot1..foot4; `None` means the default stance around the body.
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "crate::model::four_cells::option"
-    )]
-    pub feet: Option<[Cell; 4]>,
-}
-
-impl Stance {
-    /// The configuration this stance stands for.
-    pub fn config(&self) -> Config {
-        match self.feet {
-            Some(feet) => Config::new(feet, self.body),
-            None => Config::default_stance(self.body),
-        }
-    }
-}
 
 /// A planning scenario as read from a `.ron` file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

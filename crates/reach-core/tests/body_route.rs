@@ -1,16 +1,17 @@
 //! The body path falls back to less inflation and then to the cells the body can stand on,
 //! says which it used, and "no body path" only where no plan exists.
 
-use reach_core::body_path::{body_path, route_body, BodyMoves, BodyRoute};
 use reach_core::check::check_plan;
 use reach_core::generate::{generate, GenSettings};
+use reach_core::guide::body_path::{body_path, route_body, BodyMoves, BodyRoute};
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
     planner_by_name, AStar, Bfs, Budget, Greedy, GreedyRecover, Hybrid, Outcome, Planner,
     PlannerSettings, Status,
 };
 use reach_core::rng::SplitMix64;
-use reach_core::scenario::{Scenario, Stance};
+use reach_core::scenario::Scenario;
+use reach_core::Stance;
 use reach_core::World;
 use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, RenderSettings, Robot};
 
@@ -292,7 +293,7 @@ fn the_time_budget_stops_the_body_path_search() {
         Cell::new(290, 290),
     );
     let p = sc.problem();
-    let stopped = reach_core::body_path::route_body_within(
+    let stopped = reach_core::guide::body_path::route_body_within(
         &p.env,
         &p.profile,
         p.start.body,
@@ -300,7 +301,7 @@ fn the_time_budget_stops_the_body_path_search() {
         2,
         &|| true,
     );
-    assert_eq!(stopped, Err(reach_core::body_path::Stopped));
+    assert_eq!(stopped, Err(reach_core::guide::body_path::Stopped));
     let budget = Budget {
         max_seconds: Some(1e-9),
         ..Budget::default()

@@ -5,7 +5,8 @@ use proptest::prelude::*;
 use reach_core::check::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Budget, PlannerSettings, PLANNER_NAMES};
-use reach_core::scenario::{Scenario, Stance};
+use reach_core::scenario::Scenario;
+use reach_core::Stance;
 use reach_core::{Cell, ProfileName, Rect, RenderSettings, Robot, World};
 
 fn world() -> impl Strategy<Value = World> {

@@ -84,6 +84,32 @@ impl fmt::Display for Config {
     }
 }
 
+/// A configuration as files write it (a scenario's start and goal, a given subgoal): a body
+/// cell and, optionally, the four foot cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stance {
+    /// The body cell.
+    pub body: Cell,
+    /// Foot cells foot1..foot4; `None` means the default stance around the body.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "four_cells::option"
+    )]
+    pub feet: Option<[Cell; 4]>,
+}
+
+impl Stance {
+    /// The configuration this stance stands for.
+    pub fn config(&self) -> Config {
+        match self.feet {
+            Some(feet) => Config::new(feet, self.body),
+            None => Config::default_stance(self.body),
+        }
+    }
+}
+
 /// Serde for four foot cells as a list (`[(x, y), ...]` in RON, `[[x, y], ...]` in JSON)
 /// rather than the tuple serde uses for fixed-size arrays.
 pub(crate) mod four_cells {

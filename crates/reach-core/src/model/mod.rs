@@ -14,7 +14,7 @@ mod world;
 
 pub use cell::Cell;
 pub(crate) use config::four_cells;
-pub use config::{Config, CORNER_OFFSETS, STANCE_OFFSETS};
+pub use config::{Config, Stance, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use env::Env;
 pub use limb::Limb;
 pub use world::{Rect, Robot, World};

@@ -20,10 +20,10 @@
 //! put, then smaller x, then smaller y. Front and hind feet are ordered by distance to the
 //! body's subgoal, then by foot number.
 
-use super::guide::{plan_guide, GivenGuide, Guide};
 use super::outcome::finish;
-use super::stance::SubgoalStance;
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
+use crate::guide::SubgoalStance;
+use crate::guide::{plan_guide, GivenGuide, Guide};
 use crate::{Cell, Config, Limb};
 use serde::{Deserialize, Serialize};
 
@@ -216,7 +216,7 @@ pub(crate) fn prepare(
     term: &Termination,
 ) -> Result<Guide, Status> {
     problem.validate()?;
-    plan_guide(problem, inflate, given, stance, term)
+    Ok(plan_guide(problem, inflate, given, stance, term)?)
 }
 
 /// A failed solve's outcome that still shows the guide it had.

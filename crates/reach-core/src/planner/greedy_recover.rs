@@ -23,14 +23,14 @@
 
 use super::exact::Setup;
 use super::greedy::{gait, greedy_move, outcome_with_guide, prepare, HindDistance};
-use super::guide::GivenGuide;
 use super::outcome::finish;
-use super::stance::SubgoalStance;
 use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
+use crate::guide::GivenGuide;
+use crate::guide::SubgoalKind;
+use crate::guide::SubgoalStance;
 use crate::search::bfs::Bfs;
 use crate::search::{drive, KeySet, SearchEnd};
-use crate::subgoals::SubgoalKind;
 use crate::Config;
 
 /// Expansions one recovery search may use unless set otherwise.

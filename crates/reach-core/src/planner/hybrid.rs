@@ -2,14 +2,14 @@
 
 use super::exact::{defaults, finish, whole_grid, Heuristic, HeuristicKind, Setup};
 use super::greedy::outcome_with_guide;
-use super::guide::{plan_guide, GivenGuide};
-use super::stance::SubgoalStance;
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
+use crate::guide::SubgoalKind;
+use crate::guide::SubgoalStance;
+use crate::guide::{plan_guide, GivenGuide};
 use crate::search::astar::{BestFirst, BestFirstOptions};
 use crate::search::{drive, SearchEnd};
-use crate::subgoals::SubgoalKind;
 use crate::Cell;
 
 /// The greedy planner's A* body path and line-of-sight subgoals, with each segment solved
@@ -72,7 +72,7 @@ impl Planner for Hybrid {
             &term,
         ) {
             Ok(g) => g,
-            Err(status) => return finish(Outcome::failed(status, stats), &term),
+            Err(e) => return finish(Outcome::failed(e.into(), stats), &term),
         };
         let mut steps: Vec<Step> = Vec::new();
         let mut cur = setup.start;

@@ -6,14 +6,13 @@ mod bfs_tree;
 pub mod exact;
 mod greedy;
 mod greedy_recover;
-mod guide;
 mod hybrid;
 mod iddfs;
 mod outcome;
 mod registry;
-mod stance;
 mod wastar;
 
+pub use crate::guide::{GivenGuide, SubgoalStance, TAILOR_STEPS};
 pub use crate::search::{Budget, Clock, Limit, Reservation, Stats, Termination};
 pub use astar::AStar;
 pub use bfs::Bfs;
@@ -21,51 +20,13 @@ pub use bfs_tree::BfsTree;
 pub use exact::HeuristicKind;
 pub use greedy::{Greedy, HindDistance};
 pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_MEMORY_MB};
-pub use guide::GivenGuide;
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
-pub use stance::{SubgoalStance, TAILOR_STEPS};
 pub use wastar::WAStar;
 
-use crate::{Config, Env, Profile};
-
-/// A planning problem: the world and robot, the rules, where to start and where to end.
-#[derive(Debug)]
-pub struct Problem {
-    /// World, robot and lookup tables.
-    pub env: Env,
-    /// The constraint profile every configuration of a plan must obey.
-    pub profile: Profile,
-    /// The start configuration.
-    pub start: Config,
-    /// The goal configuration.
-    pub goal: Config,
-}
-
-impl Problem {
-    /// A problem from its parts.
-    pub fn new(env: Env, profile: Profile, start: Config, goal: Config) -> Self {
-        Self {
-            env,
-            profile,
-            start,
-            goal,
-        }
-    }
-
-    /// `Err` with the start's or goal's first broken rule, as the matching status.
-    pub fn validate(&self) -> Result<(), Status> {
-        self.profile
-            .check(&self.env, &self.start)
-            .map_err(Status::InvalidStart)?;
-        self.profile
-            .check(&self.env, &self.goal)
-            .map_err(Status::InvalidGoal)?;
-        Ok(())
-    }
-}
+pub use crate::problem::{IllegalEnd, Problem};
 
 /// A task planner. Planners never panic on bad luck: every way a search can end is a
 /// [`Status`] in the returned [`Outcome`].

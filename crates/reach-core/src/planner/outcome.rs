@@ -1,8 +1,7 @@
 //! What a planner returns.
 
-use super::{Limit, Stats};
-use crate::body_path::BodyRoute;
-use crate::subgoals::SubgoalKind;
+use super::{IllegalEnd, Limit, Stats};
+use crate::guide::{BodyRoute, NoGuide, SubgoalKind};
 use crate::{Cell, Config, Limb, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -55,7 +54,7 @@ pub enum Status {
     /// The goal configuration breaks a rule.
     InvalidGoal(Violation),
     /// No body path joins start and goal at any level of
-    /// [`route_body`](crate::body_path::route_body): no plan exists.
+    /// [`route_body`](crate::guide::route_body): no plan exists.
     NoBodyPath,
     /// The search proved that no plan exists (within `max_depth` actions when set).
     Infeasible {
@@ -81,6 +80,27 @@ pub enum Status {
         /// bound), when a lower bound is known.
         factor: Option<f64>,
     },
+}
+
+impl From<IllegalEnd> for Status {
+    fn from(e: IllegalEnd) -> Self {
+        match e {
+            IllegalEnd::Start(v) => Status::InvalidStart(v),
+            IllegalEnd::Goal(v) => Status::InvalidGoal(v),
+        }
+    }
+}
+
+impl From<NoGuide> for Status {
+    fn from(e: NoGuide) -> Self {
+        match e {
+            NoGuide::NoBodyPath => Status::NoBodyPath,
+            NoGuide::OutOfTime => Status::BudgetExhausted {
+                limit: Limit::Seconds,
+                lower_bound: None,
+            },
+        }
+    }
 }
 
 impl Status {

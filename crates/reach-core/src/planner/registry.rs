@@ -4,8 +4,8 @@ use super::{
     AStar, Bfs, BfsTree, Budget, GivenGuide, Greedy, GreedyRecover, HindDistance, Hybrid, Iddfs,
     Planner, SubgoalStance, WAStar,
 };
-use crate::scenario::Stance;
 use crate::Cell;
+use crate::Stance;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 

@@ -1,17 +1,29 @@
-//! The guide of the subgoal-driven planners (`greedy`, `greedy-recover`, `hybrid`): a body
-//! path and the subgoals along it, planned or given by the scenario.
+//! The paper's guidance pipeline, which the subgoal-driven planners (`greedy`,
+//! `greedy-recover`, `hybrid`) follow: a body path and the subgoals along it, planned or
+//! given by the scenario.
 //!
 //! Planned, the body path comes from [`route_body`] (the paper's inflated A*, falling back
-//! to less inflation and then to the cells the body may stand on) and is cut into
-//! line-of-sight subgoals. A scenario may instead give the body path (then only the cut is
-//! planned) or the subgoals themselves.
+//! to less inflation and then to the cells the body may stand on, [`body_path`]) and is cut
+//! into subgoals at line of sight ([`line_of_sight`], [`subgoals`]); the subgoals' feet
+//! follow a [`SubgoalStance`] ([`stances`]). A scenario may instead give the body path (then
+//! only the cut is planned) or the subgoals themselves ([`GivenGuide`]).
 
-use super::stance::{apply_stance, SubgoalStance};
-use super::{Limit, Problem, Status, Termination};
-use crate::body_path::{polyline, route_body_within, BodyMoves, BodyRoute};
-use crate::scenario::Stance;
-use crate::subgoals::{line_of_sight_subgoals, visibility, SubgoalKind};
-use crate::{Cell, Config};
+pub mod body_path;
+pub mod line_of_sight;
+pub mod stances;
+pub mod subgoals;
+
+pub use body_path::{route_body, BodyRoute};
+pub use stances::{stance_around, SubgoalStance, TAILOR_STEPS};
+pub use subgoals::SubgoalKind;
+
+use crate::problem::Problem;
+use crate::search::Termination;
+use crate::{Cell, Config, Stance};
+use body_path::{polyline, route_body_within, BodyMoves};
+use line_of_sight::visibility;
+use stances::apply_stance;
+use subgoals::line_of_sight_subgoals;
 
 /// A body path or subgoals given instead of the planned ones (`planner.body_path`,
 /// `planner.subgoals` in a scenario).
@@ -25,6 +37,15 @@ pub struct GivenGuide {
     /// must stand on exactly. The goal is always last: appended unless the list already
     /// ends on the goal's body cell.
     pub subgoals: Option<Vec<Stance>>,
+}
+
+/// Why no guide was made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum NoGuide {
+    /// No body path joins start and goal at any level: no plan exists.
+    NoBodyPath,
+    /// The time budget ran out while the body path was searched.
+    OutOfTime,
 }
 
 /// A solve's body path and subgoals.
@@ -42,16 +63,15 @@ pub(crate) struct Guide {
 
 /// The guide for `problem`: the given one, or the body path planned from `inflate` and cut
 /// at line of sight; subgoal feet by `stance`. `Err(NoBodyPath)` when nothing is given and
-/// no body path exists (then no plan exists either: see
-/// [`route_body`](crate::body_path::route_body)); `Err(BudgetExhausted)` when the time
-/// budget runs out first.
+/// no body path exists (then no plan exists either: see [`route_body`]); `Err(OutOfTime)`
+/// when the time budget runs out first.
 pub(crate) fn plan_guide(
     problem: &Problem,
     inflate: u32,
     given: &GivenGuide,
     stance: SubgoalStance,
     term: &Termination,
-) -> Result<Guide, Status> {
+) -> Result<Guide, NoGuide> {
     let env = &problem.env;
     let (start, goal) = (problem.start.body, problem.goal.body);
     let moves = BodyMoves::of(&problem.profile, env.robot().reach_cells());
@@ -72,11 +92,8 @@ pub(crate) fn plan_guide(
             };
             let found =
                 route_body_within(env, &problem.profile, start, goal, inflate, &out_of_time)
-                    .map_err(|_| Status::BudgetExhausted {
-                        limit: Limit::Seconds,
-                        lower_bound: None,
-                    })?
-                    .ok_or(Status::NoBodyPath)?;
+                    .map_err(|_| NoGuide::OutOfTime)?
+                    .ok_or(NoGuide::NoBodyPath)?;
             (found.path, found.route)
         }
     };

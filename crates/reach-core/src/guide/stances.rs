@@ -4,9 +4,8 @@
 //! names tailoring the feet to the next subproblem as future work (its "transition
 //! configuration"). The final goal always keeps its full configuration.
 
-use super::Problem;
-use crate::sparse_anchors::stance_around;
-use crate::{Cell, Config};
+use crate::problem::Problem;
+use crate::{Cell, Config, Env, Profile, STANCE_OFFSETS};
 use serde::{Deserialize, Serialize};
 
 /// How intermediate subgoals fix the feet.
@@ -24,7 +23,7 @@ pub enum SubgoalStance {
     /// in the next subgoal as far as the rules allow (see [`TAILOR_STEPS`]); as with
     /// `body_only`, the subproblem ends when the body gets there. Where no stretched stance
     /// is legal, the nearest legal stance on graspable cells
-    /// ([`stance_around`](crate::sparse_anchors::stance_around)), else the default stance.
+    /// ([`stance_around`]), else the default stance.
     Tailored,
 }
 
@@ -38,6 +37,47 @@ impl SubgoalStance {
 /// Steps along each foot's way from its default cell to its target that a tailored stance
 /// considers: `k / TAILOR_STEPS` of the way for `k` in `0..=TAILOR_STEPS`.
 pub const TAILOR_STEPS: i64 = 4;
+
+/// How many candidate cells per foot [`stance_around`] tries.
+pub const CANDIDATES_PER_FOOT: usize = 5;
+
+/// A legal configuration with its body on `body`: the default stance when it is legal,
+/// otherwise (typically because its cells are not anchors) the first legal combination of
+/// each foot's nearest graspable cells on its own side of the body (foot1 up-left, foot2
+/// up-right, foot3 down-left, foot4 down-right), the [`CANDIDATES_PER_FOOT`] nearest to
+/// its default cell per foot, tried in order (nearest first, ties by x then y).
+pub fn stance_around(env: &Env, profile: &Profile, body: Cell) -> Option<Config> {
+    let default = Config::default_stance(body);
+    if profile.is_legal(env, &default) {
+        return Some(default);
+    }
+    let side = |i: usize| -> Vec<Cell> {
+        let (ox, oy) = STANCE_OFFSETS[i];
+        let home = default.feet[i];
+        let mut cells: Vec<Cell> = env
+            .cells_within_reach(body)
+            .filter(|&c| c != body && (c.x - body.x) * ox >= 0 && (c.y - body.y) * oy >= 0)
+            .filter(|&c| env.graspable(c) && !env.blocked(c))
+            .collect();
+        cells.sort_by_key(|&c| (c.dist_sq(home), c.x, c.y));
+        cells.truncate(CANDIDATES_PER_FOOT);
+        cells
+    };
+    let sides = [side(0), side(1), side(2), side(3)];
+    for &a in &sides[0] {
+        for &b in &sides[1] {
+            for &c in &sides[2] {
+                for &d in &sides[3] {
+                    let cfg = Config::new([a, b, c, d], body);
+                    if profile.is_legal(env, &cfg) {
+                        return Some(cfg);
+                    }
+                }
+            }
+        }
+    }
+    None
+}
 
 /// `a / b` rounded to the nearest integer, halves away from zero (`b > 0`).
 fn round_div(a: i64, b: i64) -> i64 {
@@ -115,7 +155,7 @@ pub(crate) fn tailored_stance(problem: &Problem, body: Cell, next: &Config) -> O
 }
 
 /// The subgoal configurations for `stance`: `nominal` holds the default stances with the
-/// problem's goal last (as [`plan_guide`](super::guide) makes them); `fixed[k]` marks a
+/// problem's goal last (as the guide makes them); `fixed[k]` marks a
 /// subgoal whose feet are given and stay as they are. Tailoring goes backwards from the
 /// goal so each subgoal suits the (already tailored, or fixed) next one.
 pub(crate) fn apply_stance(
@@ -138,5 +178,42 @@ pub(crate) fn apply_stance(
         if let Some(cfg) = tailored {
             nominal[k] = cfg;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ProfileName, Robot, World};
+
+    #[test]
+    fn stances_stand_on_anchors() {
+        let profile = Profile::new(ProfileName::Strict);
+        let body = Cell::new(10, 10);
+        let mut w = World::empty(20, 20);
+        // No default-stance cell is an anchor; one cell per side further out is.
+        w.anchors = Some(vec![
+            Cell::new(8, 12),
+            Cell::new(12, 13),
+            Cell::new(7, 8),
+            Cell::new(12, 8),
+        ]);
+        let env = Env::new(w, Robot { max_reach: 5.0 });
+        let cfg = stance_around(&env, &profile, body).expect("a stance");
+        assert_eq!(
+            cfg.feet,
+            [
+                Cell::new(8, 12),
+                Cell::new(12, 13),
+                Cell::new(7, 8),
+                Cell::new(12, 8)
+            ]
+        );
+        assert!(profile.is_legal(&env, &cfg));
+        // Without an anchor down-right there is none.
+        let mut w = env.world().clone();
+        w.anchors.as_mut().expect("anchors").pop();
+        let env = Env::new(w, Robot { max_reach: 5.0 });
+        assert_eq!(stance_around(&env, &profile, body), None);
     }
 }

@@ -1,8 +1,7 @@
-//! Splitting a body path into line-of-sight subgoals (the paper's Figure 9), and what a
+//! Splitting a body path into subgoals at line of sight (the paper's Figure 9), and what a
 //! subgoal asks of the robot.
 
-use crate::body_path::{BodyMoves, BodyRoute, Inflated};
-use crate::{Cell, Config, Env};
+use crate::{Cell, Config};
 use serde::{Deserialize, Serialize};
 
 /// What reaching a subgoal means.
@@ -67,25 +66,4 @@ pub fn line_of_sight_subgoals(path: &[Cell], visible: impl Fn(Cell, Cell) -> boo
         }
     }
     subgoals
-}
-
-/// The line-of-sight test that goes with a body path found at `route`: the reference's
-/// Bresenham line clear of obstacles grown by the path's inflation (for a given path, the
-/// planner's `inflate`), or, for the uninflated levels, a Bresenham line of cells the body
-/// may stand on.
-pub fn visibility<'a>(
-    env: &'a Env,
-    moves: BodyMoves,
-    route: BodyRoute,
-    inflate: u32,
-) -> impl Fn(Cell, Cell) -> bool + 'a {
-    let grown = match route {
-        BodyRoute::Inflated(k) => Some(k),
-        BodyRoute::Given => Some(inflate),
-        BodyRoute::Cells | BodyRoute::Hops => None,
-    };
-    move |a, b| match grown {
-        Some(k) => Inflated::new(env, k).line_of_sight(a, b),
-        None => crate::bresenham::line(a, b).all(|c| moves.can_stand(env, c)),
-    }
 }

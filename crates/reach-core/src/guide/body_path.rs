@@ -150,7 +150,7 @@ impl<'a> Inflated<'a> {
     /// Whether every cell of the Bresenham line from `a` to `b` is clear of inflated
     /// obstacles.
     pub fn line_of_sight(&self, a: Cell, b: Cell) -> bool {
-        crate::bresenham::line(a, b).all(|c| self.clear_of_obstacles(c))
+        super::line_of_sight::line(a, b).all(|c| self.clear_of_obstacles(c))
     }
 }
 
@@ -474,7 +474,7 @@ pub fn route_body_within(
 pub fn polyline(points: &[Cell]) -> Vec<Cell> {
     let mut cells: Vec<Cell> = points.first().copied().into_iter().collect();
     for w in points.windows(2) {
-        cells.extend(crate::bresenham::line(w[0], w[1]).skip(1));
+        cells.extend(super::line_of_sight::line(w[0], w[1]).skip(1));
     }
     cells
 }
