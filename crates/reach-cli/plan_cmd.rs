@@ -134,7 +134,10 @@ pub fn exit_code(status: &Status) -> u8 {
     match status {
         Status::Solved { .. } => exit::SUCCESS,
         Status::BudgetExhausted { .. } | Status::SeedKept { .. } => exit::BUDGET_EXHAUSTED,
-        Status::InvalidStart(_) | Status::InvalidGoal(_) => exit::BAD_INPUT,
+        // The problem is outside what this planner takes: another planner may take it.
+        Status::InvalidStart(_) | Status::InvalidGoal(_) | Status::TooLarge { .. } => {
+            exit::BAD_INPUT
+        }
         _ => exit::NO_PLAN,
     }
 }

@@ -11,31 +11,14 @@ use reach_core::planner::{
     Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar, PLANNER_NAMES,
 };
 use reach_core::scenario::Scenario;
-use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
+use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Robot, World};
 use std::collections::{HashMap, VecDeque};
+use support::{env, stance, tables};
 
-/// An obstacle by its two corners.
-type Corners = ((i32, i32), (i32, i32));
-
-fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
-    let world = World {
-        width: w,
-        height: h,
-        obstacles: obstacles
-            .iter()
-            .map(|&(a, b)| Rect::new(a.into(), b.into()))
-            .collect(),
-        anchors: None,
-    };
-    Env::new(world, Robot { max_reach: reach })
-}
+mod support;
 
 fn problem(env: Env, start: Config, goal: Config) -> Problem {
     Problem::new(env, Profile::paper(), start, goal)
-}
-
-fn stance(x: i32, y: i32) -> Config {
-    Config::default_stance(Cell::new(x, y))
 }
 
 /// The plan file of an outcome, as the CLI would write it.
@@ -480,8 +463,12 @@ fn optimal_lengths_agree_across_bfs_iddfs_and_astar() {
             Box::new(AStar {
                 heuristic: HeuristicKind::Parts,
                 max_depth: None,
+                tables: tables(),
             }),
-            Box::new(AStar::default()),
+            Box::new(AStar {
+                tables: tables(),
+                ..AStar::default()
+            }),
             Box::new(BfsTree { max_depth: 6 }),
         ];
         for planner in &planners {
@@ -622,15 +609,16 @@ fn astar_on_empty10_pins_its_counts() {
 fn wastar_stays_within_its_bound_and_never_loses_to_greedy() {
     for (name, p) in small_problems() {
         let optimum = Bfs.solve(&p, &Budget::default()).steps.len() as f64;
-        let greedy = Greedy {
+        let seed = Greedy {
             inflate: 0,
             ..Greedy::default()
-        }
-        .solve(&p, &Budget::default());
+        };
+        let greedy = seed.solve(&p, &Budget::default());
         for weight in [1.0, 1.5, 3.0] {
             let planner = WAStar {
                 weight,
-                inflate: 0,
+                seed: seed.clone(),
+                tables: tables(),
                 ..WAStar::default()
             };
             let o = solve_checked(&planner, &p, &Budget::default());

@@ -10,30 +10,21 @@ use reach_core::exact::packing::Packing;
 use reach_core::exact::patterns::PatternShapes;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{
-    AStar, Bfs, BfsTree, Budget, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem, Quality,
-    Status, WAStar,
+    AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem,
+    Quality, Status, WAStar,
 };
-use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
+use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName};
 use std::collections::{HashMap, VecDeque};
+use support::{env, stance, tables};
 
-/// An obstacle by its two corners.
-type Corners = ((i32, i32), (i32, i32));
+mod support;
 
-fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
-    let world = World {
-        width: w,
-        height: h,
-        obstacles: obstacles
-            .iter()
-            .map(|&(a, b)| Rect::new(a.into(), b.into()))
-            .collect(),
-        anchors: None,
-    };
-    Env::new(world, Robot { max_reach: reach })
-}
-
-fn stance(x: i32, y: i32) -> Config {
-    Config::default_stance(Cell::new(x, y))
+/// The greedy seed of `wastar` on these small worlds: no inflation.
+fn seed() -> Greedy {
+    Greedy {
+        inflate: 0,
+        ..Greedy::default()
+    }
 }
 
 /// Exact distances from `start` to every configuration within `far` actions (all it can
@@ -154,32 +145,41 @@ fn planners(optimum: Option<u32>) -> Vec<Box<dyn Planner>> {
         Box::new(BfsTree {
             max_depth: d.saturating_sub(1).clamp(1, 4),
         }),
-        Box::new(AStar::default()),
+        Box::new(AStar {
+            tables: tables(),
+            ..AStar::default()
+        }),
         Box::new(AStar {
             heuristic: HeuristicKind::Parts,
             max_depth: None,
+            tables: tables(),
         }),
         Box::new(AStar {
             heuristic: HeuristicKind::Patterns,
             max_depth: Some(d.saturating_sub(1)),
+            tables: tables(),
         }),
         Box::new(WAStar {
-            inflate: 0,
+            seed: seed(),
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(WAStar {
             weight: 3.0,
-            inflate: 0,
+            seed: seed(),
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(WAStar {
             weight: 1.0,
-            inflate: 0,
+            seed: seed(),
             all_pairings: true,
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(Hybrid {
             inflate: 0,
+            tables: tables(),
             ..Hybrid::default()
         }),
     ]
@@ -324,7 +324,8 @@ fn check_all(
                 // Weighted A* stopped at once: whatever it keeps (its greedy seed) and the
                 // bound it states are checked too.
                 let seeded: Box<dyn Planner> = Box::new(WAStar {
-                    inflate: 0,
+                    seed: seed(),
+                    tables: tables(),
                     ..WAStar::default()
                 });
                 let runs = planners(optimum)

@@ -1,7 +1,80 @@
-//! The simple admissible heuristic: per part, the fewest actions that can carry it to its
-//! goal cell.
+//! The admissible heuristics of the informed searches: per part, the fewest actions that
+//! can carry it to its goal cell ([`parts`]), and the pattern tables ([`super::patterns`]),
+//! chosen by [`HeuristicKind`] and ready to evaluate as a [`Heuristic`].
 
+use super::moves::MoveGen;
+use super::packing::Packing;
+use super::patterns::{PatternGoal, PatternShapes, Patterns};
+use crate::search::astar::DEAD_END;
+use crate::search::Limit;
+use crate::search::Termination;
 use crate::{Cell, Config, Env, Limb};
+
+/// Which admissible heuristic an informed search uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HeuristicKind {
+    /// Per part, the fewest actions its distance needs (admissible under every profile:
+    /// it uses only the reach rule).
+    Parts,
+    /// The (body, foot i, foot j) pattern tables, max over pairings. They are exact
+    /// distances in projections of the paper profile's moves, so they are built only where
+    /// the moves are the paper's (the fast move tables: the `paper` profile, with or
+    /// without anchors) and the reach is at most 5 cells; elsewhere, and when the tables do
+    /// not fit the memory budget, [`Parts`](HeuristicKind::Parts) is used.
+    #[default]
+    Patterns,
+}
+
+/// A heuristic ready to evaluate packed configurations.
+pub(crate) enum Heuristic {
+    /// [`parts`] toward a configuration.
+    Parts(Config),
+    /// [`body_only`] toward a body cell.
+    Body(Cell),
+    /// The pattern tables.
+    Patterns(Box<Patterns>),
+}
+
+impl Heuristic {
+    /// Builds the heuristic toward `goal` (window: body cells the tables cover), with the
+    /// pattern shapes `shapes` asks for (called only for [`HeuristicKind::Patterns`]; `None`
+    /// where they do not apply). Pattern tables that do not fit the memory budget give way
+    /// to the per-part bound; `Err` when another limit stopped the build.
+    pub fn build<'s>(
+        kind: HeuristicKind,
+        moves: &MoveGen<'_>,
+        shapes: impl FnOnce() -> Result<Option<&'s PatternShapes>, Limit>,
+        goal: PatternGoal,
+        window: (Cell, Cell),
+        pairings: &[usize],
+        term: &Termination,
+    ) -> Result<Self, Limit> {
+        if kind == HeuristicKind::Patterns {
+            if let Some(shapes) = shapes()? {
+                match Patterns::build(moves, shapes, goal, window, pairings, term) {
+                    Ok(p) => return Ok(Heuristic::Patterns(Box::new(p))),
+                    Err(Limit::Memory) => {}
+                    Err(limit) => return Err(limit),
+                }
+            }
+        }
+        Ok(match goal {
+            PatternGoal::Config(c) => Heuristic::Parts(c),
+            PatternGoal::Body(b) => Heuristic::Body(b),
+        })
+    }
+
+    /// `h` of a key; [`DEAD_END`] where no plan exists.
+    pub fn h(&self, env: &Env, pk: &Packing, key: u64) -> u32 {
+        match self {
+            Heuristic::Parts(g) => parts(env, &pk.decode(key), g),
+            Heuristic::Body(b) => body_only(env, &pk.decode(key), *b),
+            // The per-part bound adds nothing measurable to the pattern bound and costs
+            // a decode per node, so it is left out.
+            Heuristic::Patterns(p) => p.h(pk, key).unwrap_or(DEAD_END),
+        }
+    }
+}
 
 /// Fewest actions that move one part by squared distance `dsq`: a foot moves at most
 /// `2 * max_reach` per action (from one cell within reach of the body to another; the body

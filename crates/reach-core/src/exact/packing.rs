@@ -149,7 +149,7 @@ impl Packing {
 /// A search node: a packed configuration plus the part moved last (not part of its
 /// identity: equality and hashing look at the configuration only).
 #[derive(Clone, Copy, Debug)]
-pub struct Node(pub u64);
+pub struct Node(u64);
 
 impl Node {
     /// A node for `key` reached by moving `last` (`None` for the start).

@@ -1,22 +1,26 @@
 //! `astar`: A* over configurations with an admissible heuristic.
 
-use super::exact::{defaults, finish, outcome, whole_grid, Heuristic, HeuristicKind, Setup};
+use super::outcome::finish;
+use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
-use crate::exact::heuristic;
+use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
+use crate::exact::TableCache;
 use crate::search::astar::{BestFirst, BestFirstOptions, DEAD_END};
 use crate::search::drive;
 
 /// A* with duplicate detection and a consistent admissible heuristic (by default the
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a
 /// plan with the fewest actions.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct AStar {
     /// The heuristic.
     pub heuristic: HeuristicKind,
     /// Deepest plan looked for; `None`: no limit but the budget.
     pub max_depth: Option<u32>,
+    /// Where the pattern shapes come from (and stay for later solves).
+    pub tables: TableCache,
 }
 
 impl Planner for AStar {
@@ -34,6 +38,7 @@ impl Planner for AStar {
             problem,
             &term,
             self.heuristic,
+            &self.tables,
             ALL_PAIRINGS,
             opts,
             Quality::Optimal,
@@ -51,18 +56,19 @@ pub(crate) fn solve_best_first(
     problem: &Problem,
     term: &Termination,
     kind: HeuristicKind,
+    tables: &TableCache,
     pairings: &[usize],
     opts: BestFirstOptions,
     quality: Quality,
     max_depth: Option<u32>,
 ) -> (Outcome, Option<u32>) {
     let mut stats = Stats::default();
-    let setup = match Setup::new(problem, term) {
+    let setup = match SearchSetup::new(problem, term) {
         Ok(s) => s,
         Err(status) => return (finish(Outcome::failed(status, stats), term), None),
     };
     let goal = PatternGoal::Config(problem.goal);
-    let h = match Heuristic::build(kind, &setup, goal, whole_grid(problem), pairings, term) {
+    let h = match setup.heuristic(kind, tables, goal, whole_grid(problem), pairings, term) {
         Ok(h) => h,
         Err(limit) => {
             let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
@@ -73,13 +79,12 @@ pub(crate) fn solve_best_first(
             return (finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
-    let h_start = Some(h.h(&setup, setup.start)).filter(|&v| v != DEAD_END);
-    let goal_key = setup.goal;
+    let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(
-        Node::new(setup.start, None),
+        setup.start_node(),
         |n: &Node| setup.successors(n),
-        |n: &Node| h.h(&setup, n.key()),
-        |n: &Node| n.key() == goal_key,
+        |n: &Node| setup.h(&h, n.key()),
+        |n: &Node| setup.is_goal(n),
         opts,
     );
     let end = drive(&mut search, term, &mut stats);

@@ -1,8 +1,7 @@
 //! `bfs`: breadth-first search over configurations with duplicate detection.
 
-use super::exact::{defaults, finish, outcome, Setup};
-use super::{Outcome, Planner, Problem, Quality, Stats, Termination};
-use crate::exact::packing::Node;
+use super::search_setup::solve_uninformed;
+use super::{Outcome, Planner, Problem, Termination};
 use crate::search::bfs::bfs;
 
 /// Breadth-first search with a visited set over packed configurations: fewest actions,
@@ -17,20 +16,14 @@ impl Planner for Bfs {
     }
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
-        let term = defaults(term);
-        let mut stats = Stats::default();
-        let setup = match Setup::new(problem, &term) {
-            Ok(s) => s,
-            Err(status) => return finish(Outcome::failed(status, stats), &term),
-        };
-        let goal = setup.goal;
-        let end = bfs(
-            Node::new(setup.start, None),
-            |n| setup.successors(n),
-            |n| n.key() == goal,
-            &term,
-            &mut stats,
-        );
-        finish(outcome(&setup, end, Quality::Optimal, None, stats), &term)
+        solve_uninformed(problem, term, None, |s, term, stats| {
+            bfs(
+                s.start_node(),
+                |n| s.successors(n),
+                |n| s.is_goal(n),
+                term,
+                stats,
+            )
+        })
     }
 }

@@ -1,8 +1,7 @@
 //! `bfs-tree`: the paper's STRIPS decision tree.
 
-use super::exact::{defaults, finish, outcome, Setup};
-use super::{Outcome, Planner, Problem, Quality, Stats, Termination};
-use crate::exact::packing::Node;
+use super::search_setup::solve_uninformed;
+use super::{Outcome, Planner, Problem, Termination};
 use crate::search::bfs_tree::bfs_tree;
 
 /// Breadth-first over full configurations with no duplicate detection: an action moves one
@@ -33,22 +32,17 @@ impl Planner for BfsTree {
     }
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
-        let term = defaults(term);
-        let mut stats = Stats::default();
-        let setup = match Setup::new(problem, &term) {
-            Ok(s) => s,
-            Err(status) => return finish(Outcome::failed(status, stats), &term),
-        };
-        let goal = setup.goal;
-        let end = bfs_tree(
-            Node::new(setup.start, None),
-            |n| setup.successors(n),
-            |n| n.key() == goal,
-            self.max_depth,
-            &term,
-            &mut stats,
-        );
-        let o = outcome(&setup, end, Quality::Optimal, Some(self.max_depth), stats);
-        finish(o, &term)
+        let depth = self.max_depth;
+        solve_uninformed(problem, term, Some(depth), |s, term, stats| {
+            let start = s.start_node();
+            bfs_tree(
+                start,
+                |n| s.successors(n),
+                |n| s.is_goal(n),
+                depth,
+                term,
+                stats,
+            )
+        })
     }
 }

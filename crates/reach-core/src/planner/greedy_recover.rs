@@ -21,9 +21,9 @@
 //!
 //! [`Greedy`]: super::Greedy
 
-use super::exact::Setup;
 use super::greedy::{gait, greedy_move, outcome_with_guide, prepare, HindDistance};
 use super::outcome::finish;
+use super::search_setup::SearchSetup;
 use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::guide::GivenGuide;
@@ -165,7 +165,7 @@ impl GreedyRecover {
     /// subproblem or has a potential below `best`.
     fn recover(
         &self,
-        setup: &Setup<'_>,
+        setup: &SearchSetup<'_>,
         from: &Config,
         target: &Target,
         best: (i64, i64),
@@ -200,11 +200,7 @@ impl GreedyRecover {
         );
         let mut own_stats = Stats::default();
         let end = drive(&mut search, &sub, &mut own_stats);
-        stats.expanded += own_stats.expanded;
-        stats.generated += own_stats.generated;
-        stats.duplicates += own_stats.duplicates;
-        stats.depth = stats.depth.max(own_stats.depth);
-        stats.peak_visited = stats.peak_visited.max(own_stats.peak_visited);
+        stats.absorb(&own_stats);
         match end {
             SearchEnd::Found(path) => Recovery::Found(setup.steps(&path)),
             SearchEnd::Exhausted { .. } => Recovery::Failed,
@@ -227,7 +223,7 @@ impl GreedyRecover {
     fn subproblem(
         &self,
         problem: &Problem,
-        setup: Option<&Setup<'_>>,
+        setup: Option<&SearchSetup<'_>>,
         k: usize,
         target: &Target,
         cur: &mut Config,
@@ -292,7 +288,7 @@ impl Planner for GreedyRecover {
         };
         // Without a packing (a world too large for 61 bits), or when the budget has no room
         // for the move tables, there is no recovery.
-        let setup = Setup::new(problem, term);
+        let setup = SearchSetup::new(problem, term);
         // A budget that left no room for recovery is what stops a stuck gait then.
         let no_room = match &setup {
             Err(s @ Status::BudgetExhausted { .. }) => Some(s.clone()),

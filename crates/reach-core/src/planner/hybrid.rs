@@ -1,13 +1,13 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
-use super::exact::{defaults, finish, whole_grid, Heuristic, HeuristicKind, Setup};
 use super::greedy::outcome_with_guide;
+use super::outcome::finish;
+use super::search_setup::{defaults, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
-use crate::guide::SubgoalKind;
-use crate::guide::SubgoalStance;
-use crate::guide::{plan_guide, GivenGuide};
+use crate::exact::{HeuristicKind, TableCache};
+use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
 use crate::search::astar::{BestFirst, BestFirstOptions};
 use crate::search::{drive, SearchEnd};
 use crate::Cell;
@@ -37,6 +37,8 @@ pub struct Hybrid {
     /// Pattern tables of all three pairings of the feet per segment (default), rather than
     /// only the one splitting them into front and hind pairs.
     pub all_pairings: bool,
+    /// Where the pattern shapes come from (and stay for later segments and solves).
+    pub tables: TableCache,
 }
 
 impl Default for Hybrid {
@@ -47,6 +49,7 @@ impl Default for Hybrid {
             margin: 1,
             heuristic: HeuristicKind::Patterns,
             all_pairings: true,
+            tables: TableCache::default(),
         }
     }
 }
@@ -59,7 +62,7 @@ impl Planner for Hybrid {
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
         let term = defaults(term);
         let mut stats = Stats::default();
-        let mut setup = match Setup::new(problem, &term) {
+        let mut setup = match SearchSetup::new(problem, &term) {
             Ok(s) => s,
             Err(status) => return finish(Outcome::failed(status, stats), &term),
         };
@@ -150,7 +153,7 @@ impl Hybrid {
     #[allow(clippy::too_many_arguments)]
     fn segment(
         &self,
-        setup: &Setup<'_>,
+        setup: &SearchSetup<'_>,
         cur: u64,
         goal: PatternGoal,
         window: (Cell, Cell),
@@ -158,7 +161,7 @@ impl Hybrid {
         term: &Termination,
         stats: &mut Stats,
     ) -> Result<SearchEnd<Node>, super::Limit> {
-        let h = Heuristic::build(self.heuristic, setup, goal, window, pairings, term)?;
+        let h = setup.heuristic(self.heuristic, &self.tables, goal, window, pairings, term)?;
         // A configuration that cannot be packed is never reached.
         let goal_key = match goal {
             PatternGoal::Config(c) => setup.pk.encode(&c),
@@ -167,25 +170,16 @@ impl Hybrid {
         let mut search = BestFirst::new(
             Node::new(cur, None),
             |n: &Node| setup.successors(n),
-            |n: &Node| h.h(setup, n.key()),
+            |n: &Node| setup.h(&h, n.key()),
             |n: &Node| match goal {
                 PatternGoal::Config(_) => Some(n.key()) == goal_key,
                 PatternGoal::Body(b) => setup.body(n.key()) == b,
             },
             BestFirstOptions::default(),
         );
-        // The expansion budget counts over all segments.
-        let mut seg = Stats {
-            expanded: stats.expanded,
-            ..Stats::default()
-        };
-        let end = drive(&mut search, term, &mut seg);
-        stats.generated += seg.generated;
-        stats.duplicates += seg.duplicates;
-        stats.expanded = seg.expanded;
-        stats.depth = stats.depth.max(seg.depth);
-        stats.peak_visited = stats.peak_visited.max(seg.peak_visited);
-        Ok(end)
+        // Every segment's search counts in the solve's statistics directly, so the expansion
+        // budget counts over all segments.
+        Ok(drive(&mut search, term, stats))
     }
 
     fn window(&self, problem: &Problem, a: Cell, b: Cell) -> (Cell, Cell) {

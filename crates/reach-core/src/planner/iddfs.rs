@@ -1,8 +1,7 @@
 //! `iddfs`: depth-first iterative deepening, the paper's future work.
 
-use super::exact::{defaults, finish, outcome, Setup};
-use super::{Outcome, Planner, Problem, Quality, Stats, Termination};
-use crate::exact::packing::Node;
+use super::search_setup::solve_uninformed;
+use super::{Outcome, Planner, Problem, Termination};
 use crate::search::iddfs::iddfs;
 
 /// Iterative deepening (Korf 1985) over configurations with a check against cycles on the
@@ -25,24 +24,17 @@ impl Planner for Iddfs {
     }
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
-        let term = defaults(term);
-        let mut stats = Stats::default();
-        let setup = match Setup::new(problem, &term) {
-            Ok(s) => s,
-            Err(status) => return finish(Outcome::failed(status, stats), &term),
-        };
-        let goal = setup.goal;
-        let end = iddfs(
-            Node::new(setup.start, None),
-            |n| setup.successors(n),
-            |n| n.key() == goal,
-            self.max_depth.unwrap_or(u32::MAX),
-            &term,
-            &mut stats,
-        );
-        finish(
-            outcome(&setup, end, Quality::Optimal, self.max_depth, stats),
-            &term,
-        )
+        let depth = self.max_depth.unwrap_or(u32::MAX);
+        solve_uninformed(problem, term, self.max_depth, |s, term, stats| {
+            let start = s.start_node();
+            iddfs(
+                start,
+                |n| s.successors(n),
+                |n| s.is_goal(n),
+                depth,
+                term,
+                stats,
+            )
+        })
     }
 }

@@ -3,27 +3,28 @@
 mod astar;
 mod bfs;
 mod bfs_tree;
-pub mod exact;
 mod greedy;
 mod greedy_recover;
 mod hybrid;
 mod iddfs;
 mod outcome;
 mod registry;
+mod search_setup;
 mod wastar;
 
+pub use crate::exact::{HeuristicKind, TableCache};
 pub use crate::guide::{GivenGuide, SubgoalStance, TAILOR_STEPS};
 pub use crate::search::{Budget, Clock, Limit, Reservation, Stats, Termination};
 pub use astar::AStar;
 pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
-pub use exact::HeuristicKind;
 pub use greedy::{Greedy, HindDistance};
 pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_MEMORY_MB};
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
+pub use search_setup::{DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_SECONDS};
 pub use wastar::WAStar;
 
 pub use crate::problem::{IllegalEnd, Problem};

@@ -61,6 +61,17 @@ pub enum Status {
         /// The depth limit of the proof, if any.
         max_depth: Option<u32>,
     },
+    /// The world is too large for the planner's packed configurations (an exact search
+    /// packs each configuration in 61 bits, which a large grid with a long reach exceeds):
+    /// the planner cannot take this problem, though another may.
+    TooLarge {
+        /// Columns of the grid.
+        width: i32,
+        /// Rows of the grid.
+        height: i32,
+        /// Whole cells of boom reach.
+        reach_cells: i32,
+    },
     /// A budget limit stopped the search before it found a plan or a proof.
     BudgetExhausted {
         /// The limit that was hit.
@@ -131,6 +142,7 @@ impl Status {
             Status::InvalidGoal(_) => "invalid_goal",
             Status::NoBodyPath => "no_body_path",
             Status::Infeasible { .. } => "infeasible",
+            Status::TooLarge { .. } => "too_large",
             Status::BudgetExhausted { .. } | Status::SeedKept { .. } => "budget_exhausted",
         }
     }
@@ -163,6 +175,14 @@ impl fmt::Display for Status {
                 write!(f, "no plan of at most {d} actions exists")
             }
             Status::Infeasible { max_depth: None } => write!(f, "no plan exists"),
+            Status::TooLarge {
+                width,
+                height,
+                reach_cells,
+            } => write!(
+                f,
+                "a {width}x{height} grid with a reach of {reach_cells} cells is too large for the exact searches: its configurations do not fit their 61-bit packing (greedy has no such limit)"
+            ),
             Status::BudgetExhausted { limit, lower_bound } => {
                 write!(f, "budget exhausted ({})", limit.as_str())?;
                 if let Some(b) = lower_bound {

@@ -141,7 +141,10 @@ pub fn planner_by_name(
         })),
         "wastar" => Ok(Box::new(WAStar {
             weight: settings.weight.unwrap_or(WAStar::default().weight),
-            inflate: settings.inflate,
+            seed: Greedy {
+                inflate: settings.inflate,
+                ..Greedy::default()
+            },
             ..WAStar::default()
         })),
         "hybrid" => Ok(Box::new(Hybrid {

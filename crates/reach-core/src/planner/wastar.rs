@@ -1,9 +1,11 @@
 //! `wastar`: weighted A*, seeded by the greedy plan.
 
 use super::astar::solve_best_first;
-use super::exact::{defaults, finish, HeuristicKind};
+use super::outcome::finish;
+use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
 use crate::exact::patterns::ALL_PAIRINGS;
+use crate::exact::{HeuristicKind, TableCache};
 use crate::search::astar::BestFirstOptions;
 
 /// Weighted A* (`f = g + w * h`, no reopening) with the pattern heuristic, seeded by the
@@ -17,12 +19,15 @@ use crate::search::astar::BestFirstOptions;
 /// `g + h >= L`, and weighted A* keeps `g <= w * g*` for the nodes it generates, so
 /// `L <= w * optimum`. When the budget stops the search first, the greedy plan is returned
 /// as [`Status::SeedKept`] (code `budget_exhausted`) with the bound `L / h(start)`.
-#[derive(Clone, Copy, Debug)]
+///
+/// The seed is the `greedy` planner as the scenario configures it ([`seed`](WAStar::seed):
+/// its inflation, hind-foot rule and any given body path or subgoals).
+#[derive(Clone, Debug)]
 pub struct WAStar {
     /// The weight `w >= 1` (read to 1/1000).
     pub weight: f64,
-    /// Cells by which obstacles grow for the greedy seed's body path.
-    pub inflate: u32,
+    /// The greedy planner whose plan seeds the search.
+    pub seed: Greedy,
     /// The heuristic.
     pub heuristic: HeuristicKind,
     /// Pattern tables of all three pairings of the feet, rather than only the top and
@@ -30,15 +35,18 @@ pub struct WAStar {
     /// weighted search hardly needs; on cluttered 52 actions in a third of the time of all
     /// three's 51).
     pub all_pairings: bool,
+    /// Where the pattern shapes come from (and stay for later solves).
+    pub tables: TableCache,
 }
 
 impl Default for WAStar {
     fn default() -> Self {
         Self {
             weight: 1.5,
-            inflate: 2,
+            seed: Greedy::default(),
             heuristic: HeuristicKind::Patterns,
             all_pairings: false,
+            tables: TableCache::default(),
         }
     }
 }
@@ -60,10 +68,7 @@ impl Planner for WAStar {
         } else {
             1.0
         };
-        let greedy = Greedy {
-            inflate: self.inflate,
-            ..Greedy::default()
-        };
+        let greedy = &self.seed;
         // The seed's gait steps are not search expansions: only time, memory and the cancel
         // flag limit it.
         let seed_term = term.narrowed(Budget {
@@ -86,6 +91,7 @@ impl Planner for WAStar {
             problem,
             &term,
             self.heuristic,
+            &self.tables,
             pairings,
             opts,
             Quality::Feasible,

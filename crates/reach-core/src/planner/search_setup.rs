@@ -1,17 +1,19 @@
-//! Plumbing shared by the exact planners: default limits, setting a problem up for search,
-//! heuristics, and turning a search's end into an [`Outcome`].
+//! The search setup the exact planners share: default limits, a problem packed for search
+//! with its move tables, heuristics from a [`TableCache`], and turning a search's end into
+//! an [`Outcome`].
 
+use super::outcome::finish;
 use super::Termination;
 use super::{Budget, Limit, Outcome, Problem, Quality, Reservation, Stats, Status, Step};
-use crate::exact::heuristic;
+use crate::exact::heuristic::{Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::{Node, Packing};
-use crate::exact::patterns::{PatternGoal, PatternShapes, Patterns};
-use crate::search::astar::DEAD_END;
+use crate::exact::patterns::{PatternGoal, PatternShapes};
+use crate::exact::TableCache;
 use crate::search::SearchEnd;
 use crate::{Cell, Limb};
 use std::cell::OnceCell;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
 /// Memory cap (MiB) of an exact search whose budget sets none: everything large the solve
 /// allocates (visited set, open list, heuristic and move tables) stops growing there, so no
@@ -21,7 +23,7 @@ pub const DEFAULT_MAX_MEMORY_MB: u64 = 2048;
 pub const DEFAULT_MAX_SECONDS: f64 = 300.0;
 
 /// The budget with the defaults above filled in.
-pub fn with_defaults(b: &Budget) -> Budget {
+pub(crate) fn with_defaults(b: &Budget) -> Budget {
     Budget {
         max_expansions: b.max_expansions,
         max_seconds: Some(b.max_seconds.unwrap_or(DEFAULT_MAX_SECONDS)),
@@ -34,23 +36,8 @@ pub(crate) fn defaults(term: &Termination) -> Termination {
     term.narrowed(with_defaults(term.budget()))
 }
 
-/// Which admissible heuristic an informed search uses.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum HeuristicKind {
-    /// Per part, the fewest actions its distance needs (admissible under every profile:
-    /// it uses only the reach rule).
-    Parts,
-    /// The (body, foot i, foot j) pattern tables, max over pairings. They are exact
-    /// distances in projections of the paper profile's moves, so they are built only where
-    /// the moves are the paper's (the fast move tables: the `paper` profile, with or
-    /// without anchors) and the reach is at most 5 cells; elsewhere, and when the tables do
-    /// not fit the memory budget, [`Parts`](HeuristicKind::Parts) is used.
-    #[default]
-    Patterns,
-}
-
 /// A problem set up for search.
-pub(crate) struct Setup<'a> {
+pub(crate) struct SearchSetup<'a> {
     pub problem: &'a Problem,
     pub pk: Packing,
     pub moves: MoveGen<'a>,
@@ -62,18 +49,24 @@ pub(crate) struct Setup<'a> {
     shapes: OnceCell<Option<(Arc<PatternShapes>, Reservation)>>,
 }
 
-impl<'a> Setup<'a> {
+impl<'a> SearchSetup<'a> {
     /// Validates the problem, packs start and goal and builds the move tables within the
-    /// budget (their bytes reserved in its ledger).
+    /// budget (their bytes reserved in its ledger). A world whose configurations do not fit
+    /// the packing is [`Status::TooLarge`].
     pub fn new(problem: &'a Problem, term: &Termination) -> Result<Self, Status> {
         problem.validate()?;
-        let unpackable = Status::BudgetExhausted {
-            limit: Limit::Memory,
-            lower_bound: None,
+        let too_large = || {
+            let w = problem.env.world();
+            Status::TooLarge {
+                width: w.width,
+                height: w.height,
+                reach_cells: problem.env.robot().reach_cells(),
+            }
         };
-        let pk = Packing::new(&problem.env).ok_or(unpackable.clone())?;
-        let start = pk.encode(&problem.start).ok_or(unpackable.clone())?;
-        let goal = pk.encode(&problem.goal).ok_or(unpackable)?;
+        let pk = Packing::new(&problem.env).ok_or_else(too_large)?;
+        // A legal start and goal keep their feet within reach, so they always pack.
+        let start = pk.encode(&problem.start).ok_or_else(too_large)?;
+        let goal = pk.encode(&problem.goal).ok_or_else(too_large)?;
         let moves =
             MoveGen::budgeted(problem, pk, term).map_err(|limit| Status::BudgetExhausted {
                 limit,
@@ -90,37 +83,20 @@ impl<'a> Setup<'a> {
         })
     }
 
-    /// The world-independent pattern shapes, `Ok(None)` where they do not apply. Built once
-    /// per reach in a process (about 50 ms and 29 MB for reach 5) and shared by every later
-    /// problem with that reach; their bytes count in this solve's memory ledger while it
-    /// holds them. `Err` when the budget stopped the build; a memory limit gives `Ok(None)`
-    /// (the caller falls back to the per-part bound).
-    pub fn pattern_shapes(&self, term: &Termination) -> Result<Option<&PatternShapes>, Limit> {
+    /// The world-independent pattern shapes, `Ok(None)` where they do not apply: from
+    /// `cache`, or built there now (about 50 ms and 29 MB for reach 5) for every later solve
+    /// that shares it; their bytes count in this solve's memory ledger while it holds them.
+    /// `Err` when the budget stopped the build; a memory limit gives `Ok(None)` (the caller
+    /// falls back to the per-part bound).
+    fn pattern_shapes(
+        &self,
+        cache: &TableCache,
+        term: &Termination,
+    ) -> Result<Option<&PatternShapes>, Limit> {
         if let Some(s) = self.shapes.get() {
             return Ok(s.as_ref().map(|(s, _)| s.as_ref()));
         }
-        type Cache = Mutex<Vec<((i32, i64), Arc<PatternShapes>)>>;
-        static CACHE: OnceLock<Cache> = OnceLock::new();
-        let key = (self.pk.reach_cells(), self.problem.env.reach_sq());
-        let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
-        let cached = cache.lock().ok().and_then(|c| {
-            c.iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, s)| Arc::clone(s))
-        });
-        let got = match cached {
-            Some(s) => term.reserve(s.bytes()).map(|held| Some((s, held))),
-            None => PatternShapes::budgeted(&self.moves, term).map(|built| {
-                built.map(|(s, held)| {
-                    let s = Arc::new(s);
-                    if let Ok(mut c) = cache.lock() {
-                        c.push((key, Arc::clone(&s)));
-                    }
-                    (s, held)
-                })
-            }),
-        };
-        let got = match got {
+        let got = match cache.shapes(&self.moves, term) {
             Ok(g) => g,
             Err(Limit::Memory) => None,
             Err(limit) => return Err(limit),
@@ -159,52 +135,35 @@ impl<'a> Setup<'a> {
     pub fn body(&self, key: u64) -> Cell {
         self.pk.decode(key).body
     }
-}
 
-/// A heuristic ready to evaluate packed configurations.
-pub(crate) enum Heuristic {
-    Parts(crate::Config),
-    Body(Cell),
-    Patterns(Box<Patterns>),
-}
+    /// The search node of the start.
+    pub fn start_node(&self) -> Node {
+        Node::new(self.start, None)
+    }
 
-impl Heuristic {
-    /// Builds the heuristic toward `goal` (window: body cells the tables cover). Pattern
-    /// tables that do not fit the memory budget give way to the per-part bound; `Err` when
-    /// another limit stopped the build.
-    pub fn build(
+    /// Whether a node is the goal configuration.
+    pub fn is_goal(&self, n: &Node) -> bool {
+        n.key() == self.goal
+    }
+
+    /// The heuristic `kind` toward `goal` for bodies in `window` (see [`Heuristic::build`]),
+    /// with pattern shapes from `cache`.
+    pub fn heuristic(
+        &self,
         kind: HeuristicKind,
-        setup: &Setup<'_>,
+        cache: &TableCache,
         goal: PatternGoal,
         window: (Cell, Cell),
         pairings: &[usize],
         term: &Termination,
-    ) -> Result<Self, Limit> {
-        if kind == HeuristicKind::Patterns {
-            if let Some(shapes) = setup.pattern_shapes(term)? {
-                match Patterns::build(&setup.moves, shapes, goal, window, pairings, term) {
-                    Ok(p) => return Ok(Heuristic::Patterns(Box::new(p))),
-                    Err(Limit::Memory) => {}
-                    Err(limit) => return Err(limit),
-                }
-            }
-        }
-        Ok(match goal {
-            PatternGoal::Config(c) => Heuristic::Parts(c),
-            PatternGoal::Body(b) => Heuristic::Body(b),
-        })
+    ) -> Result<Heuristic, Limit> {
+        let shapes = || self.pattern_shapes(cache, term);
+        Heuristic::build(kind, &self.moves, shapes, goal, window, pairings, term)
     }
 
-    /// `h` of a key; [`DEAD_END`] where no plan exists.
-    pub fn h(&self, setup: &Setup<'_>, key: u64) -> u32 {
-        let env = &setup.problem.env;
-        match self {
-            Heuristic::Parts(g) => heuristic::parts(env, &setup.pk.decode(key), g),
-            Heuristic::Body(b) => heuristic::body_only(env, &setup.pk.decode(key), *b),
-            // The per-part bound adds nothing measurable to the pattern bound and costs
-            // a decode per node, so it is left out.
-            Heuristic::Patterns(p) => p.h(&setup.pk, key).unwrap_or(DEAD_END),
-        }
+    /// `h` of a key under a heuristic built for this setup.
+    pub fn h(&self, h: &Heuristic, key: u64) -> u32 {
+        h.h(&self.problem.env, &self.pk, key)
     }
 }
 
@@ -214,12 +173,10 @@ pub(crate) fn whole_grid(problem: &Problem) -> (Cell, Cell) {
     (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1))
 }
 
-pub(crate) use super::outcome::finish;
-
 /// The outcome of one search from the problem's start. An exhausted search proves that no
 /// plan exists (within `max_depth` actions when its depth limit cut it off).
 pub(crate) fn outcome(
-    setup: &Setup<'_>,
+    setup: &SearchSetup<'_>,
     end: SearchEnd<Node>,
     quality: Quality,
     max_depth: Option<u32>,
@@ -245,4 +202,25 @@ pub(crate) fn outcome(
             Outcome::failed(Status::BudgetExhausted { limit, lower_bound }, stats)
         }
     }
+}
+
+/// The one solve of the uninformed exact planners (`bfs-tree`, `bfs`, `iddfs`): the
+/// defaults filled in, the problem set up, `search` run from the start to the goal (it gets
+/// the setup, the termination and the statistics to fill), and its end reported as an
+/// optimal plan or a proof within `max_depth`.
+pub(crate) fn solve_uninformed(
+    problem: &Problem,
+    term: &Termination,
+    max_depth: Option<u32>,
+    search: impl FnOnce(&SearchSetup<'_>, &Termination, &mut Stats) -> SearchEnd<Node>,
+) -> Outcome {
+    let term = defaults(term);
+    let mut stats = Stats::default();
+    let setup = match SearchSetup::new(problem, &term) {
+        Ok(s) => s,
+        Err(status) => return finish(Outcome::failed(status, stats), &term),
+    };
+    let end = search(&setup, &term, &mut stats);
+    let o = outcome(&setup, end, Quality::Optimal, max_depth, stats);
+    finish(o, &term)
 }
