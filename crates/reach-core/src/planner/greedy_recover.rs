@@ -21,16 +21,14 @@
 //!
 //! [`Greedy`]: super::Greedy
 
-use super::greedy::{gait, greedy_move, outcome_with_guide, prepare, HindDistance};
+use super::gait::{prepare, run_gait, Cycles, GaitEnd, GaitTarget, HindDistance};
 use super::outcome::finish;
 use super::search_setup::SearchSetup;
 use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
-use crate::guide::GivenGuide;
-use crate::guide::SubgoalKind;
-use crate::guide::SubgoalStance;
+use crate::guide::{GivenGuide, SubgoalKind, SubgoalStance};
 use crate::search::bfs::Bfs;
-use crate::search::{drive, KeySet, SearchEnd};
+use crate::search::{drive, SearchEnd};
 use crate::Config;
 
 /// Expansions one recovery search may use unless set otherwise.
@@ -65,41 +63,16 @@ impl Default for GreedyRecover {
     }
 }
 
-/// What a subproblem asks for: the body on a cell, or a whole configuration.
-#[derive(Clone, Copy, Debug)]
-struct Target {
-    goal: Config,
-    body_only: bool,
-}
-
-impl Target {
-    fn done(&self, c: &Config) -> bool {
-        if self.body_only {
-            c.body == self.goal.body
-        } else {
-            *c == self.goal
-        }
-    }
-
-    /// The progress measure, compared lexicographically: body distance, then (for a whole
-    /// configuration) the feet's summed distance.
-    fn potential(&self, c: &Config) -> (i64, i64) {
-        let body = c.body.l1(self.goal.body);
-        let feet = if self.body_only {
-            0
-        } else {
-            (0..4).map(|i| c.feet[i].l1(self.goal.feet[i])).sum()
-        };
-        (body, feet)
-    }
-}
-
-/// How one run of the gait ended.
-enum GaitStop {
-    Reached,
-    /// No progress in a cycle, or a cycle ended where an earlier one did.
-    Stuck,
-    OutOfBudget(Limit),
+/// The progress measure of a subproblem, compared lexicographically: body distance to the
+/// target's body, then (for a whole configuration) the feet's summed distance.
+fn potential(target: &GaitTarget, c: &Config) -> (i64, i64) {
+    let goal = &target.goal;
+    let body = c.body.l1(goal.body);
+    let feet = match target.kind {
+        SubgoalKind::Body => 0,
+        SubgoalKind::Configuration => (0..4).map(|i| c.feet[i].l1(goal.feet[i])).sum(),
+    };
+    (body, feet)
 }
 
 /// How one recovery search ended.
@@ -113,61 +86,13 @@ enum Recovery {
 }
 
 impl GreedyRecover {
-    /// Runs the gait from `cur` toward `target`, appending moves to `steps`.
-    fn gait(
-        &self,
-        problem: &Problem,
-        cur: &mut Config,
-        target: &Target,
-        steps: &mut Vec<Step>,
-        stats: &mut Stats,
-        term: &Termination,
-    ) -> GaitStop {
-        let order = gait(cur, target.goal.body);
-        let mut scratch = Vec::with_capacity(128);
-        let mut seen: KeySet<Config> = KeySet::default();
-        while !target.done(cur) {
-            let before = *cur;
-            for (pos, &limb) in order.iter().enumerate() {
-                if let Some(limit) = term.exceeded(stats.expanded, 0) {
-                    return GaitStop::OutOfBudget(limit);
-                }
-                stats.expanded += 1;
-                let next = greedy_move(
-                    problem,
-                    cur,
-                    limb,
-                    (pos >= 3).then_some(self.hind),
-                    &target.goal,
-                    &mut scratch,
-                    stats,
-                );
-                if let Some(to) = next.filter(|&to| to != cur.get(limb)) {
-                    *cur = cur.with(limb, to);
-                    steps.push(Step {
-                        limb,
-                        to,
-                        state: *cur,
-                    });
-                    if target.done(cur) {
-                        return GaitStop::Reached;
-                    }
-                }
-            }
-            if *cur == before || !seen.insert(*cur) {
-                return GaitStop::Stuck;
-            }
-        }
-        GaitStop::Reached
-    }
-
     /// Breadth-first search from `from` for the nearest configuration that completes the
     /// subproblem or has a potential below `best`.
     fn recover(
         &self,
         setup: &SearchSetup<'_>,
         from: &Config,
-        target: &Target,
+        target: &GaitTarget,
         best: (i64, i64),
         stats: &mut Stats,
         term: &Termination,
@@ -189,7 +114,7 @@ impl GreedyRecover {
         let pk = setup.pk;
         let success = |n: &Node| {
             let c = pk.decode(n.key());
-            target.done(&c) || target.potential(&c) < best
+            target.done(&c) || potential(target, &c) < best
         };
         // A part's second move in a row is skipped only where that loses nothing (as in
         // the exact planners: not the body's under motion rules).
@@ -225,7 +150,7 @@ impl GreedyRecover {
         problem: &Problem,
         setup: Option<&SearchSetup<'_>>,
         k: usize,
-        target: &Target,
+        target: &GaitTarget,
         cur: &mut Config,
         steps: &mut Vec<Step>,
         stats: &mut Stats,
@@ -233,15 +158,27 @@ impl GreedyRecover {
     ) -> Option<Status> {
         let mut best = (i64::MAX, i64::MAX);
         loop {
-            match self.gait(problem, cur, target, steps, stats, term) {
-                GaitStop::Reached => return None,
-                GaitStop::OutOfBudget(limit) => {
+            // Stuck also when the gait comes back to where a cycle ended before: it would
+            // loop.
+            let end = run_gait(
+                problem,
+                cur,
+                target,
+                self.hind,
+                Cycles::Repeated,
+                steps,
+                stats,
+                term,
+            );
+            match end {
+                GaitEnd::Reached => return None,
+                GaitEnd::OutOfBudget(limit) => {
                     return Some(Status::BudgetExhausted {
                         limit,
                         lower_bound: None,
                     })
                 }
-                GaitStop::Stuck => {}
+                GaitEnd::Stuck => {}
             }
             let stuck = Status::Stuck {
                 subproblem: k,
@@ -250,7 +187,7 @@ impl GreedyRecover {
             let Some(setup) = setup else {
                 return Some(stuck);
             };
-            best = best.min(target.potential(cur));
+            best = best.min(potential(target, cur));
             stats.recoveries += 1;
             match self.recover(setup, cur, target, best, stats, term) {
                 Recovery::Found(moves) => {
@@ -258,7 +195,7 @@ impl GreedyRecover {
                         *cur = last.state;
                     }
                     steps.extend(moves);
-                    best = best.min(target.potential(cur));
+                    best = best.min(potential(target, cur));
                     if target.done(cur) {
                         return None;
                     }
@@ -301,9 +238,9 @@ impl Planner for GreedyRecover {
             quality: Quality::Feasible,
         };
         for (k, (goal, kind)) in guide.subgoals.iter().zip(&guide.kinds).enumerate() {
-            let target = Target {
+            let target = GaitTarget {
                 goal: *goal,
-                body_only: *kind == SubgoalKind::Body,
+                kind: *kind,
             };
             let end = self.subproblem(
                 problem,
@@ -323,6 +260,6 @@ impl Planner for GreedyRecover {
                 break;
             }
         }
-        finish(outcome_with_guide(status, steps, guide, stats), term)
+        finish(Outcome::with_guide(status, steps, guide, stats), term)
     }
 }

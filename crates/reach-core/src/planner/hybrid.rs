@@ -1,6 +1,5 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
-use super::greedy::outcome_with_guide;
 use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
@@ -144,7 +143,7 @@ impl Planner for Hybrid {
                 }
             }
         }
-        finish(outcome_with_guide(status, steps, guide, stats), &term)
+        finish(Outcome::with_guide(status, steps, guide, stats), &term)
     }
 }
 

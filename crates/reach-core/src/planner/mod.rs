@@ -3,6 +3,7 @@
 mod astar;
 mod bfs;
 mod bfs_tree;
+mod gait;
 mod greedy;
 mod greedy_recover;
 mod hybrid;
@@ -18,7 +19,8 @@ pub use crate::search::{Budget, Clock, Limit, Reservation, Stats, Termination};
 pub use astar::AStar;
 pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
-pub use greedy::{Greedy, HindDistance};
+pub use gait::HindDistance;
+pub use greedy::Greedy;
 pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_MEMORY_MB};
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;

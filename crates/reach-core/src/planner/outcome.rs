@@ -1,7 +1,7 @@
 //! What a planner returns.
 
 use super::{IllegalEnd, Limit, Stats};
-use crate::guide::{BodyRoute, NoGuide, SubgoalKind};
+use crate::guide::{BodyRoute, Guide, NoGuide, SubgoalKind};
 use crate::{Cell, Config, Limb, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -239,6 +239,22 @@ impl Outcome {
             body_route: None,
             subgoals: Vec::new(),
             subgoal_kinds: Vec::new(),
+            stats,
+        }
+    }
+}
+
+impl Outcome {
+    /// A solve's outcome with the body path and subgoals of the guide it followed (the plan
+    /// may be partial: `status` says).
+    pub(crate) fn with_guide(status: Status, steps: Vec<Step>, guide: Guide, stats: Stats) -> Self {
+        Self {
+            status,
+            steps,
+            body_path: guide.body_path,
+            body_route: Some(guide.route),
+            subgoals: guide.subgoals,
+            subgoal_kinds: guide.kinds,
             stats,
         }
     }
