@@ -5,6 +5,7 @@
 use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::{Node, Packing};
+use reach_core::guide::BodyRoute;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{
     planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Limit,
@@ -884,4 +885,32 @@ mod random_worlds {
             }
         }
     }
+}
+
+#[test]
+fn wastar_is_seeded_by_the_greedy_plan_the_scenario_configures() {
+    // cluttered.ron gives greedy the reference's body path, subgoals and hind-foot measure:
+    // the seed of wastar follows them too. Stopped after one expansion, wastar keeps its
+    // seed, which must be greedy's plan.
+    let mut sc = support::scenario("cluttered.ron");
+    let greedy = planner_by_name(&sc.planner)
+        .unwrap()
+        .solve(&sc.problem(), &Budget::default());
+    assert!(greedy.status.is_solved());
+    sc.planner.name = "wastar".into();
+    let stop = Budget {
+        max_expansions: Some(1),
+        ..Budget::default()
+    };
+    let wastar = planner_by_name(&sc.planner)
+        .unwrap()
+        .solve(&sc.problem(), &stop);
+    assert!(
+        matches!(wastar.status, Status::SeedKept { .. }),
+        "{}",
+        wastar.status
+    );
+    assert_eq!(wastar.body_route, Some(BodyRoute::Given));
+    assert_eq!(wastar.body_path, greedy.body_path);
+    assert_eq!(wastar.steps, greedy.steps);
 }

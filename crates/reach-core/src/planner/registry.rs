@@ -32,8 +32,8 @@ pub struct PlannerSettings {
     /// Search limits.
     pub budget: Budget,
     /// Which feet intermediate subgoals fix: `default` (the paper), `body_only` or
-    /// `tailored` (see [`SubgoalStance`]). Unset: `greedy` uses `default`,
-    /// `greedy-recover` `tailored`.
+    /// `tailored` (see [`SubgoalStance`]). Unset: `greedy` (and `wastar`'s greedy seed)
+    /// uses `default`, `greedy-recover` `tailored`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stance: Option<SubgoalStance>,
     /// Heuristic weight of `wastar` (default 1.5; at least 1).
@@ -43,12 +43,14 @@ pub struct PlannerSettings {
     /// for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_depth: Option<u32>,
-    /// How `greedy` and `greedy-recover` measure the hind-foot rule: `cells` (default) or
-    /// `centre_to_corner` (the paper's reference code; see [`HindDistance`]).
+    /// How `greedy`, `greedy-recover` and `wastar`'s greedy seed measure the hind-foot rule:
+    /// `cells` (default) or `centre_to_corner` (the paper's reference code; see
+    /// [`HindDistance`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hind_distance: Option<HindDistance>,
-    /// The body path `greedy`, `greedy-recover` and `hybrid` follow, instead of planning
-    /// one: points from the start body to the goal body, joined by Bresenham lines.
+    /// The body path `greedy`, `greedy-recover`, `hybrid` and `wastar`'s greedy seed follow,
+    /// instead of planning one: points from the start body to the goal body, joined by
+    /// Bresenham lines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub body_path: Option<Vec<Cell>>,
     /// Their subgoals, instead of the line-of-sight ones: `(body: (x, y))` or, for a whole
@@ -110,17 +112,22 @@ impl PlannerSettings {
     }
 }
 
+/// The `greedy` planner the settings configure (also `wastar`'s seed).
+fn greedy(settings: &PlannerSettings) -> Greedy {
+    Greedy {
+        inflate: settings.inflate,
+        stance: settings.stance.unwrap_or(SubgoalStance::Default),
+        hind: settings.hind_distance.unwrap_or_default(),
+        guide: settings.given_guide(),
+    }
+}
+
 /// The planner the settings name, configured by them.
 pub fn planner_by_name(
     settings: &PlannerSettings,
 ) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
     match settings.name.as_str() {
-        "greedy" => Ok(Box::new(Greedy {
-            inflate: settings.inflate,
-            stance: settings.stance.unwrap_or(SubgoalStance::Default),
-            hind: settings.hind_distance.unwrap_or_default(),
-            guide: settings.given_guide(),
-        })),
+        "greedy" => Ok(Box::new(greedy(settings))),
         "greedy-recover" => Ok(Box::new(GreedyRecover {
             inflate: settings.inflate,
             stance: settings.stance.unwrap_or(GreedyRecover::default().stance),
@@ -139,12 +146,10 @@ pub fn planner_by_name(
             max_depth: settings.max_depth,
             ..AStar::default()
         })),
+        // Seeded by the greedy planner the same settings make.
         "wastar" => Ok(Box::new(WAStar {
             weight: settings.weight.unwrap_or(WAStar::default().weight),
-            seed: Greedy {
-                inflate: settings.inflate,
-                ..Greedy::default()
-            },
+            seed: greedy(settings),
             ..WAStar::default()
         })),
         "hybrid" => Ok(Box::new(Hybrid {
