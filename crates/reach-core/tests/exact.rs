@@ -8,8 +8,9 @@ use reach_core::exact::packing::{Node, Packing};
 use reach_core::guide::BodyRoute;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{
-    planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Limit,
-    Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar, PLANNER_NAMES,
+    planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, GreedyRecover, HeuristicKind, Hybrid,
+    Iddfs, Limit, Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar,
+    PLANNER_NAMES,
 };
 use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Robot, World};
@@ -913,4 +914,41 @@ fn wastar_is_seeded_by_the_greedy_plan_the_scenario_configures() {
     assert_eq!(wastar.body_route, Some(BodyRoute::Given));
     assert_eq!(wastar.body_path, greedy.body_path);
     assert_eq!(wastar.steps, greedy.steps);
+}
+
+#[test]
+fn a_world_too_large_to_pack_is_its_own_status() {
+    // 200 x 200 cells take 16 bits, four feet with a reach of 23 cells 4 x 12 more: over
+    // the 61 bits of a packed configuration. A wall 60 cells thick with a corridor one cell
+    // high: the body path runs through the corridor, where no stance fits, so the gait gets
+    // stuck there.
+    let e = env(
+        200,
+        200,
+        &[((70, 0), (130, 100)), ((70, 101), (130, 200))],
+        23.0,
+    );
+    let p = problem(e, stance(40, 100), stance(160, 100));
+    for name in ["bfs-tree", "bfs", "iddfs", "astar", "wastar", "hybrid"] {
+        let settings = PlannerSettings {
+            name: name.into(),
+            ..PlannerSettings::default()
+        };
+        let o = planner_by_name(&settings)
+            .unwrap()
+            .solve(&p, &Budget::default());
+        assert_eq!(o.status.code(), "too_large", "{name}: {}", o.status);
+        assert_eq!(
+            o.status.to_string(),
+            "a 200x200 grid with a reach of 23 cells is too large for the exact searches: \
+             its configurations do not fit their 61-bit packing (greedy has no such limit)"
+        );
+        assert!(o.steps.is_empty(), "{name}");
+    }
+    // Without a packing greedy-recover has no recovery: stuck is stuck, not a memory limit.
+    let greedy = Greedy::default().solve(&p, &Budget::default());
+    assert_eq!(greedy.status.code(), "stuck", "{}", greedy.status);
+    let recover = GreedyRecover::default().solve(&p, &Budget::default());
+    assert_eq!(recover.status.code(), "stuck", "{}", recover.status);
+    assert_eq!(recover.stats.recoveries, 0, "no recovery can run");
 }

@@ -25,7 +25,9 @@ pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_ME
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
-pub use registry::{planner_by_name, PlannerSettings, UnknownPlanner, PLANNER_NAMES};
+pub use registry::{
+    planner_by_name, planner_with_tables, PlannerSettings, UnknownPlanner, PLANNER_NAMES,
+};
 pub use search_setup::{DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_SECONDS};
 pub use wastar::WAStar;
 

@@ -2,7 +2,7 @@
 
 use super::{
     AStar, Bfs, BfsTree, Budget, GivenGuide, Greedy, GreedyRecover, HindDistance, Hybrid, Iddfs,
-    Planner, SubgoalStance, WAStar,
+    Planner, SubgoalStance, TableCache, WAStar,
 };
 use crate::Cell;
 use crate::Stance;
@@ -122,9 +122,21 @@ fn greedy(settings: &PlannerSettings) -> Greedy {
     }
 }
 
-/// The planner the settings name, configured by them.
+/// The planner the settings name, configured by them, with a pattern-table cache of its
+/// own (see [`planner_with_tables`] to share one).
 pub fn planner_by_name(
     settings: &PlannerSettings,
+) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
+    planner_with_tables(settings, &TableCache::new())
+}
+
+/// The planner the settings name, configured by them; the planners that use pattern tables
+/// (`astar`, `wastar`, `hybrid`) take their shapes from `tables`, so planners made with one
+/// cache build the shapes of a reach once between them (a benchmark suite, a long-lived
+/// service).
+pub fn planner_with_tables(
+    settings: &PlannerSettings,
+    tables: &TableCache,
 ) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
     match settings.name.as_str() {
         "greedy" => Ok(Box::new(greedy(settings))),
@@ -144,17 +156,20 @@ pub fn planner_by_name(
         })),
         "astar" => Ok(Box::new(AStar {
             max_depth: settings.max_depth,
+            tables: tables.clone(),
             ..AStar::default()
         })),
         // Seeded by the greedy planner the same settings make.
         "wastar" => Ok(Box::new(WAStar {
             weight: settings.weight.unwrap_or(WAStar::default().weight),
             seed: greedy(settings),
+            tables: tables.clone(),
             ..WAStar::default()
         })),
         "hybrid" => Ok(Box::new(Hybrid {
             inflate: settings.inflate,
             guide: settings.given_guide(),
+            tables: tables.clone(),
             ..Hybrid::default()
         })),
         other => Err(UnknownPlanner {
