@@ -20,7 +20,7 @@ pub fn plan_check(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(rest) else { return };
     let enc = if sel % 2 == 0 { PlanEncoding::Json } else { PlanEncoding::Ron };
     if let Ok(plan) = PlanFile::parse(text, enc, "fuzz") {
-        let _ = reach_core::check::check_plan(&plan);
+        let _ = reach_core::plan::check_plan(&plan);
         // A plan that parsed must survive a round trip through both encodings.
         for e in [PlanEncoding::Json, PlanEncoding::Ron] {
             let again = PlanFile::parse(&plan.to_string(e), e, "again").expect("round trip parses");
@@ -79,7 +79,7 @@ pub fn planners(data: &[u8]) {
     };
     let file = reach_core::plan::PlanFile::from_outcome(&scenario, planner.name(), &outcome);
     if outcome.status.is_solved() || !outcome.steps.is_empty() {
-        if let Err(v) = reach_core::check::check_plan(&file) {
+        if let Err(v) = reach_core::plan::check_plan(&file) {
             panic!("{name} made an invalid plan: {v}");
         }
     }

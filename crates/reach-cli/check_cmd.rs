@@ -3,7 +3,7 @@
 use crate::exit;
 use anyhow::Result;
 use clap::Args;
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use std::path::PathBuf;
 

@@ -3,9 +3,9 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::fsutil::write_atomic;
 use reach_core::generate::{generate, scenario_ron, GenSettings};
 use reach_core::planner::PlannerSettings;
+use reach_core::scenario::files::write_atomic;
 use reach_core::ProfileName;
 use std::path::PathBuf;
 

@@ -3,7 +3,7 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Outcome, Status};
 use reach_core::scenario::Scenario;

@@ -5,7 +5,7 @@
 //! [--max-seconds S] [--max-memory-mb M] [--max-expansions N] [--weight W] [--max-depth D]
 //! [--empty N]` (`--empty N`: an empty N x N world, body (1,1) to (N-2,N-2), reach 5).
 
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, PlannerSettings};
 use reach_core::scenario::Scenario;

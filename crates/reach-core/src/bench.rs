@@ -4,13 +4,13 @@
 //! (the command line passes a rayon pool's parallel map), and results come back in job
 //! order, so the CSV ([`csv`]) is the same whatever the parallelism, apart from the
 //! `seconds` column. Every plan is replayed by the independent checker
-//! ([`crate::check::check_plan`]); the row says whether it passed.
+//! ([`crate::plan::check_plan`]); the row says whether it passed.
 //!
 //! Sharding ([`Shard`]) splits the scenario list into `N` contiguous blocks; block `I`
 //! (1-based) writes its rows, and only shard 1 writes the header, so `cat shard1.csv
 //! shard2.csv ...` is the full suite's CSV.
 
-use crate::check::check_plan;
+use crate::plan::check_plan;
 use crate::plan::PlanFile;
 use crate::planner::{planner_by_name, Budget, PlannerSettings, SubgoalStance};
 use crate::scenario::Scenario;

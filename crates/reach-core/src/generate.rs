@@ -26,9 +26,9 @@
 
 use crate::guide::body_path::body_path;
 use crate::guide::stance_around;
-use crate::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
 use crate::planner::{planner_by_name, PlannerSettings};
 use crate::rng::SplitMix64;
+use crate::scenario::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
 use crate::scenario::{validate_robot, Scenario};
 use crate::sparse_anchors::generate_anchors;
 use crate::Stance;

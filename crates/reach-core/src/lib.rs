@@ -9,18 +9,14 @@
 #![deny(missing_docs)]
 
 pub mod bench;
-pub mod check;
 pub mod exact;
-pub mod fsutil;
 pub mod generate;
 pub mod guide;
-pub mod limits;
 pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod planner;
 mod problem;
-mod render_settings;
 pub mod rng;
 pub mod rules;
 pub mod scenario;
@@ -30,7 +26,7 @@ pub mod sparse_anchors;
 pub use model::{
     Cell, Config, Env, Limb, Rect, Robot, Stance, World, CORNER_OFFSETS, STANCE_OFFSETS,
 };
-pub use render_settings::RenderSettings;
 pub use rules::{
     Constraint, MotionCause, MotionConstraint, Profile, ProfileName, Violation, ViolationKind,
 };
+pub use scenario::RenderSettings;

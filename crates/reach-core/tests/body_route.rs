@@ -1,9 +1,9 @@
 //! The body path falls back to less inflation and then to the cells the body can stand on,
 //! says which it used, and "no body path" only where no plan exists.
 
-use reach_core::check::check_plan;
 use reach_core::generate::{generate, GenSettings};
 use reach_core::guide::body_path::{body_path, route_body, BodyMoves, BodyRoute};
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
     planner_by_name, AStar, Bfs, Budget, Greedy, GreedyRecover, Hybrid, Outcome, Planner,

@@ -3,10 +3,10 @@
 //! chosen read, so each test stops a solve at an exact point (in table building, in a
 //! `hybrid` segment, in a `greedy-recover` recovery) and checks that it stops there.
 
-use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::Packing;
 use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
     planner_by_name, Budget, Clock, Limit, Outcome, Planner, PlannerSettings, Status, Termination,

@@ -1,20 +1,33 @@
 //! The independent plan checker: accepts good plans, and names the step, part and rule of
 //! the first fault in tampered ones.
 
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Step};
-use reach_core::scenario::Scenario;
 use reach_core::{Cell, Limb};
-use std::path::Path;
+
+mod support;
 
 fn plan() -> PlanFile {
-    let sc =
-        Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/empty10.ron"))
-            .unwrap();
+    let sc = support::scenario("empty10.ron");
     let planner = planner_by_name(&sc.planner).unwrap();
     let outcome = planner.solve(&sc.problem(), &sc.planner.budget);
     PlanFile::from_outcome(&sc, planner.name(), &outcome)
+}
+
+#[test]
+fn a_plan_file_made_from_a_problem_is_the_scenario_one_without_render_options() {
+    // An embedder with a problem and no scenario gets the same file, bar the drawing.
+    let sc = support::scenario("cluttered.ron");
+    let planner = planner_by_name(&sc.planner).unwrap();
+    let outcome = planner.solve(&sc.problem(), &sc.planner.budget);
+    let from_problem = PlanFile::new(&sc.name, &sc.problem(), planner.name(), &outcome);
+    assert_eq!(from_problem.render, None);
+    assert!(check_plan(&from_problem).expect("checks").reached_goal);
+    let mut from_scenario = PlanFile::from_outcome(&sc, planner.name(), &outcome);
+    assert!(from_scenario.render.is_some());
+    from_scenario.render = None;
+    assert_eq!(from_problem, from_scenario);
 }
 
 #[test]

@@ -2,18 +2,18 @@
 //! optimal lengths cross-checked, heuristic admissibility, bounds, budgets, pinned node
 //! counts, and every plan through the independent checker.
 
-use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::{Node, Packing};
 use reach_core::guide::BodyRoute;
-use reach_core::plan::{PlanFile, PLAN_FORMAT};
+use reach_core::plan::check_plan;
+use reach_core::plan::PlanFile;
 use reach_core::planner::{
     planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, GreedyRecover, HeuristicKind, Hybrid,
     Iddfs, Limit, Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar,
     PLANNER_NAMES,
 };
 use reach_core::scenario::Scenario;
-use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Robot, World};
+use reach_core::{Cell, Config, Env, Limb, Profile, Robot, World};
 use std::collections::{HashMap, VecDeque};
 use support::{env, stance, tables};
 
@@ -23,35 +23,10 @@ fn problem(env: Env, start: Config, goal: Config) -> Problem {
     Problem::new(env, Profile::paper(), start, goal)
 }
 
-/// The plan file of an outcome, as the CLI would write it.
-fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
-    let last = o.steps.last().map_or(p.start, |s| s.state);
-    PlanFile {
-        format: PLAN_FORMAT.into(),
-        scenario: "test".into(),
-        world: p.env.world().clone(),
-        robot: *p.env.robot(),
-        constraints: ProfileName::Paper,
-        planner: planner.into(),
-        start: p.start,
-        goal: p.goal,
-        body_path: o.body_path.clone(),
-        body_route: o.body_route,
-        subgoals: o.subgoals.clone(),
-        subgoal_kinds: o.subgoal_kinds.clone(),
-        steps: o.steps.clone(),
-        reached_goal: last == p.goal,
-        status: o.status.code().into(),
-        message: o.status.to_string(),
-        stats: o.stats.clone(),
-        render: None,
-    }
-}
-
 /// Solves and checks the plan with the independent checker; returns the outcome.
 fn solve_checked(planner: &dyn Planner, p: &Problem, budget: &Budget) -> Outcome {
     let o = planner.solve(p, budget);
-    let report = check_plan(&plan_file(p, planner.name(), &o))
+    let report = check_plan(&PlanFile::new("test", p, planner.name(), &o))
         .unwrap_or_else(|v| panic!("{} plan fails the checker: {v}", planner.name()));
     assert_eq!(
         report.reached_goal,

@@ -4,11 +4,11 @@
 //! and goals, including worlds where the fewest actions under `strict` move the body twice
 //! in a row (so the paper's "never the same part twice" pruning would lose them).
 
-use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::Packing;
 use reach_core::exact::patterns::PatternShapes;
-use reach_core::plan::{PlanFile, PLAN_FORMAT};
+use reach_core::plan::check_plan;
+use reach_core::plan::PlanFile;
 use reach_core::planner::{
     AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem,
     Quality, Status, WAStar,
@@ -61,35 +61,10 @@ fn distances_from(e: &Env, profile: &Profile, start: Config, far: u32) -> HashMa
     d
 }
 
-/// The plan file of an outcome, as the CLI would write it.
-fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
-    let last = o.steps.last().map_or(p.start, |s| s.state);
-    PlanFile {
-        format: PLAN_FORMAT.into(),
-        scenario: "claims".into(),
-        world: p.env.world().clone(),
-        robot: *p.env.robot(),
-        constraints: p.profile.name(),
-        planner: planner.into(),
-        start: p.start,
-        goal: p.goal,
-        body_path: o.body_path.clone(),
-        body_route: o.body_route,
-        subgoals: o.subgoals.clone(),
-        subgoal_kinds: o.subgoal_kinds.clone(),
-        steps: o.steps.clone(),
-        reached_goal: last == p.goal,
-        status: o.status.code().into(),
-        message: o.status.to_string(),
-        stats: o.stats.clone(),
-        render: None,
-    }
-}
-
 /// Checks what `o` claims about the problem whose exact optimum is `optimum` (`None`: no
 /// plan exists). Returns a description of the first false claim.
 fn false_claim(p: &Problem, name: &str, o: &Outcome, optimum: Option<u32>) -> Option<String> {
-    let file = plan_file(p, name, o);
+    let file = PlanFile::new("claims", p, name, o);
     if let Err(v) = check_plan(&file) {
         return Some(format!("plan fails the checker: {v}"));
     }
@@ -434,6 +409,6 @@ fn strict_optimum_with_two_body_moves_in_a_row_is_found() {
         );
         let limbs: Vec<Limb> = o.steps.iter().map(|s| s.limb).collect();
         assert_eq!(limbs, [Limb::Body, Limb::Body], "{}", planner.name());
-        assert!(check_plan(&plan_file(&p, planner.name(), &o)).is_ok());
+        assert!(check_plan(&PlanFile::new("claims", &p, planner.name(), &o)).is_ok());
     }
 }

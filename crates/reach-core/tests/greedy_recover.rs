@@ -1,7 +1,7 @@
 //! `greedy-recover`: where the paper's greedy gets stuck, recovery fires and the plan
 //! reaches the goal; every plan (partial ones included) passes the checker.
 
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, Status};
 use reach_core::scenario::Scenario;

@@ -2,7 +2,7 @@
 //! independent checker, and the same input gives the same plan, byte for byte.
 
 use proptest::prelude::*;
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Budget, PlannerSettings, PLANNER_NAMES};
 use reach_core::scenario::Scenario;

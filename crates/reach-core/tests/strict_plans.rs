@@ -1,7 +1,7 @@
 //! The strict profile end to end: greedy plans under it pass the checker, and the checker
 //! catches a violation of each new rule.
 
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{planner_by_name, Budget, Stats, Step};
 use reach_core::scenario::Scenario;

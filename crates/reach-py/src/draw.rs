@@ -22,7 +22,7 @@ fn for_each_frame(
     mut each: impl FnMut(&Frame) -> Result<(), RenderError>,
 ) -> Result<Drawn<(u32, u32)>, RenderError> {
     let total = scene.frame_count();
-    let max = reach_core::limits::MAX_FRAMES;
+    let max = reach_core::scenario::limits::MAX_FRAMES;
     if total > max {
         return Err(RenderError::TooManyFrames { count: total, max });
     }

@@ -6,7 +6,7 @@ use crate::interrupt;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{Quality, Status};
 use reach_render::output::write_file;

@@ -5,7 +5,7 @@ use crate::interrupt;
 use crate::plan::{lower_bound, Plan};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::planner_by_name;
 use reach_core::scenario::Scenario as CoreScenario;

@@ -2,7 +2,7 @@
 //! planners (it applies the constraint checks to each configuration, never a planner's
 //! candidate filtering).
 
-use crate::plan::PlanFile;
+use super::PlanFile;
 use crate::{Env, Limb, Profile};
 use std::fmt;
 
@@ -55,7 +55,7 @@ fn plan_error(step: usize, limb: Option<Limb>, message: String) -> PlanViolation
 
 /// Replays every action of `plan`: each step must move exactly its named part to its `to`
 /// cell, the recorded state must be that result (a plan file that leaves a step's state out
-/// gets that result when read, see [`crate::plan`]), every configuration must obey every state
+/// gets that result when read, see [`super`]), every configuration must obey every state
 /// rule and every action every motion rule of the plan's profile, and `reached_goal` must
 /// tell the truth.
 pub fn check_plan(plan: &PlanFile) -> Result<CheckReport, PlanViolation> {
