@@ -1,13 +1,18 @@
 //! `reach bench`: every planner on every scenario, in parallel (rayon); a CSV, a markdown
-//! summary and a plot (see `reach_core::bench` and `docs/bench.md`).
+//! summary and a plot (the work is `reach_bench`'s; see `docs/bench.md`).
 
 use crate::exit;
-use anyhow::{bail, Context, Result};
+use crate::gen_cmd::flag_error;
+use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use rayon::prelude::*;
-use reach_core::bench::{csv, run_suite, summarize, BenchError, Row, Shard, SuiteSpec};
-use reach_core::generate::{generate, GenSettings};
-use reach_core::planner::Budget;
+use reach_bench::generate::{generate, GenSettings};
+use reach_bench::shard::Shard;
+use reach_bench::suite::{run_suite, Row, SuiteSpec};
+use reach_bench::summary::summarize;
+use reach_bench::table::csv;
+use reach_bench::BenchError;
+use reach_core::planner::{Budget, TableCache};
 use reach_core::scenario::files::write_atomic;
 use reach_core::scenario::Scenario;
 use reach_core::ProfileName;
@@ -75,20 +80,6 @@ fn parse_gen(s: &str) -> Result<(u64, u64)> {
     Ok((seed, count))
 }
 
-fn profile(name: &Option<String>) -> Result<Option<ProfileName>> {
-    let Some(c) = name else { return Ok(None) };
-    match ProfileName::parse(c) {
-        Some(p) => Ok(Some(p)),
-        None => {
-            let known: Vec<&str> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
-            bail!(
-                "--constraints: unknown constraint profile `{c}` (known: {})",
-                known.join(", ")
-            )
-        }
-    }
-}
-
 fn load_dir(dir: &Path) -> Result<Vec<Scenario>> {
     let entries = std::fs::read_dir(dir)
         .with_context(|| format!("{}: cannot read the folder", dir.display()))?;
@@ -119,9 +110,9 @@ fn scenarios(args: &BenchArgs, constraints: Option<ProfileName>) -> Result<Vec<S
                 constraints: constraints.unwrap_or(ProfileName::Paper),
                 ..GenSettings::default()
             };
-            settings.validate()?;
+            settings.validate().map_err(flag_error)?;
             (seed..seed + count)
-                .map(|s| generate(&settings, s).map_err(anyhow::Error::from))
+                .map(|s| generate(&settings, s).map_err(flag_error))
                 .collect()
         }
         _ => bail!("give a folder of scenarios or --gen SEED,COUNT"),
@@ -130,7 +121,12 @@ fn scenarios(args: &BenchArgs, constraints: Option<ProfileName>) -> Result<Vec<S
 
 /// Runs `reach bench`. Exit 0, or 4 (a bug) when some plan failed the checker.
 pub fn run(args: &BenchArgs) -> Result<u8> {
-    let constraints = profile(&args.constraints)?;
+    let constraints: Option<ProfileName> = args
+        .constraints
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .context("--constraints")?;
     let spec = SuiteSpec {
         planners: args
             .planners
@@ -144,8 +140,9 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
             max_memory_mb: Some(args.max_memory_mb),
         },
         constraints,
+        tables: TableCache::new(),
     };
-    spec.validate()?;
+    spec.validate().context("--planners")?;
     if !(args.max_seconds.is_finite() && args.max_seconds > 0.0) {
         bail!(
             "--max-seconds {} must be a positive number",
@@ -159,7 +156,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         bail!("--jobs must be at least 1");
     }
     let shard = match &args.shard {
-        Some(s) => Shard::parse(s)?,
+        Some(s) => Shard::parse(s).map_err(|e| anyhow!("--shard {e}"))?,
         None => Shard::ALL,
     };
     let all = scenarios(args, constraints)?;
@@ -242,7 +239,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
             .map_or(String::new(), |d| format!(", anchor density {d}"))
     );
     let png_path = args.out.join(format!("bench{suffix}.png"));
-    reach_render::bench_plot::write_plot(&png_path, &summary, &title)?;
+    summary.write_plot(&png_path, &title)?;
     print!("{md}");
     if unchecked > 0 {
         eprintln!(

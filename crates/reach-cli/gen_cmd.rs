@@ -1,9 +1,9 @@
-//! `reach gen`: write seeded random scenarios (see `reach_core::generate`).
+//! `reach gen`: write seeded random scenarios (the work is `reach_bench::generate`'s).
 
 use crate::exit;
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use reach_core::generate::{generate, scenario_ron, GenSettings};
+use reach_bench::generate::{generate, scenario_ron, GenError, GenSettings};
 use reach_core::planner::PlannerSettings;
 use reach_core::scenario::files::write_atomic;
 use reach_core::ProfileName;
@@ -55,14 +55,7 @@ pub struct GenArgs {
 
 impl GenArgs {
     fn settings(&self) -> Result<GenSettings> {
-        let Some(constraints) = ProfileName::parse(&self.constraints) else {
-            let known: Vec<&str> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
-            bail!(
-                "unknown constraint profile `{}` (known: {})",
-                self.constraints,
-                known.join(", ")
-            );
-        };
+        let constraints: ProfileName = self.constraints.parse()?;
         Ok(GenSettings {
             size: self.size,
             obstacles: self.obstacles,
@@ -102,10 +95,23 @@ impl GenArgs {
     }
 }
 
+/// A generator error as the command line says it: a setting out of range is named by its
+/// flag (`--size`, `--anchor-density`: the field's name, dashed).
+pub fn flag_error(e: GenError) -> anyhow::Error {
+    match e {
+        GenError::OutOfRange {
+            setting,
+            value,
+            range,
+        } => anyhow!("--{} {value} must be {range}", setting.replace('_', "-")),
+        e => e.into(),
+    }
+}
+
 /// Runs `reach gen`: writes `count` scenarios, each file atomically.
 pub fn run(args: &GenArgs) -> Result<u8> {
     let settings = args.settings()?;
-    settings.validate()?;
+    settings.validate().map_err(flag_error)?;
     if args.count == 0 || args.count > MAX_COUNT {
         bail!("--count {} must be between 1 and {MAX_COUNT}", args.count);
     }
@@ -119,7 +125,7 @@ pub fn run(args: &GenArgs) -> Result<u8> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     for seed in args.seed..=last {
-        let scenario = generate(&settings, seed)?;
+        let scenario = generate(&settings, seed).map_err(flag_error)?;
         let path = args.out.join(format!("{}.ron", scenario.name));
         let text = scenario_ron(&scenario, &args.command_for(seed));
         write_atomic(&path, text.as_bytes())

@@ -7,7 +7,6 @@ use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Outcome, Status};
 use reach_core::scenario::Scenario;
-use reach_core::ProfileName;
 use std::path::{Path, PathBuf};
 
 /// Options that choose and limit the planner, shared by every command that plans.
@@ -53,13 +52,7 @@ impl PlannerArgs {
             planner_by_name(&scenario.planner).context("--planner")?;
         }
         if let Some(c) = &self.constraints {
-            scenario.constraints = ProfileName::parse(c).with_context(|| {
-                let known: Vec<_> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
-                format!(
-                    "--constraints: unknown constraint profile `{c}` (known: {})",
-                    known.join(", ")
-                )
-            })?;
+            scenario.constraints = c.parse().context("--constraints")?;
         }
         if let Some(i) = self.inflate {
             scenario.planner.inflate = i;

@@ -8,20 +8,16 @@
 //! ([`model::geometry`]). See `docs/model.md` for worked examples.
 #![deny(missing_docs)]
 
-pub mod bench;
 pub mod exact;
-pub mod generate;
 pub mod guide;
 pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod planner;
 mod problem;
-pub mod rng;
 pub mod rules;
 pub mod scenario;
 pub mod search;
-pub mod sparse_anchors;
 
 pub use model::{
     Cell, Config, Env, Limb, Rect, Robot, Stance, World, CORNER_OFFSETS, STANCE_OFFSETS,

@@ -1,7 +1,8 @@
 //! The body path falls back to less inflation and then to the cells the body can stand on,
 //! says which it used, and "no body path" only where no plan exists.
 
-use reach_core::generate::{generate, GenSettings};
+use reach_bench::generate::{generate, GenSettings};
+use reach_bench::rng::SplitMix64;
 use reach_core::guide::body_path::{body_path, route_body, BodyMoves, BodyRoute};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
@@ -9,7 +10,6 @@ use reach_core::planner::{
     planner_by_name, AStar, Bfs, Budget, Greedy, GreedyRecover, Hybrid, Outcome, Planner,
     PlannerSettings, Status,
 };
-use reach_core::rng::SplitMix64;
 use reach_core::scenario::Scenario;
 use reach_core::Stance;
 use reach_core::World;

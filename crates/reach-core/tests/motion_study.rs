@@ -2,7 +2,7 @@
 //! `cargo test --release -p reach-core --test motion_study -- --ignored --nocapture`).
 //! Each asserts the figures the document quotes.
 
-use reach_core::generate::{generate, GenSettings};
+use reach_bench::generate::{generate, GenSettings};
 use reach_core::motion::*;
 use reach_core::planner::{planner_by_name, Budget};
 use reach_core::scenario::Scenario;

@@ -255,7 +255,7 @@ fn plans_carry_anchors_in_json() {
 fn greedy_on_random_strict_maps_stays_legal() {
     // 20 generated maps under strict, with and without anchors: greedy's plans (all partial:
     // it gets stuck on every one) replay cleanly.
-    use reach_core::generate::{generate, GenSettings};
+    use reach_bench::generate::{generate, GenSettings};
     for density in [None, Some(0.3)] {
         let settings = GenSettings {
             constraints: ProfileName::Strict,

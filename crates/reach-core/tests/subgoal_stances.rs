@@ -1,7 +1,7 @@
 //! Greedy's subgoal stances: `default` is the paper's planner, `body_only` and `tailored`
 //! relax what intermediate subgoals demand of the feet; every plan passes the checker.
 
-use reach_core::generate::{generate, GenSettings};
+use reach_bench::generate::{generate, GenSettings};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, SubgoalStance};

@@ -5,11 +5,12 @@
 //! coordinates through a [`Viewport`]; frames are drawn into in-memory RGB buffers
 //! ([`frame`]), encoded as PNG ([`png`]) and as a GIF with a fixed palette ([`gif_anim`]),
 //! and written atomically ([`output`]). [`diff`] compares folders of frames pixel by
-//! pixel. Everything is deterministic: the same plan gives the same bytes. The only font
+//! pixel; [`bars`] draws a bar chart of plain numbers (the benchmark suite's figure).
+//! Everything is deterministic: the same plan gives the same bytes. The only font
 //! is the bundled DejaVu Sans ([`font`]). See `docs/rendering.md`.
 #![deny(missing_docs)]
 
-pub mod bench_plot;
+pub mod bars;
 pub mod diff;
 pub mod draw;
 mod error;

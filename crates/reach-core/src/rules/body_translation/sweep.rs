@@ -470,7 +470,7 @@ mod tests {
         // feet stretched outwards from the default stance: whenever sampling at 1/64 of the
         // move finds an illegal configuration, the exact sweep does too, and its first
         // illegal stretch begins no later than the first bad sample.
-        let mut r = crate::rng::SplitMix64::new(5);
+        let mut r = reach_bench::rng::SplitMix64::new(5);
         let reach = 6.0;
         let strict = crate::Profile::strict();
         let (mut legal, mut sampled_fail, mut exact_fail) = (0, 0, 0);

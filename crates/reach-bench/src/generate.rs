@@ -24,15 +24,16 @@
 //! Integer arithmetic and the documented generator only, so a seed gives the same scenario
 //! on every machine.
 
-use crate::guide::body_path::body_path;
-use crate::guide::stance_around;
-use crate::planner::{planner_by_name, PlannerSettings};
+use crate::anchors::generate_anchors;
 use crate::rng::SplitMix64;
-use crate::scenario::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
-use crate::scenario::{validate_robot, Scenario};
-use crate::sparse_anchors::generate_anchors;
-use crate::Stance;
-use crate::{Cell, Config, Env, Profile, ProfileName, Rect, RenderSettings, Robot, World};
+use reach_core::guide::body_path::body_path;
+use reach_core::guide::stance_around;
+use reach_core::planner::{planner_by_name, PlannerSettings};
+use reach_core::scenario::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
+use reach_core::scenario::{validate_robot, Scenario};
+use reach_core::{
+    Cell, Config, Env, Profile, ProfileName, Rect, RenderSettings, Robot, Stance, World,
+};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -84,7 +85,18 @@ impl Default for GenSettings {
 #[derive(Debug, Error, PartialEq)]
 #[non_exhaustive]
 pub enum GenError {
-    /// A setting is out of range.
+    /// One setting is out of its range: `setting` is the [`GenSettings`] field, `value`
+    /// its value as given, `range` what it must be.
+    #[error("{setting} {value} must be {range}")]
+    OutOfRange {
+        /// The field of [`GenSettings`] (`size`, `anchor_density`).
+        setting: &'static str,
+        /// Its value.
+        value: String,
+        /// What it must be (`between 4 and 1024`).
+        range: String,
+    },
+    /// The settings do not fit together, or the scenario they make is refused.
     #[error("{0}")]
     Invalid(String),
     /// No map drawn for this seed had a legal start and a legal, distant goal.
@@ -100,10 +112,11 @@ impl GenSettings {
     pub fn validate(&self) -> Result<(), GenError> {
         let bad = |m: String| Err(GenError::Invalid(m));
         if !(4..=MAX_GRID_SIDE).contains(&self.size) {
-            return bad(format!(
-                "--size {} must be between 4 and {MAX_GRID_SIDE}",
-                self.size
-            ));
+            return Err(GenError::OutOfRange {
+                setting: "size",
+                value: self.size.to_string(),
+                range: format!("between 4 and {MAX_GRID_SIDE}"),
+            });
         }
         if self.min_size < 1 || self.min_size > self.max_size || self.max_size > self.size {
             return bad(format!(
@@ -116,9 +129,11 @@ impl GenSettings {
         }
         if let Some(d) = self.anchor_density {
             if !(d > 0.0 && d <= 1.0) {
-                return bad(format!(
-                    "--anchor-density {d} must be above 0 and at most 1"
-                ));
+                return Err(GenError::OutOfRange {
+                    setting: "anchor_density",
+                    value: d.to_string(),
+                    range: "above 0 and at most 1".into(),
+                });
             }
         }
         planner_by_name(&self.planner).map_err(|e| GenError::Invalid(e.to_string()))?;
@@ -392,7 +407,7 @@ mod tests {
         };
         assert_eq!(
             generate(&bad, 1).unwrap_err().to_string(),
-            "--anchor-density 1.5 must be above 0 and at most 1"
+            "anchor_density 1.5 must be above 0 and at most 1"
         );
         // On an empty 4x4 grid the legal bodies are (1..=2, 1..=2), none of them 0.4
         // diagonals from another.

@@ -1,13 +1,39 @@
-//! The benchmark suite's figure: per planner, its success rate on the solvable scenarios
-//! and its median and 95th-percentile time per run (log scale), as horizontal bars.
-//! Drawn with plotters' bitmap backend and the bundled font; written atomically.
+//! A figure of labelled rows, each with two horizontal bars: a share (0 to 1) on a linear
+//! axis in percent, and a median and a 95th-percentile time on a log axis in seconds (the
+//! benchmark suite draws one bar row per planner). It takes plain numbers, no benchmark
+//! types. Drawn with plotters' bitmap backend and the bundled font; written atomically.
 
 use crate::font::{self, FAMILY};
 use crate::{output, png, Frame, RenderError};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use reach_core::bench::Summary;
 use std::path::Path;
+
+/// One row of a [`BarChart`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarRow {
+    /// The row's label, drawn left of its bars.
+    pub label: String,
+    /// The left bar, from 0 to 1 (drawn in percent).
+    pub share: f64,
+    /// The right panel's lower bar, in seconds.
+    pub median_seconds: f64,
+    /// The right panel's upper bar, in seconds.
+    pub p95_seconds: f64,
+}
+
+/// What a bar chart shows.
+#[derive(Clone, Copy, Debug)]
+pub struct BarChart<'a> {
+    /// The title above both panels.
+    pub title: &'a str,
+    /// The caption of the left panel (the shares).
+    pub share_caption: &'a str,
+    /// The caption of the right panel (the times).
+    pub time_caption: &'a str,
+    /// The rows, top first.
+    pub rows: &'a [BarRow],
+}
 
 const WIDTH: u32 = 960;
 const ROW: u32 = 44;
@@ -22,10 +48,10 @@ const GRID: RGBColor = RGBColor(215, 215, 215);
 /// Times below this are drawn at it (the log axis starts here).
 const T_MIN: f64 = 1e-5;
 
-/// Draws the summary into a new frame.
-pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
+/// Draws the chart into a new frame.
+pub fn plot(chart: &BarChart<'_>) -> Result<Frame, RenderError> {
     font::register()?;
-    let n = summary.planners.len().max(1) as u32;
+    let n = chart.rows.len().max(1) as u32;
     let height = TOP + n * ROW + 50;
     let mut frame = Frame::blank(WIDTH, height)?;
     {
@@ -37,24 +63,19 @@ pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
                 .pos(Pos::new(h, VPos::Center));
             root.draw_text(s, &style, at).map_err(RenderError::draw)
         };
-        text(title, 20.0, (WIDTH as i32 / 2, 18), HPos::Center)?;
+        text(chart.title, 20.0, (WIDTH as i32 / 2, 18), HPos::Center)?;
         let x0 = LEFT;
         let x1 = LEFT + PANEL + GAP;
         text(
-            "solved, % of the scenarios some planner solves",
+            chart.share_caption,
             14.0,
             (x0 + PANEL / 2, 46),
             HPos::Center,
         )?;
-        text(
-            "seconds per run: median (blue), p95 (orange), log",
-            14.0,
-            (x1 + PANEL / 2, 46),
-            HPos::Center,
-        )?;
+        text(chart.time_caption, 14.0, (x1 + PANEL / 2, 46), HPos::Center)?;
         // Time axis: whole decades covering every p95.
-        let t_max = summary
-            .planners
+        let t_max = chart
+            .rows
             .iter()
             .map(|p| p.p95_seconds)
             .fold(T_MIN * 10.0, f64::max);
@@ -86,15 +107,11 @@ pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
             text(&format!("1e{d}"), 12.0, (x, bottom + 14), HPos::Center)?;
             d += 1;
         }
-        for (i, p) in summary.planners.iter().enumerate() {
+        for (i, p) in chart.rows.iter().enumerate() {
             let y = TOP as i32 + i as i32 * ROW as i32;
             let mid = y + ROW as i32 / 2;
-            text(&p.planner, 15.0, (LEFT - 12, mid), HPos::Right)?;
-            let frac = if summary.solvable == 0 {
-                0.0
-            } else {
-                p.solved_of_solvable as f64 / summary.solvable as f64
-            };
+            text(&p.label, 15.0, (LEFT - 12, mid), HPos::Right)?;
+            let frac = p.share;
             let w = (frac * f64::from(PANEL)).round() as i32;
             root.draw(&Rectangle::new(
                 [(x0, y + 8), (x0 + w, y + ROW as i32 - 8)],
@@ -121,8 +138,8 @@ pub fn plot(summary: &Summary, title: &str) -> Result<Frame, RenderError> {
     Ok(frame)
 }
 
-/// Draws the summary and writes it as a PNG, atomically.
-pub fn write_plot(path: &Path, summary: &Summary, title: &str) -> Result<(), RenderError> {
-    let frame = plot(summary, title)?;
+/// Draws the chart and writes it as a PNG, atomically.
+pub fn write_plot(path: &Path, chart: &BarChart<'_>) -> Result<(), RenderError> {
+    let frame = plot(chart)?;
     output::write_file(path, &png::encode(&frame)?)
 }

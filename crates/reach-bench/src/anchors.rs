@@ -1,11 +1,11 @@
 //! Sparse anchor points (the paper's future work): generating them.
 //!
 //! A world may list its graspable cells (`world.anchors`); feet may then stand only there
-//! (the [`OnAnchors`](crate::rules::OnAnchors) rule, in every profile, and
-//! [`stance_around`](crate::guide::stance_around) finds a stance on them).
+//! (the [`OnAnchors`](reach_core::rules::OnAnchors) rule, in every profile, and
+//! [`stance_around`](reach_core::guide::stance_around) finds a stance on them).
 
 use crate::rng::SplitMix64;
-use crate::{Cell, World};
+use reach_core::{Cell, World};
 
 /// Anchor cells drawn at random: every free (unblocked) cell of the world, visited row by
 /// row from the bottom (y, then x, ascending), is an anchor with probability `density`,
@@ -30,7 +30,7 @@ pub fn generate_anchors(world: &World, density: f64, rng: &mut SplitMix64) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Rect;
+    use reach_core::Rect;
 
     #[test]
     fn anchors_are_deterministic_free_and_about_dense_enough() {

@@ -1,0 +1,152 @@
+//! The suite: every planner on every scenario, one [`Row`] per run.
+//!
+//! No threads and no files here: [`run_suite`] takes a `map` function that runs the jobs
+//! (the command line passes a rayon pool's parallel map), and results come back in job
+//! order, so the CSV ([`crate::table`]) is the same whatever the parallelism, apart from the
+//! `seconds` column. Every plan is replayed by the independent checker
+//! ([`check_plan`]); the row says whether it passed. The runs of one suite share one
+//! pattern-table cache ([`SuiteSpec::tables`]).
+
+use crate::BenchError;
+use reach_core::plan::{check_plan, PlanFile};
+use reach_core::planner::{
+    planner_by_name, planner_with_tables, Budget, PlannerSettings, SubgoalStance, TableCache,
+};
+use reach_core::scenario::Scenario;
+use reach_core::ProfileName;
+
+/// A planner column: `NAME` or `NAME:STANCE` (`default`, `body_only`, `tailored`), which
+/// sets the planner's subgoal stance.
+pub fn planner_settings(column: &str) -> Result<PlannerSettings, BenchError> {
+    let (name, stance) = match column.split_once(':') {
+        Some((n, s)) => {
+            let stance = match s {
+                "default" => SubgoalStance::Default,
+                "body_only" => SubgoalStance::BodyOnly,
+                "tailored" => SubgoalStance::Tailored,
+                _ => {
+                    return Err(BenchError::BadPlanners(format!(
+                        "unknown stance `{s}` in `{column}` (known: default, body_only, tailored)"
+                    )))
+                }
+            };
+            (n, Some(stance))
+        }
+        None => (column, None),
+    };
+    let settings = PlannerSettings {
+        name: name.to_string(),
+        stance,
+        ..PlannerSettings::default()
+    };
+    planner_by_name(&settings).map_err(|e| BenchError::BadPlanners(e.to_string()))?;
+    Ok(settings)
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct SuiteSpec {
+    /// Planner columns (`NAME` or `NAME:STANCE`, see [`planner_settings`]), in order.
+    pub planners: Vec<String>,
+    /// The per-run budget (replaces the scenarios' own).
+    pub budget: Budget,
+    /// A constraint profile for every scenario instead of its own.
+    pub constraints: Option<ProfileName>,
+    /// The pattern-table cache every run of the suite shares.
+    pub tables: TableCache,
+}
+
+impl SuiteSpec {
+    /// Checks the planner list: non-empty, known names, no repeats.
+    pub fn validate(&self) -> Result<(), BenchError> {
+        if self.planners.is_empty() {
+            return Err(BenchError::BadPlanners("no planner named".into()));
+        }
+        for (i, p) in self.planners.iter().enumerate() {
+            planner_settings(p)?;
+            if self.planners[..i].contains(p) {
+                return Err(BenchError::BadPlanners(format!("`{p}` is named twice")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One run: a planner on a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Scenario name.
+    pub scenario: String,
+    /// Planner name.
+    pub planner: String,
+    /// The status code ([`Status::code`](reach_core::Status::code)).
+    pub status: String,
+    /// Whether the plan reaches the goal.
+    pub solved: bool,
+    /// Actions of the plan (of the partial plan when not solved).
+    pub actions: usize,
+    /// Nodes expanded.
+    pub expanded: u64,
+    /// Stuck recoveries (greedy-recover).
+    pub recoveries: u32,
+    /// Whether the plan (partial or not) passed the checker.
+    pub checked: bool,
+    /// Wall time of the solve.
+    pub seconds: f64,
+}
+
+/// Runs one planner on one scenario and checks the plan.
+pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
+    let mut sc = scenario.clone();
+    if let Some(c) = spec.constraints {
+        sc.constraints = c;
+    }
+    if let Ok(settings) = planner_settings(planner) {
+        sc.planner.name = settings.name;
+        sc.planner.stance = settings.stance.or(sc.planner.stance);
+    }
+    sc.planner.budget = spec.budget;
+    let fail = |status: &str| Row {
+        scenario: sc.name.clone(),
+        planner: planner.to_string(),
+        status: status.to_string(),
+        solved: false,
+        actions: 0,
+        expanded: 0,
+        recoveries: 0,
+        checked: true,
+        seconds: 0.0,
+    };
+    // With another profile the start or goal may be illegal; the planner says so.
+    let Ok(p) = planner_with_tables(&sc.planner, &spec.tables) else {
+        return fail("unknown_planner");
+    };
+    let outcome = p.solve(&sc.problem(), &spec.budget);
+    let plan = PlanFile::from_outcome(&sc, p.name(), &outcome);
+    let checked = check_plan(&plan).is_ok();
+    Row {
+        scenario: sc.name.clone(),
+        planner: planner.to_string(),
+        status: outcome.status.code().to_string(),
+        solved: outcome.status.is_solved() && plan.reached_goal,
+        actions: outcome.steps.len(),
+        expanded: outcome.stats.expanded,
+        recoveries: outcome.stats.recoveries,
+        checked,
+        seconds: outcome.stats.seconds,
+    }
+}
+
+/// Runs the suite: for each scenario (in order), each planner (in order). `map` runs the
+/// jobs and must return their results in job order (a sequential `map`, or rayon's
+/// `par_iter().map().collect()`).
+pub fn run_suite<M>(scenarios: &[Scenario], spec: &SuiteSpec, map: M) -> Vec<Row>
+where
+    M: FnOnce(&[(usize, usize)], &(dyn Fn(&(usize, usize)) -> Row + Sync)) -> Vec<Row>,
+{
+    let jobs: Vec<(usize, usize)> = (0..scenarios.len())
+        .flat_map(|s| (0..spec.planners.len()).map(move |p| (s, p)))
+        .collect();
+    let one = |&(s, p): &(usize, usize)| run_one(&scenarios[s], &spec.planners[p], spec);
+    map(&jobs, &one)
+}
