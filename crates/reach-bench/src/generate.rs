@@ -26,7 +26,7 @@
 
 use crate::anchors::generate_anchors;
 use crate::rng::SplitMix64;
-use reach_core::guide::body_path::body_path;
+use reach_core::guide::body_path;
 use reach_core::guide::stance_around;
 use reach_core::planner::{planner_by_name, PlannerSettings};
 use reach_core::scenario::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};

@@ -9,7 +9,7 @@ use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::{Node, Packing};
 use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
 use reach_core::planner::{Budget, Problem, Stats, Termination};
-use reach_core::search::{astar::astar, bfs::bfs, SearchEnd};
+use reach_core::search::{astar, bfs, SearchEnd};
 use reach_core::{Cell, Config, Env, Profile, Robot, World};
 use std::time::Instant;
 

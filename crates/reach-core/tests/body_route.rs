@@ -3,7 +3,7 @@
 
 use reach_bench::generate::{generate, GenSettings};
 use reach_bench::rng::SplitMix64;
-use reach_core::guide::body_path::{body_path, route_body, BodyMoves, BodyRoute};
+use reach_core::guide::{body_path, route_body, BodyMoves, BodyRoute};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
@@ -293,7 +293,7 @@ fn the_time_budget_stops_the_body_path_search() {
         Cell::new(290, 290),
     );
     let p = sc.problem();
-    let stopped = reach_core::guide::body_path::route_body_within(
+    let stopped = reach_core::guide::route_body_within(
         &p.env,
         &p.profile,
         p.start.body,
@@ -301,7 +301,7 @@ fn the_time_budget_stops_the_body_path_search() {
         2,
         &|| true,
     );
-    assert_eq!(stopped, Err(reach_core::guide::body_path::Stopped));
+    assert_eq!(stopped, Err(reach_core::guide::Stopped));
     let budget = Budget {
         max_seconds: Some(1e-9),
         ..Budget::default()

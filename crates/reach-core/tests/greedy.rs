@@ -1,8 +1,8 @@
 //! The paper's greedy planner on the paper's scenarios, every plan re-checked by the
 //! independent checker; pinned, deterministic figures.
 
-use reach_core::guide::body_path::BodyRoute;
-use reach_core::guide::subgoals::SubgoalKind;
+use reach_core::guide::BodyRoute;
+use reach_core::guide::SubgoalKind;
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Greedy, Limit, Planner, Problem, Status};

@@ -325,7 +325,7 @@ fn swivels_never_cut_through_the_body() {
                 let t = sw.start_s + sw.duration_s * f64::from(k) / 50.0;
                 let ang = tr.state_at(t).kin.booms[i].angle;
                 // Corner offsets: the body lies at +x for the left corners, +y for the bottom.
-                let (ox, oy) = reach_core::CORNER_OFFSETS[i];
+                let (ox, oy) = reach_core::model::CORNER_OFFSETS[i];
                 let (sn, cs) = angle::sin_cos(ang);
                 let into_x = if ox == 0 { cs > 1e-9 } else { cs < -1e-9 };
                 let into_y = if oy == 0 { sn > 1e-9 } else { sn < -1e-9 };

@@ -7,7 +7,8 @@ use crate::{RenderError, Scene, Viewport};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use reach_core::{Config, CORNER_OFFSETS};
+use reach_core::model::CORNER_OFFSETS;
+use reach_core::Config;
 
 /// Draws frame `index` of the scene: the robot in that frame's configuration and the
 /// subgoals it has still to reach.

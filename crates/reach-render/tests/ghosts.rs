@@ -4,7 +4,7 @@
 
 mod common;
 
-use reach_core::guide::subgoals::SubgoalKind;
+use reach_core::guide::SubgoalKind;
 use reach_core::Config;
 use reach_render::frame::render_frame;
 use reach_render::style::{GHOST, GHOST_LEG};

@@ -1,13 +1,13 @@
 //! The admissible heuristics of the informed searches: per part, the fewest actions that
 //! can carry it to its goal cell ([`parts`]), and the pattern tables ([`super::patterns`]),
-//! chosen by [`HeuristicKind`] and ready to evaluate as a [`Heuristic`].
+//! chosen by [`HeuristicKind`].
 
 use super::moves::MoveGen;
 use super::packing::Packing;
 use super::patterns::{PatternGoal, PatternShapes, Patterns};
-use crate::search::astar::DEAD_END;
 use crate::search::Limit;
 use crate::search::Termination;
+use crate::search::DEAD_END;
 use crate::{Cell, Config, Env, Limb};
 
 /// Which admissible heuristic an informed search uses.

@@ -6,8 +6,9 @@
 
 use super::packing::Packing;
 use crate::model::geometry::{body_plus, segments_intersect, Segment, P2};
+use crate::model::CORNER_OFFSETS;
 use crate::search::{Budget, Limit, Termination};
-use crate::{Cell, CORNER_OFFSETS};
+use crate::Cell;
 
 /// The six unordered pairs of feet, in table order.
 pub const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];

@@ -110,7 +110,7 @@ impl PartialOrd for PathCost {
 
 /// The world with obstacles and border grown by `inflate` cells, for the body's route.
 #[derive(Clone, Copy, Debug)]
-pub struct Inflated<'a> {
+pub(crate) struct Inflated<'a> {
     env: &'a Env,
     inflate: i32,
 }
@@ -150,7 +150,7 @@ impl<'a> Inflated<'a> {
     /// Whether every cell of the Bresenham line from `a` to `b` is clear of inflated
     /// obstacles.
     pub fn line_of_sight(&self, a: Cell, b: Cell) -> bool {
-        super::line_of_sight::line(a, b).all(|c| self.clear_of_obstacles(c))
+        super::line_of_sight::bresenham(a, b).all(|c| self.clear_of_obstacles(c))
     }
 }
 
@@ -471,10 +471,10 @@ pub fn route_body_within(
 /// The cells of the polyline through `points`: consecutive points joined by Bresenham
 /// lines, each joint once (a list of neighbouring cells is returned as it is, minus
 /// repeats).
-pub fn polyline(points: &[Cell]) -> Vec<Cell> {
+pub(crate) fn polyline(points: &[Cell]) -> Vec<Cell> {
     let mut cells: Vec<Cell> = points.first().copied().into_iter().collect();
     for w in points.windows(2) {
-        cells.extend(super::line_of_sight::line(w[0], w[1]).skip(1));
+        cells.extend(super::line_of_sight::bresenham(w[0], w[1]).skip(1));
     }
     cells
 }

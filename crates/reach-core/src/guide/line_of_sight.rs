@@ -8,12 +8,12 @@ use crate::{Cell, Env};
 /// The cells of the Bresenham line from `a` to `b`, both ends included, starting at `a`.
 ///
 /// ```
-/// use reach_core::guide::line_of_sight;
+/// use reach_core::guide::bresenham;
 /// use reach_core::Cell;
-/// let cells: Vec<Cell> = line_of_sight::line(Cell::new(0, 0), Cell::new(4, 2)).collect();
+/// let cells: Vec<Cell> = bresenham(Cell::new(0, 0), Cell::new(4, 2)).collect();
 /// assert_eq!(cells, [(0, 0), (1, 1), (2, 1), (3, 2), (4, 2)].map(Cell::from));
 /// ```
-pub fn line(a: Cell, b: Cell) -> impl Iterator<Item = Cell> {
+pub fn bresenham(a: Cell, b: Cell) -> impl Iterator<Item = Cell> {
     let (dx, dy) = (
         i64::from(b.x) - i64::from(a.x),
         i64::from(b.y) - i64::from(a.y),
@@ -47,7 +47,7 @@ pub fn line(a: Cell, b: Cell) -> impl Iterator<Item = Cell> {
 /// Bresenham line clear of obstacles grown by the path's inflation (for a given path, the
 /// planner's `inflate`), or, for the uninflated levels, a Bresenham line of cells the body
 /// may stand on.
-pub fn visibility<'a>(
+pub(crate) fn visibility<'a>(
     env: &'a Env,
     moves: BodyMoves,
     route: BodyRoute,
@@ -60,6 +60,6 @@ pub fn visibility<'a>(
     };
     move |a, b| match grown {
         Some(k) => Inflated::new(env, k).line_of_sight(a, b),
-        None => line(a, b).all(|c| moves.can_stand(env, c)),
+        None => bresenham(a, b).all(|c| moves.can_stand(env, c)),
     }
 }

@@ -2,25 +2,29 @@
 //! `greedy-recover`, `hybrid`) follow: a body path and the subgoals along it, planned or
 //! given by the scenario.
 //!
-//! Planned, the body path comes from [`route_body`] (the paper's inflated A*, falling back
-//! to less inflation and then to the cells the body may stand on, [`body_path`]) and is cut
-//! into subgoals at line of sight ([`line_of_sight`], [`subgoals`]); the subgoals' feet
-//! follow a [`SubgoalStance`] ([`stances`]). A scenario may instead give the body path (then
-//! only the cut is planned) or the subgoals themselves ([`GivenGuide`]).
+//! Planned, the body path comes from [`route_body`] (the paper's inflated A* of
+//! `body_path.rs`, falling back to less inflation and then to the cells the body may stand
+//! on) and is cut into subgoals at line of sight ([`bresenham`] lines, `line_of_sight.rs`
+//! and `subgoals.rs`); the subgoals' feet follow a [`SubgoalStance`] (`stances.rs`). A
+//! scenario may instead give the body path (then only the cut is planned) or the subgoals
+//! themselves ([`GivenGuide`]).
 
-pub mod body_path;
-pub mod line_of_sight;
-pub mod stances;
-pub mod subgoals;
+mod body_path;
+mod line_of_sight;
+mod stances;
+mod subgoals;
 
-pub use body_path::{route_body, BodyRoute};
+pub use body_path::{
+    body_path, route_body, route_body_within, BodyMoves, BodyRoute, PathCost, RoutedPath, Stopped,
+};
+pub use line_of_sight::bresenham;
 pub use stances::{stance_around, SubgoalStance, TAILOR_STEPS};
 pub use subgoals::SubgoalKind;
 
 use crate::problem::Problem;
 use crate::search::Termination;
 use crate::{Cell, Config, Stance};
-use body_path::{polyline, route_body_within, BodyMoves};
+use body_path::polyline;
 use line_of_sight::visibility;
 use stances::apply_stance;
 use subgoals::line_of_sight_subgoals;

@@ -4,8 +4,9 @@
 //! names tailoring the feet to the next subproblem as future work (its "transition
 //! configuration"). The final goal always keeps its full configuration.
 
+use crate::model::STANCE_OFFSETS;
 use crate::problem::Problem;
-use crate::{Cell, Config, Env, Profile, STANCE_OFFSETS};
+use crate::{Cell, Config, Env, Profile};
 use serde::{Deserialize, Serialize};
 
 /// How intermediate subgoals fix the feet.
@@ -39,12 +40,12 @@ impl SubgoalStance {
 pub const TAILOR_STEPS: i64 = 4;
 
 /// How many candidate cells per foot [`stance_around`] tries.
-pub const CANDIDATES_PER_FOOT: usize = 5;
+pub(crate) const CANDIDATES_PER_FOOT: usize = 5;
 
 /// A legal configuration with its body on `body`: the default stance when it is legal,
 /// otherwise (typically because its cells are not anchors) the first legal combination of
 /// each foot's nearest graspable cells on its own side of the body (foot1 up-left, foot2
-/// up-right, foot3 down-left, foot4 down-right), the [`CANDIDATES_PER_FOOT`] nearest to
+/// up-right, foot3 down-left, foot4 down-right), the `CANDIDATES_PER_FOOT` (5) nearest to
 /// its default cell per foot, tried in order (nearest first, ties by x then y).
 pub fn stance_around(env: &Env, profile: &Profile, body: Cell) -> Option<Config> {
     let default = Config::default_stance(body);

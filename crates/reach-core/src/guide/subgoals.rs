@@ -38,7 +38,10 @@ impl SubgoalKind {
 /// The subgoal body cells along `path`: from the current subgoal (the start first), walk
 /// along the path; the last point that is `visible` from it becomes the next subgoal. The
 /// path's end is always the last subgoal. The start itself is not a subgoal.
-pub fn line_of_sight_subgoals(path: &[Cell], visible: impl Fn(Cell, Cell) -> bool) -> Vec<Cell> {
+pub(crate) fn line_of_sight_subgoals(
+    path: &[Cell],
+    visible: impl Fn(Cell, Cell) -> bool,
+) -> Vec<Cell> {
     let mut subgoals = Vec::new();
     let mut from = 0;
     while from + 1 < path.len() {

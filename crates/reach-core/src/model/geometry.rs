@@ -8,7 +8,7 @@
 //!
 //! The predicates are generic over the integer scalar ([`Exact`]): the state rules run them
 //! on `i64` vectors of a configuration, the body-translation sweep
-//! ([`rules::BodyTranslation`](crate::rules::BodyTranslation)) on `i128` vectors scaled to a
+//! ([`BodyTranslation`](crate::rules::BodyTranslation)) on `i128` vectors scaled to a
 //! rational point of a move. One algorithm for both, on nalgebra's vectors: `perp` is the
 //! orientation test, `dot` the direction test, and points move by vector arithmetic.
 

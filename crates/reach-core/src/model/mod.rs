@@ -7,9 +7,9 @@
 mod cell;
 mod config;
 mod env;
-pub mod geometry;
+pub(crate) mod geometry;
 mod limb;
-pub mod statics;
+pub(crate) mod statics;
 mod world;
 
 pub use cell::Cell;

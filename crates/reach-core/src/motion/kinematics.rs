@@ -5,7 +5,8 @@
 //! [`CORNER_OFFSETS`]`[i]` to the centre of its foot cell, as the legs of the grid model do.
 
 use super::angle::{atan2, wrap};
-use crate::{Cell, Config, CORNER_OFFSETS};
+use crate::model::CORNER_OFFSETS;
+use crate::{Cell, Config};
 use std::f64::consts::PI;
 
 /// A point or vector in cells.

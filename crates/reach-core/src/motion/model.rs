@@ -1,7 +1,8 @@
 //! The robot's physical model: boom, swivel and body limits, gripper timings, tension
 //! limits and the external load, in cells, seconds, radians and newtons.
 
-use crate::{Robot, CORNER_OFFSETS};
+use crate::model::CORNER_OFFSETS;
+use crate::Robot;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 

@@ -7,8 +7,9 @@ use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::exact::TableCache;
-use crate::search::astar::{BestFirst, BestFirstOptions, DEAD_END};
+use crate::search::astar::BestFirst;
 use crate::search::drive;
+use crate::search::{BestFirstOptions, DEAD_END};
 
 /// A* with duplicate detection and a consistent admissible heuristic (by default the
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a

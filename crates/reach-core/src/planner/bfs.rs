@@ -2,7 +2,7 @@
 
 use super::search_setup::solve_uninformed;
 use super::{Outcome, Planner, Problem, Termination};
-use crate::search::bfs::bfs;
+use crate::search::bfs;
 
 /// Breadth-first search with a visited set over packed configurations: fewest actions,
 /// each configuration generated once. Memory grows with the number of reachable

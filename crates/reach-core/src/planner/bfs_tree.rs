@@ -2,7 +2,7 @@
 
 use super::search_setup::solve_uninformed;
 use super::{Outcome, Planner, Problem, Termination};
-use crate::search::bfs_tree::bfs_tree;
+use crate::search::bfs_tree;
 
 /// Breadth-first over full configurations with no duplicate detection: an action moves one
 /// part to any legal cell, up to `max_depth` actions. Kept to reproduce the paper's blow-up:

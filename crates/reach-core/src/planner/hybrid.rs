@@ -7,7 +7,8 @@ use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
-use crate::search::astar::{BestFirst, BestFirstOptions};
+use crate::search::astar::BestFirst;
+use crate::search::BestFirstOptions;
 use crate::search::{drive, SearchEnd};
 use crate::Cell;
 

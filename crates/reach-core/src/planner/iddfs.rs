@@ -2,7 +2,7 @@
 
 use super::search_setup::solve_uninformed;
 use super::{Outcome, Planner, Problem, Termination};
-use crate::search::iddfs::iddfs;
+use crate::search::iddfs;
 
 /// Iterative deepening (Korf 1985) over configurations with a check against cycles on the
 /// current path: fewest actions, memory linear in the depth, time exponential in it.

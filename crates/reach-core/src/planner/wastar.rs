@@ -6,7 +6,7 @@ use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
 use crate::exact::patterns::ALL_PAIRINGS;
 use crate::exact::{HeuristicKind, TableCache};
-use crate::search::astar::BestFirstOptions;
+use crate::search::BestFirstOptions;
 
 /// Weighted A* (`f = g + w * h`, no reopening) with the pattern heuristic, seeded by the
 /// paper's greedy plan: the greedy plan's length `L` is an upper bound, so only plans with

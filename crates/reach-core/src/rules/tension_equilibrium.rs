@@ -8,7 +8,7 @@ use crate::{Config, Env};
 /// directions (body corner to foot-cell centre) sum to zero, and the directions positively
 /// span the plane so the legs resist a push from any side. This replaces the paper's
 /// bounding-box approximation ([`TensionBox`](super::TensionBox)); the force model (forces
-/// only, no moment balance) is documented in [`crate::model::statics`]. Exact integer arithmetic on
+/// only, no moment balance) is documented in `model/statics.rs`. Exact integer arithmetic on
 /// doubled coordinates.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TensionEquilibrium;

@@ -36,7 +36,7 @@ impl Default for BestFirstOptions {
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
-/// use reach_core::search::{astar::astar, SearchEnd};
+/// use reach_core::search::{astar, SearchEnd};
 /// // Moves on a line by +1, -1 or +3; to reach 10 from 0 takes 4 (3+3+3+1).
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
@@ -81,8 +81,7 @@ where
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
-/// use reach_core::search::astar::{best_first, BestFirstOptions};
-/// use reach_core::search::SearchEnd;
+/// use reach_core::search::{best_first, BestFirstOptions, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
 /// // Nothing shorter than 4 edges exists, so a bound of 4 leaves no path.
@@ -121,7 +120,7 @@ struct Info {
 }
 
 /// The state machine behind [`best_first`].
-pub struct BestFirst<N, FN, FH, FS> {
+pub(crate) struct BestFirst<N, FN, FH, FS> {
     nodes: Vec<N>,
     info: Vec<Info>,
     index: KeyMap<N, u32>,
@@ -145,7 +144,7 @@ where
     FH: FnMut(&N) -> u32,
 {
     /// A search from `start`.
-    pub fn new(
+    pub(crate) fn new(
         start: N,
         successors: FN,
         mut heuristic: FH,

@@ -14,7 +14,7 @@ use std::hash::Hash;
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
-/// use reach_core::search::{bfs::bfs, SearchEnd};
+/// use reach_core::search::{bfs, SearchEnd};
 /// // Integers, edges n -> n+1 and n -> 2n; fewest edges from 1 to 10: 1 2 4 5 10.
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
@@ -41,7 +41,7 @@ where
 }
 
 /// The state machine behind [`bfs`].
-pub struct Bfs<N, FN, FS> {
+pub(crate) struct Bfs<N, FN, FS> {
     nodes: Vec<N>,
     parents: Vec<u32>,
     seen: KeySet<N>,
@@ -55,7 +55,7 @@ pub struct Bfs<N, FN, FS> {
 
 impl<N: Eq + Hash + Clone, FN, FS> Bfs<N, FN, FS> {
     /// A search from `start`.
-    pub fn new(start: N, successors: FN, success: FS) -> Self {
+    pub(crate) fn new(start: N, successors: FN, success: FS) -> Self {
         let mut seen = KeySet::default();
         seen.insert(start.clone());
         Self {

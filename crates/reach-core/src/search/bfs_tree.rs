@@ -13,7 +13,7 @@ use super::{Limit, Stats, Termination};
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
-/// use reach_core::search::{bfs_tree::bfs_tree, SearchEnd};
+/// use reach_core::search::{bfs_tree, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
 /// // Without a visited set node 2 is reached twice (as 1 + 1 and as 1 * 2).
@@ -44,7 +44,7 @@ where
 }
 
 /// The state machine behind [`bfs_tree`].
-pub struct BfsTree<N, FN, FS> {
+pub(crate) struct BfsTree<N, FN, FS> {
     nodes: Vec<N>,
     parents: Vec<u32>,
     head: usize,
@@ -59,7 +59,7 @@ pub struct BfsTree<N, FN, FS> {
 
 impl<N, FN, FS> BfsTree<N, FN, FS> {
     /// A search from `start` to at most `max_depth` edges.
-    pub fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
+    pub(crate) fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
         Self {
             nodes: vec![start],
             parents: vec![0],

@@ -15,7 +15,7 @@ use super::{Stats, Termination};
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
-/// use reach_core::search::{iddfs::iddfs, SearchEnd};
+/// use reach_core::search::{iddfs, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
 /// let end = iddfs(1u64, |&n| vec![n + 1, 2 * n], |&n| n == 10, 20, &term, &mut stats);
@@ -53,7 +53,7 @@ struct Frame {
 }
 
 /// The state machine behind [`iddfs`].
-pub struct Iddfs<N, FN, FS> {
+pub(crate) struct Iddfs<N, FN, FS> {
     start: N,
     path: Vec<N>,
     frames: Vec<Frame>,
@@ -68,7 +68,7 @@ pub struct Iddfs<N, FN, FS> {
 
 impl<N: Clone, FN, FS> Iddfs<N, FN, FS> {
     /// A search from `start` to at most `max_depth` edges.
-    pub fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
+    pub(crate) fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
         Self {
             start,
             path: Vec::new(),

@@ -1,14 +1,14 @@
 //! Search kernels: generic functions over `successors`, `heuristic` and `success` closures,
 //! one algorithm per file (as the `pathfinding` crate lays them out), all driven by one
-//! budgeted loop, [`drive`], and stopped by one termination condition, [`Termination`].
+//! budgeted loop, `drive`, and stopped by one termination condition, [`Termination`].
 //!
-//! Each kernel is a state machine implementing [`Search`]: one [`Search::step`] is one node
-//! expansion. [`drive`] asks the [`Termination`] before every step whether a limit of the
+//! Each kernel is a state machine implementing `Search`: one `Search::step` is one node
+//! expansion. `drive` asks the [`Termination`] before every step whether a limit of the
 //! [`Budget`] (expansions, seconds, the caller's cancel flag, bytes held by the visited set
 //! and open list together with the solve's other reserved memory) is exceeded, so every
 //! search stops the same way, with the same statistics ([`Stats`]). The functions
-//! [`bfs`](bfs::bfs), [`bfs_tree`](bfs_tree::bfs_tree), [`iddfs`](iddfs::iddfs) and
-//! [`best_first`](astar::best_first) build the state machine and drive it.
+//! [`bfs`], [`bfs_tree`], [`iddfs`], [`astar`] and [`best_first`] (one file each) build
+//! the state machine and drive it.
 //!
 //! This is the lowest layer of the planners: it knows no configuration, rule or planner,
 //! only nodes, closures and the termination condition (the planners re-export
@@ -21,23 +21,26 @@
 //! measurement. The body path ([`crate::guide`]) still uses `pathfinding::astar`, where none of
 //! this matters.
 
-pub mod astar;
-pub mod bfs;
-pub mod bfs_tree;
+pub(crate) mod astar;
+pub(crate) mod bfs;
+mod bfs_tree;
 mod hash;
-pub mod iddfs;
+mod iddfs;
 mod open_list;
 mod stats;
 mod termination;
 
-pub use hash::{KeyHasher, KeyMap, KeySet};
-pub use open_list::OpenList;
+pub use astar::{astar, best_first, BestFirstOptions, DEAD_END};
+pub use bfs::bfs;
+pub use bfs_tree::bfs_tree;
+pub(crate) use hash::{KeyMap, KeySet};
+pub use iddfs::iddfs;
 pub use stats::Stats;
 pub use termination::{Budget, Clock, Limit, Reservation, Termination};
 
 /// What one step of a search did.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Progress<N> {
+pub(crate) enum Progress<N> {
     /// Still searching.
     Running,
     /// A path from the start to a node that satisfies `success`, both ends included.
@@ -72,7 +75,7 @@ pub enum SearchEnd<N> {
 }
 
 /// A search as a state machine, one expansion per step.
-pub trait Search {
+pub(crate) trait Search {
     /// The node type.
     type Node;
     /// Expands one node (or finishes).
@@ -90,7 +93,7 @@ pub trait Search {
 /// The one budgeted driver loop: steps `search` until it finds a goal, runs out of nodes, or
 /// `term` says a limit is exceeded (checked before every step). `stats.peak_visited` and
 /// `stats.seconds` are left to the kernels and the caller.
-pub fn drive<S: Search>(
+pub(crate) fn drive<S: Search>(
     search: &mut S,
     term: &Termination,
     stats: &mut Stats,

@@ -37,13 +37,9 @@ impl OpenList {
         Some((g, idx))
     }
 
-    /// Entries queued.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
     /// Whether nothing is queued.
-    pub fn is_empty(&self) -> bool {
+    #[cfg(test)]
+    fn is_empty(&self) -> bool {
         self.len == 0
     }
 

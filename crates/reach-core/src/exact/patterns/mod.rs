@@ -18,13 +18,13 @@
 //! for a world window (the whole grid for `astar`, a box around a segment for `hybrid`) and
 //! a goal: a full configuration, or every valid state whose body is on a cell.
 //!
-//! [`shapes`] holds what depends only on the reach ([`PatternShapes`], built once and shared
-//! through a [`TableCache`](super::TableCache)); [`tables`] the distances for one goal and
+//! `shapes.rs` holds what depends only on the reach ([`PatternShapes`], built once and shared
+//! through a [`TableCache`](super::TableCache)); `tables.rs` the distances for one goal and
 //! window ([`Patterns`]), each table filled by the bucketed Dijkstra of `dijkstra.rs`.
 
 mod dijkstra;
-pub mod shapes;
-pub mod tables;
+mod shapes;
+mod tables;
 
 pub use shapes::PatternShapes;
 pub use tables::Patterns;

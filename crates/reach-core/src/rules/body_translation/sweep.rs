@@ -423,7 +423,7 @@ mod tests {
         let cells: Vec<Cell> = env.cells_within_reach(body).collect();
         // Each foot on its own side of the body (foot1 up-left, ... foot4 down-right).
         let side = |i: usize| -> Vec<Cell> {
-            let (ox, oy) = crate::STANCE_OFFSETS[i];
+            let (ox, oy) = crate::model::STANCE_OFFSETS[i];
             cells
                 .iter()
                 .copied()
@@ -488,7 +488,7 @@ mod tests {
             let env = Env::new(w, crate::Robot { max_reach: reach });
             let mut from = Config::default_stance(body);
             for (i, foot) in from.feet.iter_mut().enumerate() {
-                let (ox, oy) = crate::STANCE_OFFSETS[i];
+                let (ox, oy) = crate::model::STANCE_OFFSETS[i];
                 *foot = foot.offset(ox * r.range(0, 3) as i32, oy * r.range(0, 3) as i32);
             }
             let to = body.offset(r.range(-4, 4) as i32, r.range(-4, 4) as i32);
