@@ -8,8 +8,8 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 use pyo3::PyErrArguments;
-use reach_core::plan::PlanViolation;
 use reach_core::plan::PlanFileError;
+use reach_core::plan::PlanViolation;
 use reach_core::scenario::ScenarioError;
 use reach_render::RenderError;
 

@@ -45,16 +45,9 @@ impl Overrides {
             planner_by_name(&scenario.planner).map_err(|e| scenario_error(py, e.to_string()))?;
         }
         if let Some(c) = &self.constraints {
-            scenario.constraints = ProfileName::parse(c).ok_or_else(|| {
-                let known: Vec<_> = ProfileName::ALL.iter().map(|p| p.as_str()).collect();
-                scenario_error(
-                    py,
-                    format!(
-                        "unknown constraint profile `{c}` (known: {})",
-                        known.join(", ")
-                    ),
-                )
-            })?;
+            scenario.constraints = c
+                .parse::<ProfileName>()
+                .map_err(|e| scenario_error(py, e.to_string()))?;
         }
         if let Some(i) = self.inflate {
             scenario.planner.inflate = i;
