@@ -3,15 +3,9 @@
 //! the rows are deterministic and the test stays fast in debug builds.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use support::{reach_in, text};
 
-fn reach(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_reach"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("runs")
-}
+mod support;
 
 const SUITE: &[&str] = &[
     "bench",
@@ -27,13 +21,8 @@ fn run_suite(dir: &Path, out: &str, extra: &[&str]) -> String {
     let mut args: Vec<&str> = SUITE.to_vec();
     args.extend_from_slice(&["--out", out]);
     args.extend_from_slice(extra);
-    let o = reach(&args, dir);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = reach_in(dir, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     std::fs::read_to_string(dir.join(out).join(csv_name(extra))).expect("csv written")
 }
 
@@ -140,9 +129,9 @@ fn bad_bench_input_gets_exact_errors() {
         ),
     ];
     for (args, want) in cases {
-        let o = reach(args, d.path());
+        let o = reach_in(d.path(), args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
-        assert_eq!(String::from_utf8_lossy(&o.stderr), *want, "{args:?}");
+        assert_eq!(text(&o.stderr), *want, "{args:?}");
         assert!(o.stdout.is_empty(), "{args:?}");
     }
 }

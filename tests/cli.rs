@@ -1,19 +1,10 @@
 //! End-to-end tests of the `reach` binary: exit codes, messages, output files.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+use support::{reach, text};
 
-fn reach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_reach"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("reach runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod support;
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
@@ -137,6 +128,36 @@ fn budget_exhausted_exits_3() {
     let o = reach(&["plan", "scenarios/cluttered.ron", "--max-expansions", "5"]);
     assert_eq!(o.status.code(), Some(3));
     assert!(text(&o.stdout).contains(" budget_exhausted: budget exhausted (max_expansions)"));
+}
+
+#[test]
+fn a_world_too_large_for_the_exact_planners_exits_2_and_greedy_plans_it() {
+    // 200 x 200 cells and a reach of 23 do not fit the exact searches' 61-bit packing.
+    let d = tmp();
+    let s = write(
+        d.path(),
+        "wide.ron",
+        r#"Scenario(name: "wide", world: (width: 200, height: 200), robot: (max_reach: 23.0), start: (body: (40, 100)), goal: (body: (160, 100)))"#,
+    );
+    let out = d.path().join("p.json");
+    let (s, out) = (s.to_str().unwrap(), out.to_str().unwrap());
+    let o = reach(&["plan", s, "--planner", "astar", "-o", out]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).starts_with(
+            "wide: astar too_large: a 200x200 grid with a reach of 23 cells is too large for \
+             the exact searches: its configurations do not fit their 61-bit packing (greedy \
+             has no such limit): 0 actions, 0 subgoals, 0 expanded, "
+        ),
+        "{}",
+        text(&o.stdout)
+    );
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
+    assert_eq!(plan["status"], "too_large");
+    assert_eq!(reach(&["check", out]).status.code(), Some(0));
+    let o = reach(&["plan", s]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
 }
 
 #[test]

@@ -1,26 +1,9 @@
 //! End-to-end tests of `reach run`, `reach render` and `reach diff`.
 
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
+use support::{reach_in as reach, scenario, text};
 
-fn reach(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_reach"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("reach runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("scenarios/{name}.ron"))
-        .display()
-        .to_string()
-}
+mod support;
 
 #[test]
 fn run_writes_gif_frames_and_plan_and_a_summary() {

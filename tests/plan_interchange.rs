@@ -4,19 +4,9 @@
 
 use serde_json::{json, Value};
 use std::path::Path;
-use std::process::{Command, Output};
+use support::{reach_in as reach, text};
 
-fn reach(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_reach"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("reach runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod support;
 
 /// Plans a paper scenario into `dir/NAME` (`.json` or `.ron` by the name).
 fn planned(dir: &Path, scenario: &str, name: &str) -> std::path::PathBuf {

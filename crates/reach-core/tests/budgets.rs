@@ -17,12 +17,7 @@ use reach_core::Cell;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 
-fn scenario(name: &str) -> Scenario {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    Scenario::load(&path).expect("scenario loads")
-}
+mod support;
 
 fn planner(name: &str, sc: &Scenario) -> Box<dyn Planner> {
     let settings = PlannerSettings {
@@ -102,7 +97,7 @@ fn stopped_by_time(s: &Status) -> bool {
 /// (they read it only every 65,536 states before, and never while classifying).
 #[test]
 fn table_building_reads_the_clock_often_and_stops_when_it_fires() {
-    let p = scenario("cluttered.ron").problem();
+    let p = support::scenario("cluttered.ron").problem();
     let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
     let shapes = PatternShapes::new(&moves).expect("paper profile");
     let window = (Cell::new(0, 0), Cell::new(39, 39));
@@ -136,7 +131,7 @@ fn table_building_reads_the_clock_often_and_stops_when_it_fires() {
 /// the clock at most a few times after it fired.
 #[test]
 fn every_planner_stops_where_the_clock_fires() {
-    let sc = scenario("empty10.ron");
+    let sc = support::scenario("empty10.ron");
     for name in PLANNER_NAMES {
         let p = planner(name, &sc);
         let (a, term) = alarm(u64::MAX);
@@ -169,7 +164,7 @@ fn every_planner_stops_where_the_clock_fires() {
 /// stops in that search.
 #[test]
 fn segments_and_recoveries_stop_where_the_clock_fires() {
-    let sc = scenario("cluttered.ron");
+    let sc = support::scenario("cluttered.ron");
     let hybrid = planner("hybrid", &sc);
     let (a, term) = alarm(u64::MAX);
     let full = hybrid.solve_with(&sc.problem(), &term);
@@ -185,7 +180,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     );
     assert_eq!(o.steps[..], full.steps[..o.steps.len()]);
 
-    let sc = scenario("empty10-strict.ron");
+    let sc = support::scenario("empty10-strict.ron");
     let recover = planner("greedy-recover", &sc);
     let (a, term) = alarm(u64::MAX);
     let full = recover.solve_with(&sc.problem(), &term);
@@ -209,7 +204,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
 /// it runs (here from the clock, at a chosen reading), and is reported as its own limit.
 #[test]
 fn the_cancel_flag_stops_every_planner() {
-    let sc = scenario("cluttered.ron");
+    let sc = support::scenario("cluttered.ron");
     for name in PLANNER_NAMES {
         let p = planner(name, &sc);
         let flag = Arc::new(AtomicBool::new(true));

@@ -8,25 +8,9 @@ use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Greedy, Limit, Planner, Problem, Status};
 use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Profile, Rect, Robot, World};
-use std::path::Path;
+use support::{own_guide, scenario, solve_with};
 
-fn load(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
-
-/// The scenario with its own guide and hind-foot measure dropped: our A* body path, our
-/// line-of-sight split, the cell-to-cell hind rule.
-fn own_guide(mut sc: Scenario) -> Scenario {
-    sc.planner.body_path = None;
-    sc.planner.subgoals = None;
-    sc.planner.hind_distance = None;
-    sc
-}
+mod support;
 
 /// The paper's 8 subgoals on cluttered (the reference code's line-of-sight split).
 const PAPER_SUBGOALS: [(i32, i32); 8] = [
@@ -41,17 +25,14 @@ const PAPER_SUBGOALS: [(i32, i32); 8] = [
 ];
 
 fn plan(sc: &Scenario) -> (reach_core::planner::Outcome, PlanFile) {
-    let planner = planner_by_name(&sc.planner).unwrap();
-    let outcome = planner.solve(&sc.problem(), &sc.planner.budget);
-    let file = PlanFile::from_outcome(sc, planner.name(), &outcome);
-    (outcome, file)
+    solve_with(sc, &sc.planner, &sc.planner.budget)
 }
 
 #[test]
 fn cluttered_follows_the_papers_guide_to_the_papers_action_count() {
     // The scenario gives the reference's body path and 8 subgoals and measures the hind-foot
     // rule as the reference does: 100 gait actions of which 98 move, as in the reference.
-    let sc = load("cluttered.ron");
+    let sc = scenario("cluttered.ron");
     let (outcome, file) = plan(&sc);
     assert!(outcome.status.is_solved(), "{}", outcome.status);
     let report = check_plan(&file).expect("valid plan");
@@ -72,7 +53,7 @@ fn cluttered_follows_the_papers_guide_to_the_papers_action_count() {
 
 #[test]
 fn the_papers_body_path_cut_at_line_of_sight_gives_the_papers_subgoals() {
-    let mut sc = load("cluttered.ron");
+    let mut sc = scenario("cluttered.ron");
     sc.planner.subgoals = None;
     let (outcome, _) = plan(&sc);
     let bodies: Vec<Cell> = outcome.subgoals.iter().map(|s| s.body).collect();
@@ -85,7 +66,7 @@ fn the_hind_rule_measured_cell_to_cell_parts_from_the_reference_at_action_4() {
     // From the same configuration the reference refuses foot4 on (6, 7): its centre
     // (6.5, 7.5) is 6.67 from the subgoal's corner point (5, 14), less than the body's 7.0;
     // cell to cell it is 7.07 and allowed.
-    let sc = load("cluttered.ron");
+    let sc = scenario("cluttered.ron");
     let (paper, _) = plan(&sc);
     let mut cells = sc.clone();
     cells.planner.hind_distance = None;
@@ -99,7 +80,7 @@ fn the_hind_rule_measured_cell_to_cell_parts_from_the_reference_at_action_4() {
 
 #[test]
 fn cluttered_with_our_own_body_path_reaches_the_goal_and_every_step_checks() {
-    let sc = own_guide(load("cluttered.ron"));
+    let sc = own_guide(scenario("cluttered.ron"));
     let (outcome, file) = plan(&sc);
     assert!(outcome.status.is_solved(), "{}", outcome.status);
     let report = check_plan(&file).expect("valid plan");
@@ -131,7 +112,7 @@ fn cluttered_with_our_own_body_path_reaches_the_goal_and_every_step_checks() {
 
 #[test]
 fn empty10_reaches_the_goal_and_every_step_checks() {
-    let sc = load("empty10.ron");
+    let sc = scenario("empty10.ron");
     let (outcome, file) = plan(&sc);
     assert!(outcome.status.is_solved(), "{}", outcome.status);
     assert!(check_plan(&file).unwrap().reached_goal);
@@ -143,7 +124,7 @@ fn empty10_reaches_the_goal_and_every_step_checks() {
 
 #[test]
 fn plans_hold_real_moves_only_and_are_deterministic() {
-    let sc = load("cluttered.ron");
+    let sc = scenario("cluttered.ron");
     let (a, fa) = plan(&sc);
     let (b, fb) = plan(&sc);
     assert_eq!(a.steps, b.steps);
@@ -162,7 +143,7 @@ fn plans_hold_real_moves_only_and_are_deterministic() {
 
 #[test]
 fn gait_moves_front_feet_then_body_then_hind_feet() {
-    let sc = load("empty10.ron");
+    let sc = scenario("empty10.ron");
     let (outcome, _) = plan(&sc);
     // Towards (8, 8) from (1, 1): foot2 (2, 2) and foot1 (0, 2) are nearest (foot2 first,
     // then foot1 tied with foot4 by distance and first by number); body; foot4 and foot3.
@@ -252,7 +233,7 @@ fn invalid_start_and_goal_are_reported_not_planned() {
 
 #[test]
 fn expansion_budget_stops_the_gait() {
-    let sc = load("cluttered.ron");
+    let sc = scenario("cluttered.ron");
     let budget = Budget {
         max_expansions: Some(10),
         ..Budget::default()

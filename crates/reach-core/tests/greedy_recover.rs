@@ -5,23 +5,11 @@ use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, Status};
 use reach_core::scenario::Scenario;
-use std::path::Path;
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    Scenario::load(&path).expect("scenario loads")
-}
+mod support;
 
 fn solve(sc: &Scenario, name: &str, budget: Budget) -> (Outcome, PlanFile) {
-    let settings = PlannerSettings {
-        name: name.into(),
-        ..sc.planner.clone()
-    };
-    let planner = planner_by_name(&settings).expect("planner");
-    let outcome = planner.solve(&sc.problem(), &budget);
-    let plan = PlanFile::from_outcome(sc, planner.name(), &outcome);
+    let (outcome, plan) = support::solve(sc, name, &budget);
     check_plan(&plan).unwrap_or_else(|v| panic!("{name} on {}: {v}", sc.name));
     (outcome, plan)
 }
@@ -29,7 +17,7 @@ fn solve(sc: &Scenario, name: &str, budget: Budget) -> (Outcome, PlanFile) {
 #[test]
 fn recovery_fires_where_greedy_is_stuck_and_reaches_the_goal() {
     // Under `strict` the paper's gait sticks in its first subproblem (docs/strict.md).
-    let sc = load("empty10-strict.ron");
+    let sc = support::scenario("empty10-strict.ron");
     let (g, _) = solve(&sc, "greedy", Budget::default());
     assert!(
         matches!(g.status, Status::Stuck { subproblem: 0, .. }),
@@ -51,7 +39,7 @@ fn recovery_fires_where_greedy_is_stuck_and_reaches_the_goal() {
 #[test]
 fn without_getting_stuck_it_is_the_gait() {
     // On the paper's empty10 nothing sticks: no recovery, greedy's 19 actions.
-    let sc = load("empty10.ron");
+    let sc = support::scenario("empty10.ron");
     let (r, _) = solve(&sc, "greedy-recover", Budget::default());
     assert!(r.status.is_solved());
     assert_eq!((r.stats.recoveries, r.steps.len()), (0, 19));
@@ -59,7 +47,7 @@ fn without_getting_stuck_it_is_the_gait() {
 
 #[test]
 fn budgets_are_respected_and_partial_plans_check() {
-    let sc = load("empty10-strict.ron");
+    let sc = support::scenario("empty10-strict.ron");
     let (r, _) = solve(
         &sc,
         "greedy-recover",

@@ -10,15 +10,10 @@ use reach_core::{Cell, Config, Env, Limb, Profile, Robot, World};
 use std::path::Path;
 use std::sync::OnceLock;
 
+mod support;
+
 fn plan(name: &str, planner: &str) -> PlanFile {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    let mut sc = Scenario::load(&path).expect("scenario loads");
-    sc.planner.name = planner.into();
-    let p = planner_by_name(&sc.planner).expect("planner");
-    let outcome = p.solve(&sc.problem(), &Budget::default());
-    PlanFile::from_outcome(&sc, p.name(), &outcome)
+    support::solve(&support::scenario(name), planner, &Budget::default()).1
 }
 
 fn trajectory(p: &PlanFile, lim: Limits) -> Trajectory {

@@ -9,6 +9,8 @@ use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Robot, World};
 use std::path::Path;
 
+mod support;
+
 fn dirs_at(body: [f64; 2], feet: &[Cell; 4]) -> Vec<[f64; 2]> {
     (0..4)
         .map(|i| {
@@ -157,11 +159,8 @@ fn strict_plans_against_the_model() {
 }
 
 fn scenario_plan(name: &str, planner: &str) -> (Scenario, Vec<reach_core::planner::Step>) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut sc = Scenario::load(&dir.join(name)).unwrap();
-    sc.planner.name = planner.into();
-    let p = planner_by_name(&sc.planner).unwrap();
-    let o = p.solve(&sc.problem(), &Budget::default());
+    let sc = support::scenario(name);
+    let (o, _) = support::solve(&sc, planner, &Budget::default());
     (sc, o.steps)
 }
 

@@ -6,23 +6,14 @@ use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{planner_by_name, Budget, Stats, Step};
 use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Limb, ProfileName, Rect, Robot, World};
-use std::path::Path;
+use support::{scenario, solve_with};
 
-fn scenario(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    Scenario::load(&path).expect("scenario loads")
-}
+mod support;
 
 fn greedy_plan(name: &str) -> (PlanFile, reach_core::planner::Outcome) {
     let sc = scenario(name);
-    let planner = planner_by_name(&sc.planner).expect("planner");
-    let outcome = planner.solve(&sc.problem(), &Budget::default());
-    (
-        PlanFile::from_outcome(&sc, planner.name(), &outcome),
-        outcome,
-    )
+    let (outcome, plan) = solve_with(&sc, &sc.planner, &Budget::default());
+    (plan, outcome)
 }
 
 #[test]

@@ -6,39 +6,21 @@ use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, SubgoalStance};
 use reach_core::scenario::Scenario;
-use std::path::Path;
+use support::{own_guide, scenario, solve_with};
 
-fn load(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    Scenario::load(&path).expect("scenario loads")
-}
-
-/// The scenario with its given guide and hind-foot measure dropped: our own A* body path
-/// and line-of-sight subgoals, the cell-to-cell hind rule (the pipeline the stances were
-/// measured on, `docs/strict.md`).
-fn own_guide(mut sc: Scenario) -> Scenario {
-    sc.planner.body_path = None;
-    sc.planner.subgoals = None;
-    sc.planner.hind_distance = None;
-    sc
-}
+mod support;
 
 fn solve(sc: &Scenario, stance: SubgoalStance) -> (Outcome, PlanFile) {
     let settings = PlannerSettings {
         stance: Some(stance),
         ..sc.planner.clone()
     };
-    let planner = planner_by_name(&settings).expect("planner");
-    let outcome = planner.solve(&sc.problem(), &Budget::default());
-    let plan = PlanFile::from_outcome(sc, planner.name(), &outcome);
-    (outcome, plan)
+    solve_with(sc, &settings, &Budget::default())
 }
 
 #[test]
 fn default_stance_is_the_papers_planner() {
-    let sc = own_guide(load("cluttered.ron"));
+    let sc = own_guide(scenario("cluttered.ron"));
     assert_eq!(sc.planner.stance, None);
     let (o, plan) = solve(&sc, SubgoalStance::Default);
     assert_eq!(o.steps.len(), 96);
@@ -60,7 +42,7 @@ fn relaxed_stances_on_the_papers_scenarios() {
         ("empty10.ron", SubgoalStance::BodyOnly, 18),
         ("empty10.ron", SubgoalStance::Tailored, 18),
     ] {
-        let sc = own_guide(load(name));
+        let sc = own_guide(scenario(name));
         let (o, plan) = solve(&sc, stance);
         assert!(o.status.is_solved(), "{name} {stance:?}: {}", o.status);
         assert_eq!(o.steps.len(), actions, "{name} {stance:?}");
@@ -73,7 +55,7 @@ fn relaxed_stances_on_the_papers_scenarios() {
 
 #[test]
 fn tailored_subgoals_stretch_the_front_feet_legally() {
-    let sc = own_guide(load("cluttered.ron"));
+    let sc = own_guide(scenario("cluttered.ron"));
     let (o, _) = solve(&sc, SubgoalStance::Tailored);
     let p = sc.problem();
     let n = o.subgoals.len();
@@ -106,7 +88,7 @@ fn stances_on_the_papers_guide() {
     // The scenario as written (the paper's body path and subgoals, the reference's hind
     // rule), measured: 98 actions with the default stance, 105 body-only; tailored gets
     // stuck in subproblem 7 after 81 actions. Every plan, partial or not, checks.
-    let sc = load("cluttered.ron");
+    let sc = scenario("cluttered.ron");
     for (stance, actions, solved) in [
         (SubgoalStance::Default, 98, true),
         (SubgoalStance::BodyOnly, 105, true),

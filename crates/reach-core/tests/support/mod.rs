@@ -2,7 +2,8 @@
 //! default stances, and one table cache for every solve of a test binary.
 #![allow(dead_code)]
 
-use reach_core::planner::TableCache;
+use reach_core::plan::PlanFile;
+use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, TableCache};
 use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Rect, Robot, World};
 use std::path::PathBuf;
@@ -49,4 +50,35 @@ pub fn stance(x: i32, y: i32) -> Config {
 pub fn tables() -> TableCache {
     static TABLES: OnceLock<TableCache> = OnceLock::new();
     TABLES.get_or_init(TableCache::new).clone()
+}
+
+/// The scenario with its given guide and hind-foot measure dropped: our own A* body path
+/// and line-of-sight subgoals, the cell-to-cell hind rule.
+pub fn own_guide(mut sc: Scenario) -> Scenario {
+    sc.planner.body_path = None;
+    sc.planner.subgoals = None;
+    sc.planner.hind_distance = None;
+    sc
+}
+
+/// `sc` planned with `settings` (a registry planner) within `budget`: the outcome and its
+/// plan file.
+pub fn solve_with(
+    sc: &Scenario,
+    settings: &PlannerSettings,
+    budget: &Budget,
+) -> (Outcome, PlanFile) {
+    let planner = planner_by_name(settings).expect("a registered planner");
+    let outcome = planner.solve(&sc.problem(), budget);
+    let plan = PlanFile::from_outcome(sc, planner.name(), &outcome);
+    (outcome, plan)
+}
+
+/// `sc` planned by the planner called `name`, its other settings the scenario's.
+pub fn solve(sc: &Scenario, name: &str, budget: &Budget) -> (Outcome, PlanFile) {
+    let settings = PlannerSettings {
+        name: name.into(),
+        ..sc.planner.clone()
+    };
+    solve_with(sc, &settings, budget)
 }
