@@ -5,7 +5,7 @@ use reach_core::guide::BodyRoute;
 use reach_core::guide::SubgoalKind;
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
-use reach_core::planner::{planner_by_name, Budget, Greedy, Limit, Planner, Problem, Status};
+use reach_core::planner::{Budget, Greedy, Limit, Planner, Problem, Status};
 use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Env, Profile, Rect, Robot, World};
 use support::{own_guide, scenario, solve_with};

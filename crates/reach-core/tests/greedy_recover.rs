@@ -3,7 +3,7 @@
 
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
-use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, Status};
+use reach_core::planner::{Budget, Outcome, Status};
 use reach_core::scenario::Scenario;
 
 mod support;

@@ -4,7 +4,6 @@
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{planner_by_name, Budget, Stats, Step};
-use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Limb, ProfileName, Rect, Robot, World};
 use support::{scenario, solve_with};
 

@@ -4,7 +4,7 @@
 use reach_bench::generate::{generate, GenSettings};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
-use reach_core::planner::{planner_by_name, Budget, Outcome, PlannerSettings, SubgoalStance};
+use reach_core::planner::{Budget, Outcome, PlannerSettings, SubgoalStance};
 use reach_core::scenario::Scenario;
 use support::{own_guide, scenario, solve_with};
 

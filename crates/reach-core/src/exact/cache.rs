@@ -17,11 +17,14 @@ use std::sync::{Arc, Mutex};
 /// planners behind the caller's back.
 #[derive(Clone, Default)]
 pub struct TableCache {
-    shapes: Arc<Mutex<Vec<(CacheKey, Arc<PatternShapes>)>>>,
+    shapes: Arc<Mutex<Vec<CacheEntry>>>,
 }
 
 /// What the shapes depend on: whole cells of reach and `floor(max_reach^2)`.
 type CacheKey = (i32, i64);
+
+/// One reach's shapes.
+type CacheEntry = (CacheKey, Arc<PatternShapes>);
 
 impl fmt::Debug for TableCache {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -35,18 +35,32 @@ impl Planner for AStar {
             weight: 1.0,
             upper_bound: self.max_depth.map(|d| d.saturating_add(1)),
         };
-        solve_best_first(
-            problem,
-            &term,
-            self.heuristic,
-            &self.tables,
-            ALL_PAIRINGS,
+        let run = BestFirstRun {
+            kind: self.heuristic,
+            tables: &self.tables,
+            pairings: ALL_PAIRINGS,
             opts,
-            Quality::Optimal,
-            self.max_depth,
-        )
-        .0
+            quality: Quality::Optimal,
+            max_depth: self.max_depth,
+        };
+        solve_best_first(problem, &term, run).0
     }
+}
+
+/// What one best-first search over the whole problem is run with.
+pub(crate) struct BestFirstRun<'a> {
+    /// The heuristic.
+    pub kind: HeuristicKind,
+    /// Where the pattern shapes come from.
+    pub tables: &'a TableCache,
+    /// Which foot pairings the pattern tables use.
+    pub pairings: &'a [usize],
+    /// Weight and upper bound of the search.
+    pub opts: BestFirstOptions,
+    /// What a plan found may claim.
+    pub quality: Quality,
+    /// Deepest plan looked for.
+    pub max_depth: Option<u32>,
 }
 
 /// One best-first search over the whole problem: builds the heuristic, searches, reports;
@@ -56,13 +70,16 @@ impl Planner for AStar {
 pub(crate) fn solve_best_first(
     problem: &Problem,
     term: &Termination,
-    kind: HeuristicKind,
-    tables: &TableCache,
-    pairings: &[usize],
-    opts: BestFirstOptions,
-    quality: Quality,
-    max_depth: Option<u32>,
+    run: BestFirstRun<'_>,
 ) -> (Outcome, Option<u32>) {
+    let BestFirstRun {
+        kind,
+        tables,
+        pairings,
+        opts,
+        quality,
+        max_depth,
+    } = run;
     let mut stats = Stats::default();
     let setup = match SearchSetup::new(problem, term) {
         Ok(s) => s,

@@ -1,6 +1,6 @@
 //! `wastar`: weighted A*, seeded by the greedy plan.
 
-use super::astar::solve_best_first;
+use super::astar::{solve_best_first, BestFirstRun};
 use super::outcome::finish;
 use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
@@ -87,16 +87,15 @@ impl Planner for WAStar {
             weight: w,
             upper_bound: bound,
         };
-        let (o, h_start) = solve_best_first(
-            problem,
-            &term,
-            self.heuristic,
-            &self.tables,
+        let run = BestFirstRun {
+            kind: self.heuristic,
+            tables: &self.tables,
             pairings,
             opts,
-            Quality::Feasible,
-            None,
-        );
+            quality: Quality::Feasible,
+            max_depth: None,
+        };
+        let (o, h_start) = solve_best_first(problem, &term, run);
         let seeded = |mut o: Outcome, status: Status| {
             o.status = status;
             o.steps = seed.steps.clone();
