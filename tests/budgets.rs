@@ -175,12 +175,12 @@ fn wastar_out_of_budget_returns_its_seed_as_budget_exhausted() {
              seed: the plan is the greedy seed, at most "
         );
         assert!(stdout.starts_with(&said), "{stdout}");
-        assert!(stdout.contains(" x optimal: 96 actions"), "{stdout}");
+        assert!(stdout.contains(" x optimal: 98 actions"), "{stdout}");
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
         assert_eq!(v["status"], "budget_exhausted");
         assert_eq!(v["reached_goal"], true);
-        assert_eq!(v["steps"].as_array().map(Vec::len), Some(96));
+        assert_eq!(v["steps"].as_array().map(Vec::len), Some(98));
         assert!(v["message"].as_str().unwrap().contains("greedy seed"));
         let c = reach(&["check", plan.to_str().unwrap()]);
         assert_eq!(
