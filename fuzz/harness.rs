@@ -20,7 +20,7 @@ pub fn plan_check(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(rest) else { return };
     let enc = if sel % 2 == 0 { PlanEncoding::Json } else { PlanEncoding::Ron };
     if let Ok(plan) = PlanFile::parse(text, enc, "fuzz") {
-        let _ = reach_core::check::check_plan(&plan);
+        let _ = reach_core::plan::check_plan(&plan);
         // A plan that parsed must survive a round trip through both encodings.
         for e in [PlanEncoding::Json, PlanEncoding::Ron] {
             let again = PlanFile::parse(&plan.to_string(e), e, "again").expect("round trip parses");
@@ -71,15 +71,15 @@ pub fn planners(data: &[u8]) {
         name: "fuzz".into(),
         world,
         robot,
-        start: reach_core::scenario::Stance { body: start, feet: None },
-        goal: reach_core::scenario::Stance { body: goal, feet: None },
+        start: reach_core::Stance { body: start, feet: None },
+        goal: reach_core::Stance { body: goal, feet: None },
         constraints: profile_name,
         planner: settings,
         render: Default::default(),
     };
     let file = reach_core::plan::PlanFile::from_outcome(&scenario, planner.name(), &outcome);
     if outcome.status.is_solved() || !outcome.steps.is_empty() {
-        if let Err(v) = reach_core::check::check_plan(&file) {
+        if let Err(v) = reach_core::plan::check_plan(&file) {
             panic!("{name} made an invalid plan: {v}");
         }
     }

@@ -2,71 +2,31 @@
 //! optimal lengths cross-checked, heuristic admissibility, bounds, budgets, pinned node
 //! counts, and every plan through the independent checker.
 
-use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::{Node, Packing};
-use reach_core::plan::{PlanFile, PLAN_FORMAT};
+use reach_core::guide::BodyRoute;
+use reach_core::plan::check_plan;
+use reach_core::plan::PlanFile;
 use reach_core::planner::{
-    planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Limit,
-    Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar, PLANNER_NAMES,
+    planner_by_name, AStar, Bfs, BfsTree, Budget, Greedy, GreedyRecover, HeuristicKind, Hybrid,
+    Iddfs, Limit, Outcome, Planner, PlannerSettings, Problem, Quality, Status, WAStar,
+    PLANNER_NAMES,
 };
 use reach_core::scenario::Scenario;
-use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
+use reach_core::{Cell, Config, Env, Limb, Profile, Robot, World};
 use std::collections::{HashMap, VecDeque};
+use support::{env, stance, tables};
 
-/// An obstacle by its two corners.
-type Corners = ((i32, i32), (i32, i32));
-
-fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
-    let world = World {
-        width: w,
-        height: h,
-        obstacles: obstacles
-            .iter()
-            .map(|&(a, b)| Rect::new(a.into(), b.into()))
-            .collect(),
-        anchors: None,
-    };
-    Env::new(world, Robot { max_reach: reach })
-}
+mod support;
 
 fn problem(env: Env, start: Config, goal: Config) -> Problem {
     Problem::new(env, Profile::paper(), start, goal)
 }
 
-fn stance(x: i32, y: i32) -> Config {
-    Config::default_stance(Cell::new(x, y))
-}
-
-/// The plan file of an outcome, as the CLI would write it.
-fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
-    let last = o.steps.last().map_or(p.start, |s| s.state);
-    PlanFile {
-        format: PLAN_FORMAT.into(),
-        scenario: "test".into(),
-        world: p.env.world.clone(),
-        robot: p.env.robot,
-        constraints: ProfileName::Paper,
-        planner: planner.into(),
-        start: p.start,
-        goal: p.goal,
-        body_path: o.body_path.clone(),
-        body_route: o.body_route,
-        subgoals: o.subgoals.clone(),
-        subgoal_kinds: o.subgoal_kinds.clone(),
-        steps: o.steps.clone(),
-        reached_goal: last == p.goal,
-        status: o.status.code().into(),
-        message: o.status.to_string(),
-        stats: o.stats.clone(),
-        render: None,
-    }
-}
-
 /// Solves and checks the plan with the independent checker; returns the outcome.
 fn solve_checked(planner: &dyn Planner, p: &Problem, budget: &Budget) -> Outcome {
     let o = planner.solve(p, budget);
-    let report = check_plan(&plan_file(p, planner.name(), &o))
+    let report = check_plan(&PlanFile::new("test", p, planner.name(), &o))
         .unwrap_or_else(|v| panic!("{} plan fails the checker: {v}", planner.name()));
     assert_eq!(
         report.reached_goal,
@@ -82,8 +42,8 @@ fn solve_checked(planner: &dyn Planner, p: &Problem, budget: &Budget) -> Outcome
 fn count_with_checks(env: &Env, body: Option<Cell>) -> u64 {
     let profile = Profile::paper();
     let mut n = 0;
-    for by in 0..env.world.height {
-        for bx in 0..env.world.width {
+    for by in 0..env.world().height {
+        for bx in 0..env.world().width {
             let b = Cell::new(bx, by);
             if body.is_some_and(|c| c != b) {
                 continue;
@@ -249,8 +209,8 @@ fn fast_moves_agree_with_the_profile() {
             got.sort_unstable();
             let mut want = Vec::new();
             for limb in Limb::ALL {
-                for y in -1..=p.env.world.height {
-                    for x in -1..=p.env.world.width {
+                for y in -1..=p.env.world().height {
+                    for x in -1..=p.env.world().width {
                         let c = Cell::new(x, y);
                         if c != cur.get(limb) && p.profile.check_move(&p.env, &cur, limb, c).is_ok()
                         {
@@ -480,8 +440,12 @@ fn optimal_lengths_agree_across_bfs_iddfs_and_astar() {
             Box::new(AStar {
                 heuristic: HeuristicKind::Parts,
                 max_depth: None,
+                tables: tables(),
             }),
-            Box::new(AStar::default()),
+            Box::new(AStar {
+                tables: tables(),
+                ..AStar::default()
+            }),
             Box::new(BfsTree { max_depth: 6 }),
         ];
         for planner in &planners {
@@ -529,7 +493,7 @@ fn heuristics_are_admissible_and_consistent() {
         let d = distances_to_goal(&p);
         let pk = Packing::new(&p.env).unwrap();
         let moves = MoveGen::new(&p, pk);
-        let w = &p.env.world;
+        let w = &p.env.world();
         let window = (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1));
         let term = Termination::start(Budget::default());
         let shapes = PatternShapes::new(&moves).expect("paper profile");
@@ -622,15 +586,16 @@ fn astar_on_empty10_pins_its_counts() {
 fn wastar_stays_within_its_bound_and_never_loses_to_greedy() {
     for (name, p) in small_problems() {
         let optimum = Bfs.solve(&p, &Budget::default()).steps.len() as f64;
-        let greedy = Greedy {
+        let seed = Greedy {
             inflate: 0,
             ..Greedy::default()
-        }
-        .solve(&p, &Budget::default());
+        };
+        let greedy = seed.solve(&p, &Budget::default());
         for weight in [1.0, 1.5, 3.0] {
             let planner = WAStar {
                 weight,
-                inflate: 0,
+                seed: seed.clone(),
+                tables: tables(),
                 ..WAStar::default()
             };
             let o = solve_checked(&planner, &p, &Budget::default());
@@ -896,4 +861,69 @@ mod random_worlds {
             }
         }
     }
+}
+
+#[test]
+fn wastar_is_seeded_by_the_greedy_plan_the_scenario_configures() {
+    // cluttered.ron gives greedy the reference's body path, subgoals and hind-foot measure:
+    // the seed of wastar follows them too. Stopped after one expansion, wastar keeps its
+    // seed, which must be greedy's plan.
+    let mut sc = support::scenario("cluttered.ron");
+    let greedy = planner_by_name(&sc.planner)
+        .unwrap()
+        .solve(&sc.problem(), &Budget::default());
+    assert!(greedy.status.is_solved());
+    sc.planner.name = "wastar".into();
+    let stop = Budget {
+        max_expansions: Some(1),
+        ..Budget::default()
+    };
+    let wastar = planner_by_name(&sc.planner)
+        .unwrap()
+        .solve(&sc.problem(), &stop);
+    assert!(
+        matches!(wastar.status, Status::SeedKept { .. }),
+        "{}",
+        wastar.status
+    );
+    assert_eq!(wastar.body_route, Some(BodyRoute::Given));
+    assert_eq!(wastar.body_path, greedy.body_path);
+    assert_eq!(wastar.steps, greedy.steps);
+}
+
+#[test]
+fn a_world_too_large_to_pack_is_its_own_status() {
+    // 200 x 200 cells take 16 bits, four feet with a reach of 23 cells 4 x 12 more: over
+    // the 61 bits of a packed configuration. A wall 60 cells thick with a corridor one cell
+    // high: the body path runs through the corridor, where no stance fits, so the gait gets
+    // stuck there.
+    let e = env(
+        200,
+        200,
+        &[((70, 0), (130, 100)), ((70, 101), (130, 200))],
+        23.0,
+    );
+    let p = problem(e, stance(40, 100), stance(160, 100));
+    for name in ["bfs-tree", "bfs", "iddfs", "astar", "wastar", "hybrid"] {
+        let settings = PlannerSettings {
+            name: name.into(),
+            ..PlannerSettings::default()
+        };
+        let o = planner_by_name(&settings)
+            .unwrap()
+            .solve(&p, &Budget::default());
+        assert_eq!(o.status.code(), "too_large", "{name}: {}", o.status);
+        assert_eq!(
+            o.status.to_string(),
+            "a 200x200 grid with a reach of 23 cells is too large for the exact searches: \
+             its configurations do not fit their 61-bit packing (greedy has no such limit)"
+        );
+        assert!(o.steps.is_empty(), "{name}");
+    }
+    // Without a packing greedy-recover has no recovery: stuck is stuck, not a memory limit.
+    let greedy = Greedy::default().solve(&p, &Budget::default());
+    assert_eq!(greedy.status.code(), "stuck", "{}", greedy.status);
+    let recover = GreedyRecover::default().solve(&p, &Budget::default());
+    assert_eq!(recover.status.code(), "stuck", "{}", recover.status);
+    assert_eq!(recover.stats.recoveries, 0, "no recovery can run");
 }

@@ -4,36 +4,27 @@
 //! and goals, including worlds where the fewest actions under `strict` move the body twice
 //! in a row (so the paper's "never the same part twice" pruning would lose them).
 
-use reach_core::check::check_plan;
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::Packing;
 use reach_core::exact::patterns::PatternShapes;
-use reach_core::plan::{PlanFile, PLAN_FORMAT};
+use reach_core::plan::check_plan;
+use reach_core::plan::PlanFile;
 use reach_core::planner::{
-    AStar, Bfs, BfsTree, Budget, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem, Quality,
-    Status, WAStar,
+    AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem,
+    Quality, Status, WAStar,
 };
-use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName, Rect, Robot, World};
+use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName};
 use std::collections::{HashMap, VecDeque};
+use support::{env, stance, tables};
 
-/// An obstacle by its two corners.
-type Corners = ((i32, i32), (i32, i32));
+mod support;
 
-fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
-    let world = World {
-        width: w,
-        height: h,
-        obstacles: obstacles
-            .iter()
-            .map(|&(a, b)| Rect::new(a.into(), b.into()))
-            .collect(),
-        anchors: None,
-    };
-    Env::new(world, Robot { max_reach: reach })
-}
-
-fn stance(x: i32, y: i32) -> Config {
-    Config::default_stance(Cell::new(x, y))
+/// The greedy seed of `wastar` on these small worlds: no inflation.
+fn seed() -> Greedy {
+    Greedy {
+        inflate: 0,
+        ..Greedy::default()
+    }
 }
 
 /// Exact distances from `start` to every configuration within `far` actions (all it can
@@ -70,35 +61,10 @@ fn distances_from(e: &Env, profile: &Profile, start: Config, far: u32) -> HashMa
     d
 }
 
-/// The plan file of an outcome, as the CLI would write it.
-fn plan_file(p: &Problem, planner: &str, o: &Outcome) -> PlanFile {
-    let last = o.steps.last().map_or(p.start, |s| s.state);
-    PlanFile {
-        format: PLAN_FORMAT.into(),
-        scenario: "claims".into(),
-        world: p.env.world.clone(),
-        robot: p.env.robot,
-        constraints: p.profile.name(),
-        planner: planner.into(),
-        start: p.start,
-        goal: p.goal,
-        body_path: o.body_path.clone(),
-        body_route: o.body_route,
-        subgoals: o.subgoals.clone(),
-        subgoal_kinds: o.subgoal_kinds.clone(),
-        steps: o.steps.clone(),
-        reached_goal: last == p.goal,
-        status: o.status.code().into(),
-        message: o.status.to_string(),
-        stats: o.stats.clone(),
-        render: None,
-    }
-}
-
 /// Checks what `o` claims about the problem whose exact optimum is `optimum` (`None`: no
 /// plan exists). Returns a description of the first false claim.
 fn false_claim(p: &Problem, name: &str, o: &Outcome, optimum: Option<u32>) -> Option<String> {
-    let file = plan_file(p, name, o);
+    let file = PlanFile::new("claims", p, name, o);
     if let Err(v) = check_plan(&file) {
         return Some(format!("plan fails the checker: {v}"));
     }
@@ -154,32 +120,41 @@ fn planners(optimum: Option<u32>) -> Vec<Box<dyn Planner>> {
         Box::new(BfsTree {
             max_depth: d.saturating_sub(1).clamp(1, 4),
         }),
-        Box::new(AStar::default()),
+        Box::new(AStar {
+            tables: tables(),
+            ..AStar::default()
+        }),
         Box::new(AStar {
             heuristic: HeuristicKind::Parts,
             max_depth: None,
+            tables: tables(),
         }),
         Box::new(AStar {
             heuristic: HeuristicKind::Patterns,
             max_depth: Some(d.saturating_sub(1)),
+            tables: tables(),
         }),
         Box::new(WAStar {
-            inflate: 0,
+            seed: seed(),
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(WAStar {
             weight: 3.0,
-            inflate: 0,
+            seed: seed(),
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(WAStar {
             weight: 1.0,
-            inflate: 0,
+            seed: seed(),
             all_pairings: true,
+            tables: tables(),
             ..WAStar::default()
         }),
         Box::new(Hybrid {
             inflate: 0,
+            tables: tables(),
             ..Hybrid::default()
         }),
     ]
@@ -324,7 +299,8 @@ fn check_all(
                 // Weighted A* stopped at once: whatever it keeps (its greedy seed) and the
                 // bound it states are checked too.
                 let seeded: Box<dyn Planner> = Box::new(WAStar {
-                    inflate: 0,
+                    seed: seed(),
+                    tables: tables(),
                     ..WAStar::default()
                 });
                 let runs = planners(optimum)
@@ -433,6 +409,6 @@ fn strict_optimum_with_two_body_moves_in_a_row_is_found() {
         );
         let limbs: Vec<Limb> = o.steps.iter().map(|s| s.limb).collect();
         assert_eq!(limbs, [Limb::Body, Limb::Body], "{}", planner.name());
-        assert!(check_plan(&plan_file(&p, planner.name(), &o)).is_ok());
+        assert!(check_plan(&PlanFile::new("claims", &p, planner.name(), &o)).is_ok());
     }
 }

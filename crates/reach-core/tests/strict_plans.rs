@@ -1,28 +1,18 @@
 //! The strict profile end to end: greedy plans under it pass the checker, and the checker
 //! catches a violation of each new rule.
 
-use reach_core::check::check_plan;
+use reach_core::plan::check_plan;
 use reach_core::plan::{PlanFile, PLAN_FORMAT};
 use reach_core::planner::{planner_by_name, Budget, Stats, Step};
-use reach_core::scenario::Scenario;
 use reach_core::{Cell, Config, Limb, ProfileName, Rect, Robot, World};
-use std::path::Path;
+use support::{scenario, solve_with};
 
-fn scenario(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
-    Scenario::load(&path).expect("scenario loads")
-}
+mod support;
 
 fn greedy_plan(name: &str) -> (PlanFile, reach_core::planner::Outcome) {
     let sc = scenario(name);
-    let planner = planner_by_name(&sc.planner).expect("planner");
-    let outcome = planner.solve(&sc.problem(), &Budget::default());
-    (
-        PlanFile::from_outcome(&sc, planner.name(), &outcome),
-        outcome,
-    )
+    let (outcome, plan) = solve_with(&sc, &sc.planner, &Budget::default());
+    (plan, outcome)
 }
 
 #[test]
@@ -255,7 +245,7 @@ fn plans_carry_anchors_in_json() {
 fn greedy_on_random_strict_maps_stays_legal() {
     // 20 generated maps under strict, with and without anchors: greedy's plans (all partial:
     // it gets stuck on every one) replay cleanly.
-    use reach_core::generate::{generate, GenSettings};
+    use reach_bench::generate::{generate, GenSettings};
     for density in [None, Some(0.3)] {
         let settings = GenSettings {
             constraints: ProfileName::Strict,

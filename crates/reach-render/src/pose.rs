@@ -3,9 +3,10 @@
 //! of a body on a cell and every foot gripping its cell; the smooth animation
 //! ([`crate::smooth`]) draws the states in between.
 
+use reach_core::model::CORNER_OFFSETS;
 use reach_core::motion::angle::sin_cos;
 use reach_core::motion::{ActionMotion, Phase};
-use reach_core::{Config, CORNER_OFFSETS};
+use reach_core::Config;
 
 /// Side (in cells) of a foot in the air: drawn smaller than its cell, outlined, on top of
 /// the robot, so it reads as lifted off the wall.

@@ -13,9 +13,9 @@ use crate::output::{self, Rendered, Targets};
 use crate::pose::Pose;
 use crate::{draw, Frame, RenderError, Scene};
 use plotters::prelude::*;
-use reach_core::limits::MAX_FRAMES;
 use reach_core::motion::Trajectory;
 use reach_core::plan::PlanFile;
+use reach_core::scenario::limits::MAX_FRAMES;
 use reach_core::Config;
 
 /// Default frame rate (frames per second of animation).

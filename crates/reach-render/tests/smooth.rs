@@ -250,7 +250,7 @@ fn more_frames_than_the_cap_are_refused_with_a_speed_that_fits() {
         ..slow
     };
     let s = SmoothScene::new(&plan, &traj, fits).unwrap();
-    assert!(s.frame_count() <= reach_core::limits::MAX_FRAMES);
+    assert!(s.frame_count() <= reach_core::scenario::limits::MAX_FRAMES);
 }
 
 /// A plan without actions is one frame: the start, held.

@@ -32,8 +32,8 @@ fn bits_for(n: u64) -> u32 {
 impl Packing {
     /// The packing for a world and robot, or `None` when configurations do not fit.
     pub fn new(env: &Env) -> Option<Self> {
-        let (w, h) = (env.world.width, env.world.height);
-        let r = env.robot.reach_cells();
+        let (w, h) = (env.world().width, env.world().height);
+        let r = env.robot().reach_cells();
         if w <= 0 || h <= 0 || r < 1 {
             return None;
         }
@@ -149,7 +149,7 @@ impl Packing {
 /// A search node: a packed configuration plus the part moved last (not part of its
 /// identity: equality and hashing look at the configuration only).
 #[derive(Clone, Copy, Debug)]
-pub struct Node(pub u64);
+pub struct Node(u64);
 
 impl Node {
     /// A node for `key` reached by moving `last` (`None` for the start).

@@ -1,22 +1,27 @@
 //! `astar`: A* over configurations with an admissible heuristic.
 
-use super::exact::{defaults, finish, outcome, whole_grid, Heuristic, HeuristicKind, Setup};
+use super::outcome::finish;
+use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
-use crate::exact::heuristic;
+use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
-use crate::search::astar::{BestFirst, BestFirstOptions, DEAD_END};
+use crate::exact::TableCache;
+use crate::search::astar::BestFirst;
 use crate::search::drive;
+use crate::search::{BestFirstOptions, DEAD_END};
 
 /// A* with duplicate detection and a consistent admissible heuristic (by default the
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a
 /// plan with the fewest actions.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct AStar {
     /// The heuristic.
     pub heuristic: HeuristicKind,
     /// Deepest plan looked for; `None`: no limit but the budget.
     pub max_depth: Option<u32>,
+    /// Where the pattern shapes come from (and stay for later solves).
+    pub tables: TableCache,
 }
 
 impl Planner for AStar {
@@ -30,17 +35,32 @@ impl Planner for AStar {
             weight: 1.0,
             upper_bound: self.max_depth.map(|d| d.saturating_add(1)),
         };
-        solve_best_first(
-            problem,
-            &term,
-            self.heuristic,
-            ALL_PAIRINGS,
+        let run = BestFirstRun {
+            kind: self.heuristic,
+            tables: &self.tables,
+            pairings: ALL_PAIRINGS,
             opts,
-            Quality::Optimal,
-            self.max_depth,
-        )
-        .0
+            quality: Quality::Optimal,
+            max_depth: self.max_depth,
+        };
+        solve_best_first(problem, &term, run).0
     }
+}
+
+/// What one best-first search over the whole problem is run with.
+pub(crate) struct BestFirstRun<'a> {
+    /// The heuristic.
+    pub kind: HeuristicKind,
+    /// Where the pattern shapes come from.
+    pub tables: &'a TableCache,
+    /// Which foot pairings the pattern tables use.
+    pub pairings: &'a [usize],
+    /// Weight and upper bound of the search.
+    pub opts: BestFirstOptions,
+    /// What a plan found may claim.
+    pub quality: Quality,
+    /// Deepest plan looked for.
+    pub max_depth: Option<u32>,
 }
 
 /// One best-first search over the whole problem: builds the heuristic, searches, reports;
@@ -50,19 +70,23 @@ impl Planner for AStar {
 pub(crate) fn solve_best_first(
     problem: &Problem,
     term: &Termination,
-    kind: HeuristicKind,
-    pairings: &[usize],
-    opts: BestFirstOptions,
-    quality: Quality,
-    max_depth: Option<u32>,
+    run: BestFirstRun<'_>,
 ) -> (Outcome, Option<u32>) {
+    let BestFirstRun {
+        kind,
+        tables,
+        pairings,
+        opts,
+        quality,
+        max_depth,
+    } = run;
     let mut stats = Stats::default();
-    let setup = match Setup::new(problem, term) {
+    let setup = match SearchSetup::new(problem, term) {
         Ok(s) => s,
         Err(status) => return (finish(Outcome::failed(status, stats), term), None),
     };
     let goal = PatternGoal::Config(problem.goal);
-    let h = match Heuristic::build(kind, &setup, goal, whole_grid(problem), pairings, term) {
+    let h = match setup.heuristic(kind, tables, goal, whole_grid(problem), pairings, term) {
         Ok(h) => h,
         Err(limit) => {
             let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
@@ -73,13 +97,12 @@ pub(crate) fn solve_best_first(
             return (finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
-    let h_start = Some(h.h(&setup, setup.start)).filter(|&v| v != DEAD_END);
-    let goal_key = setup.goal;
+    let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(
-        Node::new(setup.start, None),
+        setup.start_node(),
         |n: &Node| setup.successors(n),
-        |n: &Node| h.h(&setup, n.key()),
-        |n: &Node| n.key() == goal_key,
+        |n: &Node| setup.h(&h, n.key()),
+        |n: &Node| setup.is_goal(n),
         opts,
     );
     let end = drive(&mut search, term, &mut stats);

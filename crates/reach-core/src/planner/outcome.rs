@@ -1,8 +1,7 @@
 //! What a planner returns.
 
-use super::{Limit, Stats};
-use crate::body_path::BodyRoute;
-use crate::subgoals::SubgoalKind;
+use super::{IllegalEnd, Limit, Stats};
+use crate::guide::{BodyRoute, Guide, NoGuide, SubgoalKind};
 use crate::{Cell, Config, Limb, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -55,12 +54,23 @@ pub enum Status {
     /// The goal configuration breaks a rule.
     InvalidGoal(Violation),
     /// No body path joins start and goal at any level of
-    /// [`route_body`](crate::body_path::route_body): no plan exists.
+    /// [`route_body`](crate::guide::route_body): no plan exists.
     NoBodyPath,
     /// The search proved that no plan exists (within `max_depth` actions when set).
     Infeasible {
         /// The depth limit of the proof, if any.
         max_depth: Option<u32>,
+    },
+    /// The world is too large for the planner's packed configurations (an exact search
+    /// packs each configuration in 61 bits, which a large grid with a long reach exceeds):
+    /// the planner cannot take this problem, though another may.
+    TooLarge {
+        /// Columns of the grid.
+        width: i32,
+        /// Rows of the grid.
+        height: i32,
+        /// Whole cells of boom reach.
+        reach_cells: i32,
     },
     /// A budget limit stopped the search before it found a plan or a proof.
     BudgetExhausted {
@@ -81,6 +91,27 @@ pub enum Status {
         /// bound), when a lower bound is known.
         factor: Option<f64>,
     },
+}
+
+impl From<IllegalEnd> for Status {
+    fn from(e: IllegalEnd) -> Self {
+        match e {
+            IllegalEnd::Start(v) => Status::InvalidStart(v),
+            IllegalEnd::Goal(v) => Status::InvalidGoal(v),
+        }
+    }
+}
+
+impl From<NoGuide> for Status {
+    fn from(e: NoGuide) -> Self {
+        match e {
+            NoGuide::NoBodyPath => Status::NoBodyPath,
+            NoGuide::OutOfTime => Status::BudgetExhausted {
+                limit: Limit::Seconds,
+                lower_bound: None,
+            },
+        }
+    }
 }
 
 impl Status {
@@ -111,6 +142,7 @@ impl Status {
             Status::InvalidGoal(_) => "invalid_goal",
             Status::NoBodyPath => "no_body_path",
             Status::Infeasible { .. } => "infeasible",
+            Status::TooLarge { .. } => "too_large",
             Status::BudgetExhausted { .. } | Status::SeedKept { .. } => "budget_exhausted",
         }
     }
@@ -143,6 +175,14 @@ impl fmt::Display for Status {
                 write!(f, "no plan of at most {d} actions exists")
             }
             Status::Infeasible { max_depth: None } => write!(f, "no plan exists"),
+            Status::TooLarge {
+                width,
+                height,
+                reach_cells,
+            } => write!(
+                f,
+                "a {width}x{height} grid with a reach of {reach_cells} cells is too large for the exact searches: its configurations do not fit their 61-bit packing (greedy has no such limit)"
+            ),
             Status::BudgetExhausted { limit, lower_bound } => {
                 write!(f, "budget exhausted ({})", limit.as_str())?;
                 if let Some(b) = lower_bound {
@@ -199,6 +239,22 @@ impl Outcome {
             body_route: None,
             subgoals: Vec::new(),
             subgoal_kinds: Vec::new(),
+            stats,
+        }
+    }
+}
+
+impl Outcome {
+    /// A solve's outcome with the body path and subgoals of the guide it followed (the plan
+    /// may be partial: `status` says).
+    pub(crate) fn with_guide(status: Status, steps: Vec<Step>, guide: Guide, stats: Stats) -> Self {
+        Self {
+            status,
+            steps,
+            body_path: guide.body_path,
+            body_route: Some(guide.route),
+            subgoals: guide.subgoals,
+            subgoal_kinds: guide.kinds,
             stats,
         }
     }

@@ -2,10 +2,10 @@
 
 use super::{
     AStar, Bfs, BfsTree, Budget, GivenGuide, Greedy, GreedyRecover, HindDistance, Hybrid, Iddfs,
-    Planner, SubgoalStance, WAStar,
+    Planner, SubgoalStance, TableCache, WAStar,
 };
-use crate::scenario::Stance;
 use crate::Cell;
+use crate::Stance;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -32,8 +32,8 @@ pub struct PlannerSettings {
     /// Search limits.
     pub budget: Budget,
     /// Which feet intermediate subgoals fix: `default` (the paper), `body_only` or
-    /// `tailored` (see [`SubgoalStance`]). Unset: `greedy` uses `default`,
-    /// `greedy-recover` `tailored`.
+    /// `tailored` (see [`SubgoalStance`]). Unset: `greedy` (and `wastar`'s greedy seed)
+    /// uses `default`, `greedy-recover` `tailored`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stance: Option<SubgoalStance>,
     /// Heuristic weight of `wastar` (default 1.5; at least 1).
@@ -43,12 +43,14 @@ pub struct PlannerSettings {
     /// for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_depth: Option<u32>,
-    /// How `greedy` and `greedy-recover` measure the hind-foot rule: `cells` (default) or
-    /// `centre_to_corner` (the paper's reference code; see [`HindDistance`]).
+    /// How `greedy`, `greedy-recover` and `wastar`'s greedy seed measure the hind-foot rule:
+    /// `cells` (default) or `centre_to_corner` (the paper's reference code; see
+    /// [`HindDistance`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hind_distance: Option<HindDistance>,
-    /// The body path `greedy`, `greedy-recover` and `hybrid` follow, instead of planning
-    /// one: points from the start body to the goal body, joined by Bresenham lines.
+    /// The body path `greedy`, `greedy-recover`, `hybrid` and `wastar`'s greedy seed follow,
+    /// instead of planning one: points from the start body to the goal body, joined by
+    /// Bresenham lines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub body_path: Option<Vec<Cell>>,
     /// Their subgoals, instead of the line-of-sight ones: `(body: (x, y))` or, for a whole
@@ -110,17 +112,34 @@ impl PlannerSettings {
     }
 }
 
-/// The planner the settings name, configured by them.
+/// The `greedy` planner the settings configure (also `wastar`'s seed).
+fn greedy(settings: &PlannerSettings) -> Greedy {
+    Greedy {
+        inflate: settings.inflate,
+        stance: settings.stance.unwrap_or(SubgoalStance::Default),
+        hind: settings.hind_distance.unwrap_or_default(),
+        guide: settings.given_guide(),
+    }
+}
+
+/// The planner the settings name, configured by them, with a pattern-table cache of its
+/// own (see [`planner_with_tables`] to share one).
 pub fn planner_by_name(
     settings: &PlannerSettings,
 ) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
+    planner_with_tables(settings, &TableCache::new())
+}
+
+/// The planner the settings name, configured by them; the planners that use pattern tables
+/// (`astar`, `wastar`, `hybrid`) take their shapes from `tables`, so planners made with one
+/// cache build the shapes of a reach once between them (a benchmark suite, a long-lived
+/// service).
+pub fn planner_with_tables(
+    settings: &PlannerSettings,
+    tables: &TableCache,
+) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
     match settings.name.as_str() {
-        "greedy" => Ok(Box::new(Greedy {
-            inflate: settings.inflate,
-            stance: settings.stance.unwrap_or(SubgoalStance::Default),
-            hind: settings.hind_distance.unwrap_or_default(),
-            guide: settings.given_guide(),
-        })),
+        "greedy" => Ok(Box::new(greedy(settings))),
         "greedy-recover" => Ok(Box::new(GreedyRecover {
             inflate: settings.inflate,
             stance: settings.stance.unwrap_or(GreedyRecover::default().stance),
@@ -137,16 +156,20 @@ pub fn planner_by_name(
         })),
         "astar" => Ok(Box::new(AStar {
             max_depth: settings.max_depth,
+            tables: tables.clone(),
             ..AStar::default()
         })),
+        // Seeded by the greedy planner the same settings make.
         "wastar" => Ok(Box::new(WAStar {
             weight: settings.weight.unwrap_or(WAStar::default().weight),
-            inflate: settings.inflate,
+            seed: greedy(settings),
+            tables: tables.clone(),
             ..WAStar::default()
         })),
         "hybrid" => Ok(Box::new(Hybrid {
             inflate: settings.inflate,
             guide: settings.given_guide(),
+            tables: tables.clone(),
             ..Hybrid::default()
         })),
         other => Err(UnknownPlanner {

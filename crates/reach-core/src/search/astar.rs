@@ -3,7 +3,7 @@
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
 use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
-use crate::planner::{Limit, Stats, Termination};
+use super::{Limit, Stats, Termination};
 use std::collections::hash_map::Entry;
 use std::hash::Hash;
 
@@ -35,8 +35,8 @@ impl Default for BestFirstOptions {
 /// fewest edges.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
-/// use reach_core::search::{astar::astar, SearchEnd};
+/// use reach_core::search::{Budget, Stats, Termination};
+/// use reach_core::search::{astar, SearchEnd};
 /// // Moves on a line by +1, -1 or +3; to reach 10 from 0 takes 4 (3+3+3+1).
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
@@ -80,9 +80,8 @@ where
 /// the greedy plan's length).
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
-/// use reach_core::search::astar::{best_first, BestFirstOptions};
-/// use reach_core::search::SearchEnd;
+/// use reach_core::search::{Budget, Stats, Termination};
+/// use reach_core::search::{best_first, BestFirstOptions, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
 /// // Nothing shorter than 4 edges exists, so a bound of 4 leaves no path.
@@ -121,7 +120,7 @@ struct Info {
 }
 
 /// The state machine behind [`best_first`].
-pub struct BestFirst<N, FN, FH, FS> {
+pub(crate) struct BestFirst<N, FN, FH, FS> {
     nodes: Vec<N>,
     info: Vec<Info>,
     index: KeyMap<N, u32>,
@@ -145,7 +144,7 @@ where
     FH: FnMut(&N) -> u32,
 {
     /// A search from `start`.
-    pub fn new(
+    pub(crate) fn new(
         start: N,
         successors: FN,
         mut heuristic: FH,

@@ -1,7 +1,7 @@
 //! Breadth-first tree search: no duplicate detection, a depth limit.
 
 use super::{drive, trace, vec_bytes, Progress, Search, SearchEnd, GROWTH_SLACK};
-use crate::planner::{Limit, Stats, Termination};
+use super::{Limit, Stats, Termination};
 
 /// Breadth-first search of the tree of paths from `start` (the paper's STRIPS decision
 /// tree): every path is a node of its own, nothing is recognised as seen before, so the tree
@@ -12,8 +12,8 @@ use crate::planner::{Limit, Stats, Termination};
 /// which sees the node and may carry the last action in it.
 ///
 /// ```
-/// use reach_core::planner::{Budget, Stats, Termination};
-/// use reach_core::search::{bfs_tree::bfs_tree, SearchEnd};
+/// use reach_core::search::{Budget, Stats, Termination};
+/// use reach_core::search::{bfs_tree, SearchEnd};
 /// let term = Termination::start(Budget::default());
 /// let mut stats = Stats::default();
 /// // Without a visited set node 2 is reached twice (as 1 + 1 and as 1 * 2).
@@ -44,7 +44,7 @@ where
 }
 
 /// The state machine behind [`bfs_tree`].
-pub struct BfsTree<N, FN, FS> {
+pub(crate) struct BfsTree<N, FN, FS> {
     nodes: Vec<N>,
     parents: Vec<u32>,
     head: usize,
@@ -59,7 +59,7 @@ pub struct BfsTree<N, FN, FS> {
 
 impl<N, FN, FS> BfsTree<N, FN, FS> {
     /// A search from `start` to at most `max_depth` edges.
-    pub fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
+    pub(crate) fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
         Self {
             nodes: vec![start],
             parents: vec![0],

@@ -1,0 +1,226 @@
+//! The search setup the exact planners share: default limits, a problem packed for search
+//! with its move tables, heuristics from a [`TableCache`], and turning a search's end into
+//! an [`Outcome`].
+
+use super::outcome::finish;
+use super::Termination;
+use super::{Budget, Limit, Outcome, Problem, Quality, Reservation, Stats, Status, Step};
+use crate::exact::heuristic::{Heuristic, HeuristicKind};
+use crate::exact::moves::MoveGen;
+use crate::exact::packing::{Node, Packing};
+use crate::exact::patterns::{PatternGoal, PatternShapes};
+use crate::exact::TableCache;
+use crate::search::SearchEnd;
+use crate::{Cell, Limb};
+use std::cell::OnceCell;
+use std::sync::Arc;
+
+/// Memory cap (MiB) of an exact search whose budget sets none: everything large the solve
+/// allocates (visited set, open list, heuristic and move tables) stops growing there, so no
+/// default run can exhaust the machine.
+pub const DEFAULT_MAX_MEMORY_MB: u64 = 2048;
+/// Time cap (seconds) of an exact search whose budget sets none, so no default run hangs.
+pub const DEFAULT_MAX_SECONDS: f64 = 300.0;
+
+/// The budget with the defaults above filled in.
+pub(crate) fn with_defaults(b: &Budget) -> Budget {
+    Budget {
+        max_expansions: b.max_expansions,
+        max_seconds: Some(b.max_seconds.unwrap_or(DEFAULT_MAX_SECONDS)),
+        max_memory_mb: Some(b.max_memory_mb.unwrap_or(DEFAULT_MAX_MEMORY_MB)),
+    }
+}
+
+/// `term` with the defaults filled in (same clock, cancel flag and memory ledger).
+pub(crate) fn defaults(term: &Termination) -> Termination {
+    term.narrowed(with_defaults(term.budget()))
+}
+
+/// A problem set up for search.
+pub(crate) struct SearchSetup<'a> {
+    pub problem: &'a Problem,
+    pub pk: Packing,
+    pub moves: MoveGen<'a>,
+    pub start: u64,
+    pub goal: u64,
+    /// Per part (`Limb as usize`), whether a move of it may be skipped right after another
+    /// move of it: true when the profile merges its repeated moves.
+    skip_repeat: [bool; 5],
+    shapes: OnceCell<Option<(Arc<PatternShapes>, Reservation)>>,
+}
+
+impl<'a> SearchSetup<'a> {
+    /// Validates the problem, packs start and goal and builds the move tables within the
+    /// budget (their bytes reserved in its ledger). A world whose configurations do not fit
+    /// the packing is [`Status::TooLarge`].
+    pub fn new(problem: &'a Problem, term: &Termination) -> Result<Self, Status> {
+        problem.validate()?;
+        let too_large = || {
+            let w = problem.env.world();
+            Status::TooLarge {
+                width: w.width,
+                height: w.height,
+                reach_cells: problem.env.robot().reach_cells(),
+            }
+        };
+        let pk = Packing::new(&problem.env).ok_or_else(too_large)?;
+        // A legal start and goal keep their feet within reach, so they always pack.
+        let start = pk.encode(&problem.start).ok_or_else(too_large)?;
+        let goal = pk.encode(&problem.goal).ok_or_else(too_large)?;
+        let moves =
+            MoveGen::budgeted(problem, pk, term).map_err(|limit| Status::BudgetExhausted {
+                limit,
+                lower_bound: None,
+            })?;
+        Ok(Self {
+            problem,
+            pk,
+            moves,
+            start,
+            goal,
+            skip_repeat: Limb::ALL.map(|l| problem.profile.merges_repeated_moves(l)),
+            shapes: OnceCell::new(),
+        })
+    }
+
+    /// The world-independent pattern shapes, `Ok(None)` where they do not apply: from
+    /// `cache`, or built there now (about 50 ms and 29 MB for reach 5) for every later solve
+    /// that shares it; their bytes count in this solve's memory ledger while it holds them.
+    /// `Err` when the budget stopped the build; a memory limit gives `Ok(None)` (the caller
+    /// falls back to the per-part bound).
+    fn pattern_shapes(
+        &self,
+        cache: &TableCache,
+        term: &Termination,
+    ) -> Result<Option<&PatternShapes>, Limit> {
+        if let Some(s) = self.shapes.get() {
+            return Ok(s.as_ref().map(|(s, _)| s.as_ref()));
+        }
+        let got = match cache.shapes(&self.moves, term) {
+            Ok(g) => g,
+            Err(Limit::Memory) => None,
+            Err(limit) => return Err(limit),
+        };
+        let s = self.shapes.get_or_init(|| got);
+        Ok(s.as_ref().map(|(s, _)| s.as_ref()))
+    }
+
+    /// The successors of a node. A move of the part moved last is skipped where that loses
+    /// no plan: when the profile merges two moves of that part in a row into one (always
+    /// without motion rules; under `strict` for the feet, not for the body, whose straight
+    /// translation may be blocked where two are not).
+    pub fn successors(&self, n: &Node) -> Vec<Node> {
+        let mut out = Vec::with_capacity(128);
+        let skip = n.last().filter(|&l| self.skip_repeat[l as usize]);
+        self.moves.successors(n.key(), skip, &mut out);
+        out
+    }
+
+    /// The plan's steps along a path of nodes.
+    pub fn steps(&self, path: &[Node]) -> Vec<Step> {
+        path.windows(2)
+            .filter_map(|w| {
+                let (a, b) = (self.pk.decode(w[0].key()), self.pk.decode(w[1].key()));
+                let limb = *a.diff(&b).first()?;
+                Some(Step {
+                    limb,
+                    to: b.get(limb),
+                    state: b,
+                })
+            })
+            .collect()
+    }
+
+    /// The body cell of a key.
+    pub fn body(&self, key: u64) -> Cell {
+        self.pk.decode(key).body
+    }
+
+    /// The search node of the start.
+    pub fn start_node(&self) -> Node {
+        Node::new(self.start, None)
+    }
+
+    /// Whether a node is the goal configuration.
+    pub fn is_goal(&self, n: &Node) -> bool {
+        n.key() == self.goal
+    }
+
+    /// The heuristic `kind` toward `goal` for bodies in `window` (see [`Heuristic::build`]),
+    /// with pattern shapes from `cache`.
+    pub fn heuristic(
+        &self,
+        kind: HeuristicKind,
+        cache: &TableCache,
+        goal: PatternGoal,
+        window: (Cell, Cell),
+        pairings: &[usize],
+        term: &Termination,
+    ) -> Result<Heuristic, Limit> {
+        let shapes = || self.pattern_shapes(cache, term);
+        Heuristic::build(kind, &self.moves, shapes, goal, window, pairings, term)
+    }
+
+    /// `h` of a key under a heuristic built for this setup.
+    pub fn h(&self, h: &Heuristic, key: u64) -> u32 {
+        h.h(&self.problem.env, &self.pk, key)
+    }
+}
+
+/// The whole grid as a window.
+pub(crate) fn whole_grid(problem: &Problem) -> (Cell, Cell) {
+    let w = &problem.env.world();
+    (Cell::new(0, 0), Cell::new(w.width - 1, w.height - 1))
+}
+
+/// The outcome of one search from the problem's start. An exhausted search proves that no
+/// plan exists (within `max_depth` actions when its depth limit cut it off).
+pub(crate) fn outcome(
+    setup: &SearchSetup<'_>,
+    end: SearchEnd<Node>,
+    quality: Quality,
+    max_depth: Option<u32>,
+    stats: Stats,
+) -> Outcome {
+    match end {
+        SearchEnd::Found(path) => Outcome {
+            status: Status::Solved { quality },
+            steps: setup.steps(&path),
+            body_path: Vec::new(),
+            body_route: None,
+            subgoals: Vec::new(),
+            subgoal_kinds: Vec::new(),
+            stats,
+        },
+        SearchEnd::Exhausted { complete } => Outcome::failed(
+            Status::Infeasible {
+                max_depth: if complete { None } else { max_depth },
+            },
+            stats,
+        ),
+        SearchEnd::Stopped { limit, lower_bound } => {
+            Outcome::failed(Status::BudgetExhausted { limit, lower_bound }, stats)
+        }
+    }
+}
+
+/// The one solve of the uninformed exact planners (`bfs-tree`, `bfs`, `iddfs`): the
+/// defaults filled in, the problem set up, `search` run from the start to the goal (it gets
+/// the setup, the termination and the statistics to fill), and its end reported as an
+/// optimal plan or a proof within `max_depth`.
+pub(crate) fn solve_uninformed(
+    problem: &Problem,
+    term: &Termination,
+    max_depth: Option<u32>,
+    search: impl FnOnce(&SearchSetup<'_>, &Termination, &mut Stats) -> SearchEnd<Node>,
+) -> Outcome {
+    let term = defaults(term);
+    let mut stats = Stats::default();
+    let setup = match SearchSetup::new(problem, &term) {
+        Ok(s) => s,
+        Err(status) => return finish(Outcome::failed(status, stats), &term),
+    };
+    let end = search(&setup, &term, &mut stats);
+    let o = outcome(&setup, end, Quality::Optimal, max_depth, stats);
+    finish(o, &term)
+}
