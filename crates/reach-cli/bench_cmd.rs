@@ -4,26 +4,53 @@
 use crate::exit;
 use crate::gen_cmd::flag_error;
 use anyhow::{anyhow, bail, Context, Result};
-use clap::Args;
+use clap::{Args, Subcommand};
 use rayon::prelude::*;
-use reach_bench::generate::{generate, GenSettings};
-use reach_bench::shard::Shard;
+use reach_bench::generate::GenSettings;
+use reach_bench::manifest::{ShardManifest, SuiteSettings, FORMAT};
+use reach_bench::merge::merge as merge_shards;
+use reach_bench::report::{write_report, Report};
+use reach_bench::shard::{Shard, ShardSpec};
+use reach_bench::slurm::{shard_of_task, ArrayTask};
+use reach_bench::source::{SourceError, SuiteSource};
 use reach_bench::suite::{run_suite, Row, SuiteSpec};
-use reach_bench::summary::summarize;
-use reach_bench::table::csv;
 use reach_bench::BenchError;
 use reach_core::planner::{Budget, TableCache};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::Scenario;
 use reach_core::ProfileName;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Most scenarios one suite runs.
-pub const MAX_SCENARIOS: u64 = 100_000;
+pub const MAX_SCENARIOS: u64 = reach_bench::source::MAX_SCENARIOS as u64;
+
+/// `reach bench merge`: shards into one suite.
+#[derive(Subcommand, Debug, Clone)]
+pub enum BenchCommand {
+    /// Merge the shards of one suite (`reach bench --shard ...` runs, their folders in any
+    /// order) into the bench.csv, summary.md and bench.png of the whole suite. Exit 0; 2
+    /// when a shard is missing, there twice, or of another suite or settings; 4 when some
+    /// plan failed the checker (a bug).
+    Merge(MergeArgs),
+}
+
+/// `reach bench merge` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct MergeArgs {
+    /// Folders holding the shards' files (each shard's bench.shard-I-of-N.ron manifest,
+    /// with its CSV beside it).
+    #[arg(value_name = "DIR", required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Folder for the merged bench.csv, summary.md and bench.png (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
 
 /// `reach bench` arguments.
 #[derive(Args, Debug, Clone)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct BenchArgs {
+    /// `merge`: join shards instead of running a suite.
+    #[command(subcommand)]
+    pub command: Option<BenchCommand>,
     /// Folder of scenario files (every `*.ron`, in file-name order).
     #[arg(value_name = "DIR", conflicts_with = "gen")]
     pub dir: Option<PathBuf>,
@@ -47,9 +74,13 @@ pub struct BenchArgs {
     /// Runs at once [default: the number of cores].
     #[arg(long, value_name = "J")]
     pub jobs: Option<usize>,
-    /// Run only block I of N of the scenarios (1-based); only shard 1 writes the CSV header,
-    /// so the shards' CSVs concatenate (in shard order) to the whole suite's.
-    #[arg(long, value_name = "I/N")]
+    /// Run only block I of N of the scenarios (1-based), and name the files by it
+    /// (bench.shard-I-of-N.csv, ...; only shard 1's CSV has the header, so the CSVs
+    /// concatenate in shard order), with a manifest for `reach bench merge`. `slurm`: the
+    /// block of this Slurm job-array task (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1 of
+    /// SLURM_ARRAY_TASK_COUNT; consecutive indices only); `slurm/N@B`: of a study of N
+    /// shards whose array index B is shard 1, to rerun some of its tasks in a new array.
+    #[arg(long, value_name = "I/N|slurm|slurm/N@B")]
     pub shard: Option<String>,
     /// Folder for bench.csv, summary.md and bench.png (created if missing).
     #[arg(long, value_name = "DIR", default_value = "bench-out")]
@@ -80,29 +111,10 @@ fn parse_gen(s: &str) -> Result<(u64, u64)> {
     Ok((seed, count))
 }
 
-fn load_dir(dir: &Path) -> Result<Vec<Scenario>> {
-    let entries = std::fs::read_dir(dir)
-        .with_context(|| format!("{}: cannot read the folder", dir.display()))?;
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ron") && p.is_file())
-        .collect();
-    paths.sort();
-    if paths.is_empty() {
-        bail!("{}: no .ron scenario files", dir.display());
-    }
-    if paths.len() as u64 > MAX_SCENARIOS {
-        bail!("{}: more than {MAX_SCENARIOS} scenarios", dir.display());
-    }
-    paths
-        .iter()
-        .map(|p| Scenario::load(p).map_err(anyhow::Error::from))
-        .collect()
-}
-
-fn scenarios(args: &BenchArgs, constraints: Option<ProfileName>) -> Result<Vec<Scenario>> {
+/// The suite's scenarios, not yet loaded (a shard loads only its own).
+fn source(args: &BenchArgs, constraints: Option<ProfileName>) -> Result<SuiteSource> {
     match (&args.dir, &args.gen) {
-        (Some(dir), None) => load_dir(dir),
+        (Some(dir), None) => Ok(SuiteSource::folder(dir)?),
         (None, Some(g)) => {
             let (seed, count) = parse_gen(g)?;
             let settings = GenSettings {
@@ -111,16 +123,37 @@ fn scenarios(args: &BenchArgs, constraints: Option<ProfileName>) -> Result<Vec<S
                 ..GenSettings::default()
             };
             settings.validate().map_err(flag_error)?;
-            (seed..seed + count)
-                .map(|s| generate(&settings, s).map_err(flag_error))
-                .collect()
+            Ok(SuiteSource::Generated {
+                settings,
+                first_seed: seed,
+                count: count as usize,
+            })
         }
         _ => bail!("give a folder of scenarios or --gen SEED,COUNT"),
     }
 }
 
-/// Runs `reach bench`. Exit 0, or 4 (a bug) when some plan failed the checker.
+/// Which shard to run, and the array task it came from (`--shard slurm`).
+fn shard(args: &BenchArgs) -> Result<(Shard, Option<ArrayTask>)> {
+    let Some(text) = &args.shard else {
+        return Ok((Shard::ALL, None));
+    };
+    match ShardSpec::parse(text).map_err(|e| anyhow!("--shard {e}"))? {
+        ShardSpec::Fixed(s) => Ok((s, None)),
+        ShardSpec::Slurm { study } => {
+            let (s, task) = shard_of_task(study, |k| std::env::var(k).ok())
+                .map_err(|e| anyhow!("--shard {text}: {e}"))?;
+            Ok((s, Some(task)))
+        }
+    }
+}
+
+/// Runs `reach bench` (or `reach bench merge`). Exit 0, or 4 (a bug) when some plan failed
+/// the checker.
 pub fn run(args: &BenchArgs) -> Result<u8> {
+    if let Some(BenchCommand::Merge(m)) = &args.command {
+        return merge(m);
+    }
     let constraints: Option<ProfileName> = args
         .constraints
         .as_deref()
@@ -155,20 +188,21 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     if args.jobs == Some(0) {
         bail!("--jobs must be at least 1");
     }
-    let shard = match &args.shard {
-        Some(s) => Shard::parse(s).map_err(|e| anyhow!("--shard {e}"))?,
-        None => Shard::ALL,
-    };
-    let all = scenarios(args, constraints)?;
-    let mine = &all[shard.range(all.len())];
-    if mine.is_empty() {
+    let (shard, array) = shard(args)?;
+    let source = source(args, constraints)?;
+    let block = shard.range(source.len());
+    if block.is_empty() {
         return Err(BenchError::Empty).context(format!(
             "shard {}/{} of {} scenarios",
             shard.index,
             shard.count,
-            all.len()
+            source.len()
         ));
     }
+    let mine = source.load(block.clone()).map_err(|e| match e {
+        SourceError::Generate(e) => flag_error(e),
+        e => e.into(),
+    })?;
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -179,7 +213,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     let started = std::time::Instant::now();
     let bar = crate::progress::bar(mine.len() * spec.planners.len(), "bench", "runs", true);
     let mut rows: Vec<Row> = pool.install(|| {
-        run_suite(mine, &spec, |jobs, one| {
+        run_suite(&mine, &spec, |jobs, one| {
             jobs.par_iter()
                 .map(|job| {
                     if *job == jobs[0] {
@@ -200,57 +234,78 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     if args.no_timing {
         rows.iter_mut().for_each(|r| r.seconds = 0.0);
     }
-    let summary = summarize(&rows, &spec.planners);
-    let suffix = if shard == Shard::ALL {
-        String::new()
-    } else {
+    let suite = SuiteSettings {
+        scenarios: source.len(),
+        source: source.id(),
+        planners: spec.planners.clone(),
+        constraints: constraints.map(|c| c.as_str().to_string()),
+        budget: spec.budget,
+        no_timing: args.no_timing,
+    };
+    // A run given --shard (even 1/1) names its files by the shard and writes a manifest
+    // last, so a shard without one did not finish; `reach bench merge` reads them.
+    let suffix = if args.shard.is_some() {
         format!(".shard-{}-of-{}", shard.index, shard.count)
+    } else {
+        String::new()
     };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-    let write = |name: String, bytes: &[u8]| -> Result<()> {
-        let path = args.out.join(name);
-        write_atomic(&path, bytes).with_context(|| format!("{}: cannot write", path.display()))
-    };
-    write(
-        format!("bench{suffix}.csv"),
-        csv(&rows, shard.index == 1).as_bytes(),
-    )?;
-    let unchecked = summary.unchecked();
-    let table = summary.markdown();
-    let checked_line = format!(
-        "{} of {} plans (partial ones included) pass `reach check`.",
-        rows.len() - unchecked,
-        rows.len()
-    );
-    let md = format!(
-        "{table}\n{checked_line}\nWall time {wall:.2} s with {jobs} jobs; per-run budget {} s, {} MiB{}.\n",
-        args.max_seconds,
-        args.max_memory_mb,
-        args.max_expansions
-            .map_or(String::new(), |e| format!(", {e} expansions"))
-    );
-    write(format!("summary{suffix}.md"), md.as_bytes())?;
-    let title = format!(
-        "reach bench: {} scenarios{}{}",
+    let report = write_report(
+        &args.out,
+        &suffix,
+        &rows,
+        &suite,
+        shard.index == 1,
         mine.len(),
-        constraints.map_or(String::new(), |c| format!(", {} profile", c.as_str())),
-        args.anchor_density
-            .map_or(String::new(), |d| format!(", anchor density {d}"))
-    );
-    let png_path = args.out.join(format!("bench{suffix}.png"));
-    summary.write_plot(&png_path, &title)?;
-    print!("{md}");
-    if unchecked > 0 {
-        eprintln!(
-            "reach: {}",
-            exit::InternalError(format!(
-                "{unchecked} of {} plans fail the checker (rows marked FAILED in {})",
-                rows.len(),
-                args.out.join(format!("bench{suffix}.csv")).display()
-            ))
-        );
-        return Ok(exit::INTERNAL_ERROR);
+        &format!("Wall time {wall:.2} s with {jobs} jobs"),
+    )?;
+    if args.shard.is_some() {
+        ShardManifest {
+            format: FORMAT.to_string(),
+            shard: shard.index,
+            shards: shard.count,
+            first: block.start,
+            end: block.end,
+            suite,
+            array,
+            wall_seconds: wall,
+            jobs,
+            rows,
+        }
+        .write(&args.out)?;
     }
-    Ok(exit::SUCCESS)
+    print!("{}", report.markdown);
+    Ok(unchecked_exit(&report))
+}
+
+/// Exit 0, or 4 (a bug) after saying how many plans failed the checker.
+fn unchecked_exit(report: &Report) -> u8 {
+    if report.unchecked == 0 {
+        return exit::SUCCESS;
+    }
+    eprintln!(
+        "reach: {}",
+        exit::InternalError(format!(
+            "{} of {} plans fail the checker (rows marked FAILED in {})",
+            report.unchecked,
+            report.runs,
+            report.csv_path.display()
+        ))
+    );
+    exit::INTERNAL_ERROR
+}
+
+/// Runs `reach bench merge`: the shards' rows into the whole suite's files.
+fn merge(args: &MergeArgs) -> Result<u8> {
+    let merged = merge_shards(&args.dirs)?;
+    let report = write_report(
+        &args.out,
+        "",
+        &merged.rows,
+        &merged.suite,
+        true,
+        merged.suite.scenarios,
+        &merged.wall_line(),
+    )?;
+    print!("{}", report.markdown);
+    Ok(unchecked_exit(&report))
 }

@@ -14,6 +14,7 @@ use reach_core::planner::{
 };
 use reach_core::scenario::Scenario;
 use reach_core::ProfileName;
+use serde::{Deserialize, Serialize};
 
 /// A planner column: `NAME` or `NAME:STANCE` (`default`, `body_only`, `tailored`), which
 /// sets the planner's subgoal stance.
@@ -72,8 +73,8 @@ impl SuiteSpec {
     }
 }
 
-/// One run: a planner on a scenario.
-#[derive(Clone, Debug, PartialEq)]
+/// One run: a planner on a scenario (serialised in a shard's manifest, `crate::manifest`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Scenario name.
     pub scenario: String,
