@@ -77,11 +77,11 @@ fn bad_bench_input_gets_exact_errors() {
     let cases: &[(&[&str], &str)] = &[
         (
             &["bench", "--gen", "0,2", "--shard", "0/2"],
-            "reach: error: --shard `0/2` must be I/N with 1 <= I <= N (for example 1/4)\n",
+            "reach: error: --shard `0/2` must be I/N with 1 <= I <= N (for example 1/4), slurm (the shard of this Slurm job-array task), or slurm/N@B (of a study of N shards whose array index B is shard 1)\n",
         ),
         (
             &["bench", "--gen", "0,2", "--shard", "3/2"],
-            "reach: error: --shard `3/2` must be I/N with 1 <= I <= N (for example 1/4)\n",
+            "reach: error: --shard `3/2` must be I/N with 1 <= I <= N (for example 1/4), slurm (the shard of this Slurm job-array task), or slurm/N@B (of a study of N shards whose array index B is shard 1)\n",
         ),
         (
             &["bench", "--gen", "0,2", "--planners", "greedy,nope"],

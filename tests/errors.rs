@@ -23,6 +23,12 @@ impl Case {
         self
     }
 
+    /// An environment variable set for the command (shown in the catalogue).
+    fn env(mut self, name: &'static str, value: &'static str) -> Self {
+        self.env.push((name, value));
+        self
+    }
+
     /// A fault injected on purpose (`crates/reach-cli/fault.rs`; debug builds only), to
     /// show what a bug looks like to a user.
     fn fault(mut self, name: &'static str) -> Self {
@@ -141,6 +147,38 @@ fn tiny_png(w: u32, h: u32) -> Vec<u8> {
 
 fn huge_png() -> Vec<u8> {
     png(100_000, 100_000, &[0; 16])
+}
+
+/// The manifests and CSVs of shards `shards` of 3 of a small suite run with `planners`,
+/// laid out in folder `dir`.
+fn shard_files(planners: &str, shards: &[usize], dir: &str) -> Vec<(&'static str, Vec<u8>)> {
+    let d = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for i in shards {
+        let shard = format!("{i}/3");
+        let args = [
+            "bench",
+            "--gen",
+            "0,3",
+            "--planners",
+            planners,
+            "--max-expansions",
+            "50000",
+            "--no-timing",
+            "--shard",
+            &shard,
+            "--out",
+            "o",
+        ];
+        let (code, msg) = run_in(d.path(), &args);
+        assert_eq!(code, 0, "{msg}");
+        for ext in ["ron", "csv"] {
+            let name = format!("bench.shard-{i}-of-3.{ext}");
+            let bytes = std::fs::read(d.path().join("o").join(&name)).unwrap();
+            files.push((&*Box::leak(format!("{dir}/{name}").into_boxed_str()), bytes));
+        }
+    }
+    files
 }
 
 fn cases() -> Vec<Case> {
@@ -828,6 +866,64 @@ fn cases() -> Vec<Case> {
             ],
             2,
         ),
+        c(
+            "bench: --shard slurm outside a Slurm job array",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        ),
+        c(
+            "bench: --shard slurm in a stepped job array (sbatch --array=0-9:2)",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "5")
+        .env("SLURM_ARRAY_TASK_MIN", "0")
+        .env("SLURM_ARRAY_TASK_MAX", "8")
+        .env("SLURM_ARRAY_TASK_STEP", "2"),
+        c(
+            "bench: --shard slurm in a job array with gaps (a rerun, sbatch --array=17,63)",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "17")
+        .env("SLURM_ARRAY_TASK_COUNT", "2")
+        .env("SLURM_ARRAY_TASK_MIN", "17")
+        .env("SLURM_ARRAY_TASK_MAX", "63"),
+        c(
+            "bench: --shard slurm/N@B with an array index outside the study",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm/4@1"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "5"),
+        c(
+            "bench merge: a shard missing",
+            shard_files("greedy", &[1, 3], "s"),
+            &["bench", "merge", "s", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: a shard there twice",
+            [shard_files("greedy", &[1, 2, 3], "a"), shard_files("greedy", &[2], "b")].concat(),
+            &["bench", "merge", "a", "b", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: shards of suites run with other settings",
+            [shard_files("greedy", &[1, 2], "a"), shard_files("greedy-recover", &[3], "b")].concat(),
+            &["bench", "merge", "a", "b", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: a folder without shards",
+            vec![("a/bench.csv", b"scenario\n".to_vec())],
+            &["bench", "merge", "a", "--out", "m"],
+            2,
+        ),
     ]
 }
 
@@ -836,7 +932,14 @@ fn run_in(dir: &Path, args: &[&str]) -> (i32, String) {
 }
 
 fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_reach"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_reach"));
+    // Only the case's own Slurm variables (a test run inside a Slurm job has others).
+    for (k, _) in std::env::vars() {
+        if k.starts_with("SLURM_") {
+            command.env_remove(k);
+        }
+    }
+    let o = command
         .args(args)
         .envs(env.iter().copied())
         .current_dir(dir)
@@ -876,8 +979,13 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
     for (i, case, code, msg) in rows {
         let _ = writeln!(
             s,
-            "## {i}. {}\n\n`reach {}` exits {code}:\n\n```\n{msg}\n```\n",
+            "## {i}. {}\n\n`{}reach {}` exits {code}:\n\n```\n{msg}\n```\n",
             case.what,
+            case.env
+                .iter()
+                .filter(|(k, _)| *k != "REACH_DEBUG_FAULT")
+                .map(|(k, v)| format!("{k}={v} "))
+                .collect::<String>(),
             case.args.join(" ")
         );
     }
