@@ -3,11 +3,17 @@
 #
 # Starts a one-node Slurm cluster on localhost (scripts/slurm/local-cluster.sh; installs
 # slurm-wlm and munge first if missing, as root), submits a 4-task array of a small suite
-# with scripts/slurm/bench.sbatch, waits for it (bounded), merges the shards
-# (scripts/slurm/merge.sh) and compares the result with a single-machine run of the same
-# suite, the seconds column aside. Then checks that merging refuses a missing and a misplaced
-# shard, and that resubmitting one task of the array restores the study. Stops the daemons
-# it started, also on failure.
+# with scripts/slurm/bench.sbatch (reach takes its shard from the array's variables, --shard
+# slurm), waits for it (bounded), merges the shards (scripts/slurm/merge.sh, that is `reach
+# bench merge`) and compares bench.csv, bench.png and summary.md with a single-machine run of
+# the same suite, byte for byte (but the summary's wall-time line; the suite is run with
+# --no-timing and an expansion budget, so its rows do not depend on the machine). Then checks
+# that merging refuses a missing shard (naming the array index to resubmit) and a shard
+# there twice, that a stepped array is refused by reach itself, and that resubmitting one
+# task of the array (--shard slurm/N@B) restores the study. Stops the daemons it started,
+# also on failure. Needs root (to install the packages, and to start munged as the munge
+# user and slurmd as root): as another user it fails at once (exit 1), saying so, before
+# building or starting anything.
 #
 # Environment: REACH_BIN (default: build target/release/reach from this checkout);
 # REACH_SLURM_TEST_TIMEOUT (seconds to wait for each array, default 300); REACH_SLURM_PORT
@@ -17,7 +23,7 @@ cd "$(dirname "$0")/../.."
 ROOT=$PWD
 T0=$SECONDS
 TIMEOUT=${REACH_SLURM_TEST_TIMEOUT:-300}
-SUITE=(--gen "0,8" --planners "greedy,greedy-recover" --max-seconds 2)
+SUITE=(--gen "0,8" --planners "greedy,greedy-recover" --max-expansions 50000 --no-timing)
 MAPS=8 PLANNERS=2 TASKS=4
 PASSED=0
 
@@ -35,6 +41,9 @@ lap() {
   LAP=$SECONDS
 }
 LAP=$SECONDS
+
+[[ $(id -u) == 0 ]] ||
+  fail "needs root: it installs slurm-wlm and munge with apt when missing, starts munged as the munge user and slurmd as root (run it as root, or in CI)"
 
 if [[ -z ${REACH_BIN:-} ]]; then
   cargo build --release --locked --bin reach
@@ -67,22 +76,32 @@ trap cleanup EXIT
 scripts/slurm/local-cluster.sh start
 lap "install (if needed) and cluster start"
 
+# Waits (bounded) until JOB has left the queue.
+wait_job() {
+  local deadline=$((SECONDS + TIMEOUT))
+  while [[ -n $(timeout 10 squeue -h -j "$1" -o %i 2>/dev/null) ]]; do
+    ((SECONDS < deadline)) || fail "job $1 still queued or running after $TIMEOUT s"
+    sleep 0.5
+  done
+}
+# "COUNT STATE EXIT" for each kind of end of JOB's tasks (finished jobs stay in scontrol for
+# MinJobAge, 300 s).
+job_states() {
+  timeout 10 scontrol -o show job "$1" |
+    sed -n 's/.* JobState=\([A-Z_]*\) .* ExitCode=\([0-9:]*\) .*/\1 \2/p' | sort | uniq -c | xargs
+}
+
 # Submits bench.sbatch with ARRAY and waits until the array has left the queue; then every
-# task must have completed with exit 0 (finished jobs stay in scontrol for MinJobAge, 300 s).
+# task must have completed with exit 0.
 run_array() {
-  local array=$1 job deadline states
+  local array=$1 job states
   mkdir -p "$STUDY/logs"
-  job=$(REACH_BIN=$REACH_BIN REACH_OUT=$STUDY sbatch --parsable --array="$array" --chdir="$WORK" \
+  job=$(REACH_BIN=$REACH_BIN REACH_OUT=$STUDY timeout 30 sbatch --parsable --array="$array" --chdir="$WORK" \
     --output="$STUDY/logs/%x-%A_%a.out" scripts/slurm/bench.sbatch "${SUITE[@]}")
   job=${job%%;*}
   say "submitted array $array as job $job"
-  deadline=$((SECONDS + TIMEOUT))
-  while [[ -n $(squeue -h -j "$job" -o %i 2>/dev/null) ]]; do
-    ((SECONDS < deadline)) || fail "job $job still queued or running after $TIMEOUT s"
-    sleep 0.5
-  done
-  states=$(scontrol -o show job "$job" |
-    sed -n 's/.* JobState=\([A-Z_]*\) .* ExitCode=\([0-9:]*\) .*/\1 \2/p' | sort | uniq -c | xargs)
+  wait_job "$job"
+  states=$(job_states "$job")
   say "job $job: $states"
   [[ $states == "$2 COMPLETED 0:0" ]] ||
     fail "job $job: expected $2 tasks COMPLETED with exit 0"
@@ -90,37 +109,67 @@ run_array() {
 
 run_array "1-$TASKS" "$TASKS"
 lap "4-task array"
-[[ $(find "$STUDY" -name 'bench.shard-*-of-4.csv' | wc -l) == "$TASKS" ]] ||
-  fail "expected $TASKS shard CSVs in $STUDY"
-ok "the 4-task array completed, one shard folder per task"
+SHARDS=$STUDY/shards
+[[ $(find "$SHARDS" -name 'bench.shard-*-of-4.ron' | wc -l) == "$TASKS" ]] ||
+  fail "expected $TASKS shard manifests in $SHARDS"
+grep -q -- "--shard slurm --jobs" "$STUDY"/logs/*.out || fail "the array's tasks did not run with --shard slurm"
+ok "the 4-task array completed, one shard manifest per task, shards from the array's variables"
 
-scripts/slurm/merge.sh "$STUDY"
+# The merge equals a single-machine run of the same suite.
+same_as_single() {
+  local dir=$1 f
+  for f in bench.csv bench.png; do
+    cmp "$WORK/single/$f" "$dir/$f" || fail "$dir/$f differs from the single-machine run's"
+  done
+  diff -u <(sed '$d' "$WORK/single/summary.md") <(sed '$d' "$dir/summary.md") ||
+    fail "$dir/summary.md differs from the single-machine run's (the wall-time line aside)"
+}
+REACH_BIN=$REACH_BIN scripts/slurm/merge.sh "$STUDY"
 "$REACH_BIN" bench "${SUITE[@]}" --out "$WORK/single" >/dev/null
-cut -d, -f1-7 "$STUDY/bench.csv" >"$WORK/array.cut"
-cut -d, -f1-7 "$WORK/single/bench.csv" >"$WORK/single.cut"
-[[ $(wc -l <"$WORK/single.cut") == $((MAPS * PLANNERS + 1)) ]] || fail "single run: not $MAPS x $PLANNERS rows"
-diff -u "$WORK/single.cut" "$WORK/array.cut" || fail "the merged array CSV differs from the single-machine run"
-ok "merged CSV = single-machine CSV ($((MAPS * PLANNERS)) rows, the seconds column aside)"
+[[ $(wc -l <"$WORK/single/bench.csv") == $((MAPS * PLANNERS + 1)) ]] || fail "single run: not $MAPS x $PLANNERS rows"
+same_as_single "$STUDY"
+ok "merged bench.csv, bench.png = the single-machine run's, summary.md too but for the wall time ($((MAPS * PLANNERS)) rows)"
 
-# merge.sh must refuse an incomplete study, naming the shard and the index to resubmit.
-mv "$STUDY/shard-3" "$WORK/shard-3.away"
-if msg=$(scripts/slurm/merge.sh "$STUDY" "$WORK/x.csv" 2>&1); then fail "merge.sh accepted a study without shard 3"; fi
-[[ $msg == *"missing or unfinished: 3 (resubmit with sbatch --array=3)"* ]] || fail "merge.sh said: $msg"
-ok "merge.sh refuses a missing shard: $msg"
-mkdir "$STUDY/shard-3"
-cp "$STUDY/shard-2/bench.shard-2-of-4.csv" "$STUDY/shard-3/"
-echo 0 >"$STUDY/shard-3/exit"
-if msg=$(scripts/slurm/merge.sh "$STUDY" "$WORK/x.csv" 2>&1); then fail "merge.sh accepted shard 2 twice"; fi
-[[ $msg == *"is shard 2 in the folder of shard-3"* ]] || fail "merge.sh said: $msg"
-ok "merge.sh refuses a shard in another's folder"
-rm -rf "$STUDY/shard-3" "$WORK/shard-3.away"
+# A missing shard: the merge names it and the array index to resubmit, and writes nothing.
+mkdir "$WORK/away"
+mv "$SHARDS/bench.shard-3-of-4.ron" "$WORK/away/"
+if msg=$(REACH_BIN=$REACH_BIN scripts/slurm/merge.sh "$STUDY" "$WORK/x" 2>&1); then fail "merge accepted a study without shard 3"; fi
+[[ $msg == "reach: error: shard 3 of 4 is missing from $SHARDS (Slurm array index 3 to resubmit)" ]] ||
+  fail "merge said: $msg"
+[[ ! -e $WORK/x ]] || fail "a refused merge wrote $WORK/x"
+ok "merge refuses a missing shard: $msg"
+mv "$WORK/away/bench.shard-3-of-4.ron" "$SHARDS/"
+# A shard there twice (a copy of shard 2 in another folder).
+mkdir "$WORK/copy"
+cp "$SHARDS"/bench.shard-2-of-4.* "$WORK/copy/"
+if msg=$("$REACH_BIN" bench merge "$SHARDS" "$WORK/copy" --out "$WORK/x" 2>&1); then fail "merge accepted shard 2 twice"; fi
+# (The two are named in path order.)
+[[ $msg == "reach: error: shard 2 of 4 is there twice: $WORK/copy/bench.shard-2-of-4.ron and $SHARDS/bench.shard-2-of-4.ron" ]] ||
+  fail "merge said: $msg"
+ok "merge refuses a shard there twice"
+lap "merge checks"
 
-# Rerun only task 3: the one-task array takes the study's shape from array.env.
+# A stepped array, submitted straight to reach: every task refuses it (exit 2).
+job=$(timeout 30 sbatch --parsable --array=0-4:2 --chdir="$WORK" --output="$STUDY/logs/stepped-%A_%a.out" \
+  --wrap "$(printf '%q ' "$REACH_BIN" bench "${SUITE[@]}" --shard slurm --out "$WORK/stepped")")
+job=${job%%;*}
+wait_job "$job"
+states=$(job_states "$job")
+[[ $states == "3 FAILED 2:0" ]] || fail "stepped array job $job: $states, not 3 tasks FAILED with exit 2"
+grep -q "the job array steps by 2 (SLURM_ARRAY_TASK_STEP=2" "$STUDY/logs/stepped-${job}_2.out" ||
+  fail "stepped array task 2 said: $(cat "$STUDY/logs/stepped-${job}_2.out")"
+[[ ! -e $WORK/stepped ]] || fail "a refused stepped task wrote $WORK/stepped"
+ok "reach refuses a stepped array (--array=0-4:2): $(cat "$STUDY/logs/stepped-${job}_2.out")"
+
+# Rerun only task 3 (its files removed): the one-task array takes the study's shape from
+# array.env and passes it as --shard slurm/4@1.
+rm "$SHARDS"/*shard-3-of-4.*
 run_array 3 1
-scripts/slurm/merge.sh "$STUDY" "$WORK/rerun.csv"
-cut -d, -f1-7 "$WORK/rerun.csv" | diff -u "$WORK/single.cut" - || fail "the study after the rerun differs"
-ok "resubmitting task 3 alone restores the study"
-lap "merge checks and rerun"
+grep -q -- "--shard slurm/4@1 --jobs" "$STUDY"/logs/*_3.out || fail "the rerun did not run with --shard slurm/4@1"
+REACH_BIN=$REACH_BIN scripts/slurm/merge.sh "$STUDY" "$WORK/rerun"
+same_as_single "$WORK/rerun"
+ok "resubmitting task 3 alone (--shard slurm/4@1) restores the study"
+lap "stepped array and rerun"
 
 say "$PASSED passed, 0 failed"
 say "total $((SECONDS - T0)) s"

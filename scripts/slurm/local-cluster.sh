@@ -66,8 +66,9 @@ install_packages() {
   local started=$SECONDS rc=0
   {
     # Wait for (not fail on) another apt holding the lock.
-    apt-get -o DPkg::Lock::Timeout=300 update -qq &&
-      DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq \
+    # Bounded: at most 5 minutes for another apt's lock, 10 minutes for each command.
+    timeout 600 apt-get -o DPkg::Lock::Timeout=300 update -qq &&
+      DEBIAN_FRONTEND=noninteractive timeout 600 apt-get -o DPkg::Lock::Timeout=300 install -y -qq \
         --no-install-recommends "${PACKAGES[@]}"
   } >"/tmp/reach-slurm-apt.log" 2>&1 || rc=$?
   if [[ $made == 1 ]]; then
@@ -170,7 +171,7 @@ port_busy() {
 # node is never drained for having less than configured.
 node_line() {
   local line
-  line=$(slurmd -C 2>/dev/null | grep '^NodeName=') || true
+  line=$(timeout 30 slurmd -C 2>/dev/null | grep '^NodeName=') || true
   if [[ -z $line ]]; then
     line="NodeName=$(hostname -s) CPUs=$(nproc) RealMemory=$(($(awk '/^MemTotal:/ {print $2}' /proc/meminfo) / 1024))"
   fi
@@ -238,7 +239,7 @@ wait_for() {
 }
 
 node_state() {
-  scontrol -o show node 2>/dev/null | sed -n 's/.* State=\([^ ]*\).*/\1/p' | head -1
+  timeout 10 scontrol -o show node 2>/dev/null | sed -n 's/.* State=\([^ ]*\).*/\1/p' | head -1
 }
 node_ready() {
   local s
@@ -246,8 +247,8 @@ node_ready() {
   [[ $s == IDLE || $s == MIXED || $s == ALLOCATED ]]
 }
 node_idle() { [[ $(node_state) == IDLE ]]; }
-munge_up() { munge -S "$SOCKET" -n </dev/null | unmunge -S "$SOCKET" >/dev/null; }
-ctld_up() { ours "$DIR/slurmctld.pid" >/dev/null && scontrol ping | grep -q UP; }
+munge_up() { timeout 10 munge -S "$SOCKET" -n </dev/null | timeout 10 unmunge -S "$SOCKET" >/dev/null; }
+ctld_up() { ours "$DIR/slurmctld.pid" >/dev/null && timeout 10 scontrol ping | grep -q UP; }
 daemons_up() {
   ours "$DIR/munge/munged.pid" >/dev/null && ours "$DIR/slurmctld.pid" >/dev/null &&
     ours "$DIR/slurmd.pid" >/dev/null
