@@ -21,6 +21,9 @@ const SUITE: &[&str] = &[
     "2",
 ];
 
+/// An environment variable: name, value.
+type Var = (&'static str, &'static str);
+
 /// Runs `reach` in `dir` with `env` and none of the caller's SLURM_* variables.
 fn reach_env(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
     let mut c = Command::new(env!("CARGO_BIN_EXE_reach"));
@@ -290,7 +293,7 @@ fn arrays_that_are_no_study_are_refused() {
         ("SLURM_ARRAY_TASK_COUNT", "4"),
         ("SLURM_ARRAY_TASK_MIN", "one"),
     ];
-    let cases: &[(&str, &[(&str, &str)], &str)] = &[
+    let cases: &[(&str, &[Var], &str)] = &[
         (
             "slurm",
             &stepped,
