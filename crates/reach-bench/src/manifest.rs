@@ -7,8 +7,8 @@
 //! beside the manifest must be the CSV of these rows (checked when merging).
 
 use crate::report::ReportError;
-use crate::suite::Row;
 use crate::slurm::ArrayTask;
+use crate::suite::Row;
 use reach_core::planner::Budget;
 use reach_core::scenario::files::write_atomic;
 use serde::{Deserialize, Serialize};
@@ -51,7 +51,10 @@ impl fmt::Display for Source {
                 Ok(())
             }
             Source::Folder { names_digest } => {
-                write!(f, "a folder of scenario files (names digest {names_digest})")
+                write!(
+                    f,
+                    "a folder of scenario files (names digest {names_digest})"
+                )
             }
         }
     }
@@ -101,13 +104,21 @@ impl SuiteSettings {
                 self.source.to_string(),
                 other.source.to_string(),
             ),
-            ("planners", self.planners.join(","), other.planners.join(",")),
+            (
+                "planners",
+                self.planners.join(","),
+                other.planners.join(","),
+            ),
             (
                 "constraints",
                 opt(&self.constraints, "the scenarios' own"),
                 opt(&other.constraints, "the scenarios' own"),
             ),
-            ("per-run budget", budget(&self.budget), budget(&other.budget)),
+            (
+                "per-run budget",
+                budget(&self.budget),
+                budget(&other.budget),
+            ),
             (
                 "seconds column",
                 (if self.no_timing { "0" } else { "timed" }).to_string(),
@@ -203,10 +214,13 @@ mod tests {
 
     #[test]
     fn names_and_digests() {
-        assert_eq!(parse_manifest_name("bench.shard-3-of-40.ron"), Some((3, 40)));
+        assert_eq!(
+            parse_manifest_name("bench.shard-3-of-40.ron"),
+            Some((3, 40))
+        );
         assert_eq!(parse_manifest_name("bench.shard-3-of-40.csv"), None);
         assert_eq!(parse_manifest_name("bench.ron"), None);
-        // FNV-1a of the empty input is its offset basis; of "a\n" a known value.
+        // FNV-1a of the empty input is its offset basis; a line break separates names.
         assert_eq!(names_digest([]), "cbf29ce484222325");
         assert_ne!(names_digest(["a", "b"]), names_digest(["ab"]));
     }

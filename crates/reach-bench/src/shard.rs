@@ -142,7 +142,14 @@ mod tests {
                 })
             })
         );
-        for bad in ["slurm/4", "slurm/0@1", "slurm@1", "slurm/4@", "slurmy", "slurm/x@1"] {
+        for bad in [
+            "slurm/4",
+            "slurm/0@1",
+            "slurm@1",
+            "slurm/4@",
+            "slurmy",
+            "slurm/x@1",
+        ] {
             assert_eq!(ShardSpec::parse(bad), Err(BenchError::BadShard(bad.into())));
         }
     }

@@ -28,9 +28,11 @@ pub struct ArrayTask {
 fn number(var: &impl Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, BenchError> {
     match var(name) {
         None => Ok(None),
-        Some(v) => v.trim().parse().map(Some).map_err(|_| {
-            BenchError::Slurm(format!("{name} is `{v}`, not a whole number"))
-        }),
+        Some(v) => v
+            .trim()
+            .parse()
+            .map(Some)
+            .map_err(|_| BenchError::Slurm(format!("{name} is `{v}`, not a whole number"))),
     }
 }
 
@@ -189,7 +191,9 @@ mod tests {
     fn bad_variables_are_named() {
         assert_eq!(
             shard_of_task(None, env(&[("SLURM_ARRAY_TASK_ID", "1")])),
-            Err(BenchError::Slurm("SLURM_ARRAY_TASK_COUNT is not set".into()))
+            Err(BenchError::Slurm(
+                "SLURM_ARRAY_TASK_COUNT is not set".into()
+            ))
         );
         let bad = [
             ("SLURM_ARRAY_TASK_ID", "1"),
