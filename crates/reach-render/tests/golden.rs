@@ -2,11 +2,13 @@
 //! kept in `tests/golden/<set>/` with the plan they are drawn from (`plan.json`), and
 //! compared pixel by pixel (decoded, not as bytes). The frames are drawn from that
 //! committed plan, not from a fresh solve, so a change of planner cannot fail this test:
-//! it tests the renderer only.
+//! it tests the renderer only. One set also keeps its overview figure as SVG
+//! (`overview.svg`), compared byte for byte: SVG is text, so equal drawings are equal bytes.
 //!
 //! On a difference the frames drawn now and diff images (expected | actual | changed in
-//! red) are written to the git-ignored `tests/golden-diff/<set>/` and named in the
-//! failure. To accept a change on purpose, re-plan and regenerate the plans and frames:
+//! red), or the SVG drawn now, are written to the git-ignored `tests/golden-diff/<set>/`
+//! and named in the failure. To accept a change on purpose, re-plan and regenerate the
+//! plans, frames and SVG:
 //!
 //! ```text
 //! REACH_UPDATE_GOLDEN=1 cargo test -p reach-render --test golden
@@ -18,15 +20,63 @@ use reach_core::plan::PlanFile;
 use reach_render::diff::compare_dirs;
 use reach_render::frame::render_frame;
 use reach_render::output::{frame_name, write_png};
+use reach_render::svg::overview_svg;
 use reach_render::Scene;
 use std::path::Path;
 
-/// A golden set: its folder name, the scenario it is planned from, and the planner if not
-/// the scenario's own.
+/// A golden set: its folder name, the scenario it is planned from, the planner if not the
+/// scenario's own, and whether its overview SVG is kept too.
 struct Set {
     name: &'static str,
     scenario: &'static str,
     planner: Option<&'static str>,
+    svg: bool,
+}
+
+/// The golden SVG's file name in its set's folder.
+const SVG_NAME: &str = "overview.svg";
+
+/// Where two texts first differ: the line number and both lines (`None` when equal).
+fn first_difference(expected: &str, actual: &str) -> Option<(usize, String, String)> {
+    if expected == actual {
+        return None;
+    }
+    let show = |l: Option<&str>| l.map_or("(end of file)".to_string(), str::to_string);
+    let (mut e, mut a) = (expected.lines(), actual.lines());
+    for n in 1.. {
+        match (e.next(), a.next()) {
+            (Some(x), Some(y)) if x == y => {}
+            (None, None) => break,
+            (x, y) => return Some((n, show(x), show(y))),
+        }
+    }
+    // Every line equal, the texts not: they differ in line endings or the final newline.
+    Some((0, "(same lines, other line endings)".into(), String::new()))
+}
+
+/// Compares the scene's overview SVG with the golden one; on a difference writes the SVG
+/// drawn now beside the diff images and says where the two first differ.
+fn compare_svg(name: &str, scene: &Scene, golden_dir: &Path, out: &Path) -> Option<String> {
+    let golden_path = golden_dir.join(SVG_NAME);
+    let expected = std::fs::read_to_string(&golden_path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}: no golden SVG; make it with REACH_UPDATE_GOLDEN=1",
+            golden_path.display()
+        )
+    });
+    let actual = overview_svg(scene).expect("svg");
+    let (line, want, got) = first_difference(&expected, &actual)?;
+    std::fs::create_dir_all(out).expect("diff dir");
+    let actual_path = out.join(SVG_NAME);
+    std::fs::write(&actual_path, &actual).expect("write actual svg");
+    Some(format!(
+        "{name}: the overview SVG differs from tests/golden/{name}/{SVG_NAME} \
+         ({} bytes expected, {} drawn), first at line {line}:\n  expected: {want}\n  \
+         drawn:    {got}\nSVG drawn now: {}\n",
+        expected.len(),
+        actual.len(),
+        actual_path.display(),
+    ))
 }
 
 /// Frames kept per scenario: first, quarter, half, three quarters, last.
@@ -66,6 +116,10 @@ fn golden(set: &Set) {
             let f = render_frame(&scene, i).expect("render");
             write_png(&golden_dir.join(frame_name(i)), &f).expect("write golden");
         }
+        if set.svg {
+            let svg = overview_svg(&scene).expect("svg");
+            std::fs::write(golden_dir.join(SVG_NAME), svg).expect("write golden svg");
+        }
         eprintln!(
             "regenerated the plan and {} golden frames in {}",
             picks.len(),
@@ -87,15 +141,24 @@ fn golden(set: &Set) {
     }
     let diffs = out.join("diff");
     let report = compare_dirs(&golden_dir, &actual, 0, Some(&diffs)).expect("compare");
+    let mut failure = String::new();
     if report.exit_code() != 0 {
-        panic!(
+        failure = format!(
             "{name}: frames differ from tests/golden/{name}/ (the plan has {} frames).\n{}\
-             Frames drawn now: {}\nDiff images: {}\n\
-             If the change is intended: REACH_UPDATE_GOLDEN=1 cargo test -p reach-render --test golden",
+             Frames drawn now: {}\nDiff images: {}\n",
             scene.frame_count(),
             report.table(),
             actual.display(),
             diffs.display(),
+        );
+    }
+    if set.svg {
+        failure += &compare_svg(name, &scene, &golden_dir, &out).unwrap_or_default();
+    }
+    if !failure.is_empty() {
+        panic!(
+            "{failure}If the change is intended: \
+             REACH_UPDATE_GOLDEN=1 cargo test -p reach-render --test golden"
         );
     }
     let _ = std::fs::remove_dir_all(&out);
@@ -107,15 +170,18 @@ fn empty10_matches_its_golden_frames() {
         name: "empty10",
         scenario: "empty10",
         planner: None,
+        svg: false,
     });
 }
 
+/// Also its overview SVG: obstacles, the body path and every subgoal as a ghost.
 #[test]
-fn cluttered_matches_its_golden_frames() {
+fn cluttered_matches_its_golden_frames_and_svg() {
     golden(&Set {
         name: "cluttered",
         scenario: "cluttered",
         planner: None,
+        svg: true,
     });
 }
 
@@ -127,5 +193,6 @@ fn cluttered_greedy_recover_matches_its_golden_frames() {
         name: "cluttered-greedy-recover",
         scenario: "cluttered",
         planner: Some("greedy-recover"),
+        svg: false,
     });
 }
