@@ -1,11 +1,13 @@
-//! The bundled font: DejaVu Sans (Bitstream Vera licence, `assets/fonts/`), registered once
-//! as plotters' "sans-serif" so no frame ever depends on the fonts of the machine.
+//! The bundled font: DejaVu Sans (Bitstream Vera licence), registered once as plotters'
+//! "sans-serif" so no frame ever depends on the fonts of the machine. It lives in the crate
+//! (`fonts/`), so that a source package of the crate, or of the Python module that builds
+//! it, carries it.
 
 use crate::RenderError;
 use std::sync::OnceLock;
 
 /// DejaVu Sans 2.37 from Debian's `fonts-dejavu-core`.
-static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+static DEJAVU_SANS: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 
 /// The family name every text style of the renderer uses.
 pub const FAMILY: &str = "sans-serif";
