@@ -3,7 +3,10 @@
 # `pip install ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
 # reach-render in release), the pytest suite against the `reach` binary of this checkout, the
 # type stub against the built module, and examples/quickstart.ipynb executed (written
-# executed to out/quickstart.ipynb, a CI artifact). Run from anywhere; needs python3 (3.9+).
+# executed to out/quickstart.ipynb, a CI artifact); then the source distribution (`maturin
+# sdist`) holds everything a build needs: it installs into a second fresh environment.
+# Run from anywhere; needs python3 (3.9+; 3.11+ for the lock check's tomllib) with its venv
+# module, and installs Debian's python3-venv when that is missing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -44,10 +47,25 @@ PY
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
+# The wheel builds into the main workspace's target/ too: the dependencies it shares with
+# the `reach` binary (same versions, features and release profile) are compiled once.
+export CARGO_TARGET_DIR=$root/target
 
-venv=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-venv.XXXXXX")
-trap 'rm -rf "$venv"' EXIT
-python3 -m venv "$venv"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+
+# A fresh virtual environment at $1. Debian's own python3 has no venv module (nor
+# ensurepip) until python3-venv is installed.
+new_venv() {
+  if ! python3 -m venv "$1" 2>/dev/null; then
+    echo "python3 -m venv failed: installing Debian's python3-venv"
+    rm -rf "$1"
+    apt-get update -qq && apt-get install -y -qq python3-venv >/dev/null
+    python3 -m venv "$1"
+  fi
+}
+venv=$tmp/venv
+new_venv "$venv"
 py=$venv/bin/python
 "$py" --version
 
@@ -67,3 +85,25 @@ export REACH_BIN=$root/target/release/reach
 echo "== python: examples/quickstart.ipynb"
 timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
   --animations 2
+
+echo "== python: the source distribution builds and installs on its own"
+(cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist" >/dev/null 2>&1)
+sdist=$(echo "$tmp"/sdist/reachbot-*.tar.gz)
+# What the build reads outside Rust sources: the bundled font (include_bytes!), the locks.
+for needed in reach-render/fonts/DejaVuSans.ttf reach-py/Cargo.lock Cargo.lock; do
+  tar tzf "$sdist" | grep -qx "reachbot-[^/]*/$needed" || {
+    echo "$sdist lacks $needed"
+    exit 1
+  }
+done
+new_venv "$tmp/venv-sdist"
+timed "pip install the sdist" "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
+# Away from the checkout, so that nothing but the installed module is imported.
+(cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
+import sys, reachbot
+plan = reachbot.Scenario.load(sys.argv[1]).plan(planner="greedy")
+plan.check()
+frame = plan.frame(0)  # text drawn with the bundled font
+print(f"from the sdist: {plan.actions} actions, frame {frame.shape}, {reachbot.__file__}")
+PY
+)

@@ -86,3 +86,15 @@ pub fn from_violation(py: Python<'_>, v: PlanViolation) -> PyErr {
         (v.to_string(), v.step, part, v.rule),
     )
 }
+
+/// `reachbot.PlanError(message, step, None, "plan")`: a plan file whose step moves other
+/// than one part, so it has no trajectory (the checker says the same under rule `plan`).
+pub fn not_one_move(py: Python<'_>, e: reach_core::motion::NotOneMove) -> PyErr {
+    let none: Option<&str> = None;
+    raise(
+        py,
+        &PLAN_ERROR,
+        "PlanError",
+        (e.to_string(), e.step, none, "plan"),
+    )
+}

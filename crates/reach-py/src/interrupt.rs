@@ -5,11 +5,13 @@
 //! ended. Instead the work runs on a worker thread; the calling thread waits with the GIL
 //! released, and every [`POLL`] takes the GIL for a moment to run the signal handlers
 //! (`PyErr_CheckSignals`). On `KeyboardInterrupt` (or any exception a handler raises) it
-//! raises the [`Cancel`] flag and re-raises: at once when the work cannot watch the flag,
-//! else once the worker has stopped (at most [`GRACE`] later).
+//! raises the [`Cancel`] flag, waits for the worker to stop, and re-raises the exception.
 //!
-//! A worker that does not watch the flag (today's planners: reach-core has no cancel hook
-//! yet) is left to end on its own budget; its result is dropped. It holds no Python object.
+//! The work watches the flag: a search through reach-core's `Termination::with_cancel`
+//! (every budget check of every planner reads it), a drawing before each frame. So the
+//! worker stops within one check of the flag, milliseconds; [`GRACE`] only bounds the wait
+//! should some loop check rarely. A worker still running after it is left to end on its own
+//! budget; its result is dropped, and it holds no Python object.
 
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -21,8 +23,8 @@ use std::time::Duration;
 /// How often the waiting thread runs Python's signal handlers.
 const POLL: Duration = Duration::from_millis(50);
 
-/// How long an interrupted call waits for its worker to notice the flag.
-const GRACE: Duration = Duration::from_secs(2);
+/// Longest an interrupted call waits for its worker to notice the flag.
+const GRACE: Duration = Duration::from_secs(5);
 
 /// A cancel flag the caller owns and the work polls.
 #[derive(Clone, Debug, Default)]
@@ -34,23 +36,20 @@ impl Cancel {
         self.0.load(Ordering::Relaxed)
     }
 
+    /// The flag itself, for reach-core's `Termination::with_cancel`.
+    pub fn flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.0)
+    }
+
     fn set(&self) {
         self.0.store(true, Ordering::Relaxed);
     }
 }
 
-/// Whether the work stops when the [`Cancel`] flag is raised.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Watches {
-    /// It polls the flag: an interrupted call waits for it to stop.
-    Flag,
-    /// It cannot be stopped: an interrupted call leaves it to end on its own.
-    Nothing,
-}
-
 /// Runs `work` on a worker thread with the GIL released; returns its result, or the
-/// exception a signal handler raised (`KeyboardInterrupt` on Ctrl-C) while it ran.
-pub fn run<T, F>(py: Python<'_>, watches: Watches, work: F) -> PyResult<T>
+/// exception a signal handler raised (`KeyboardInterrupt` on Ctrl-C) while it ran, once the
+/// worker has stopped (or [`GRACE`] has passed).
+pub fn run<T, F>(py: Python<'_>, work: F) -> PyResult<T>
 where
     T: Send + 'static,
     F: FnOnce(&Cancel) -> T + Send + 'static,
@@ -61,7 +60,7 @@ where
     std::thread::Builder::new()
         .name("reachbot-worker".into())
         .spawn(move || {
-            // The receiver is gone when the caller was interrupted: nothing to deliver.
+            // The receiver is gone when the caller stopped waiting: nothing to deliver.
             let _ = tx.send(work(&flag));
         })
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start a worker thread: {e}")))?;
@@ -78,10 +77,9 @@ where
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(interrupt) = py.check_signals() {
                     cancel.set();
-                    if watches == Watches::Flag {
-                        // Stopped within the grace period or not, the caller asked to stop.
-                        let _ = py.detach(move || rx.recv_timeout(GRACE));
-                    }
+                    // The cancelled work's result (a partial plan, some frames) is dropped:
+                    // the caller asked to stop, and gets the exception.
+                    let _ = py.detach(move || rx.recv_timeout(GRACE));
                     return Err(interrupt);
                 }
             }

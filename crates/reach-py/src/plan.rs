@@ -1,26 +1,50 @@
-//! `reachbot.Plan`: a plan file in memory, its arrays, the checker, drawing it.
+//! `reachbot.Plan`: a plan file in memory, its arrays, its trajectory, the checker, drawing
+//! it.
 
-use crate::draw::{self, Drawn};
+use crate::draw::{self, DrawError, Drawn, Sink, Style};
 use crate::errors::{self, from_plan_file, from_render, from_violation};
 use crate::interrupt;
 use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::{PyBytes, PyDict};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
-use reach_core::planner::{Quality, Status};
+use reach_core::planner::{Outcome, Quality, Status};
 use reach_render::output::write_file;
+use reach_render::smooth::{SmoothOptions, DEFAULT_FPS, DEFAULT_SPEED};
 use std::path::PathBuf;
 
-/// The fewest actions any plan needs, as far as the planner proved it: the plan's own
-/// length when it is optimal, the search's bound when its budget ran out.
-pub fn lower_bound(status: &Status, actions: usize) -> Option<u32> {
-    match status {
-        Status::Solved {
+/// The fewest actions any plan needs, as far as the planner proved it: the one place the
+/// module learns it, from the solve's outcome when it has one, else from the plan file.
+///
+/// From an outcome: an optimal plan's own length; `bounded` and a kept seed, the plan's
+/// length over the stated factor, rounded up; a search that ran out, its bound. A plan file
+/// records only its status, so a loaded file gives its length when `optimal` and nothing
+/// else (when plan files carry the bound, read it here).
+pub fn lower_bound(file: &PlanFile, outcome: Option<&Outcome>) -> Option<u32> {
+    let actions = file.steps.len();
+    let over = |factor: f64| -> Option<u32> {
+        // Fewest = actions / factor at the least; an integer, so rounded up (less a hair,
+        // so that 12 / 1.5 stays 8).
+        let b = (actions as f64 / factor - 1e-9).ceil();
+        (factor >= 1.0 && b.is_finite()).then_some(b.max(0.0) as u32)
+    };
+    match outcome.map(|o| &o.status) {
+        None => (file.status == "optimal")
+            .then(|| u32::try_from(actions).ok())
+            .flatten(),
+        Some(Status::Solved {
             quality: Quality::Optimal,
-        } => u32::try_from(actions).ok(),
-        Status::BudgetExhausted { lower_bound, .. } => *lower_bound,
-        _ => None,
+        }) => u32::try_from(actions).ok(),
+        Some(Status::Solved {
+            quality: Quality::Bounded { factor },
+        }) => over(*factor),
+        Some(Status::SeedKept {
+            factor: Some(f), ..
+        }) => over(*f),
+        Some(Status::BudgetExhausted { lower_bound, .. }) => *lower_bound,
+        Some(_) => None,
     }
 }
 
@@ -33,27 +57,43 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// A plan and the lower bound its planner proved.
-    pub fn new(file: PlanFile, lower_bound: Option<u32>) -> Self {
+    /// A plan file, with the outcome of the solve that made it when there was one.
+    pub fn new(file: PlanFile, outcome: Option<&Outcome>) -> Self {
+        let lower_bound = lower_bound(&file, outcome);
         Self { file, lower_bound }
     }
 
-    /// The plan's frames in a worker thread (Ctrl-C stops it).
-    fn draw<T: Send + 'static>(
-        &self,
-        py: Python<'_>,
-        how: fn(&PlanFile, &interrupt::Cancel) -> Result<Drawn<T>, reach_render::RenderError>,
-    ) -> PyResult<T> {
+    /// The plan's animation drawn into `sink` in a worker thread (Ctrl-C stops it).
+    fn draw<S>(&self, py: Python<'_>, style: Style, sink: S) -> PyResult<S::Out>
+    where
+        S: Sink + Send + 'static,
+        S::Out: Send + 'static,
+    {
         let file = self.file.clone();
-        match interrupt::run(py, interrupt::Watches::Flag, move |cancel| {
-            how(&file, cancel)
-        })? {
+        match interrupt::run(py, move |cancel| draw::draw(&file, style, sink, cancel))? {
             Ok(Drawn::Done(v)) => Ok(v),
             // `interrupt::run` raises before a cancelled drawing gets here.
             Ok(Drawn::Cancelled) => Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(())),
-            Err(e) => Err(from_render(py, e)),
+            Err(DrawError::Render(e)) => Err(from_render(py, e)),
+            Err(DrawError::Motion(e)) => Err(errors::not_one_move(py, e)),
         }
     }
+}
+
+/// The animation `smooth`, `fps` and `speed` ask for (`fps` and `speed` only with `smooth`).
+fn style(smooth: bool, fps: Option<u32>, speed: Option<f64>) -> PyResult<Style> {
+    if !smooth {
+        if fps.is_some() || speed.is_some() {
+            return Err(PyValueError::new_err(
+                "fps and speed set the smooth animation's timing: pass smooth=True with them",
+            ));
+        }
+        return Ok(Style::Stepwise);
+    }
+    Ok(Style::Smooth(SmoothOptions {
+        fps: fps.unwrap_or(DEFAULT_FPS),
+        speed: speed.unwrap_or(DEFAULT_SPEED),
+    }))
 }
 
 #[pymethods]
@@ -64,11 +104,7 @@ impl Plan {
         let file = py
             .detach(|| PlanFile::load(&path))
             .map_err(|e| from_plan_file(py, e))?;
-        // A plan file records how the plan ended, not the search's bound.
-        let lower_bound = (file.status == "optimal")
-            .then(|| u32::try_from(file.steps.len()).ok())
-            .flatten();
-        Ok(Self { file, lower_bound })
+        Ok(Self::new(file, None))
     }
 
     /// Writes the plan file atomically, `.json` or `.ron` by extension (the same bytes as
@@ -131,8 +167,10 @@ impl Plan {
         self.file.steps.len()
     }
 
-    /// The fewest actions any plan needs, as far as the planner proved it (the plan's own
-    /// length when optimal, the search's bound when its budget ran out), or None.
+    /// The fewest actions any plan needs, as far as the planner proved it, or None: an
+    /// optimal plan's own length; a `bounded` plan's (or a kept seed's) length over its
+    /// factor, rounded up; the bound of a search that ran out. A loaded plan file gives
+    /// only an optimal plan's length.
     #[getter]
     fn lower_bound(&self) -> Option<u32> {
         self.lower_bound
@@ -170,12 +208,21 @@ impl Plan {
         py.import("json")?.call_method1("loads", (text,))
     }
 
-    /// Every frame of the animation as one uint8 array of shape (actions + 1, height, width,
-    /// 3), RGB, rows top to bottom: `frames()[i]` is the PNG `reach render --frames` writes
-    /// as frame i. All at once take (actions + 1) x height x width x 3 bytes; `frame(i)`
-    /// draws one.
-    fn frames<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray4<u8>>> {
-        let (rgb, w, h) = self.draw(py, draw::frames)?;
+    /// Every frame of the animation as one uint8 array of shape (frames, height, width, 3),
+    /// RGB, rows top to bottom. Stepwise (the default), one frame per configuration:
+    /// `frames()[i]` is the PNG `reach render --frames` writes as frame i. With
+    /// `smooth=True`, the frames sampled in time from the trajectory (`fps` frames per
+    /// second of animation, `speed` seconds of motion per second). All at once take
+    /// frames x height x width x 3 bytes; `frame(i)` draws one stepwise frame.
+    #[pyo3(signature = (smooth = false, *, fps = None, speed = None))]
+    fn frames<'py>(
+        &self,
+        py: Python<'py>,
+        smooth: bool,
+        fps: Option<u32>,
+        speed: Option<f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray4<u8>>> {
+        let (rgb, w, h) = self.draw(py, style(smooth, fps, speed)?, draw::Pixels::default())?;
         let (w, h) = (w as usize, h as usize);
         let count = rgb.len() / (w * h * 3);
         PyArray1::from_vec(py, rgb).reshape([count, h, w, 3])
@@ -194,22 +241,88 @@ impl Plan {
         PyArray1::from_vec(py, frame.rgb).reshape([h, w, 3])
     }
 
-    /// Writes the animated GIF (the same bytes as `reach render PLAN -o FILE.gif`).
-    fn render_gif(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        let bytes = self.draw(py, draw::gif)?;
+    /// Writes the animated GIF (the same bytes as `reach render PLAN -o FILE.gif`):
+    /// stepwise, or with `smooth=True` the smooth animation (`fps`, `speed` as `frames`).
+    #[pyo3(signature = (path, smooth = false, *, fps = None, speed = None))]
+    fn render_gif(
+        &self,
+        py: Python<'_>,
+        path: PathBuf,
+        smooth: bool,
+        fps: Option<u32>,
+        speed: Option<f64>,
+    ) -> PyResult<()> {
+        let bytes = self.draw(py, style(smooth, fps, speed)?, draw::Gif::default())?;
         py.detach(|| write_file(&path, &bytes))
             .map_err(|e| from_render(py, e))
     }
 
     /// The animated GIF's bytes (what `render_gif` writes).
-    fn gif_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = self.draw(py, draw::gif)?;
+    #[pyo3(signature = (smooth = false, *, fps = None, speed = None))]
+    fn gif_bytes<'py>(
+        &self,
+        py: Python<'py>,
+        smooth: bool,
+        fps: Option<u32>,
+        speed: Option<f64>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = self.draw(py, style(smooth, fps, speed)?, draw::Gif::default())?;
         Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// The plan's timed trajectory under the default physical model, sampled at `rate_hz`
+    /// (each action's start, the multiples of 1 / rate_hz inside it, and its end; values
+    /// rounded to 1e-6 as trajectory files are). A dict: `t` (s), `action` (1-based),
+    /// `phase`, `held` of shape (samples,); `body`, `body_rate` (samples, 2); `length`,
+    /// `angle`, `rate`, `swivel_rate`, `tension`, `contact` (samples, 4), one column per
+    /// boom; `total_s`, and `violations` (where the plan breaks the model, in words).
+    #[pyo3(signature = (rate_hz = 10.0))]
+    fn trajectory<'py>(&self, py: Python<'py>, rate_hz: f64) -> PyResult<Bound<'py, PyDict>> {
+        let sampled = py.detach(|| draw::trajectory(&self.file).map(|t| t.to_file(rate_hz)));
+        let file = sampled
+            .map_err(|e| errors::not_one_move(py, e))?
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let s = &file.samples;
+        let n = s.len();
+        let d = PyDict::new(py);
+        let col =
+            |f: fn(&reach_core::motion::Sample) -> f64| -> Vec<f64> { s.iter().map(f).collect() };
+        d.set_item("t", PyArray1::from_vec(py, col(|x| x.t)))?;
+        let action: Vec<i64> = s.iter().map(|x| x.action as i64).collect();
+        d.set_item("action", PyArray1::from_vec(py, action))?;
+        let phases: Vec<&str> = s.iter().map(|x| x.phase.name()).collect();
+        d.set_item(
+            "phase",
+            py.import("numpy")?.call_method1("array", (phases,))?,
+        )?;
+        let held: Vec<bool> = s.iter().map(|x| x.held).collect();
+        d.set_item("held", PyArray1::from_vec(py, held))?;
+        let pairs = |f: fn(&reach_core::motion::Sample) -> [f64; 2]| {
+            let v: Vec<f64> = s.iter().flat_map(f).collect();
+            PyArray1::from_vec(py, v).reshape([n, 2])
+        };
+        d.set_item("body", pairs(|x| x.body)?)?;
+        d.set_item("body_rate", pairs(|x| x.body_rate)?)?;
+        let booms = |f: fn(&reach_core::motion::BoomSample) -> f64| {
+            let v: Vec<f64> = s.iter().flat_map(|x| x.booms.iter().map(f)).collect();
+            PyArray1::from_vec(py, v).reshape([n, 4])
+        };
+        d.set_item("length", booms(|b| b.length)?)?;
+        d.set_item("angle", booms(|b| b.angle)?)?;
+        d.set_item("rate", booms(|b| b.rate)?)?;
+        d.set_item("swivel_rate", booms(|b| b.swivel_rate)?)?;
+        d.set_item("tension", booms(|b| b.tension)?)?;
+        let contact: Vec<bool> = s.iter().flat_map(|x| x.booms.map(|b| b.contact)).collect();
+        d.set_item("contact", PyArray1::from_vec(py, contact).reshape([n, 4])?)?;
+        d.set_item("total_s", file.total_s)?;
+        let violations: Vec<&str> = file.violations.iter().map(|v| v.message.as_str()).collect();
+        d.set_item("violations", violations)?;
+        Ok(d)
     }
 
     /// Jupyter's rich display: the animation inline, with a one-line caption.
     fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
-        let bytes = self.draw(py, draw::gif)?;
+        let bytes = self.draw(py, Style::Stepwise, draw::Gif::default())?;
         let b64: String = py
             .import("base64")?
             .call_method1("b64encode", (PyBytes::new(py, &bytes),))?

@@ -1,15 +1,15 @@
 //! `reachbot.Scenario`: a scenario file (or dict), and planning it.
 
 use crate::errors::{self, from_scenario, scenario_error};
-use crate::interrupt;
-use crate::plan::{lower_bound, Plan};
+use crate::interrupt::{self, Cancel};
+use crate::plan::Plan;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::planner_by_name;
 use reach_core::scenario::Scenario as CoreScenario;
-use reach_core::ProfileName;
+use reach_core::{ProfileName, Termination};
 use std::path::PathBuf;
 
 /// What a dict given to `from_dict` is called in error messages.
@@ -65,12 +65,13 @@ impl Overrides {
     }
 }
 
-/// Plans a validated scenario and re-checks the plan, as `reach plan` does.
-/// `Err` is the message of a planner bug the checker caught.
-fn solve(scenario: &CoreScenario) -> Result<(PlanFile, Option<u32>), String> {
+/// Plans a validated scenario and re-checks the plan, as `reach plan` does; the search stops
+/// early when `cancel` is raised. `Err` is the message of a planner bug the checker caught.
+fn solve(scenario: &CoreScenario, cancel: &Cancel) -> Result<Plan, String> {
     let planner = planner_by_name(&scenario.planner).map_err(|e| e.to_string())?;
     let problem = scenario.problem();
-    let outcome = planner.solve(&problem, &scenario.planner.budget);
+    let term = Termination::start(scenario.planner.budget).with_cancel(cancel.flag());
+    let outcome = planner.solve_with(&problem, &term);
     let plan = PlanFile::from_outcome(scenario, planner.name(), &outcome);
     if let Err(v) = check_plan(&plan) {
         return Err(format!(
@@ -78,8 +79,13 @@ fn solve(scenario: &CoreScenario) -> Result<(PlanFile, Option<u32>), String> {
             planner.name()
         ));
     }
-    let bound = lower_bound(&outcome.status, outcome.steps.len());
-    Ok((plan, bound))
+    Ok(Plan::new(plan, Some(&outcome)))
+}
+
+/// `reachbot.DEFAULT_PLANNER`, read when a plan is asked for: the package sets it in one
+/// place (python/reachbot/__init__.py), and a user may change it.
+fn default_planner(py: Python<'_>) -> PyResult<String> {
+    py.import("reachbot")?.getattr("DEFAULT_PLANNER")?.extract()
 }
 
 #[pymethods]
@@ -152,8 +158,10 @@ impl Scenario {
 
     /// Plans the scenario and re-checks the plan with the independent checker.
     ///
-    /// Every option left `None` keeps the scenario's value. The search runs with the GIL
-    /// released; Ctrl-C raises `KeyboardInterrupt`.
+    /// `planner` None is `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` takes the
+    /// scenario's own); every other option left `None` keeps the scenario's value. The
+    /// search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
+    /// `KeyboardInterrupt` (the plan found so far is dropped).
     #[pyo3(signature = (
         planner = None, constraints = None, max_seconds = None, *, max_expansions = None,
         max_memory_mb = None, inflate = None, weight = None, max_depth = None
@@ -171,8 +179,12 @@ impl Scenario {
         weight: Option<f64>,
         max_depth: Option<u32>,
     ) -> PyResult<Plan> {
+        let planner = match planner {
+            Some(p) => p,
+            None => default_planner(py)?,
+        };
         let scenario = Overrides {
-            planner,
+            planner: Some(planner),
             constraints,
             inflate,
             max_expansions,
@@ -182,13 +194,8 @@ impl Scenario {
             max_depth,
         }
         .apply(py, self)?;
-        // reach-core's solve takes no cancel flag yet: an interrupted search runs on, in the
-        // background, until its budget ends.
-        let solved = interrupt::run(py, interrupt::Watches::Nothing, move |_cancel| {
-            solve(&scenario)
-        })?;
-        let (plan, bound) = solved.map_err(|m| errors::reach_error(py, m))?;
-        Ok(Plan::new(plan, bound))
+        let solved = interrupt::run(py, move |cancel| solve(&scenario, cancel))?;
+        solved.map_err(|m| errors::reach_error(py, m))
     }
 
     fn __repr__(&self) -> String {

@@ -39,7 +39,8 @@ def untimed(text: str) -> str:
 def test_same_plan_as_the_cli(tmp_path: Path, scenario: str, planner: Optional[str]) -> None:
     flags = ["--planner", planner] if planner else []
     cli, cli_text, code = cli_plan(tmp_path, scenario, *flags)
-    plan = reachbot.Scenario.load(f"scenarios/{scenario}.ron").plan(planner=planner)
+    s = reachbot.Scenario.load(f"scenarios/{scenario}.ron")
+    plan = s.plan(planner=planner or s.planner)
     assert plan.steps == [(s["limb"], tuple(s["to"])) for s in cli["steps"]]
     assert plan.actions == len(cli["steps"]) == cli["stats"]["actions"]
     assert (plan.status, plan.message, plan.planner) == (cli["status"], cli["message"], cli["planner"])
@@ -73,7 +74,7 @@ def test_optimal_plan_is_its_own_lower_bound() -> None:
 
 @pytest.mark.parametrize("scenario", ["empty10", "cluttered"])
 def test_states_have_the_documented_shape_and_meaning(scenario: str) -> None:
-    plan = reachbot.Scenario.load(f"scenarios/{scenario}.ron").plan()
+    plan = reachbot.Scenario.load(f"scenarios/{scenario}.ron").plan(planner="greedy")
     states = plan.states
     assert isinstance(states, np.ndarray)
     assert states.dtype == np.int32
@@ -91,7 +92,7 @@ def test_states_have_the_documented_shape_and_meaning(scenario: str) -> None:
 
 
 def test_steps_are_parts_and_cells() -> None:
-    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan()
+    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="greedy")
     assert plan.steps, "the greedy plan of empty10 has actions"
     for part, (x, y) in plan.steps:
         assert part in PARTS and isinstance(x, int) and isinstance(y, int)
@@ -99,7 +100,7 @@ def test_steps_are_parts_and_cells() -> None:
 
 @pytest.mark.parametrize("ext", ["json", "ron"])
 def test_plan_file_round_trips_through_reach_check(tmp_path: Path, ext: str) -> None:
-    plan = reachbot.Scenario.load("scenarios/cluttered.ron").plan()
+    plan = reachbot.Scenario.load("scenarios/cluttered.ron").plan(planner="greedy")
     path = tmp_path / f"cluttered.plan.{ext}"
     plan.save(path)
     done = run_reach("check", path)
@@ -115,7 +116,7 @@ def test_plan_file_round_trips_through_reach_check(tmp_path: Path, ext: str) -> 
 
 def tampered(tmp_path: Path, edit) -> Path:
     """The cluttered greedy plan, saved, edited as JSON by `edit(dict)`."""
-    plan = reachbot.Scenario.load("scenarios/cluttered.ron").plan()
+    plan = reachbot.Scenario.load("scenarios/cluttered.ron").plan(planner="greedy")
     d = plan.to_dict()
     edit(d)
     path = tmp_path / "tampered.json"
@@ -167,7 +168,7 @@ def test_inconsistent_plan_is_a_plan_rule_violation(tmp_path: Path) -> None:
 def test_bad_plan_file_raises_the_cli_message(tmp_path: Path, name: str, text: Optional[str]) -> None:
     path = tmp_path / name
     if text is None:
-        d = reachbot.Scenario.load("scenarios/empty10.ron").plan().to_dict()
+        d = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="greedy").to_dict()
         d["format"] = "reachbot-plan/99"
         text = json.dumps(d)
     path.write_text(text)
@@ -178,7 +179,7 @@ def test_bad_plan_file_raises_the_cli_message(tmp_path: Path, name: str, text: O
 
 
 def test_saving_into_a_missing_folder_is_an_os_error(tmp_path: Path) -> None:
-    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan()
+    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="greedy")
     with pytest.raises(FileNotFoundError, match=re.escape(str(tmp_path / "no" / "p.json"))):
         plan.save(tmp_path / "no" / "p.json")
 
@@ -189,3 +190,51 @@ def test_plan_error_keeps_its_attributes_through_pickling() -> None:
 
     e = pickle.loads(pickle.dumps(reachbot.PlanError("step 2 (body): ...", 2, "body", "reach")))
     assert (str(e), e.step, e.part, e.rule) == ("step 2 (body): ...", 2, "body", "reach")
+
+
+def test_bounded_plans_give_their_length_over_the_factor() -> None:
+    s = reachbot.Scenario.load("scenarios/empty10.ron")
+    optimal = s.plan(planner="astar").actions
+    plan = s.plan(planner="wastar", weight=2.0)
+    assert plan.reached_goal
+    if plan.status == "bounded":
+        factor = float(re.search(r"within ([0-9.]+) x optimal", plan.message).group(1))
+        assert plan.lower_bound == int(np.ceil(plan.actions / factor - 1e-9))
+    else:  # wastar proved its plan optimal
+        assert plan.status == "optimal" and plan.lower_bound == plan.actions
+    assert plan.lower_bound is not None and 0 < plan.lower_bound <= optimal <= plan.actions
+
+
+def test_a_kept_seed_gives_its_length_over_the_factor() -> None:
+    # wastar out of budget at once keeps its greedy seed, with the factor it can prove.
+    plan = reachbot.Scenario.load("scenarios/cluttered.ron").plan(planner="wastar", max_expansions=1)
+    assert plan.status == "budget_exhausted" and plan.reached_goal, plan.message
+    m = re.search(r"at most ([0-9.]+) x optimal", plan.message)
+    if m is None:
+        assert plan.lower_bound is None, plan.message
+    else:
+        assert plan.lower_bound == int(np.ceil(plan.actions / float(m.group(1)) - 1e-9))
+        assert plan.lower_bound <= plan.actions
+
+
+def test_a_loaded_plan_file_knows_only_an_optimal_length(tmp_path: Path) -> None:
+    s = reachbot.Scenario.load("scenarios/empty10.ron")
+    for planner, bound in [("astar", True), ("greedy", False)]:
+        plan = s.plan(planner=planner)
+        plan.save(tmp_path / "p.json")
+        again = reachbot.Plan.load(tmp_path / "p.json")
+        assert again.lower_bound == (plan.actions if bound else None)
+
+
+def test_the_default_planner_is_the_module_constant(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The default names a planner the module has; `plan()` runs it, read at each call.
+    assert reachbot.DEFAULT_PLANNER in reachbot.PLANNERS
+    s = reachbot.Scenario.load("scenarios/empty10.ron")
+    plan = s.plan()
+    assert plan.planner == reachbot.DEFAULT_PLANNER and plan.reached_goal
+    plan.check()
+    other = "astar" if reachbot.DEFAULT_PLANNER != "astar" else "greedy"
+    monkeypatch.setattr(reachbot, "DEFAULT_PLANNER", other)
+    assert s.plan().planner == other
+    # The scenario's own planner, by name.
+    assert s.plan(planner=s.planner).planner == s.planner

@@ -22,7 +22,7 @@ def png_pixels(path: Path) -> np.ndarray:
 def drawn(request, tmp_path_factory) -> tuple[reachbot.Plan, Path]:
     """A plan, and its plan file drawn by `reach render --frames DIR -o FILE.gif`."""
     root = tmp_path_factory.mktemp(request.param)
-    plan = reachbot.Scenario.load(f"scenarios/{request.param}.ron").plan()
+    plan = reachbot.Scenario.load(f"scenarios/{request.param}.ron").plan(planner="greedy")
     plan.save(root / "plan.json")
     run_reach("render", root / "plan.json", "--frames", root / "frames", "-o", root / "cli.gif")
     return plan, root

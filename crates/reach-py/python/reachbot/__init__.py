@@ -5,22 +5,31 @@ ReachBot is a climbing robot with four extendable booms on a 2D grid. This modul
 
     import reachbot
     scenario = reachbot.Scenario.load("scenarios/cluttered.ron")
-    plan = scenario.plan(planner="greedy")
-    plan.status, plan.actions      # ('feasible', 96)
-    plan.states.shape              # (97, 5, 2): four feet then the body, (x, y) cells
+    plan = scenario.plan()         # the planner reachbot.DEFAULT_PLANNER names
+    plan.status, plan.actions      # ('feasible', 98) with greedy
+    plan.states.shape              # (99, 5, 2): four feet then the body, (x, y) cells
     plan.check()                   # raises reachbot.PlanError on a broken rule
     plan.save("cluttered.plan.json")
     plan.render_gif("cluttered.gif")
+    plan.render_gif("smooth.gif", smooth=True)  # frames sampled in time
+    plan.trajectory()["length"]    # (samples, 4): each boom's length over time
     plan                           # in Jupyter: the animation, inline
 
-Planning and drawing release the GIL; Ctrl-C (a notebook's "interrupt") stops waiting for
-them. Errors are the `reach` command line's messages, as `reachbot.ReachError` subclasses.
+Planning and drawing run on a worker thread with the GIL released; Ctrl-C (a notebook's
+"interrupt") stops them and raises KeyboardInterrupt. Errors are the `reach` command line's
+messages, as `reachbot.ReachError` subclasses.
 """
 
 from ._errors import PlanError, PlanFileError, ReachError, RenderError, ScenarioError
 from ._native import PLANNERS, PROFILES, Plan, Scenario, __version__
+from ._types import Trajectory
+
+#: The planner `Scenario.plan()` runs when given none (read at each call, so a session may
+#: change it). `planner=scenario.planner` runs the scenario's own instead.
+DEFAULT_PLANNER: str = "greedy"
 
 __all__ = [
+    "DEFAULT_PLANNER",
     "PLANNERS",
     "PROFILES",
     "Plan",
@@ -30,5 +39,6 @@ __all__ = [
     "RenderError",
     "Scenario",
     "ScenarioError",
+    "Trajectory",
     "__version__",
 ]

@@ -7,6 +7,8 @@ from typing import Any, Dict, List, Optional, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
+from ._types import Trajectory
+
 _Path = Union[str, "PathLike[str]"]
 
 PLANNERS: List[str]
@@ -52,10 +54,13 @@ class Scenario:
         weight: Optional[float] = None,
         max_depth: Optional[int] = None,
     ) -> "Plan":
-        """Plans the scenario (options left None keep the scenario's values, as `reach
-        plan`'s flags) and re-checks the plan with the checker. Releases the GIL; Ctrl-C
-        raises `KeyboardInterrupt`. A search that ends without a plan returns a `Plan` whose
-        `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
+        """Plans the scenario and re-checks the plan with the checker.
+
+        `planner` None runs `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` runs the
+        scenario's own); the other options left None keep the scenario's values (as `reach
+        plan`'s flags). The search runs on a worker thread with the GIL released; Ctrl-C
+        stops it and raises `KeyboardInterrupt`. A search that ends without a plan returns
+        a `Plan` whose `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
     def __eq__(self, other: object, /) -> bool: ...
 
 @final
@@ -87,7 +92,10 @@ class Plan:
     def actions(self) -> int: ...
     @property
     def lower_bound(self) -> Optional[int]:
-        """The fewest actions any plan needs, as far as the planner proved it, or None."""
+        """The fewest actions any plan needs, as far as the planner proved it, or None: an
+        optimal plan's length; a `bounded` plan's (or a kept seed's) length over its factor,
+        rounded up; the bound of a search that ran out. A loaded plan file gives only an
+        optimal plan's length."""
     @property
     def states(self) -> npt.NDArray[np.int32]:
         """int32, shape (actions + 1, 5, 2): per configuration, foot1..foot4 then the body,
@@ -98,14 +106,34 @@ class Plan:
     @property
     def stats(self) -> Dict[str, Any]:
         """What the planner did: actions, subgoals, expanded, generated, ..., seconds."""
-    def frames(self) -> npt.NDArray[np.uint8]:
-        """uint8, shape (actions + 1, height, width, 3): every frame, RGB, rows top down.
-        All frames at once take (actions + 1) x height x width x 3 bytes (100 MB for the
-        cluttered greedy plan at 600 x 600): `frame(i)` draws one."""
+    def frames(
+        self, smooth: bool = False, *, fps: Optional[int] = None, speed: Optional[float] = None
+    ) -> npt.NDArray[np.uint8]:
+        """uint8, shape (frames, height, width, 3): every frame, RGB, rows top down.
+        Stepwise, one frame per configuration (`frames()[i]` is `reach render --frames`'s
+        frame i); with `smooth=True`, sampled in time from the trajectory: frame j shows
+        j * speed / fps seconds of motion, the last the end (`fps` default 15, `speed`
+        default 50). All frames at once take frames x height x width x 3 bytes (100 MB for
+        the cluttered greedy plan at 600 x 600): `frame(i)` draws one. Ctrl-C stops it."""
     def frame(self, index: int) -> npt.NDArray[np.uint8]:
-        """uint8, shape (height, width, 3): frame `index` (0 is the start)."""
-    def render_gif(self, path: _Path) -> None:
-        """Writes the animated GIF (the bytes `reach render -o FILE.gif` writes)."""
-    def gif_bytes(self) -> bytes:
-        """The animated GIF's bytes."""
+        """uint8, shape (height, width, 3): stepwise frame `index` (0 is the start)."""
+    def render_gif(
+        self,
+        path: _Path,
+        smooth: bool = False,
+        *,
+        fps: Optional[int] = None,
+        speed: Optional[float] = None,
+    ) -> None:
+        """Writes the animated GIF (the bytes `reach render -o FILE.gif` writes): stepwise,
+        or the smooth animation with `smooth=True` (`fps`, `speed` as in `frames`)."""
+    def gif_bytes(
+        self, smooth: bool = False, *, fps: Optional[int] = None, speed: Optional[float] = None
+    ) -> bytes:
+        """The animated GIF's bytes (what `render_gif` writes)."""
+    def trajectory(self, rate_hz: float = 10.0) -> Trajectory:
+        """The plan's timed trajectory under the default physical model (docs/motion.md),
+        sampled at `rate_hz` (above 0, at most 1000): numpy arrays per sample, see
+        `Trajectory`. Raises `PlanError` for a plan file whose step moves other than one
+        part, `ValueError` for a bad rate."""
     def _repr_html_(self) -> str: ...
