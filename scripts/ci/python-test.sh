@@ -87,11 +87,12 @@ timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb ou
   --animations 2
 
 echo "== python: the source distribution builds and installs on its own"
-(cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist" >/dev/null 2>&1)
+(cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist")
 sdist=$(echo "$tmp"/sdist/reachbot-*.tar.gz)
 # What the build reads outside Rust sources: the bundled font (include_bytes!), the locks.
+tar tzf "$sdist" >"$tmp/sdist.txt"
 for needed in reach-render/fonts/DejaVuSans.ttf reach-py/Cargo.lock Cargo.lock; do
-  tar tzf "$sdist" | grep -qx "reachbot-[^/]*/$needed" || {
+  grep -qx "reachbot-[^/]*/$needed" "$tmp/sdist.txt" || {
     echo "$sdist lacks $needed"
     exit 1
   }
