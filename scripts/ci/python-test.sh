@@ -47,8 +47,9 @@ PY
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
-# The wheel builds into the main workspace's target/ too: the dependencies it shares with
-# the `reach` binary (same versions, features and release profile) are compiled once.
+# The wheel builds into the main workspace's target/ too, so that the dependencies it shares
+# with the `reach` binary at the same features (most; serde, nalgebra and a few others are
+# built again with the module's features) are compiled once.
 export CARGO_TARGET_DIR=$root/target
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
