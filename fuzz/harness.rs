@@ -49,7 +49,7 @@ pub fn planners(data: &[u8]) {
         obstacles.push(Rect::new(Cell::new(x0, y0), Cell::new(x1.min(w), y1.min(h))));
     }
     let world = World { width: w, height: h, obstacles, anchors: None };
-    let robot = Robot { max_reach: reach };
+    let robot = Robot::new(reach);
     let profiles = ProfileName::ALL;
     let profile_name = profiles[usize::from(data[7] >> 2) % profiles.len()];
     let name = PLANNER_NAMES[usize::from(data[8]) % PLANNER_NAMES.len()];

@@ -137,10 +137,7 @@ impl GenSettings {
             }
         }
         planner_by_name(&self.planner).map_err(|e| GenError::Invalid(e.to_string()))?;
-        validate_robot(&Robot {
-            max_reach: self.max_reach,
-        })
-        .or_else(bad)
+        validate_robot(&Robot::new(self.max_reach)).or_else(bad)
     }
 }
 
@@ -194,9 +191,7 @@ pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError>
     settings.validate()?;
     let mut rng = SplitMix64::new(seed);
     let profile = Profile::new(settings.constraints);
-    let robot = Robot {
-        max_reach: settings.max_reach,
-    };
+    let robot = Robot::new(settings.max_reach);
     let size = settings.size;
     // (0.4 d)^2 with d^2 = 2 size^2, kept exact: dist^2 >= 8 size^2 / 25.
     let far = |a: Cell, b: Cell| 25 * a.dist_sq(b) >= 8 * i64::from(size) * i64::from(size);

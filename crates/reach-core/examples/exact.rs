@@ -24,7 +24,7 @@ fn empty(n: i32) -> Scenario {
         body: Cell::new(1, 1),
         feet: None,
     };
-    let _ = (World::empty(n, n), Robot { max_reach: 5.0 });
+    let _ = (World::empty(n, n), Robot::new(5.0));
     sc
 }
 

@@ -37,7 +37,7 @@ fn main() {
         }
         None => {
             let n = if arg.ends_with("bfs") { 6 } else { 10 };
-            let env = Env::new(World::empty(n, n), Robot { max_reach: 5.0 });
+            let env = Env::new(World::empty(n, n), Robot::new(5.0));
             let start = Config::default_stance(Cell::new(1, 1));
             let goal = Config::default_stance(Cell::new(n - 2, n - 2));
             (

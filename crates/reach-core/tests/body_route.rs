@@ -37,7 +37,7 @@ fn scenario(world: World, reach: f64, profile: ProfileName, start: Cell, goal: C
     Scenario {
         name: "t".into(),
         world,
-        robot: Robot { max_reach: reach },
+        robot: Robot::new(reach),
         start: Stance {
             body: start,
             feet: None,
@@ -235,7 +235,7 @@ fn a_goal_just_above_an_obstacle_routes_over_cells() {
 fn a_paper_body_move_changes_each_coordinate_by_less_than_the_reach() {
     // The bound the `hops` level rests on, sampled: random legal configurations around a
     // body, every legal body move from them.
-    let env = Env::new(World::empty(16, 16), Robot { max_reach: 4.0 });
+    let env = Env::new(World::empty(16, 16), Robot::new(4.0));
     let profile = Profile::new(ProfileName::Paper);
     let bound = i64::from(BodyMoves::of(&profile, 4).max_jump) + 1;
     assert_eq!(bound, 3);

@@ -43,11 +43,7 @@ fn illegal_configuration_is_named_by_step_part_and_rule() {
     // Move foot1 of step 3 onto the body's cell, consistently (state and to).
     let prev = p.steps[1].state;
     let body = prev.body;
-    p.steps[2] = Step {
-        limb: Limb::Foot1,
-        to: body,
-        state: prev.with(Limb::Foot1, body),
-    };
+    p.steps[2] = Step::new(Limb::Foot1, body, prev.with(Limb::Foot1, body));
     p.steps.truncate(3);
     p.reached_goal = false;
     let v = check_plan(&p).unwrap_err();
@@ -76,14 +72,7 @@ fn no_op_step_is_caught() {
     let mut p = plan();
     let s = p.steps[0];
     let prev = p.start;
-    p.steps.insert(
-        0,
-        Step {
-            limb: Limb::Body,
-            to: prev.body,
-            state: prev,
-        },
-    );
+    p.steps.insert(0, Step::new(Limb::Body, prev.body, prev));
     let _ = s;
     let v = check_plan(&p).unwrap_err();
     assert_eq!((v.step, v.limb), (1, Some(Limb::Body)));

@@ -5,7 +5,7 @@ use reach_core::rules::*;
 use reach_core::{Cell, Config, Env, Limb, Rect, Robot, World};
 
 fn env(w: i32, h: i32, reach: f64) -> Env {
-    Env::new(World::empty(w, h), Robot { max_reach: reach })
+    Env::new(World::empty(w, h), Robot::new(reach))
 }
 
 fn cfg(feet: [(i32, i32); 4], body: (i32, i32)) -> Config {
@@ -88,7 +88,7 @@ fn not_blocked() {
         obstacles: vec![Rect::new(Cell::new(6, 4), Cell::new(8, 6))],
         ..World::empty(12, 12)
     };
-    let e = Env::new(world, Robot { max_reach: 5.0 });
+    let e = Env::new(world, Robot::new(5.0));
     // Foot2 of the stance around (4, 4) is (5, 5): centre (5.5, 5.5) is left of x = 6.
     assert!(NotBlocked
         .check(&e, &Config::default_stance(Cell::new(4, 4)))

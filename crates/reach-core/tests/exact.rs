@@ -189,7 +189,7 @@ fn fast_moves_agree_with_the_profile() {
         env(7, 7, &[((3, 3), (4, 4))], 3.0),
         env(8, 6, &[((0, 4), (2, 6))], 2.5),
         env(9, 9, &[((5, 1), (6, 3))], 5.0),
-        Env::new(sparse, Robot { max_reach: 3.0 }),
+        Env::new(sparse, Robot::new(3.0)),
     ];
     let mut checked = 0;
     for e in worlds {

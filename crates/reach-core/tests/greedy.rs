@@ -168,7 +168,7 @@ fn walled() -> Problem {
         ],
         anchors: None,
     };
-    let env = Env::new(world, Robot { max_reach: 3.0 });
+    let env = Env::new(world, Robot::new(3.0));
     Problem::new(
         env,
         Profile::paper(),

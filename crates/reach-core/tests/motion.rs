@@ -217,7 +217,7 @@ fn tensions_balance_the_load_within_their_limits_where_the_plan_is_legal() {
 fn a_stance_with_all_feet_on_one_side_is_reported() {
     // The paper's Figure 5a: inside the feet's bounding box, but every leg pulls up or
     // right. The start stance cannot be held (step 0), nor any step from it.
-    let env = Env::new(World::empty(12, 12), Robot { max_reach: 5.0 });
+    let env = Env::new(World::empty(12, 12), Robot::new(5.0));
     let start = Config::new(
         [
             Cell::new(5, 10),
@@ -343,7 +343,7 @@ fn fixed_plan() -> (Robot, Config, Vec<Config>) {
     let c = b.with(Limb::Body, Cell::new(2, 2));
     let d = c.with(Limb::Foot2, Cell::new(5, 6));
     let e = d.with(Limb::Foot1, Cell::new(4, 6));
-    (Robot { max_reach: 5.0 }, start, vec![a, b, c, d, e])
+    (Robot::new(5.0), start, vec![a, b, c, d, e])
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -448,7 +448,7 @@ fn gap_strict_stances_may_need_a_tension_ratio_of_64() {
     // tensions balance, but the least ratio max/min among them is sqrt(4100) = 64.03. The
     // strict rule is scale-free and cannot see it; with 1 N .. 30 N the stance cannot be
     // held, with the default 0.4 N .. 30 N (ratio 75) it can.
-    let env = Env::new(World::empty(16, 16), Robot { max_reach: 5.0 });
+    let env = Env::new(World::empty(16, 16), Robot::new(5.0));
     let c = Config::new(
         [
             Cell::new(3, 8),
@@ -492,7 +492,7 @@ fn gap_keeping_every_holding_boom_taut_pins_the_default_stance() {
     // from the default stance the two holding booms on one diagonal are opposed, and the
     // third must pull nothing. The default model follows the rule (tension_min_stepping 0);
     // demanding the minimum of every holding boom refuses every first step.
-    let env = Env::new(World::empty(12, 12), Robot { max_reach: 5.0 });
+    let env = Env::new(World::empty(12, 12), Robot::new(5.0));
     let start = Config::default_stance(Cell::new(6, 6));
     let taut = MotionModel {
         tension_min_stepping: Some(0.4),
@@ -524,13 +524,13 @@ fn gap_keeping_every_holding_boom_taut_pins_the_default_stance() {
 }
 
 #[test]
-fn gap_a_strict_body_move_may_shrink_a_boom_below_its_minimum() {
-    // A body move of a strict plan on a random map (rand-7 of `reach gen --constraints
-    // strict`, moved to the origin): body (6, 5) to (5, 7), foot3 on (5, 5). Foot3's
-    // shoulder, the bottom-left corner, runs from (6, 5) to (5, 7) and passes 0.224 cells
-    // from the foot's centre (5.5, 5.5). Strict accepts the move (nothing in its rules
-    // bounds a leg's length from below); the model reports it for any boom_min above that.
-    let env = Env::new(World::empty(14, 14), Robot { max_reach: 5.0 });
+fn strict_refuses_a_body_move_that_shrinks_a_boom_below_its_minimum() {
+    // A body move a strict plan on a random map used to make (rand-7 of `reach gen
+    // --constraints strict`, moved to the origin): body (6, 5) to (5, 7), foot3 on (5, 5).
+    // Foot3's shoulder, the bottom-left corner, runs from (6, 5) to (5, 7) and passes 0.224
+    // cells from the foot's centre (5.5, 5.5). The model reports it for any boom_min above
+    // that, and strict's body_translation rule refuses it for the same boom_min.
+    let env = Env::new(World::empty(14, 14), Robot::new(5.0));
     let from = Config::new(
         [
             Cell::new(4, 9),
@@ -543,9 +543,15 @@ fn gap_a_strict_body_move_may_shrink_a_boom_below_its_minimum() {
     let to = from.with(Limb::Body, Cell::new(5, 7));
     let strict = Profile::strict();
     assert!(strict.is_legal(&env, &from) && strict.is_legal(&env, &to));
-    strict
+    let refused = strict
         .check_move(&env, &from, Limb::Body, to.body)
-        .expect("strict accepts the move");
+        .expect_err("strict refuses the move");
+    assert_eq!(
+        refused.to_string(),
+        "rule `body_translation`: moving body passes through an illegal configuration at \
+         0.100 of the move: the leg of foot3 gets shorter than the fully retracted boom \
+         (`robot.boom_min`)"
+    );
     let tr = Trajectory::new(Limits::defaults(env.robot()), from, &[to]).unwrap();
     let v = tr.violations[0];
     assert_eq!(
@@ -562,4 +568,15 @@ fn gap_a_strict_body_move_may_shrink_a_boom_below_its_minimum() {
     };
     let tr = Trajectory::new(short.limits(env.robot()).unwrap(), from, &[to]).unwrap();
     assert_eq!(tr.violations, vec![]);
+    // And strict, told of that boom, accepts it.
+    let short_env = Env::new(
+        World::empty(14, 14),
+        Robot {
+            max_reach: 5.0,
+            motion: short,
+        },
+    );
+    strict
+        .check_move(&short_env, &from, Limb::Body, to.body)
+        .expect("strict accepts the move with boom_min 0.2");
 }

@@ -40,7 +40,7 @@ fn worst_tension_ratio_of_strict_stances() {
         (5.0, 1263925, 7680, 64.0312),
     ];
     for (reach, count, above, worst_expected) in expected {
-        let env = Env::new(World::empty(16, 16), Robot { max_reach: reach });
+        let env = Env::new(World::empty(16, 16), Robot::new(reach));
         let strict = Profile::strict();
         let body = Cell::new(8, 8);
         let cells: Vec<Cell> = env

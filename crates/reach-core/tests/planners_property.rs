@@ -34,7 +34,7 @@ fn world() -> impl Strategy<Value = World> {
 
 /// Body cells whose default stance is legal in the world.
 fn legal_bodies(world: &World, reach: f64, profile: ProfileName) -> Vec<Cell> {
-    let env = reach_core::Env::new(world.clone(), Robot { max_reach: reach });
+    let env = reach_core::Env::new(world.clone(), Robot::new(reach));
     let p = reach_core::Profile::new(profile);
     (0..world.width)
         .flat_map(|x| (0..world.height).map(move |y| Cell::new(x, y)))
@@ -61,7 +61,7 @@ fn scenario(
             feet: None,
         },
         world,
-        robot: Robot { max_reach: reach },
+        robot: Robot::new(reach),
         constraints: profile,
         planner: PlannerSettings {
             name: planner.into(),

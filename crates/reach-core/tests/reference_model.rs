@@ -147,7 +147,7 @@ proptest! {
     #[test]
     fn library_agrees_with_the_reference_on_nearby_configurations(cfg in config_near(12), reach in prop::sample::select(vec![2.0, 2.5, 3.0, 5.0])) {
         let w = world();
-        let env = Env::new(w.clone(), Robot { max_reach: reach });
+        let env = Env::new(w.clone(), Robot::new(reach));
         prop_assert_eq!(Profile::paper().is_legal(&env, &cfg), legal_reference(&w, reach, &cfg), "{}", cfg);
     }
 
@@ -155,7 +155,7 @@ proptest! {
     fn library_agrees_with_the_reference_anywhere(feet in prop::array::uniform4(cell_in(12)), body in cell_in(12)) {
         let w = world();
         let cfg = Config::new(feet, body);
-        let env = Env::new(w.clone(), Robot { max_reach: 5.0 });
+        let env = Env::new(w.clone(), Robot::new(5.0));
         prop_assert_eq!(Profile::paper().is_legal(&env, &cfg), legal_reference(&w, 5.0, &cfg), "{}", cfg);
     }
 }
@@ -164,7 +164,7 @@ proptest! {
 #[test]
 fn nearby_configurations_are_often_legal() {
     let w = world();
-    let env = Env::new(w.clone(), Robot { max_reach: 5.0 });
+    let env = Env::new(w.clone(), Robot::new(5.0));
     let mut legal = 0;
     let mut total = 0;
     for bx in 2..10 {

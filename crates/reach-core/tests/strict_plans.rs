@@ -63,18 +63,14 @@ fn plan(
         .iter()
         .map(|&(limb, to)| {
             cur = cur.with(limb, to);
-            Step {
-                limb,
-                to,
-                state: cur,
-            }
+            Step::new(limb, to, cur)
         })
         .collect();
     PlanFile {
         format: PLAN_FORMAT.into(),
         scenario: "hand-made".into(),
         world,
-        robot: Robot { max_reach: reach },
+        robot: Robot::new(reach),
         constraints: profile,
         planner: "hand".into(),
         start,

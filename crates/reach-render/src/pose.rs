@@ -108,7 +108,7 @@ mod tests {
     use reach_core::{Cell, Limb, Robot};
 
     fn limits() -> Limits {
-        Limits::defaults(&Robot { max_reach: 5.0 })
+        Limits::defaults(&Robot::new(5.0))
     }
 
     #[test]

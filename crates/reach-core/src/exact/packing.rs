@@ -193,7 +193,7 @@ mod tests {
 
     #[test]
     fn round_trip_and_width() {
-        let env = Env::new(World::empty(40, 40), Robot { max_reach: 5.0 });
+        let env = Env::new(World::empty(40, 40), Robot::new(5.0));
         let p = Packing::new(&env).expect("fits");
         assert_eq!((p.body_bits, p.off_bits), (11, 7));
         let cfg = Config::new(
@@ -217,7 +217,7 @@ mod tests {
 
     #[test]
     fn too_wide_worlds_are_refused() {
-        let env = Env::new(World::empty(1024, 1024), Robot { max_reach: 30.0 });
+        let env = Env::new(World::empty(1024, 1024), Robot::new(30.0));
         assert_eq!(Packing::new(&env), None);
     }
 }

@@ -547,7 +547,7 @@ mod tests {
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 14))],
             anchors: None,
         };
-        let env = Env::new(world, Robot { max_reach: 5.0 });
+        let env = Env::new(world, Robot::new(5.0));
         let (path, cost) = body_path(&env, Cell::new(4, 4), Cell::new(15, 4), 2).expect("a path");
         assert_eq!(path.first(), Some(&Cell::new(4, 4)));
         assert_eq!(path.last(), Some(&Cell::new(15, 4)));
@@ -568,7 +568,7 @@ mod tests {
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 20))],
             anchors: None,
         };
-        let env = Env::new(world, Robot { max_reach: 5.0 });
+        let env = Env::new(world, Robot::new(5.0));
         assert!(body_path(&env, Cell::new(4, 4), Cell::new(15, 4), 2).is_none());
     }
 }

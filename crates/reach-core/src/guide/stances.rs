@@ -199,7 +199,7 @@ mod tests {
             Cell::new(7, 8),
             Cell::new(12, 8),
         ]);
-        let env = Env::new(w, Robot { max_reach: 5.0 });
+        let env = Env::new(w, Robot::new(5.0));
         let cfg = stance_around(&env, &profile, body).expect("a stance");
         assert_eq!(
             cfg.feet,
@@ -214,7 +214,7 @@ mod tests {
         // Without an anchor down-right there is none.
         let mut w = env.world().clone();
         w.anchors.as_mut().expect("anchors").pop();
-        let env = Env::new(w, Robot { max_reach: 5.0 });
+        let env = Env::new(w, Robot::new(5.0));
         assert_eq!(stance_around(&env, &profile, body), None);
     }
 }

@@ -140,7 +140,7 @@ mod blocked_tests {
             .iter()
             .map(|&(a, b)| Rect::new(Cell::from(a), Cell::from(b)))
             .collect();
-        let env = Env::new(w.clone(), Robot { max_reach: 3.0 });
+        let env = Env::new(w.clone(), Robot::new(3.0));
         for y in -1..13 {
             for x in -1..13 {
                 let c = Cell::new(x, y);

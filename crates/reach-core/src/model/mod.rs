@@ -17,4 +17,5 @@ pub(crate) use config::four_cells;
 pub use config::{Config, Stance, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use env::Env;
 pub use limb::Limb;
+pub(crate) use world::RobotFieldsLenient;
 pub use world::{Rect, Robot, World};

@@ -3,6 +3,7 @@
 
 use super::geometry::{centre, P2};
 use super::Cell;
+use crate::motion::{Limits, MotionModel, MotionModelError};
 use serde::{Deserialize, Serialize};
 
 /// An axis-aligned obstacle rectangle with integer corners in continuous coordinates.
@@ -75,16 +76,143 @@ impl World {
     }
 }
 
-/// The robot's parameters.
+/// The robot's parameters: the grid model's reach and the physical model.
+///
+/// Files write both in one flat table, `robot: (max_reach: 5.0, extend_speed: 0.4, ...)`:
+/// the physical model's fields ([`MotionModel`]) are optional, and left out when unset, so
+/// a robot without them reads and writes as before.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "RobotFields", into = "RobotFields")]
 pub struct Robot {
     /// Maximum boom length, in cells: a foot cell may be at Euclidean distance at most this
     /// from the body cell.
     pub max_reach: f64,
+    /// The physical model (boom, swivel and body limits, gripper timings, tensions, load);
+    /// unset fields take the defaults of `docs/motion.md`.
+    pub motion: MotionModel,
 }
 
+/// The flat table of a robot in files, strict (scenario files) or lenient (plan files,
+/// which skip keys they do not know). Written once so both readers name every field.
+macro_rules! robot_fields {
+    ($name:ident $(, $meta:meta)*) => {
+        #[derive(Serialize, Deserialize)]
+        #[serde(rename = "Robot" $(, $meta)*)]
+        pub(crate) struct $name {
+            max_reach: f64,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            boom_min: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            boom_max: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            extend_speed: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            extend_accel: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            swivel_rate: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            swivel_accel: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            body_speed: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            body_accel: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            grasp_s: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            release_s: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            tension_min: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            tension_min_stepping: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            tension_max: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            load: Option<[f64; 2]>,
+        }
+
+        impl From<$name> for Robot {
+            fn from(r: $name) -> Self {
+                Robot {
+                    max_reach: r.max_reach,
+                    motion: MotionModel {
+                        boom_min: r.boom_min,
+                        boom_max: r.boom_max,
+                        extend_speed: r.extend_speed,
+                        extend_accel: r.extend_accel,
+                        swivel_rate: r.swivel_rate,
+                        swivel_accel: r.swivel_accel,
+                        body_speed: r.body_speed,
+                        body_accel: r.body_accel,
+                        grasp_s: r.grasp_s,
+                        release_s: r.release_s,
+                        tension_min: r.tension_min,
+                        tension_min_stepping: r.tension_min_stepping,
+                        tension_max: r.tension_max,
+                        load: r.load,
+                    },
+                }
+            }
+        }
+
+        impl From<Robot> for $name {
+            fn from(r: Robot) -> Self {
+                let MotionModel {
+                    boom_min,
+                    boom_max,
+                    extend_speed,
+                    extend_accel,
+                    swivel_rate,
+                    swivel_accel,
+                    body_speed,
+                    body_accel,
+                    grasp_s,
+                    release_s,
+                    tension_min,
+                    tension_min_stepping,
+                    tension_max,
+                    load,
+                } = r.motion;
+                $name {
+                    max_reach: r.max_reach,
+                    boom_min,
+                    boom_max,
+                    extend_speed,
+                    extend_accel,
+                    swivel_rate,
+                    swivel_accel,
+                    body_speed,
+                    body_accel,
+                    grasp_s,
+                    release_s,
+                    tension_min,
+                    tension_min_stepping,
+                    tension_max,
+                    load,
+                }
+            }
+        }
+    };
+}
+
+robot_fields!(RobotFields, deny_unknown_fields);
+robot_fields!(RobotFieldsLenient);
+
 impl Robot {
+    /// A robot of reach `max_reach` with the default physical model.
+    pub fn new(max_reach: f64) -> Self {
+        Self {
+            max_reach,
+            motion: MotionModel::default(),
+        }
+    }
+
+    /// The physical limits of this robot: its [`MotionModel`] with the defaults filled in,
+    /// validated against its reach (scenario and plan files are validated as they are read,
+    /// so theirs always resolve).
+    pub fn motion_limits(&self) -> Result<Limits, MotionModelError> {
+        self.motion.limits(self)
+    }
+
     /// The largest integer squared distance within reach: `dx^2 + dy^2 <= max_reach^2` holds
     /// for integers exactly when `dx^2 + dy^2 <= floor(max_reach^2)`.
     pub fn reach_sq(&self) -> i64 {

@@ -38,7 +38,9 @@ pub use file::{
     MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
-pub use model::{longest_leg, Limits, MotionModel, MotionModelError, SHORTEST_LEG};
+pub use model::{
+    longest_leg, Limits, MotionModel, MotionModelError, DEFAULT_BOOM_MIN, SHORTEST_LEG,
+};
 pub use path::{body_lower_bound, BodyPath};
 pub use ramp::Ramp;
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};

@@ -10,13 +10,16 @@ use thiserror::Error;
 /// `sqrt(2)/2` cells to a cell corner.
 pub const SHORTEST_LEG: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
+/// The default fully retracted boom length (cells).
+pub const DEFAULT_BOOM_MIN: f64 = 0.5;
+
 /// The robot's physical model as written in a scenario (every field optional).
 ///
 /// Lengths are in cells, times in seconds, angles in radians, forces in newtons. The
 /// defaults take one grid cell as one metre: the body is one cell square, and the
 /// ReachBot body of Morton, Wang et al. (2024, the `reachbot_manipulation` code) is a
 /// 1 m cube. `docs/motion.md` gives the source of every default.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotionModel {
     /// Fully retracted boom length (cells; default 0.5). A foot move retracts its boom to
@@ -112,7 +115,7 @@ pub struct Limits {
 
 /// A physical model that does not fit the robot or is out of range.
 #[derive(Clone, Debug, Error, PartialEq)]
-#[error("motion model: `{field}` is {value}; {rule}")]
+#[error("`robot.{field}` is {value}; {rule}")]
 pub struct MotionModelError {
     /// The field.
     pub field: &'static str,
@@ -148,12 +151,18 @@ pub fn longest_leg(robot: &Robot) -> f64 {
 }
 
 impl MotionModel {
+    /// `boom_min`, or its default [`DEFAULT_BOOM_MIN`] (the strict profile's body-move
+    /// rule bounds legs by it).
+    pub fn boom_min_or_default(&self) -> f64 {
+        self.boom_min.unwrap_or(DEFAULT_BOOM_MIN)
+    }
+
     /// The defaults filled in for `robot`, validated.
     pub fn limits(&self, robot: &Robot) -> Result<Limits, MotionModelError> {
         let longest = longest_leg(robot);
         let l = Limits {
             max_reach: robot.max_reach,
-            boom_min: self.boom_min.unwrap_or(0.5),
+            boom_min: self.boom_min_or_default(),
             boom_max: self.boom_max.unwrap_or(longest),
             extend_speed: self.extend_speed.unwrap_or(0.5),
             extend_accel: self.extend_accel.unwrap_or(0.25),
@@ -258,13 +267,13 @@ mod tests {
     fn longest_leg_at_reach_5() {
         // Foot (-4, -3) (dist_sq 25) from the top-right corner (1, 1): the leg runs to the
         // centre (-3.5, -2.5), a vector (-4.5, -3.5) of length 5.70.
-        let l = longest_leg(&Robot { max_reach: 5.0 });
+        let l = longest_leg(&Robot::new(5.0));
         assert!((l - (4.5f64 * 4.5 + 3.5 * 3.5).sqrt()).abs() < 1e-12, "{l}");
     }
 
     #[test]
     fn defaults_and_errors() {
-        let robot = Robot { max_reach: 5.0 };
+        let robot = Robot::new(5.0);
         let l = Limits::defaults(&robot);
         assert_eq!((l.boom_min, l.tension_min, l.tension_max), (0.5, 0.4, 30.0));
         assert!(l.boom_max > 5.7 && l.boom_max < 5.71);
@@ -274,7 +283,7 @@ mod tests {
         };
         assert_eq!(
             bad.limits(&robot).unwrap_err().to_string(),
-            "motion model: `boom_max` is 5; it must be at least 5.7009 cells, the longest leg within max_reach 5"
+            "`robot.boom_max` is 5; it must be at least 5.7009 cells, the longest leg within max_reach 5"
         );
         let bad = MotionModel {
             boom_min: Some(0.8),

@@ -360,7 +360,7 @@ mod tests {
     fn limits_hold_between_grid_nodes_on_coarse_grids() {
         // A slow shoulder and a move that sweeps foot1's boom fast past its foot: the swivel
         // limits bind, with the closest approach inside an interval on coarse grids.
-        let robot = Robot { max_reach: 5.0 };
+        let robot = Robot::new(5.0);
         let mut lim = Limits::defaults(&robot);
         lim.swivel_rate = 0.2;
         lim.swivel_accel = 0.05;
@@ -391,7 +391,7 @@ mod tests {
     fn free_body_move_is_the_body_ramp_when_booms_are_not_binding() {
         // Fast booms: only the body limits bind, so the translation is the body's own
         // trapezoid (up to the grid's discretisation of the path acceleration).
-        let robot = Robot { max_reach: 5.0 };
+        let robot = Robot::new(5.0);
         let mut lim = Limits::defaults(&robot);
         lim.extend_speed = 1e3;
         lim.extend_accel = 1e3;

@@ -111,9 +111,7 @@ pub fn verify_trajectory(file: &TrajectoryFile) -> Result<TrajectoryReport, Traj
         ));
     }
     model
-        .limits(&Robot {
-            max_reach: lim.max_reach,
-        })
+        .limits(&Robot::new(lim.max_reach))
         .map_err(|e| fail(None, None, "robot", e.to_string()))?;
 
     // Steps: one part each, back to back.

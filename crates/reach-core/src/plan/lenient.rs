@@ -8,6 +8,7 @@ use super::PlanFile;
 use crate::guide::BodyRoute;
 use crate::guide::SubgoalKind;
 use crate::model::four_cells;
+use crate::model::RobotFieldsLenient;
 use crate::planner::{Stats, Step};
 use crate::{Cell, Config, Limb, ProfileName, Rect, RenderSettings, Robot, World};
 use serde::{Deserialize, Deserializer};
@@ -39,12 +40,6 @@ struct WorldDef {
     obstacles: Vec<Rect>,
     #[serde(default)]
     anchors: Option<Vec<Cell>>,
-}
-
-#[derive(Deserialize)]
-#[serde(remote = "Robot", rename = "Robot")]
-struct RobotDef {
-    max_reach: f64,
 }
 
 #[derive(Deserialize)]
@@ -81,7 +76,7 @@ struct RenderSettingsDef {
 #[serde(transparent)]
 struct RenderIn(#[serde(deserialize_with = "RenderSettingsDef::deserialize")] RenderSettings);
 
-/// A step as written: the state may be left out.
+/// A step as written: the state may be left out, and the timing (`start`, `duration`).
 #[derive(Deserialize)]
 #[serde(rename = "Step")]
 struct StepIn {
@@ -89,6 +84,10 @@ struct StepIn {
     to: Cell,
     #[serde(default)]
     state: Option<ConfigIn>,
+    #[serde(default)]
+    start: Option<f64>,
+    #[serde(default)]
+    duration: Option<f64>,
 }
 
 /// A plan file as written; [`PlanFile`] is made from it.
@@ -99,8 +98,7 @@ pub(super) struct PlanFileIn {
     scenario: String,
     #[serde(deserialize_with = "WorldDef::deserialize")]
     world: World,
-    #[serde(deserialize_with = "RobotDef::deserialize")]
-    robot: Robot,
+    robot: RobotFieldsLenient,
     constraints: ProfileName,
     planner: String,
     #[serde(deserialize_with = "ConfigDef::deserialize")]
@@ -141,6 +139,8 @@ impl From<PlanFileIn> for PlanFile {
                     limb: s.limb,
                     to: s.to,
                     state,
+                    start: s.start,
+                    duration: s.duration,
                 }
             })
             .collect();
@@ -154,7 +154,7 @@ impl From<PlanFileIn> for PlanFile {
             format: p.format,
             scenario: p.scenario,
             world: p.world,
-            robot: p.robot,
+            robot: Robot::from(p.robot),
             constraints: p.constraints,
             planner: p.planner,
             start: p.start,

@@ -4,14 +4,19 @@
 //! robot, configurations, steps, statistics and render options), so other tools may add keys;
 //! none of the documented keys may change meaning within `reachbot-plan/1`. A step needs
 //! only its `limb` and `to`: a missing `state` is the configuration that the step leads to
-//! from the one before, so a hand-written or foreign plan can be checked and drawn. Scenario
+//! from the one before, so a hand-written or foreign plan can be checked and drawn. A step
+//! may carry its timing, `start` and `duration` (s, optional keys written by
+//! `reach plan --timed`: [`PlanFile::set_timing`]); they describe the plan's trajectory
+//! under the robot's physical model and are not needed to check or draw it. Scenario
 //! files stay strict (`crate::scenario`): they are written by hand, and a typo there must
 //! not silently fall back to a default.
 
 mod check;
 mod lenient;
+mod timing;
 
 pub use check::{check_plan, CheckReport, PlanViolation};
+pub use timing::PlanTimingError;
 
 use crate::guide::{BodyRoute, SubgoalKind};
 use crate::planner::{Outcome, Problem, Stats, Step};

@@ -174,11 +174,7 @@ pub(crate) fn run_gait(
             let next = greedy_move(problem, cur, limb, rule, goal, &mut scratch, stats);
             if let Some(to) = next.filter(|&to| to != cur.get(limb)) {
                 *cur = cur.with(limb, to);
-                steps.push(Step {
-                    limb,
-                    to,
-                    state: *cur,
-                });
+                steps.push(Step::new(limb, to, *cur));
                 if target.done(cur) {
                     return GaitEnd::Reached;
                 }
@@ -224,7 +220,7 @@ mod tests {
 
     fn problem(world: World, reach: f64, start: Cell, goal: Cell) -> Problem {
         Problem::new(
-            Env::new(world, Robot { max_reach: reach }),
+            Env::new(world, Robot::new(reach)),
             Profile::paper(),
             Config::default_stance(start),
             Config::default_stance(goal),

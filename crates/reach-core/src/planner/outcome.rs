@@ -6,8 +6,9 @@ use crate::{Cell, Config, Limb, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// One action of a plan: `limb` moves to `to`, giving configuration `state`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// One action of a plan: `limb` moves to `to`, giving configuration `state`; with its
+/// timing when a plan file records it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Step {
     /// The part that moves.
@@ -16,6 +17,27 @@ pub struct Step {
     pub to: Cell,
     /// The configuration after the move.
     pub state: Config,
+    /// When the action starts in the plan's trajectory (s from the start of the plan):
+    /// planners leave it unset; a timed plan file records it
+    /// ([`PlanFile::set_timing`](crate::PlanFile::set_timing)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// How long the action takes (s), likewise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+}
+
+impl Step {
+    /// The untimed step moving `limb` to `to`, giving `state`.
+    pub fn new(limb: Limb, to: Cell, state: Config) -> Self {
+        Self {
+            limb,
+            to,
+            state,
+            start: None,
+            duration: None,
+        }
+    }
 }
 
 /// How good a found plan is known to be.

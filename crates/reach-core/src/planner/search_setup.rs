@@ -122,11 +122,7 @@ impl<'a> SearchSetup<'a> {
             .filter_map(|w| {
                 let (a, b) = (self.pk.decode(w[0].key()), self.pk.decode(w[1].key()));
                 let limb = *a.diff(&b).first()?;
-                Some(Step {
-                    limb,
-                    to: b.get(limb),
-                    state: b,
-                })
+                Some(Step::new(limb, b.get(limb), b))
             })
             .collect()
     }

@@ -45,7 +45,7 @@ mod tests {
     fn env(obstacles: Vec<Rect>) -> Env {
         let mut w = World::empty(20, 20);
         w.obstacles = obstacles;
-        Env::new(w, Robot { max_reach: 5.0 })
+        Env::new(w, Robot::new(5.0))
     }
 
     fn rect(x0: i32, y0: i32, x1: i32, y1: i32) -> Rect {

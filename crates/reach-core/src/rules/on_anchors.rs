@@ -37,7 +37,7 @@ mod tests {
 
     #[test]
     fn no_anchor_list_means_every_cell() {
-        let env = Env::new(World::empty(10, 10), Robot { max_reach: 5.0 });
+        let env = Env::new(World::empty(10, 10), Robot::new(5.0));
         let cfg = Config::default_stance(Cell::new(5, 5));
         assert!(OnAnchors.check(&env, &cfg).is_ok());
     }
@@ -48,10 +48,10 @@ mod tests {
         let mut w = World::empty(10, 10);
         // The body cell (5, 5) needs no anchor.
         w.anchors = Some(cfg.feet.to_vec());
-        let env = Env::new(w.clone(), Robot { max_reach: 5.0 });
+        let env = Env::new(w.clone(), Robot::new(5.0));
         assert!(OnAnchors.check(&env, &cfg).is_ok());
         w.anchors = Some(vec![cfg.feet[0], cfg.feet[1], cfg.feet[3]]);
-        let env = Env::new(w, Robot { max_reach: 5.0 });
+        let env = Env::new(w, Robot::new(5.0));
         let v = OnAnchors.check(&env, &cfg).unwrap_err();
         assert_eq!(
             v.kind,

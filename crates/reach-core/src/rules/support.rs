@@ -63,7 +63,7 @@ mod tests {
     use crate::{Robot, World};
 
     fn env() -> Env {
-        Env::new(World::empty(12, 12), Robot { max_reach: 5.0 })
+        Env::new(World::empty(12, 12), Robot::new(5.0))
     }
 
     #[test]

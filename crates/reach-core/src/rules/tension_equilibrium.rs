@@ -43,7 +43,7 @@ mod tests {
     }
 
     fn empty() -> Env {
-        Env::new(World::empty(12, 12), Robot { max_reach: 5.0 })
+        Env::new(World::empty(12, 12), Robot::new(5.0))
     }
 
     #[test]

@@ -125,6 +125,12 @@ pub enum MotionCause {
     },
     /// The legs admit no equilibrium with positive tensions.
     NoTensionEquilibrium,
+    /// A leg gets shorter than the robot's fully retracted boom (`boom_min`): the shoulder
+    /// passes too close to the foot.
+    BoomTooShort {
+        /// The leg.
+        foot: Limb,
+    },
 }
 
 impl fmt::Display for MotionCause {
@@ -143,6 +149,10 @@ impl fmt::Display for MotionCause {
             MotionCause::NoTensionEquilibrium => {
                 write!(f, "no positive leg tensions hold the body in equilibrium")
             }
+            MotionCause::BoomTooShort { foot } => write!(
+                f,
+                "the leg of {foot} gets shorter than the fully retracted boom (`robot.boom_min`)"
+            ),
         }
     }
 }

@@ -4,7 +4,7 @@
 //! Scenario(
 //!     name: "empty10",
 //!     world: (width: 10, height: 10, obstacles: []),
-//!     robot: (max_reach: 5.0),
+//!     robot: (max_reach: 5.0),   // and, optionally, the physical model: docs/motion.md
 //!     start: (body: (1, 1)),
 //!     goal: (body: (8, 8)),
 //!     constraints: paper,
@@ -25,6 +25,7 @@ pub(crate) mod validate;
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
+use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
 use crate::{Env, Profile, ProfileName, Robot, Stance, Violation, World};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
@@ -185,6 +186,13 @@ impl Scenario {
                 violation,
             })?;
         validate::guide(self, &env, &profile).map_err(invalid)
+    }
+
+    /// The physical limits of the scenario's robot (`robot:` fields with their defaults
+    /// filled in): what its plans' trajectories obey. Always `Ok` for a scenario that was
+    /// read or validated.
+    pub fn motion_limits(&self) -> Result<Limits, MotionModelError> {
+        self.robot.motion_limits()
     }
 
     /// The planning problem this scenario describes.

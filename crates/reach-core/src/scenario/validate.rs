@@ -52,7 +52,7 @@ pub(crate) fn world(w: &World) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks the robot's parameters.
+/// Checks the robot's parameters: its reach, then its physical model against the reach.
 pub fn robot(r: &Robot) -> Result<(), String> {
     if !r.max_reach.is_finite() || r.max_reach <= 0.0 || r.max_reach > MAX_REACH {
         return Err(format!(
@@ -60,7 +60,7 @@ pub fn robot(r: &Robot) -> Result<(), String> {
             r.max_reach
         ));
     }
-    Ok(())
+    r.motion_limits().map(|_| ()).map_err(|e| e.to_string())
 }
 
 /// Checks render options against the image caps.

@@ -37,7 +37,7 @@ pub fn world(w: i32, h: i32, obstacles: &[Corners]) -> World {
 
 /// [`world`] with a robot of this reach.
 pub fn env(w: i32, h: i32, obstacles: &[Corners], reach: f64) -> Env {
-    Env::new(world(w, h, obstacles), Robot { max_reach: reach })
+    Env::new(world(w, h, obstacles), Robot::new(reach))
 }
 
 /// The default stance around body `(x, y)`.

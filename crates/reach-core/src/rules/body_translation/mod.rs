@@ -9,7 +9,8 @@ use sweep::body_move_failure;
 
 /// A body move translates the body in a straight line with the feet fixed; every
 /// intermediate configuration keeps the legs uncrossed and out of the body square, the body
-/// square and the legs out of obstacle interiors, and the body held by positive tensions.
+/// square and the legs out of obstacle interiors, the body held by positive tensions, and
+/// every leg at least the robot's fully retracted boom (`robot.boom_min`) long.
 /// Decided exactly, not sampled (the module's `sweep`). Foot moves are not judged here: a
 /// foot move retracts its boom, swivels and extends it, so only its end configuration and
 /// the [`SupportWhileLifted`](super::SupportWhileLifted) rule matter.
@@ -21,7 +22,7 @@ impl MotionConstraint for BodyTranslation {
         "body_translation"
     }
     fn rule(&self) -> &'static str {
-        "every configuration along a body move (a straight translation, feet fixed) keeps legs uncrossed, legs and body clear of obstacles and the body in tension"
+        "every configuration along a body move (a straight translation, feet fixed) keeps legs uncrossed, legs and body clear of obstacles, the body in tension and every leg at least boom_min long"
     }
     fn check_motion(
         &self,
@@ -69,7 +70,7 @@ mod tests {
             .iter()
             .map(|&(a, b)| Rect::new(Cell::from(a), Cell::from(b)))
             .collect();
-        Env::new(w, Robot { max_reach: reach })
+        Env::new(w, Robot::new(reach))
     }
 
     fn cfg(feet: [(i32, i32); 4], body: (i32, i32)) -> Config {
@@ -142,9 +143,18 @@ mod tests {
         );
     }
 
+    /// `env` with a boom that retracts to `boom_min` cells.
+    fn env_with_boom(size: i32, reach: f64, boom_min: f64) -> Env {
+        let mut robot = Robot::new(reach);
+        robot.motion.boom_min = Some(boom_min);
+        Env::new(World::empty(size, size), robot)
+    }
+
     #[test]
     fn leg_crossing_the_moving_body() {
-        let e = env(14, 4.0, &[]);
+        // Foot3's shoulder passes 0.25 cells from its foot as the leg enters the body: with
+        // the default boom_min (0.5) the leg is too short first, so a shorter boom here.
+        let e = env_with_boom(14, 4.0, 0.1);
         let from = cfg([(2, 6), (5, 9), (5, 6), (7, 5)], (6, 6));
         let (c, at) = cause(verdict(&e, from, (4, 7)).unwrap_err());
         assert_eq!(c, MotionCause::LegThroughBody { foot: Limb::Foot3 });
@@ -153,12 +163,81 @@ mod tests {
     }
 
     #[test]
-    fn tension_lost_half_way() {
-        // Legal at both ends, but half-way (body at (5.5, 6.5)) every leg pulls into one
-        // half-plane.
-        let e = env(14, 4.0, &[]);
+    fn a_leg_through_its_foot_is_too_short_before_the_tension_is_lost() {
+        // Legal at both ends; half-way (body at (5.5, 6.5)) foot3's shoulder passes over the
+        // foot's centre, its leg turns round and every leg pulls into one half-plane. Before
+        // that the leg is shorter than the boom can retract: from 0.146 of the move with the
+        // default boom_min 0.5, from 0.429 with 0.1.
         let from = cfg([(2, 6), (4, 9), (5, 6), (8, 5)], (6, 6));
-        let (c, at) = cause(verdict(&e, from, (5, 7)).unwrap_err());
-        assert_eq!((c, at), (MotionCause::NoTensionEquilibrium, 500));
+        let short = MotionCause::BoomTooShort { foot: Limb::Foot3 };
+        let e = env(14, 4.0, &[]);
+        assert_eq!(cause(verdict(&e, from, (5, 7)).unwrap_err()), (short, 146));
+        let e = env_with_boom(14, 4.0, 0.1);
+        assert_eq!(cause(verdict(&e, from, (5, 7)).unwrap_err()), (short, 429));
+    }
+
+    #[test]
+    fn boom_too_short_is_exact_against_dense_sampling() {
+        // Every body move of one cell or a diagonal from a stance around (6, 6) with feet
+        // within reach 3: the rule says a leg gets shorter than boom_min exactly when dense
+        // sampling of the shoulder's path finds a point closer than boom_min to the foot
+        // (the minimum is never within 1e-9 of the limit here, so sampling decides too).
+        let strict = Profile::strict();
+        let mut refused = 0;
+        for boom_min in [0.3, 0.5, 0.7] {
+            let e = env_with_boom(14, 5.0, boom_min);
+            let near: Vec<Cell> = (3..=9)
+                .flat_map(|x| (3..=9).map(move |y| Cell::new(x, y)))
+                .collect();
+            for (k, &f3) in near.iter().enumerate() {
+                // A fixed stance with foot3 varying: the others far from the moves.
+                let from = Config::new(
+                    [Cell::new(3, 9), Cell::new(9, 9), f3, Cell::new(9, 3)],
+                    Cell::new(6, 6),
+                );
+                if !strict.is_legal(&e, &from) {
+                    continue;
+                }
+                for (dx, dy) in [
+                    (1, 0),
+                    (-1, 0),
+                    (0, 1),
+                    (0, -1),
+                    (1, 1),
+                    (-1, -1),
+                    (1, -1),
+                    (-1, 1),
+                ] {
+                    let to = Cell::new(6 + dx, 6 + dy);
+                    let got = sweep::body_move_failure(&e, &from, to)
+                        .is_some_and(|(c, _, _)| matches!(c, MotionCause::BoomTooShort { .. }));
+                    let mut shortest = f64::INFINITY;
+                    for i in 0..4 {
+                        let (ox, oy) = crate::model::CORNER_OFFSETS[i];
+                        let f = from.feet[i];
+                        let (fx, fy) = (f64::from(f.x) + 0.5, f64::from(f.y) + 0.5);
+                        for s in 0..=4096 {
+                            let t = f64::from(s) / 4096.0;
+                            let sx = 6.0 + f64::from(ox) + t * f64::from(dx);
+                            let sy = 6.0 + f64::from(oy) + t * f64::from(dy);
+                            shortest = shortest.min(((sx - fx).powi(2) + (sy - fy).powi(2)).sqrt());
+                        }
+                    }
+                    // Another cause may come first; a short leg must never go unseen.
+                    if shortest < boom_min - 1e-3 {
+                        let any = sweep::body_move_failure(&e, &from, to);
+                        assert!(any.is_some(), "{k}: {from} -> {to}: leg {shortest} unseen");
+                    }
+                    if got {
+                        refused += 1;
+                        assert!(
+                            shortest < boom_min,
+                            "{from} -> {to}: {shortest} >= {boom_min}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(refused >= 5, "only {refused} moves refused for a short leg");
     }
 }

@@ -5,7 +5,10 @@
 //! - no leg entering the open body square,
 //! - no two legs intersecting (closed segments, as in the state rule),
 //! - the body square and every leg out of every obstacle's open interior,
-//! - the body held by positive tensions (the leg directions positively span the plane).
+//! - the body held by positive tensions (the leg directions positively span the plane),
+//! - every leg at least the robot's fully retracted boom long (`robot.boom_min`): a
+//!   shoulder passing close to a foot would need a boom shorter than the robot has
+//!   ([`BodyMove::first_too_short`], a quadratic decided apart from the affine sweep below).
 //!
 //! The reach rule needs no sweep: a foot's distance to the moving body is convex along the
 //! line, so it is largest at an end. The ends themselves are judged by the state rules.
@@ -262,7 +265,7 @@ fn leg_enters_body(s: &Scene, i: usize) -> bool {
 /// Each condition is decided on its own, with only the quantities it reads (so only its
 /// own critical parameters are visited); the earliest failure wins, ties in the order
 /// legs through the body, crossing legs, body through an obstacle, legs through an
-/// obstacle, tension.
+/// obstacle, tension, leg length.
 pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCause, i128, i128)> {
     if from.body == to {
         return None;
@@ -376,7 +379,63 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
         &none,
         &|s| !positively_span(&[0, 1, 2, 3].map(|i| u(s, i))),
     );
+    let boom_min = env.robot().motion.boom_min_or_default();
+    for i in 0..4 {
+        if let Some(t) = mv.first_too_short(i, boom_min) {
+            if best.is_none_or(|(b, _)| t.less(b)) {
+                best = Some((
+                    t,
+                    MotionCause::BoomTooShort {
+                        foot: Limb::foot(i),
+                    },
+                ));
+            }
+        }
+    }
     best.map(|(t, cause)| (cause, t.n, t.d))
+}
+
+/// Denominator of the parameter reported for a leg's length: the entry into the short
+/// stretch is irrational in general, so it is given as the first multiple of 2^-20 of the
+/// move inside it.
+const SHORT_DENOM: i128 = 1 << 20;
+
+impl BodyMove {
+    /// Where leg `i` first gets shorter than `boom_min` (cells), if it does inside the
+    /// move. The squared distance from the moving shoulder `a0 + t D` to the foot `f` is
+    /// the quadratic `|w|^2 + 2 t (w.D) + t^2 |D|^2` with `w = a0 - f`; its minimum over
+    /// the line is at `t* = -(w.D) / |D|^2`, with value `(|w|^2 |D|^2 - (w.D)^2) / |D|^2`.
+    /// The ends are legal stances, whose legs are at least `sqrt(2)/2 >= boom_min` long, so
+    /// the leg is too short somewhere exactly when `t*` lies in (0, 1) and that minimum is
+    /// below `boom_min^2` (in doubled coordinates, `4 boom_min^2`): decided with the exact
+    /// integers on the left and one rounded product on the right.
+    fn first_too_short(&self, i: usize, boom_min: f64) -> Option<Param> {
+        let a0 = self.scene(ZERO).shoulders[i];
+        let w = a0 - self.feet[i];
+        let d = self.delta;
+        let dd = d[0] * d[0] + d[1] * d[1];
+        let wd = w[0] * d[0] + w[1] * d[1];
+        let ww = w[0] * w[0] + w[1] * w[1];
+        if dd == 0 || !(0 < -wd && -wd < dd) {
+            return None;
+        }
+        // Magnitudes below 2^52: exact in f64.
+        let gap = (ww * dd - wd * wd) as f64;
+        let limit = 4.0 * boom_min * boom_min;
+        if gap >= limit * dd as f64 {
+            return None;
+        }
+        // The entry root of |w + t D|^2 = limit.
+        let (dd, wd, ww) = (dd as f64, wd as f64, ww as f64);
+        let disc = (wd * wd - dd * (ww - limit)).max(0.0);
+        let t = ((-wd - disc.sqrt()) / dd).clamp(0.0, 1.0);
+        let n = ((t * SHORT_DENOM as f64).ceil() as i128).clamp(1, SHORT_DENOM - 1);
+        let g = gcd(n, SHORT_DENOM);
+        Some(Param {
+            n: n / g,
+            d: SHORT_DENOM / g,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -388,7 +447,7 @@ mod tests {
         // No move with legal ends in our scans ever crossed two legs (docs/strict.md), so
         // check the test itself on a move whose legs cross throughout: foot1 and foot2
         // swapped sides.
-        let env = Env::new(crate::World::empty(12, 12), crate::Robot { max_reach: 5.0 });
+        let env = Env::new(crate::World::empty(12, 12), crate::Robot::new(5.0));
         let from = Config::new(
             [
                 Cell::new(8, 9),
@@ -417,7 +476,7 @@ mod tests {
         let mut w = crate::World::empty(14, 14);
         w.obstacles
             .push(crate::Rect::new(Cell::new(8, 4), Cell::new(10, 6)));
-        let env = Env::new(w, crate::Robot { max_reach: 3.0 });
+        let env = Env::new(w, crate::Robot::new(3.0));
         let strict = crate::Profile::strict();
         let body = Cell::new(7, 7);
         let cells: Vec<Cell> = env.cells_within_reach(body).collect();
@@ -485,7 +544,7 @@ mod tests {
                 w.obstacles
                     .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
             }
-            let env = Env::new(w, crate::Robot { max_reach: reach });
+            let env = Env::new(w, crate::Robot::new(reach));
             let mut from = Config::default_stance(body);
             for (i, foot) in from.feet.iter_mut().enumerate() {
                 let (ox, oy) = crate::model::STANCE_OFFSETS[i];

@@ -1,0 +1,48 @@
+//! A plan file's timed trajectory under the physical model its robot carries, and the
+//! optional per-step `start` and `duration` keys it may record.
+
+use super::PlanFile;
+use crate::motion::{q6, MotionModelError, NotOneMove, Trajectory};
+use thiserror::Error;
+
+/// Why a plan file has no trajectory.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PlanTimingError {
+    /// The robot's physical model does not fit its reach (files are validated as they are
+    /// read, so only a plan built in code can say this).
+    #[error(transparent)]
+    Model(#[from] MotionModelError),
+    /// A step moves no part, or more than one.
+    #[error(transparent)]
+    NotOneMove(#[from] NotOneMove),
+}
+
+impl PlanFile {
+    /// The plan's timed trajectory under its robot's physical model
+    /// ([`Robot::motion_limits`](crate::Robot::motion_limits)): every action time-optimal
+    /// under the limits, back to back from 0, with the places where the plan breaks the
+    /// model ([`Trajectory::violations`]).
+    pub fn trajectory(&self) -> Result<Trajectory, PlanTimingError> {
+        let limits = self.robot.motion_limits()?;
+        let states: Vec<_> = self.steps.iter().map(|s| s.state).collect();
+        Ok(Trajectory::new(limits, self.start, &states)?)
+    }
+
+    /// Records each step's `start` and `duration` (s, rounded to 1e-6 as trajectory files
+    /// are) from `traj`, which must be this plan's ([`Self::trajectory`]).
+    pub fn set_timing(&mut self, traj: &Trajectory) {
+        for (s, (start, duration)) in self.steps.iter_mut().zip(traj.step_times()) {
+            s.start = Some(q6(start));
+            s.duration = Some(q6(duration));
+        }
+    }
+
+    /// Removes every step's timing.
+    pub fn clear_timing(&mut self) {
+        for s in &mut self.steps {
+            s.start = None;
+            s.duration = None;
+        }
+    }
+}
