@@ -12,6 +12,7 @@ mod gen_cmd;
 mod plan_cmd;
 mod progress;
 mod render_cmd;
+mod trajectory_cmd;
 
 use clap::{Parser, Subcommand};
 use std::panic::AssertUnwindSafe;
@@ -39,8 +40,13 @@ enum Command {
     /// Plan a scenario; write the plan (-o FILE.json|.ron) and print a summary.
     /// Exit 0 plan found, 1 no plan, 2 bad input, 3 budget exhausted, 4 internal error.
     Plan(plan_cmd::PlanArgs),
-    /// Replay a plan file against its world and rules. Exit 0 valid, 1 invalid, 2 bad input.
+    /// Replay a plan file against its world and rules, and/or verify a trajectory file
+    /// against its limits (--trajectory). Exit 0 valid, 1 invalid, 2 bad input.
     Check(check_cmd::CheckArgs),
+    /// Time a plan under its robot's physical model: write the sampled trajectory
+    /// (-o FILE.json|FILE.csv) and print its execution time. Exit 0 within the model, 1 the
+    /// plan breaks the model (or is invalid), 2 bad input.
+    Trajectory(trajectory_cmd::TrajectoryArgs),
     /// Draw a plan (or a scenario, planned first) as a GIF (-o), frame PNGs (--frames) and
     /// an SVG overview figure (--svg).
     Render(render_cmd::RenderArgs),
@@ -61,6 +67,7 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
     match &cli.command {
         Command::Plan(a) => plan_cmd::run(a),
         Command::Check(a) => check_cmd::run(a),
+        Command::Trajectory(a) => trajectory_cmd::run(a),
         Command::Render(a) => render_cmd::render(a),
         Command::Run(a) => render_cmd::run(a),
         Command::Diff(a) => render_cmd::diff(a),

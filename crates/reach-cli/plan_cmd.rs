@@ -76,6 +76,10 @@ pub struct PlanArgs {
     /// Where to write the plan: `.json` or `.ron` by extension.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Record each step's `start` and `duration` (s) in the plan file: its trajectory under
+    /// the robot's physical model (`reach trajectory` gives the whole motion).
+    #[arg(long)]
+    pub timed: bool,
     #[command(flatten)]
     pub planner: PlannerArgs,
 }
@@ -165,7 +169,11 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
             bail!("{}: plan files end in .json or .ron", out.display());
         }
     }
-    let planned = plan_scenario(&args.scenario, &args.planner)?;
+    let mut planned = plan_scenario(&args.scenario, &args.planner)?;
+    if args.timed {
+        let traj = planned.plan.trajectory().context("--timed")?;
+        planned.plan.set_timing(&traj);
+    }
     if let Some(out) = &args.output {
         planned.plan.save(out)?;
     }

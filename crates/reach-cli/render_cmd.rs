@@ -10,6 +10,7 @@ use reach_core::scenario::limits::MAX_FILE_BYTES;
 use reach_core::scenario::Scenario;
 use reach_render::diff::compare_dirs;
 use reach_render::output::{self, render_animation, Targets};
+use reach_render::smooth::{self, SmoothOptions};
 use reach_render::Scene;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -28,11 +29,52 @@ pub struct RenderArgs {
     /// Overview figure (world, body path, subgoals, start and goal) as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub svg: Option<PathBuf>,
-    /// Delay of each GIF frame in milliseconds, instead of the plan's.
-    #[arg(long, value_name = "MS")]
+    /// Delay of each GIF frame in milliseconds, instead of the plan's (stepwise only: the
+    /// smooth animation's delay is 1 / fps).
+    #[arg(long, value_name = "MS", conflicts_with = "smooth")]
     pub frame_ms: Option<u32>,
     #[command(flatten)]
+    pub smooth: SmoothArgs,
+    #[command(flatten)]
     pub planner: PlannerArgs,
+}
+
+/// The smooth animation's flags, shared by `reach render` and `reach run`.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SmoothArgs {
+    /// Draw the smooth animation: frames sampled in time from the plan's trajectory under
+    /// its robot's physical model (booms retracting and swinging, the body gliding), and the
+    /// timeline figure beside the GIF (NAME.timeline.png). Without it: one frame per action.
+    #[arg(long)]
+    pub smooth: bool,
+    /// Frames per second of animation, 1 to 50 (default 15); each GIF frame lasts 1 / fps.
+    #[arg(long, value_name = "N", requires = "smooth")]
+    pub fps: Option<u32>,
+    /// Seconds of motion per second of animation (default 50: the paper's cluttered climb
+    /// plays in about 30 s); frames = execution time / speed * fps, plus the last.
+    #[arg(
+        long,
+        value_name = "X",
+        requires = "smooth",
+        allow_negative_numbers = true
+    )]
+    pub speed: Option<f64>,
+}
+
+impl SmoothArgs {
+    /// The options asked for, checked; `None` for the stepwise animation.
+    fn options(&self) -> Result<Option<SmoothOptions>> {
+        if !self.smooth {
+            return Ok(None);
+        }
+        let d = SmoothOptions::default();
+        let o = SmoothOptions {
+            fps: self.fps.unwrap_or(d.fps),
+            speed: self.speed.unwrap_or(d.speed),
+        };
+        o.check()?;
+        Ok(Some(o))
+    }
 }
 
 /// `reach run` arguments.
@@ -43,6 +85,8 @@ pub struct RunArgs {
     /// Output folder: OUT/NAME.gif, OUT/NAME/frames/0000.png ..., OUT/NAME.plan.json.
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub smooth: SmoothArgs,
     #[command(flatten)]
     pub planner: PlannerArgs,
 }
@@ -134,15 +178,52 @@ fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
     Ok(())
 }
 
-/// Draws the animation and prints the one-line summary.
-fn draw(scene: &Scene, name: &str, targets: &Targets, started: Instant) -> Result<()> {
-    let bar = crate::progress::bar(scene.frame_count(), "rendering", "frames", false);
-    let rendered = render_animation(scene, targets, |done, _| bar.set_position(done as u64))?;
-    bar.finish_and_clear();
+/// Draws the animation (stepwise, or smooth with `smooth` options) and prints the
+/// one-line summary.
+fn draw(
+    plan: &PlanFile,
+    scene: &Scene,
+    smooth: Option<SmoothOptions>,
+    targets: &Targets,
+    started: Instant,
+) -> Result<()> {
+    let name = &plan.scenario;
+    let (rendered, timeline, about) = match smooth {
+        None => {
+            let bar = crate::progress::bar(scene.frame_count(), "rendering", "frames", false);
+            let r = render_animation(scene, targets, |done, _| bar.set_position(done as u64))?;
+            bar.finish_and_clear();
+            (r, None, String::new())
+        }
+        Some(o) => {
+            // The number of frames is known once the plan is timed.
+            let bar = crate::progress::bar(0, "rendering", "frames", false);
+            let r = smooth::render_plan(plan, o, targets, |done, total| {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64)
+            })?;
+            bar.finish_and_clear();
+            let traj = &r.trajectory;
+            if let Some(first) = traj.violations.first() {
+                eprintln!(
+                    "reach: warning: {name}: the plan breaks its robot's physical model in {} place{} (first: {first}); `reach trajectory` lists them",
+                    traj.violations.len(),
+                    if traj.violations.len() == 1 { "" } else { "s" }
+                );
+            }
+            let about = format!(
+                " (smooth: {:.1} s of motion at speed {} and {} fps)",
+                traj.total_s(),
+                o.speed,
+                o.fps
+            );
+            (r.rendered, r.timeline, about)
+        }
+    };
     if let Some(dir) = &targets.frames_dir {
         remove_stale_frames(dir, rendered.frames)?;
     }
-    let mut line = format!("{name}: {} frames", rendered.frames);
+    let mut line = format!("{name}: {} frames{about}", rendered.frames);
     if let Some(gif) = &targets.gif {
         line.push_str(&format!(
             ", {} {:.0} KiB",
@@ -152,6 +233,9 @@ fn draw(scene: &Scene, name: &str, targets: &Targets, started: Instant) -> Resul
     }
     if let Some(dir) = &targets.frames_dir {
         line.push_str(&format!(", frames in {}", dir.display()));
+    }
+    if let Some(t) = &timeline {
+        line.push_str(&format!(", timeline {}", t.display()));
     }
     line.push_str(&format!(", {:.2} s", started.elapsed().as_secs_f64()));
     println!("{line}");
@@ -195,6 +279,7 @@ fn check_outputs(args: &RenderArgs) -> Result<()> {
 pub fn render(args: &RenderArgs) -> Result<u8> {
     let started = Instant::now();
     check_outputs(args)?;
+    let smooth = args.smooth.options()?;
     let loaded = load(&args.input, &args.planner)?;
     let mut scene = Scene::from_plan(&loaded.plan);
     if let Some(ms) = args.frame_ms {
@@ -215,7 +300,7 @@ pub fn render(args: &RenderArgs) -> Result<u8> {
         println!("{name}: overview figure {}", svg.display());
     }
     if targets.gif.is_some() || targets.frames_dir.is_some() {
-        draw(&scene, &name, &targets, started)?;
+        draw(&loaded.plan, &scene, smooth, &targets, started)?;
     }
     Ok(loaded.code)
 }
@@ -223,6 +308,7 @@ pub fn render(args: &RenderArgs) -> Result<u8> {
 /// Runs `reach run`: plan, then write OUT/NAME.plan.json, OUT/NAME.gif and the frames.
 pub fn run(args: &RunArgs) -> Result<u8> {
     let started = Instant::now();
+    let smooth = args.smooth.options()?;
     let planned = plan_scenario(&args.scenario, &args.planner)?;
     let name = planned.scenario.name.clone();
     let plan_path = args.out.join(format!("{name}.plan.json"));
@@ -240,7 +326,7 @@ pub fn run(args: &RunArgs) -> Result<u8> {
         frames_dir: Some(args.out.join(&name).join("frames")),
         gif: Some(args.out.join(format!("{name}.gif"))),
     };
-    draw(&scene, &name, &targets, started)?;
+    draw(&planned.plan, &scene, smooth, &targets, started)?;
     Ok(exit_code(&planned.outcome.status))
 }
 

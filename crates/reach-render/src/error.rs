@@ -67,6 +67,9 @@ pub enum RenderError {
         /// The first step that differs (0: the start or the number of steps).
         step: usize,
     },
+    /// The plan has no trajectory (a step moves no part, or its robot's model is invalid).
+    #[error("the plan has no trajectory: {0}")]
+    Timing(#[from] reach_core::plan::PlanTimingError),
     /// A frame index past the plan's last configuration.
     #[error("frame {index} does not exist (the plan has {count} frames)")]
     NoSuchFrame {

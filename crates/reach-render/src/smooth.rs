@@ -252,6 +252,48 @@ pub fn render_animation(
     )
 }
 
+/// What [`render_plan`] made.
+#[derive(Clone, Debug)]
+pub struct SmoothRendered {
+    /// The frames and GIF written.
+    pub rendered: Rendered,
+    /// The plan's trajectory the frames were sampled from.
+    pub trajectory: Trajectory,
+    /// The timeline figure written beside the GIF, when a GIF was asked for.
+    pub timeline: Option<std::path::PathBuf>,
+}
+
+/// The whole smooth animation of a plan file in one call, as `reach render --smooth` makes
+/// it: the plan's trajectory under its robot's physical model
+/// ([`PlanFile::trajectory`]), the frames and GIF asked for ([`render_animation`]), and,
+/// with a GIF, the timeline figure beside it ([`crate::timeline::path_beside`]). Options
+/// are checked before anything is drawn.
+pub fn render_plan(
+    plan: &PlanFile,
+    options: SmoothOptions,
+    targets: &Targets,
+    progress: impl FnMut(usize, usize),
+) -> Result<SmoothRendered, RenderError> {
+    options.check()?;
+    let trajectory = plan.trajectory()?;
+    let scene = SmoothScene::new(plan, &trajectory, options)?;
+    let rendered = render_animation(&scene, targets, progress)?;
+    let timeline = match &targets.gif {
+        Some(gif) => {
+            let path = crate::timeline::path_beside(gif);
+            let title = crate::timeline::title(&plan.scenario, &trajectory);
+            crate::timeline::write(&path, &trajectory, &title)?;
+            Some(path)
+        }
+        None => None,
+    };
+    Ok(SmoothRendered {
+        rendered,
+        trajectory,
+        timeline,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -181,17 +181,27 @@ fn sample_of(s: &RobotState) -> Sample {
     }
 }
 
+/// The most samples a second a trajectory file may take.
+pub const MAX_RATE_HZ: f64 = 1000.0;
+
+/// Checks a sampling rate: above 0 and at most [`MAX_RATE_HZ`] (a caller may check it
+/// before any work; [`Trajectory::sample_states`] checks it again).
+pub fn check_rate(rate_hz: f64) -> Result<(), TrajectoryFileError> {
+    if !(rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= MAX_RATE_HZ) {
+        return Err(TrajectoryFileError::Rate {
+            rate_hz,
+            reason: "it must be above 0 and at most 1000".into(),
+        });
+    }
+    Ok(())
+}
+
 impl Trajectory {
     /// The states at each step's start, at the multiples of `1 / rate_hz` inside the step,
     /// and at its end (so step boundaries appear twice: the end of one step, then the start
     /// of the next).
     pub fn sample_states(&self, rate_hz: f64) -> Result<Vec<RobotState>, TrajectoryFileError> {
-        if !(rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1000.0) {
-            return Err(TrajectoryFileError::Rate {
-                rate_hz,
-                reason: "it must be above 0 and at most 1000".into(),
-            });
-        }
+        check_rate(rate_hz)?;
         let estimate = self.total_s() * rate_hz + 2.0 * self.actions.len() as f64;
         if estimate > MAX_SAMPLES as f64 {
             return Err(TrajectoryFileError::Rate {

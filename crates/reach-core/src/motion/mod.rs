@@ -34,8 +34,8 @@ pub use action::{
     Kinematics, NotOneMove, Phase, PhaseSpan,
 };
 pub use file::{
-    q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError, ViolationRecord,
-    MAX_SAMPLES, TRAJECTORY_FORMAT,
+    check_rate, q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError,
+    ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
 pub use model::{

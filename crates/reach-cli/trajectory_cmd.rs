@@ -1,0 +1,117 @@
+//! `reach trajectory`: time a plan under its robot's physical model and write the sampled
+//! trajectory as JSON or CSV.
+
+use crate::exit;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use reach_core::motion::{check_rate, Trajectory, TrajectoryFile};
+use reach_core::plan::{check_plan, PlanFile};
+use reach_core::scenario::files::write_atomic;
+use std::path::{Path, PathBuf};
+
+/// `reach trajectory` arguments.
+#[derive(Args, Debug)]
+pub struct TrajectoryArgs {
+    /// Plan file (.json or .ron).
+    pub plan: PathBuf,
+    /// Where to write the trajectory: `.json` (`reachbot-trajectory/1`) or `.csv` (one row
+    /// per sample) by extension. Default: out/NAME.trajectory.json.
+    #[arg(short, long, value_name = "FILE.json|FILE.csv")]
+    pub output: Option<PathBuf>,
+    /// Samples per second of motion (above 0, at most 1000); every action's start and end
+    /// are sampled too.
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub rate: f64,
+}
+
+/// How the trajectory is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Json,
+    Csv,
+}
+
+fn format_of(path: &Path) -> Option<Format> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("json") => Some(Format::Json),
+        Some("csv") => Some(Format::Csv),
+        _ => None,
+    }
+}
+
+/// The text of `traj` sampled at `rate_hz` in `format`, and the file it came from.
+fn encode(traj: &Trajectory, rate_hz: f64, format: Format) -> Result<(String, TrajectoryFile)> {
+    let file = traj.to_file(rate_hz).context("--rate")?;
+    let text = match format {
+        Format::Json => file.to_json(),
+        Format::Csv => file.to_csv(),
+    };
+    Ok((text, file))
+}
+
+/// Runs `reach trajectory`: exit 0 when the plan runs within every limit of the model, 1
+/// when it breaks the model somewhere (the file is written all the same, with the
+/// violations in it) or the plan itself is invalid, 2 on bad input.
+pub fn run(args: &TrajectoryArgs) -> Result<u8> {
+    if let Some(out) = &args.output {
+        if format_of(out).is_none() {
+            bail!("{}: trajectory files end in .json or .csv", out.display());
+        }
+    }
+    check_rate(args.rate).context("--rate")?;
+    let plan = PlanFile::load(&args.plan)?;
+    if let Err(v) = check_plan(&plan) {
+        println!(
+            "{}: invalid: {v}; a trajectory is made only of a valid plan",
+            args.plan.display()
+        );
+        return Ok(exit::NO_PLAN);
+    }
+    let traj = plan
+        .trajectory()
+        .with_context(|| format!("{}: no trajectory", args.plan.display()))?;
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.trajectory.json", plan.scenario)));
+    let format = format_of(&out).unwrap_or(Format::Json);
+    let (text, file) = encode(&traj, args.rate, format)?;
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create folder", dir.display()))?;
+    }
+    write_atomic(&out, text.as_bytes()).with_context(|| format!("{}", out.display()))?;
+    let broken = traj.violations.len();
+    println!(
+        "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}; {}",
+        plan.scenario,
+        traj.actions.len(),
+        traj.total_s(),
+        file.samples.len(),
+        args.rate,
+        match broken {
+            0 => "within every limit of the physical model".to_string(),
+            1 => "1 violation of the physical model".to_string(),
+            n => format!("{n} violations of the physical model"),
+        },
+        out.display()
+    );
+    for v in &traj.violations {
+        println!("  {v}");
+    }
+    Ok(if broken == 0 {
+        exit::SUCCESS
+    } else {
+        exit::NO_PLAN
+    })
+}
