@@ -69,6 +69,18 @@ fn plan_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8
     vec![("p.json", v.to_string().into_bytes())]
 }
 
+/// The trajectory file of [`good_plan`], edited.
+fn trajectory_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8>)> {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("p.json"), good_plan()).unwrap();
+    let o = run_in(d.path(), &["trajectory", "p.json", "-o", "t.json"]);
+    assert!(o.0 <= 1, "{}", o.1);
+    let text = std::fs::read_to_string(d.path().join("t.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    edit(&mut v);
+    vec![("t.json", v.to_string().into_bytes())]
+}
+
 /// A plan as a person or another tool might write it: limbs and targets only. Its second
 /// step puts foot2 on the obstacle.
 fn hand_written_plan() -> String {
@@ -826,6 +838,135 @@ fn cases() -> Vec<Case> {
                 "--anchor-density",
                 "1.5",
             ],
+            2,
+        ),
+        c(
+            "robot: boom_max shorter than the longest leg within reach",
+            scenario("max_reach: 5.0", "max_reach: 5.0, boom_max: 4.0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: boom_min of 0",
+            scenario("max_reach: 5.0", "max_reach: 5.0, boom_min: 0.0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: negative extension speed",
+            scenario("max_reach: 5.0", "max_reach: 5.0, extend_speed: -0.5"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: tension_max below tension_min",
+            scenario(
+                "max_reach: 5.0",
+                "max_reach: 5.0, tension_min: 2.0, tension_max: 1.0",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: a load that is not finite",
+            scenario("max_reach: 5.0", "max_reach: 5.0, load: (0.0, inf)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: a misspelt field",
+            scenario("max_reach: 5.0", "max_reach: 5.0, extend_sped: 0.4"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "plan file: a robot whose grasp takes negative time",
+            plan_edit(|v| v["robot"]["grasp_s"] = (-1.0).into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "render: smooth animation at 0 fps",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--fps", "0"],
+            2,
+        ),
+        c(
+            "run: smooth animation at 51 fps",
+            scenario("x", "x"),
+            &["run", "s.ron", "--smooth", "--fps", "51"],
+            2,
+        ),
+        c(
+            "render: smooth animation at a negative speed",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--speed", "-2"],
+            2,
+        ),
+        c(
+            "render: --fps without --smooth",
+            scenario("x", "x"),
+            &["render", "s.ron", "--fps", "10"],
+            2,
+        ),
+        c(
+            "render: --frame-ms with --smooth",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--frame-ms", "40"],
+            2,
+        ),
+        c(
+            "render: smooth animation with more frames than the cap",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--speed", "0.001"],
+            2,
+        ),
+        c(
+            "trajectory: output neither .json nor .csv",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "-o", "t.txt"],
+            2,
+        ),
+        c(
+            "trajectory: sampling rate 0",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "--rate", "0"],
+            2,
+        ),
+        c(
+            "trajectory: negative sampling rate",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "--rate", "-10"],
+            2,
+        ),
+        c(
+            "trajectory: plan file missing",
+            vec![],
+            &["trajectory", "missing.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file missing",
+            vec![],
+            &["check", "--trajectory", "missing.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file that is not JSON",
+            vec![("t.json", b"samples: []".to_vec())],
+            &["check", "--trajectory", "t.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file of another format version",
+            trajectory_edit(|v| v["format"] = "reachbot-trajectory/0".into()),
+            &["check", "--trajectory", "t.json"],
+            2,
+        ),
+        c(
+            "check: neither a plan nor a trajectory",
+            vec![],
+            &["check"],
             2,
         ),
     ]
