@@ -239,13 +239,18 @@ fn check_accepts_a_fresh_trajectory_and_rejects_one_replayed_faster() {
     let o = reach_in(d.path(), &["check", "--trajectory", "same.json"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
 
-    // An action whose motion ends elsewhere than the action: the last sample of step 1
-    // (a foot move: the body holds still) puts the body 0.01 cells off its cell.
+    // An action whose motion ends elsewhere than the action: during step 1 (a foot move:
+    // the body holds still) the body drifts slowly (well within its limits) to 0.01 cells
+    // off its cell by the step's end.
     let mut off = v.clone();
     let samples = off["samples"].as_array_mut().unwrap();
     let k = samples.iter().rposition(|s| s["action"] == 1).unwrap();
-    let x = samples[k]["body"][0].as_f64().unwrap();
-    samples[k]["body"][0] = (x + 0.01).into();
+    let t_end = samples[k]["t"].as_f64().unwrap();
+    for s in &mut samples[..=k] {
+        let drift = 0.01 * s["t"].as_f64().unwrap() / t_end;
+        let x = s["body"][0].as_f64().unwrap();
+        s["body"][0] = (x + drift).into();
+    }
     std::fs::write(d.path().join("off.json"), off.to_string()).unwrap();
     let o = reach_in(d.path(), &["check", "--trajectory", "off.json"]);
     assert_eq!(o.status.code(), Some(1));
