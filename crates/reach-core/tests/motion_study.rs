@@ -75,9 +75,9 @@ fn worst_tension_ratio_of_strict_stances() {
     }
 }
 
-/// greedy-recover on the strict paper scenarios and random strict maps: the worst tension
-/// ratio at stances and along body moves, and the body moves that bring a shoulder within
-/// `boom_min` of a foot.
+/// greedy-recover on the strict paper scenarios and random strict maps: no violation of the
+/// default model at all, the worst tension ratio at stances and along body moves, and no
+/// body move bringing a shoulder within `boom_min` of a foot.
 #[test]
 #[ignore]
 fn strict_plans_against_the_model() {
@@ -113,7 +113,6 @@ fn strict_plans_against_the_model() {
         for v in &tr.violations {
             println!("{}: {v}", sc.name);
             violations += 1;
-            assert_eq!(v.limit, MotionLimit::BoomMin, "only the boom_min gap");
         }
         for s in &o.steps {
             let r = least_ratio(&dirs_at(body_at(s.state.body), &s.state.feet)).unwrap();
@@ -153,7 +152,10 @@ fn strict_plans_against_the_model() {
         "{slowed} of {moves} body moves slowed by their booms (over 0.1%); on average {:.3} x the body's own ramp",
         slow_sum / f64::from(moves)
     );
-    assert_eq!((solved, moves, short.len(), violations), (23, 476, 3, 3));
+    // Strict's body_translation rule bounds every leg by boom_min along a body move, so a
+    // plan legal under strict breaks nothing in the default model.
+    assert_eq!((short.len(), violations), (0, 0), "{short:?}");
+    println!("STUDY solved {solved} moves {moves} slowed {slowed}");
     assert!(stance < 64.04 && along < 30.0);
     assert_eq!(slowed, 145);
 }
