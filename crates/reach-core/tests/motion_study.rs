@@ -102,6 +102,20 @@ fn strict_plans_against_the_model() {
         let p = planner_by_name(&sc.planner).unwrap();
         let o = p.solve(&sc.problem(), &Budget::default());
         if !o.status.is_solved() {
+            // Which maps the boom_min bound costs: solved with a boom retracting further.
+            let mut short_boom = sc.clone();
+            short_boom.robot.motion.boom_min = Some(0.01);
+            let again = p.solve(&short_boom.problem(), &Budget::default());
+            println!(
+                "{}: not solved: {}{}",
+                sc.name,
+                o.status,
+                if again.status.is_solved() {
+                    "; solved with boom_min 0.01"
+                } else {
+                    ""
+                }
+            );
             continue;
         }
         solved += 1;
@@ -155,9 +169,12 @@ fn strict_plans_against_the_model() {
     // Strict's body_translation rule bounds every leg by boom_min along a body move, so a
     // plan legal under strict breaks nothing in the default model.
     assert_eq!((short.len(), violations), (0, 0), "{short:?}");
-    println!("STUDY solved {solved} moves {moves} slowed {slowed}");
+    // Before strict bounded legs by boom_min: 23 solved, 476 body moves (3 below
+    // boom_min), 145 slowed; the rule costs greedy-recover one random map (rand-17, which
+    // it solves with a boom retracting to 0.01 cells).
+    assert_eq!((solved, moves), (22, 455));
     assert!(stance < 64.04 && along < 30.0);
-    assert_eq!(slowed, 145);
+    assert_eq!(slowed, 135);
 }
 
 fn scenario_plan(name: &str, planner: &str) -> (Scenario, Vec<reach_core::planner::Step>) {
