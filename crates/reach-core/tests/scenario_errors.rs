@@ -37,7 +37,10 @@ fn syntax_error_names_line_and_column() {
     let t = GOOD.replace("max_reach: 5.0),", "max_reach: 5.0,");
     assert_eq!(
         err(&t),
-        "s.ron:5:10: Unexpected field named `start`in `Robot`, expected `max_reach` instead"
+        "s.ron:5:10: Unexpected field named `start`in `Robot`, expected one of `max_reach`, \
+         `boom_min`, `boom_max`, `extend_speed`, `extend_accel`, `swivel_rate`, \
+         `swivel_accel`, `body_speed`, `body_accel`, `grasp_s`, `release_s`, `tension_min`, \
+         `tension_min_stepping`, `tension_max`, `load` instead"
     );
 }
 
