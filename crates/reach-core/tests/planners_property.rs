@@ -147,7 +147,7 @@ proptest! {
         picks in prop::collection::vec(any::<prop::sample::Index>(), 0..=MAX_WALK),
         profile in prop::sample::select(ProfileName::ALL.to_vec()),
     ) {
-        let robot = Robot { max_reach: reach };
+        let robot = Robot::new(reach);
         let env = Env::new(world.clone(), robot);
         let rules = Profile::new(profile);
         let bodies = legal_bodies(&env, &rules);

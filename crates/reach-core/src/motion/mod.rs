@@ -34,11 +34,13 @@ pub use action::{
     Kinematics, NotOneMove, Phase, PhaseSpan,
 };
 pub use file::{
-    q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError, ViolationRecord,
-    MAX_SAMPLES, TRAJECTORY_FORMAT,
+    check_rate, q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError,
+    ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
-pub use model::{longest_leg, Limits, MotionModel, MotionModelError, SHORTEST_LEG};
+pub use model::{
+    longest_leg, Limits, MotionModel, MotionModelError, DEFAULT_BOOM_MIN, SHORTEST_LEG,
+};
 pub use path::{body_lower_bound, BodyPath};
 pub use ramp::Ramp;
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
