@@ -1,4 +1,5 @@
-//! Best-first search on unit-cost edges: A* and weighted A*.
+//! Best-first search: A* and weighted A*, on unit-cost edges ([`astar`], [`best_first`]) or
+//! on whole-number edge costs from a closure ([`best_first_costed`]); one kernel for both.
 
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
@@ -9,6 +10,48 @@ use std::hash::Hash;
 
 /// The heuristic value that marks a node from which no goal can be reached: it is dropped.
 pub const DEAD_END: u32 = u32::MAX;
+
+/// A path cost of the best-first kernel. Costs are whole numbers, so sums are exact and
+/// independent of their order, and ties between paths are decided the same way on every
+/// machine (floating-point sums of the same costs in another order may differ in the last
+/// bit). `u32` counts edges; `u64` holds larger costs such as microseconds of execution
+/// time.
+pub trait Cost: Copy + Ord + Eq + std::fmt::Debug {
+    /// No cost.
+    const ZERO: Self;
+    /// The heuristic value that marks a dead end (the type's maximum).
+    const DEAD_END: Self;
+    /// `self + other`, saturating at the maximum.
+    fn plus(self, other: Self) -> Self;
+    /// The value as `u64`.
+    fn to_u64(self) -> u64;
+}
+
+impl Cost for u32 {
+    const ZERO: Self = 0;
+    const DEAD_END: Self = u32::MAX;
+    #[inline]
+    fn plus(self, other: Self) -> Self {
+        self.saturating_add(other)
+    }
+    #[inline]
+    fn to_u64(self) -> u64 {
+        u64::from(self)
+    }
+}
+
+impl Cost for u64 {
+    const ZERO: Self = 0;
+    const DEAD_END: Self = u64::MAX;
+    #[inline]
+    fn plus(self, other: Self) -> Self {
+        self.saturating_add(other)
+    }
+    #[inline]
+    fn to_u64(self) -> u64 {
+        self
+    }
+}
 
 /// Options of [`best_first`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,28 +153,95 @@ where
     drive(&mut search, term, stats)
 }
 
-/// Per-node bookkeeping: parent index, path length so far, heuristic, expanded flag.
+/// [`best_first`] on edges whose costs come from `cost(parent, child)` (whole numbers of
+/// type `C`, at least 0), ordered by `f = g + w * h` with `g` the path's cost and `h` the
+/// heuristic in the same unit ([`Cost::DEAD_END`] for dead ends); nodes with
+/// `g + h >= upper_bound` are dropped. With `weight` 1 and a consistent heuristic
+/// (`h(n) <= cost(n, m) + h(m)`) the path returned has the least total cost; a node reached
+/// more cheaply while still open is re-parented (expanded nodes are not reopened, which a
+/// consistent heuristic makes unnecessary). `f` saturates at `u64::MAX` (costs above
+/// about 1.8e16 at weight 1000, 1.8e19 at weight 1, are no longer told apart). With unit
+/// costs this is [`best_first`], step for step.
+///
+/// ```
+/// use reach_core::search::{Budget, Stats, Termination};
+/// use reach_core::search::{best_first_costed, SearchEnd};
+/// // +1 costs 5, +3 costs 20: reaching 6 from 0 is cheaper by six +1 (30) than two +3 (40).
+/// let term = Termination::start(Budget::default());
+/// let mut stats = Stats::default();
+/// let cost = |&a: &i32, &b: &i32| if b - a == 1 { 5u64 } else { 20 };
+/// let h = |&n: &i32| 5 * (6 - n).max(0) as u64; // +1 is the cheapest per unit of progress
+/// let succ = |&n: &i32| [n + 1, n + 3];
+/// let end = best_first_costed(0i32, succ, cost, h, |&n| n == 6, 1.0, None, &term, &mut stats);
+/// let SearchEnd::Found(path) = end else { panic!() };
+/// assert_eq!(path, [0, 1, 2, 3, 4, 5, 6]);
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn best_first_costed<N, C, FN, IN, FC, FH, FS>(
+    start: N,
+    successors: FN,
+    cost: FC,
+    heuristic: FH,
+    success: FS,
+    weight: f64,
+    upper_bound: Option<C>,
+    term: &Termination,
+    stats: &mut Stats,
+) -> SearchEnd<N>
+where
+    N: Eq + Hash + Clone,
+    C: Cost,
+    FN: FnMut(&N) -> IN,
+    IN: IntoIterator<Item = N>,
+    FC: FnMut(&N, &N) -> C,
+    FH: FnMut(&N) -> C,
+    FS: FnMut(&N) -> bool,
+{
+    let mut search = BestFirst::with_costs(
+        start,
+        successors,
+        cost,
+        heuristic,
+        success,
+        weight,
+        upper_bound,
+    );
+    drive(&mut search, term, stats)
+}
+
+/// Per-node bookkeeping: parent index, path cost so far, heuristic, expanded flag. With
+/// `u32` costs 16 bytes, as before costs were generic.
 #[derive(Clone, Copy, Debug)]
-struct Info {
+struct Info<C> {
     parent: u32,
-    g: u32,
-    h: u32,
+    g: C,
+    h: C,
     closed: bool,
 }
 
-/// The state machine behind [`best_first`].
-pub(crate) struct BestFirst<N, FN, FH, FS> {
+/// Every edge costs 1: the cost closure of [`best_first`].
+pub(crate) type UnitCost<N> = fn(&N, &N) -> u32;
+
+fn unit<N>(_: &N, _: &N) -> u32 {
+    1
+}
+
+/// The state machine behind [`best_first`] and [`best_first_costed`].
+pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = UnitCost<N>> {
     nodes: Vec<N>,
-    info: Vec<Info>,
+    info: Vec<Info<C>>,
     index: KeyMap<N, u32>,
-    open: OpenList,
+    open: OpenList<C>,
     weight_milli: u64,
-    upper_bound: Option<u32>,
+    upper_bound: Option<C>,
+    /// Whether every edge costs 1, so that costs are edge counts (depth, lower bounds).
+    unit: bool,
     pruned: bool,
-    h_start: u32,
-    best_f: u32,
+    h_start: C,
+    best_f: C,
     start: Option<N>,
     successors: FN,
+    cost: FC,
     heuristic: FH,
     success: FS,
 }
@@ -143,52 +253,94 @@ where
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> u32,
 {
-    /// A search from `start`.
+    /// A search from `start`, every edge costing 1.
     pub(crate) fn new(
         start: N,
         successors: FN,
-        mut heuristic: FH,
+        heuristic: FH,
         success: FS,
         opts: BestFirstOptions,
     ) -> Self {
+        let mut s = BestFirst::with_costs(
+            start,
+            successors,
+            unit as UnitCost<N>,
+            heuristic,
+            success,
+            opts.weight,
+            opts.upper_bound,
+        );
+        s.unit = true;
+        s
+    }
+}
+
+impl<N, FN, IN, FH, FS, C, FC> BestFirst<N, FN, FH, FS, C, FC>
+where
+    N: Eq + Hash + Clone,
+    FN: FnMut(&N) -> IN,
+    IN: IntoIterator<Item = N>,
+    FH: FnMut(&N) -> C,
+    FC: FnMut(&N, &N) -> C,
+    C: Cost,
+{
+    /// A search from `start` with edge costs from `cost(parent, child)`.
+    pub(crate) fn with_costs(
+        start: N,
+        successors: FN,
+        cost: FC,
+        mut heuristic: FH,
+        success: FS,
+        weight: f64,
+        upper_bound: Option<C>,
+    ) -> Self {
         let h_start = heuristic(&start);
-        let weight_milli = (opts.weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
+        let weight_milli = (weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
         Self {
             nodes: Vec::new(),
             info: Vec::new(),
             index: KeyMap::default(),
             open: OpenList::default(),
             weight_milli,
-            upper_bound: opts.upper_bound,
+            upper_bound,
+            unit: false,
             pruned: false,
             h_start,
-            best_f: 0,
+            best_f: C::ZERO,
             start: Some(start),
             successors,
+            cost,
             heuristic,
             success,
         }
     }
 
-    fn f(&self, g: u32, h: u32) -> u64 {
-        1000 * u64::from(g) + self.weight_milli * u64::from(h)
+    /// `1000 g + 1000 w h`, exact for `u32` costs, saturating for larger ones.
+    #[inline]
+    fn f(&self, g: C, h: C) -> u64 {
+        g.to_u64()
+            .saturating_mul(1000)
+            .saturating_add(self.weight_milli.saturating_mul(h.to_u64()))
     }
 
-    fn admit(&mut self, g: u32, h: u32) -> bool {
-        if h == DEAD_END {
+    /// Whether `g + h` reaches the upper bound (the node is dropped).
+    #[inline]
+    fn beyond_bound(&self, g: C, h: C) -> bool {
+        self.upper_bound.is_some_and(|b| g.plus(h) >= b)
+    }
+
+    fn admit(&mut self, g: C, h: C) -> bool {
+        if h == C::DEAD_END {
             return false;
         }
-        if self
-            .upper_bound
-            .is_some_and(|b| u64::from(g) + u64::from(h) >= u64::from(b))
-        {
+        if self.beyond_bound(g, h) {
             self.pruned = true;
             return false;
         }
         true
     }
 
-    fn push(&mut self, node: N, parent: Option<u32>, g: u32, h: u32) {
+    fn push(&mut self, node: N, parent: Option<u32>, g: C, h: C) {
         let idx = self.nodes.len() as u32;
         self.nodes.push(node.clone());
         self.info.push(Info {
@@ -202,21 +354,23 @@ where
     }
 }
 
-impl<N, FN, IN, FH, FS> Search for BestFirst<N, FN, FH, FS>
+impl<N, FN, IN, FH, FS, C, FC> Search for BestFirst<N, FN, FH, FS, C, FC>
 where
     N: Eq + Hash + Clone,
     FN: FnMut(&N) -> IN,
     IN: IntoIterator<Item = N>,
-    FH: FnMut(&N) -> u32,
+    FH: FnMut(&N) -> C,
     FS: FnMut(&N) -> bool,
+    FC: FnMut(&N, &N) -> C,
+    C: Cost,
 {
     type Node = N;
 
     fn step(&mut self, stats: &mut Stats) -> Progress<N> {
         if let Some(start) = self.start.take() {
             let h = self.h_start;
-            if self.admit(0, h) {
-                self.push(start, None, 0, h);
+            if self.admit(C::ZERO, h) {
+                self.push(start, None, C::ZERO, h);
             }
         }
         let (idx, g) = loop {
@@ -230,7 +384,7 @@ where
                 continue; // stale entry: the node was reached more cheaply since
             }
             info.closed = true;
-            self.best_f = self.best_f.max(info.g + info.h);
+            self.best_f = self.best_f.max(info.g.plus(info.h));
             break (top_idx, info.g);
         };
         let node = self.nodes[idx as usize].clone();
@@ -238,10 +392,12 @@ where
             return Progress::Found(trace(&self.nodes, |i| self.info[i as usize].parent, idx));
         }
         stats.expanded += 1;
-        stats.depth = stats.depth.max(g);
-        let g1 = g + 1;
+        if self.unit {
+            stats.depth = stats.depth.max(g.to_u64() as u32);
+        }
         for child in (self.successors)(&node) {
             stats.generated += 1;
+            let g1 = g.plus((self.cost)(&node, &child));
             let next = self.nodes.len() as u32;
             match self.index.entry(child.clone()) {
                 Entry::Occupied(seen) => {
@@ -261,11 +417,11 @@ where
                 }
                 Entry::Vacant(slot) => {
                     let h = (self.heuristic)(&child);
-                    let bound = self.upper_bound;
-                    if h == DEAD_END {
+                    if h == C::DEAD_END {
                         continue;
                     }
-                    if bound.is_some_and(|b| u64::from(g1) + u64::from(h) >= u64::from(b)) {
+                    let bound = self.upper_bound;
+                    if bound.is_some_and(|b| g1.plus(h) >= b) {
                         self.pruned = true;
                         continue;
                     }
@@ -277,7 +433,10 @@ where
                         h,
                         closed: false,
                     });
-                    let f = 1000 * u64::from(g1) + self.weight_milli * u64::from(h);
+                    let f = g1
+                        .to_u64()
+                        .saturating_mul(1000)
+                        .saturating_add(self.weight_milli.saturating_mul(h.to_u64()));
                     self.open.push(f, g1, next);
                 }
             }
@@ -297,7 +456,7 @@ where
             + vec_bytes(
                 len,
                 self.info.capacity(),
-                std::mem::size_of::<Info>(),
+                std::mem::size_of::<Info<C>>(),
                 GROWTH_SLACK,
             )
             + table_bytes(
@@ -311,15 +470,16 @@ where
 
     /// With `w = 1` and a consistent heuristic, `f` never decreases along the expansion
     /// order, so the largest `f` expanded bounds every path to a goal from below; otherwise
-    /// only `h(start)` is known.
+    /// only `h(start)` is known. A bound on edges, so only for unit costs.
     fn lower_bound(&self) -> Option<u32> {
-        if self.h_start == DEAD_END {
+        if !self.unit || self.h_start == C::DEAD_END {
             return None;
         }
-        Some(if self.weight_milli == 1000 {
+        let b = if self.weight_milli == 1000 {
             self.best_f.max(self.h_start)
         } else {
             self.h_start
-        })
+        };
+        u32::try_from(b.to_u64()).ok()
     }
 }

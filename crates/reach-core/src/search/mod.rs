@@ -30,7 +30,7 @@ mod open_list;
 mod stats;
 mod termination;
 
-pub use astar::{astar, best_first, BestFirstOptions, DEAD_END};
+pub use astar::{astar, best_first, best_first_costed, BestFirstOptions, Cost, DEAD_END};
 pub use bfs::bfs;
 pub use bfs_tree::bfs_tree;
 pub(crate) use hash::{KeyMap, KeySet};

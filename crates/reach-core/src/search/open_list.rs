@@ -6,17 +6,29 @@ use std::collections::BTreeMap;
 /// Node indices bucketed by priority `f` (smallest first), then `g` (largest first), last
 /// in first out within a bucket. Searches here have few distinct `(f, g)` pairs and
 /// millions of entries, so a map of stacks is smaller (4 bytes an entry) and faster than a
-/// binary heap (16 bytes an entry, `log n` cache misses a pop).
-#[derive(Clone, Debug, Default)]
-pub struct OpenList {
-    buckets: BTreeMap<(u64, Reverse<u32>), Vec<u32>>,
+/// binary heap (16 bytes an entry, `log n` cache misses a pop). `G` is the cost type of
+/// `g`: `u32` edges for unit costs, `u64` microseconds for execution time (many more
+/// distinct values, so more buckets, each still a stack).
+#[derive(Clone, Debug)]
+pub struct OpenList<G = u32> {
+    buckets: BTreeMap<(u64, Reverse<G>), Vec<u32>>,
     len: usize,
     cap: usize,
 }
 
-impl OpenList {
-    /// Queues node `idx` with priority `f` and path length `g`.
-    pub fn push(&mut self, f: u64, g: u32, idx: u32) {
+impl<G> Default for OpenList<G> {
+    fn default() -> Self {
+        Self {
+            buckets: BTreeMap::new(),
+            len: 0,
+            cap: 0,
+        }
+    }
+}
+
+impl<G: Ord + Copy> OpenList<G> {
+    /// Queues node `idx` with priority `f` and path cost `g`.
+    pub fn push(&mut self, f: u64, g: G, idx: u32) {
         let b = self.buckets.entry((f, Reverse(g))).or_default();
         let before = b.capacity();
         b.push(idx);
@@ -25,7 +37,7 @@ impl OpenList {
     }
 
     /// The first entry: `(g, idx)`.
-    pub fn pop(&mut self) -> Option<(u32, u32)> {
+    pub fn pop(&mut self) -> Option<(G, u32)> {
         let mut first = self.buckets.first_entry()?;
         let g = first.key().1 .0;
         let idx = first.get_mut().pop().expect("buckets are never left empty");
@@ -55,7 +67,7 @@ mod tests {
 
     #[test]
     fn order_is_f_then_deeper_then_newest() {
-        let mut o = OpenList::default();
+        let mut o: OpenList = OpenList::default();
         o.push(5, 1, 10);
         o.push(4, 1, 11);
         o.push(4, 2, 12);
