@@ -38,6 +38,10 @@ pub struct PlannerArgs {
     /// Deepest plan `bfs-tree`, `iddfs` and `astar` look for, in actions.
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
+    /// What to minimise instead of the scenario's: `actions` (default) or `time`, the
+    /// plan's execution time under the motion model (astar, wastar, hybrid only).
+    #[arg(long, value_name = "actions|time")]
+    pub objective: Option<String>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
     /// byte-identical from run to run and machine to machine.
     #[arg(long)]
@@ -56,6 +60,9 @@ impl PlannerArgs {
         }
         if let Some(i) = self.inflate {
             scenario.planner.inflate = i;
+        }
+        if let Some(o) = &self.objective {
+            scenario.planner.objective = Some(o.parse().context("--objective")?);
         }
         scenario.planner.weight = self.weight.or(scenario.planner.weight);
         scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
@@ -145,8 +152,14 @@ pub fn summary(p: &Planned) -> String {
         .and_then(|r| r.fallback_note(p.scenario.planner.inflate))
         .map(|n| format!("; {n}"))
         .unwrap_or_default();
+    // With the objective time, the execution time the planner minimised.
+    let time = p
+        .plan
+        .cost_s
+        .map(|t| format!(", execution time {t:.6} s"))
+        .unwrap_or_default();
     format!(
-        "{}: {} {}: {}: {} actions, {} subgoals, {} expanded, {:.3} ms{route}",
+        "{}: {} {}: {}: {} actions{time}, {} subgoals, {} expanded, {:.3} ms{route}",
         p.scenario.name,
         p.plan.planner,
         p.outcome.status.code(),

@@ -82,7 +82,7 @@ pub use planner::{
     planner_by_name, planner_with_tables, Budget, Limit, Outcome, Planner, PlannerSettings,
     Quality, Stats, Status, Step, TableCache, Termination, UnknownPlanner, PLANNER_NAMES,
 };
-pub use problem::{IllegalEnd, Problem};
+pub use problem::{IllegalEnd, Objective, ObjectiveName, Problem, UnknownObjective};
 pub use rules::{
     Constraint, MotionCause, MotionConstraint, Profile, ProfileName, UnknownProfile, Violation,
     ViolationKind,

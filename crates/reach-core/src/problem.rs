@@ -1,7 +1,78 @@
-//! A planning problem: the world and robot, the rules, where to start and where to end.
+//! A planning problem: the world and robot, the rules, where to start and where to end,
+//! and what a plan's cost is.
 
+use crate::motion::Limits;
 use crate::{Config, Env, Profile, Violation};
+use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::str::FromStr;
+
+/// What a plan costs: what the exact planners minimise, and what `optimal` means. Part of
+/// the problem, as an optimisation objective is part of an OMPL problem definition.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Objective {
+    /// The number of actions (the paper's measure).
+    #[default]
+    Actions,
+    /// Execution time: each action costs the duration of its time-optimal trajectory
+    /// under these motion limits, in whole microseconds rounded up (see
+    /// [`crate::exact::time`]).
+    Time(Limits),
+}
+
+impl Objective {
+    /// Its name in scenario files and on the command line.
+    pub fn name(&self) -> ObjectiveName {
+        match self {
+            Objective::Actions => ObjectiveName::Actions,
+            Objective::Time(_) => ObjectiveName::Time,
+        }
+    }
+}
+
+/// An objective's name: `actions` or `time`, as a scenario's `planner.objective` and the
+/// command line's `--objective` write it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectiveName {
+    /// The number of actions.
+    #[default]
+    Actions,
+    /// Execution time under the scenario's motion model.
+    Time,
+}
+
+impl ObjectiveName {
+    /// The name as written.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ObjectiveName::Actions => "actions",
+            ObjectiveName::Time => "time",
+        }
+    }
+}
+
+impl fmt::Display for ObjectiveName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An objective name that is neither `actions` nor `time`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown objective `{0}` (known: actions, time)")]
+pub struct UnknownObjective(pub String);
+
+impl FromStr for ObjectiveName {
+    type Err = UnknownObjective;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "actions" => Ok(ObjectiveName::Actions),
+            "time" => Ok(ObjectiveName::Time),
+            other => Err(UnknownObjective(other.to_string())),
+        }
+    }
+}
 
 /// A planning problem: the world and robot, the rules, where to start and where to end.
 #[derive(Debug)]
@@ -14,6 +85,8 @@ pub struct Problem {
     pub start: Config,
     /// The goal configuration.
     pub goal: Config,
+    /// What a plan costs (default: actions).
+    pub objective: Objective,
 }
 
 /// The start or the goal of a problem breaks a rule of its profile.
@@ -37,14 +110,21 @@ impl fmt::Display for IllegalEnd {
 impl std::error::Error for IllegalEnd {}
 
 impl Problem {
-    /// A problem from its parts.
+    /// A problem from its parts, counting actions.
     pub fn new(env: Env, profile: Profile, start: Config, goal: Config) -> Self {
         Self {
             env,
             profile,
             start,
             goal,
+            objective: Objective::Actions,
         }
+    }
+
+    /// The same problem with another objective.
+    pub fn with_objective(mut self, objective: Objective) -> Self {
+        self.objective = objective;
+        self
     }
 
     /// `Err` with the start's or goal's first broken rule.

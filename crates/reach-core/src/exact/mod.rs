@@ -2,7 +2,8 @@
 //! `hybrid`, and `greedy-recover`'s recovery): a configuration packed in one `u64`
 //! ([`packing`]), the paper profile's rules as tables over foot offsets
 //! ([`offset_tables`]), the successor generator ([`moves`]), and the admissible heuristics
-//! ([`heuristic`], with the pattern tables of [`patterns`] and their [`TableCache`]).
+//! ([`heuristic`], with the pattern tables of [`patterns`] and their [`TableCache`]), and
+//! execution time as a search cost with its heuristic ([`time`]).
 //!
 //! The planners set a problem up for search with these in `planner/search_setup.rs`.
 
@@ -12,6 +13,7 @@ pub mod moves;
 pub mod offset_tables;
 pub mod packing;
 pub mod patterns;
+pub mod time;
 
 pub use cache::TableCache;
 pub use heuristic::HeuristicKind;

@@ -9,7 +9,7 @@ use crate::guide::BodyRoute;
 use crate::guide::SubgoalKind;
 use crate::model::four_cells;
 use crate::planner::{Stats, Step};
-use crate::{Cell, Config, Limb, ProfileName, Rect, RenderSettings, Robot, World};
+use crate::{Cell, Config, Limb, ObjectiveName, ProfileName, Rect, RenderSettings, Robot, World};
 use serde::{Deserialize, Deserializer};
 
 #[derive(Deserialize)]
@@ -125,6 +125,10 @@ pub(super) struct PlanFileIn {
     stats: Stats,
     #[serde(default)]
     render: Option<RenderIn>,
+    #[serde(default)]
+    objective: Option<ObjectiveName>,
+    #[serde(default)]
+    cost_s: Option<f64>,
 }
 
 impl From<PlanFileIn> for PlanFile {
@@ -169,6 +173,8 @@ impl From<PlanFileIn> for PlanFile {
             message: p.message,
             stats: p.stats,
             render: p.render.map(|r| r.0),
+            objective: p.objective,
+            cost_s: p.cost_s,
         }
     }
 }

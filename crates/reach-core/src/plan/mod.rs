@@ -18,7 +18,21 @@ use crate::planner::{Outcome, Problem, Stats, Step};
 use crate::scenario::files::{read_capped, write_atomic};
 use crate::scenario::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
 use crate::scenario::{ron_options, Scenario};
-use crate::{Cell, Config, ProfileName, RenderSettings, Robot, World};
+use crate::exact::time::action_cost;
+use crate::motion::Limits;
+use crate::{Cell, Config, Objective, ObjectiveName, ProfileName, RenderSettings, Robot, World};
+
+/// A plan's execution time in whole microseconds: its actions' costs as the time searches
+/// add them ([`action_cost`]).
+pub fn plan_micros(lim: &Limits, start: Config, steps: &[Step]) -> u64 {
+    let mut cur = start;
+    let mut total = 0u64;
+    for s in steps {
+        total = total.saturating_add(action_cost(lim, &cur, s.limb, s.to));
+        cur = s.state;
+    }
+    total
+}
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -77,6 +91,15 @@ pub struct PlanFile {
     /// How to draw the plan (the scenario's render options): an added key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub render: Option<RenderSettings>,
+    /// What the planner minimised, when not the number of actions (`time`): an added key.
+    /// With `time`, `optimal` means the least execution time under the motion model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveName>,
+    /// With the objective `time`: the plan's execution time (s), the sum of its actions'
+    /// durations each rounded up to the microsecond, as the planner minimised it: an added
+    /// key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost_s: Option<f64>,
 }
 
 /// Why a plan file could not be read or written.
@@ -160,6 +183,19 @@ impl PlanFile {
             planner,
             outcome,
         )
+        .with_objective(&problem.objective)
+    }
+
+    /// Records a time objective and, for a plan that reaches the goal, its execution time
+    /// (`objective`, `cost_s`); nothing for actions, so those files stay as they were.
+    pub fn with_objective(mut self, objective: &Objective) -> Self {
+        if let Objective::Time(lim) = objective {
+            self.objective = Some(objective.name());
+            if self.reached_goal {
+                self.cost_s = Some(plan_micros(lim, self.start, &self.steps) as f64 / 1e6);
+            }
+        }
+        self
     }
 
     /// The plan file of a scenario's outcome, with the scenario's render options.
@@ -174,7 +210,7 @@ impl PlanFile {
             outcome,
         );
         plan.render = Some(scenario.render.clone());
-        plan
+        plan.with_objective(&scenario.objective())
     }
 
     fn made(
@@ -206,6 +242,8 @@ impl PlanFile {
             message: outcome.status.to_string(),
             stats: outcome.stats.clone(),
             render: None,
+            objective: None,
+            cost_s: None,
         }
     }
 

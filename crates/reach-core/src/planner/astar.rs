@@ -5,15 +5,20 @@ use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::exact::TableCache;
-use crate::search::astar::BestFirst;
+use crate::search::astar::{BestFirst, Lazy};
 use crate::search::drive;
 use crate::search::{BestFirstOptions, DEAD_END};
+use crate::Objective;
 
 /// A* with duplicate detection and a consistent admissible heuristic (by default the
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a
-/// plan with the fewest actions.
+/// plan with the fewest actions, or, when the problem's objective is
+/// [`Objective::Time`], the least execution time (each action costing its duration in
+/// whole microseconds, with the time heuristic of [`crate::exact::time`]; `max_depth`
+/// is then ignored, as it bounds actions, not time).
 #[derive(Clone, Debug, Default)]
 pub struct AStar {
     /// The heuristic.
@@ -97,6 +102,27 @@ pub(crate) fn solve_best_first(
             return (finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
+    if let Objective::Time(lim) = problem.objective {
+        // Execution time: the same kernel with costs; the bound is on time, so neither the
+        // upper bound on actions nor a depth limit applies.
+        let costs = TimeCosts::new(lim, setup.pk);
+        let th = TimeHeuristic::new(h, goal, lim, &problem.env);
+        let env = &problem.env;
+        let mut search = BestFirst::with_costs(
+            setup.start_node(),
+            |n: &Node| setup.successors(n),
+            Lazy {
+                estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
+                exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
+            },
+            |n: &Node| th.h(env, &setup.pk, n.key()),
+            |n: &Node| setup.is_goal(n),
+            opts.weight,
+            None,
+        );
+        let end = drive(&mut search, term, &mut stats);
+        return (finish(outcome(&setup, end, quality, None, stats), term), None);
+    }
     let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(
         setup.start_node(),

@@ -4,13 +4,14 @@ use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
-use crate::search::astar::BestFirst;
+use crate::search::astar::{BestFirst, Lazy};
 use crate::search::BestFirstOptions;
 use crate::search::{drive, SearchEnd};
-use crate::Cell;
+use crate::{Cell, Objective};
 
 /// The greedy planner's A* body path and line-of-sight subgoals, with each segment solved
 /// by exact search (A*, pattern tables toward the segment's goal) instead of the fixed
@@ -24,6 +25,10 @@ use crate::Cell;
 /// bound (the split itself is a heuristic), so it is reported as feasible. When no plan
 /// keeps the body in the window, the segment is searched again over the whole grid; only
 /// when that fails too is the plan `Stuck` there.
+///
+/// With the objective [`Objective::Time`] each segment's A* minimises execution time
+/// instead (costs and heuristic of [`crate::exact::time`]); the whole plan is feasible, as
+/// with actions.
 #[derive(Clone, Debug)]
 pub struct Hybrid {
     /// Cells by which obstacles and the border grow for the body path (paper: 2).
@@ -77,6 +82,10 @@ impl Planner for Hybrid {
             Ok(g) => g,
             Err(e) => return finish(Outcome::failed(e.into(), stats), &term),
         };
+        let costs = match problem.objective {
+            Objective::Time(lim) => Some(TimeCosts::new(lim, setup.pk)),
+            Objective::Actions => None,
+        };
         let mut steps: Vec<Step> = Vec::new();
         let mut cur = setup.start;
         let mut status = Status::Solved {
@@ -112,7 +121,14 @@ impl Planner for Hybrid {
             let mut end = SearchEnd::Exhausted { complete: false };
             for window in windows {
                 setup.moves.set_window(Some(window));
-                end = match self.segment(&setup, cur, goal, window, pairings, &term, &mut stats) {
+                let seg = Segment {
+                    cur,
+                    goal,
+                    window,
+                    pairings,
+                    costs: costs.as_ref(),
+                };
+                end = match self.segment(&setup, seg, &term, &mut stats) {
                     Ok(end) => end,
                     Err(limit) => SearchEnd::Stopped {
                         limit,
@@ -148,37 +164,68 @@ impl Planner for Hybrid {
     }
 }
 
+/// One segment's search: from `cur` toward `goal`, bodies kept in `window`.
+struct Segment<'c, 'p> {
+    cur: u64,
+    goal: PatternGoal,
+    window: (Cell, Cell),
+    pairings: &'p [usize],
+    /// Execution-time costs, when time is the objective.
+    costs: Option<&'c TimeCosts>,
+}
+
 impl Hybrid {
-    /// One segment's A* from `cur` toward `goal`, bodies kept in `window`.
-    #[allow(clippy::too_many_arguments)]
+    /// One segment's A*.
     fn segment(
         &self,
         setup: &SearchSetup<'_>,
-        cur: u64,
-        goal: PatternGoal,
-        window: (Cell, Cell),
-        pairings: &[usize],
+        seg: Segment<'_, '_>,
         term: &Termination,
         stats: &mut Stats,
     ) -> Result<SearchEnd<Node>, super::Limit> {
+        let Segment {
+            cur,
+            goal,
+            window,
+            pairings,
+            costs,
+        } = seg;
         let h = setup.heuristic(self.heuristic, &self.tables, goal, window, pairings, term)?;
         // A configuration that cannot be packed is never reached.
         let goal_key = match goal {
             PatternGoal::Config(c) => setup.pk.encode(&c),
             PatternGoal::Body(_) => None,
         };
+        let success = |n: &Node| match goal {
+            PatternGoal::Config(_) => Some(n.key()) == goal_key,
+            PatternGoal::Body(b) => setup.body(n.key()) == b,
+        };
+        // Every segment's search counts in the solve's statistics directly, so the expansion
+        // budget counts over all segments.
+        if let Some(costs) = costs {
+            let env = &setup.problem.env;
+            let th = TimeHeuristic::new(h, goal, *costs.limits(), env);
+            let mut search = BestFirst::with_costs(
+                Node::new(cur, None),
+                |n: &Node| setup.successors(n),
+                Lazy {
+                estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
+                exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
+            },
+                |n: &Node| th.h(env, &setup.pk, n.key()),
+                success,
+                1.0,
+                None,
+            );
+            return Ok(drive(&mut search, term, stats));
+        }
         let mut search = BestFirst::new(
             Node::new(cur, None),
             |n: &Node| setup.successors(n),
             |n: &Node| setup.h(&h, n.key()),
-            |n: &Node| match goal {
-                PatternGoal::Config(_) => Some(n.key()) == goal_key,
-                PatternGoal::Body(b) => setup.body(n.key()) == b,
-            },
+            success,
             BestFirstOptions::default(),
         );
-        // Every segment's search counts in the solve's statistics directly, so the expansion
-        // budget counts over all segments.
         Ok(drive(&mut search, term, stats))
     }
 

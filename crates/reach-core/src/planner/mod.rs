@@ -27,11 +27,12 @@ pub use iddfs::Iddfs;
 pub use outcome::{Outcome, Quality, Status, Step};
 pub use registry::{
     planner_by_name, planner_with_tables, PlannerSettings, UnknownPlanner, PLANNER_NAMES,
+    TIME_PLANNERS,
 };
 pub use search_setup::{DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_SECONDS};
 pub use wastar::WAStar;
 
-pub use crate::problem::{IllegalEnd, Problem};
+pub use crate::problem::{IllegalEnd, Objective, ObjectiveName, Problem};
 
 /// A task planner. Planners never panic on bad luck: every way a search can end is a
 /// [`Status`] in the returned [`Outcome`].

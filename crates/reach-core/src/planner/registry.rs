@@ -5,6 +5,7 @@ use super::{
     Planner, SubgoalStance, TableCache, WAStar,
 };
 use crate::Cell;
+use crate::ObjectiveName;
 use crate::Stance;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -20,6 +21,12 @@ pub const PLANNER_NAMES: &[&str] = &[
     "wastar",
     "hybrid",
 ];
+
+/// The planners that minimise execution time when the objective is `time`: A* and
+/// weighted A* on time costs, and hybrid's segment searches. The others refuse it: the
+/// breadth-first and depth-first searches order nodes by their number of actions, and the
+/// greedy gaits minimise nothing.
+pub const TIME_PLANNERS: &[&str] = &["astar", "wastar", "hybrid"];
 
 /// A planner choice and its parameters, as written in a scenario's `planner:` field.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,6 +65,10 @@ pub struct PlannerSettings {
     /// ends on its body cell.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub subgoals: Option<Vec<Stance>>,
+    /// What the planner minimises: `actions` (default) or `time`, the plan's execution
+    /// time under the scenario's motion model (only the [`TIME_PLANNERS`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveName>,
 }
 
 impl Default for PlannerSettings {
@@ -72,6 +83,7 @@ impl Default for PlannerSettings {
             hind_distance: None,
             body_path: None,
             subgoals: None,
+            objective: None,
         }
     }
 }
@@ -89,6 +101,20 @@ impl PlannerSettings {
         }
         if self.max_depth == Some(0) {
             return Err("`planner.max_depth` must be at least 1".into());
+        }
+        if self.objective == Some(ObjectiveName::Time) {
+            if !TIME_PLANNERS.contains(&self.name.as_str()) {
+                return Err(format!(
+                    "`planner.objective` is time, but planner `{}` cannot minimise execution time (the planners that can: {})",
+                    self.name,
+                    TIME_PLANNERS.join(", ")
+                ));
+            }
+            if self.max_depth.is_some() {
+                return Err(
+                    "`planner.max_depth` bounds actions and cannot be combined with `planner.objective` time".into(),
+                );
+            }
         }
         Ok(())
     }

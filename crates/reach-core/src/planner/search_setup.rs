@@ -11,7 +11,7 @@ use crate::exact::packing::{Node, Packing};
 use crate::exact::patterns::{PatternGoal, PatternShapes};
 use crate::exact::TableCache;
 use crate::search::SearchEnd;
-use crate::{Cell, Limb};
+use crate::{Cell, Limb, Objective};
 use std::cell::OnceCell;
 use std::sync::Arc;
 
@@ -44,7 +44,9 @@ pub(crate) struct SearchSetup<'a> {
     pub start: u64,
     pub goal: u64,
     /// Per part (`Limb as usize`), whether a move of it may be skipped right after another
-    /// move of it: true when the profile merges its repeated moves.
+    /// move of it: true when the profile merges its repeated moves and, when the objective
+    /// is time, the merged move is never slower (a foot's, not the body's: see
+    /// `docs/search.md`).
     skip_repeat: [bool; 5],
     shapes: OnceCell<Option<(Arc<PatternShapes>, Reservation)>>,
 }
@@ -78,7 +80,10 @@ impl<'a> SearchSetup<'a> {
             moves,
             start,
             goal,
-            skip_repeat: Limb::ALL.map(|l| problem.profile.merges_repeated_moves(l)),
+            skip_repeat: Limb::ALL.map(|l| {
+                let timed = matches!(problem.objective, Objective::Time(_));
+                problem.profile.merges_repeated_moves(l) && !(timed && l == Limb::Body)
+            }),
             shapes: OnceCell::new(),
         })
     }
@@ -221,6 +226,12 @@ pub(crate) fn solve_uninformed(
         Err(status) => return finish(Outcome::failed(status, stats), &term),
     };
     let end = search(&setup, &term, &mut stats);
-    let o = outcome(&setup, end, Quality::Optimal, max_depth, stats);
+    // These searches count actions: under another objective a plan claims only that it
+    // reaches the goal (the registry refuses them an objective of time).
+    let quality = match problem.objective {
+        Objective::Actions => Quality::Optimal,
+        Objective::Time(_) => Quality::Feasible,
+    };
+    let o = outcome(&setup, end, quality, max_depth, stats);
     finish(o, &term)
 }

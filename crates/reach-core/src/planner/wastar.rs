@@ -22,6 +22,12 @@ use crate::search::BestFirstOptions;
 ///
 /// The seed is the `greedy` planner as the scenario configures it ([`seed`](WAStar::seed):
 /// its inflation, hind-foot rule and any given body path or subgoals).
+///
+/// With the objective [`Objective::Time`](crate::Objective::Time) it is weighted A* on
+/// execution time (costs and heuristic of [`crate::exact::time`]) without the seed, whose
+/// length bounds actions, not time: a plan found takes at most `w` times the least
+/// execution time (the same argument, on costs: without reopening, a consistent heuristic
+/// keeps `g <= w * g*`).
 #[derive(Clone, Debug)]
 pub struct WAStar {
     /// The weight `w >= 1` (read to 1/1000).
@@ -68,6 +74,27 @@ impl Planner for WAStar {
         } else {
             1.0
         };
+        if let crate::Objective::Time(_) = problem.objective {
+            let quality = if w == 1.0 {
+                Quality::Optimal
+            } else {
+                Quality::Bounded {
+                    factor: round_up(w),
+                }
+            };
+            let run = BestFirstRun {
+                kind: self.heuristic,
+                tables: &self.tables,
+                pairings: if self.all_pairings { ALL_PAIRINGS } else { &[0] },
+                opts: BestFirstOptions {
+                    weight: w,
+                    upper_bound: None,
+                },
+                quality,
+                max_depth: None,
+            };
+            return solve_best_first(problem, &term, run).0;
+        }
         let greedy = &self.seed;
         // The seed's gait steps are not search expansions: only time, memory and the cancel
         // flag limit it.

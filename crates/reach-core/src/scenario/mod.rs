@@ -26,7 +26,8 @@ pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
-use crate::{Env, Profile, ProfileName, Robot, Stance, Violation, World};
+use crate::motion::Limits;
+use crate::{Env, Objective, ObjectiveName, Profile, ProfileName, Robot, Stance, Violation, World};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -187,7 +188,8 @@ impl Scenario {
         validate::guide(self, &env, &profile).map_err(invalid)
     }
 
-    /// The planning problem this scenario describes.
+    /// The planning problem this scenario describes, with its objective
+    /// ([`Scenario::objective`]).
     pub fn problem(&self) -> Problem {
         Problem::new(
             Env::new(self.world.clone(), self.robot),
@@ -195,5 +197,21 @@ impl Scenario {
             self.start.config(),
             self.goal.config(),
         )
+        .with_objective(self.objective())
+    }
+
+    /// The objective `planner.objective` names: actions, or execution time under
+    /// [`Scenario::motion_limits`].
+    pub fn objective(&self) -> Objective {
+        match self.planner.objective.unwrap_or_default() {
+            ObjectiveName::Actions => Objective::Actions,
+            ObjectiveName::Time => Objective::Time(self.motion_limits()),
+        }
+    }
+
+    /// The motion limits plans of this scenario are timed under: the one place that reads
+    /// the scenario's physical model (today the default model for its robot).
+    pub fn motion_limits(&self) -> Limits {
+        Limits::defaults(&self.robot)
     }
 }

@@ -200,7 +200,7 @@ where
     let mut search = BestFirst::with_costs(
         start,
         successors,
-        cost,
+        Exact(cost),
         heuristic,
         success,
         weight,
@@ -209,25 +209,84 @@ where
     drive(&mut search, term, stats)
 }
 
-/// Per-node bookkeeping: parent index, path cost so far, heuristic, expanded flag. With
-/// `u32` costs 16 bytes, as before costs were generic.
+/// Edge costs of the kernel: an estimate when an edge is generated, `(cost, exact)`, and
+/// the exact cost when asked. An inexact estimate must be a lower bound of the exact cost;
+/// the kernel asks for the exact cost only when the node is about to be expanded or two
+/// ways to it must be compared (lazy evaluation: an edge whose end is never expanded is
+/// never costed exactly).
+pub(crate) trait EdgeCost<N, C> {
+    /// `(cost, true)`, or `(lower bound, false)`.
+    fn estimate(&mut self, from: &N, to: &N) -> (C, bool);
+    /// The exact cost.
+    fn exact(&mut self, from: &N, to: &N) -> C;
+}
+
+/// Every edge costs 1: the costs of [`best_first`].
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Unit;
+
+impl<N> EdgeCost<N, u32> for Unit {
+    #[inline]
+    fn estimate(&mut self, _: &N, _: &N) -> (u32, bool) {
+        (1, true)
+    }
+    #[inline]
+    fn exact(&mut self, _: &N, _: &N) -> u32 {
+        1
+    }
+}
+
+/// Costs from one closure, always exact.
+pub(crate) struct Exact<F>(pub F);
+
+impl<N, C, F: FnMut(&N, &N) -> C> EdgeCost<N, C> for Exact<F> {
+    #[inline]
+    fn estimate(&mut self, a: &N, b: &N) -> (C, bool) {
+        ((self.0)(a, b), true)
+    }
+    #[inline]
+    fn exact(&mut self, a: &N, b: &N) -> C {
+        (self.0)(a, b)
+    }
+}
+
+/// Costs from an estimating closure and an exact one.
+pub(crate) struct Lazy<FE, FX> {
+    /// `(cost, true)` or `(lower bound, false)`.
+    pub estimate: FE,
+    /// The exact cost.
+    pub exact: FX,
+}
+
+impl<N, C, FE, FX> EdgeCost<N, C> for Lazy<FE, FX>
+where
+    FE: FnMut(&N, &N) -> (C, bool),
+    FX: FnMut(&N, &N) -> C,
+{
+    #[inline]
+    fn estimate(&mut self, a: &N, b: &N) -> (C, bool) {
+        (self.estimate)(a, b)
+    }
+    #[inline]
+    fn exact(&mut self, a: &N, b: &N) -> C {
+        (self.exact)(a, b)
+    }
+}
+
+/// Per-node bookkeeping: parent index, path cost so far, heuristic, expanded flag, and
+/// whether `g` is only a lower bound (the last edge's cost not yet exact). With `u32`
+/// costs 16 bytes, as before costs were generic.
 #[derive(Clone, Copy, Debug)]
 struct Info<C> {
     parent: u32,
     g: C,
     h: C,
     closed: bool,
-}
-
-/// Every edge costs 1: the cost closure of [`best_first`].
-pub(crate) type UnitCost<N> = fn(&N, &N) -> u32;
-
-fn unit<N>(_: &N, _: &N) -> u32 {
-    1
+    lazy: bool,
 }
 
 /// The state machine behind [`best_first`] and [`best_first_costed`].
-pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = UnitCost<N>> {
+pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
     nodes: Vec<N>,
     info: Vec<Info<C>>,
     index: KeyMap<N, u32>,
@@ -264,7 +323,7 @@ where
         let mut s = BestFirst::with_costs(
             start,
             successors,
-            unit as UnitCost<N>,
+            Unit,
             heuristic,
             success,
             opts.weight,
@@ -281,10 +340,10 @@ where
     FN: FnMut(&N) -> IN,
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> C,
-    FC: FnMut(&N, &N) -> C,
+    FC: EdgeCost<N, C>,
     C: Cost,
 {
-    /// A search from `start` with edge costs from `cost(parent, child)`.
+    /// A search from `start` with edge costs from `cost`.
     pub(crate) fn with_costs(
         start: N,
         successors: FN,
@@ -348,6 +407,7 @@ where
             g,
             h,
             closed: false,
+            lazy: false,
         });
         self.index.insert(node, idx);
         self.open.push(self.f(g, h), g, idx);
@@ -361,7 +421,7 @@ where
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> C,
     FS: FnMut(&N) -> bool,
-    FC: FnMut(&N, &N) -> C,
+    FC: EdgeCost<N, C>,
     C: Cost,
 {
     type Node = N;
@@ -383,6 +443,21 @@ where
             if info.closed || info.g != top_g {
                 continue; // stale entry: the node was reached more cheaply since
             }
+            if info.lazy {
+                // Cost the last edge exactly; if it costs more, queue the node again.
+                info.lazy = false;
+                let p = info.parent as usize;
+                let (gp, h) = (self.info[p].g, self.info[top_idx as usize].h);
+                let e = (self.cost).exact(&self.nodes[p], &self.nodes[top_idx as usize]);
+                let g = gp.plus(e);
+                if g != top_g {
+                    self.info[top_idx as usize].g = g;
+                    let f = self.f(g, h);
+                    self.open.push(f, g, top_idx);
+                    continue;
+                }
+            }
+            let info = &mut self.info[top_idx as usize];
             info.closed = true;
             self.best_f = self.best_f.max(info.g.plus(info.h));
             break (top_idx, info.g);
@@ -397,19 +472,46 @@ where
         }
         for child in (self.successors)(&node) {
             stats.generated += 1;
-            let g1 = g.plus((self.cost)(&node, &child));
+            let (c1, exact1) = self.cost.estimate(&node, &child);
+            let mut g1 = g.plus(c1);
             let next = self.nodes.len() as u32;
             match self.index.entry(child.clone()) {
                 Entry::Occupied(seen) => {
                     let seen = *seen.get();
-                    let info = &mut self.info[seen as usize];
-                    if info.closed || info.g <= g1 {
+                    let info = self.info[seen as usize];
+                    // The new way costs at least g1; the old one exactly info.g unless lazy.
+                    if info.closed || (!info.lazy && info.g <= g1) {
                         stats.duplicates += 1;
                         continue;
                     }
-                    // A shorter way to a node still open: re-parent it and queue it again.
+                    if !(exact1 && g1 < info.g) {
+                        // Two ways, one only bounded: cost both exactly, keep the cheaper.
+                        let mut g0 = info.g;
+                        if info.lazy {
+                            let p = info.parent as usize;
+                            let e = (self.cost).exact(&self.nodes[p], &self.nodes[seen as usize]);
+                            g0 = self.info[p].g.plus(e);
+                            let slot = &mut self.info[seen as usize];
+                            slot.lazy = false;
+                            if g0 != slot.g {
+                                slot.g = g0;
+                                let f = self.f(g0, info.h);
+                                self.open.push(f, g0, seen);
+                            }
+                        }
+                        if !exact1 {
+                            g1 = g.plus((self.cost).exact(&node, &child));
+                        }
+                        if g0 <= g1 {
+                            stats.duplicates += 1;
+                            continue;
+                        }
+                    }
+                    // A cheaper way to a node still open: re-parent it and queue it again.
+                    let info = &mut self.info[seen as usize];
                     info.g = g1;
                     info.parent = idx;
+                    info.lazy = false;
                     let h = info.h;
                     self.nodes[seen as usize] = child;
                     let f = self.f(g1, h);
@@ -432,6 +534,7 @@ where
                         g: g1,
                         h,
                         closed: false,
+                        lazy: !exact1,
                     });
                     let f = g1
                         .to_u64()
