@@ -155,7 +155,12 @@ impl TimeCosts {
                 return self.foot[(i * n + o0[i] as usize) * n + o1[i] as usize];
             }
             let (dx, dy) = self.pk.offset(o1[i]);
-            let d = action_duration(&self.lim, &local(&self.pk, from), Limb::FEET[i], Cell::new(dx, dy));
+            let d = action_duration(
+                &self.lim,
+                &local(&self.pk, from),
+                Limb::FEET[i],
+                Cell::new(dx, dy),
+            );
             return micros_up(d);
         }
         let (c0, c1) = (self.pk.cell(b0), self.pk.cell(b1));
@@ -164,7 +169,12 @@ impl TimeCosts {
         if let Some(&c) = self.body.borrow().get(&k) {
             return c;
         }
-        let d = action_duration(&self.lim, &local(&self.pk, from), Limb::Body, Cell::new(dx, dy));
+        let d = action_duration(
+            &self.lim,
+            &local(&self.pk, from),
+            Limb::Body,
+            Cell::new(dx, dy),
+        );
         let c = micros_up(d);
         let mut cache = self.body.borrow_mut();
         if cache.len() < MAX_BODY_CACHE {
@@ -184,7 +194,6 @@ impl TimeCosts {
         }
         total
     }
-
 }
 
 /// The cost of one action of a plan in whole microseconds (what the time searches add up),
@@ -218,7 +227,8 @@ impl TimeHeuristic {
     pub(crate) fn new(actions: Heuristic, goal: PatternGoal, lim: Limits, env: &Env) -> Self {
         let foot = micros_down(foot_move_lower_bound(&lim));
         let body_step = micros_down(body_lower_bound(&lim, 1.0));
-        let ramp = |d: f64| crate::motion::Ramp::new(d, lim.extend_speed, lim.extend_accel).duration();
+        let ramp =
+            |d: f64| crate::motion::Ramp::new(d, lim.extend_speed, lim.extend_accel).duration();
         let s0 = crate::motion::SHORTEST_LEG - lim.boom_min;
         let c = 2.0 * lim.boom_min + s0;
         let fixed = lim.release_s + lim.grasp_s + ramp(s0);
@@ -245,7 +255,8 @@ impl TimeHeuristic {
     /// constant part, which [`Self::new`] checks (true of the defaults).
     fn one_move(&self, dist: f64) -> f64 {
         let lim = &self.lim;
-        let ramp = |d: f64| crate::motion::Ramp::new(d, lim.extend_speed, lim.extend_accel).duration();
+        let ramp =
+            |d: f64| crate::motion::Ramp::new(d, lim.extend_speed, lim.extend_accel).duration();
         let s0 = crate::motion::SHORTEST_LEG - lim.boom_min;
         let c = 2.0 * lim.boom_min + s0;
         lim.release_s + lim.grasp_s + ramp(s0) + ramp(s0.max(dist - c))
@@ -289,7 +300,140 @@ impl TimeHeuristic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Robot, World};
+    use crate::exact::heuristic::HeuristicKind;
+    use crate::exact::moves::MoveGen;
+    use crate::exact::patterns::{PatternShapes, ALL_PAIRINGS};
+    use crate::planner::Problem;
+    use crate::search::{Budget, Termination};
+    use crate::{Profile, Rect, Robot, World};
+    use std::cmp::Reverse;
+    use std::collections::{BinaryHeap, HashMap};
+
+    /// The legal moves into `c` (its predecessors `p`, with `p -> c` legal), each with the
+    /// cost of the action from `p`: every cell within reach is tried, `check_move` decides.
+    fn into(env: &Env, rules: &Profile, lim: &Limits, c: &Config) -> Vec<(Config, u64)> {
+        let mut out = Vec::new();
+        for limb in Limb::ALL {
+            let around = if limb == Limb::Body {
+                c.feet[0]
+            } else {
+                c.body
+            };
+            for from in env.cells_within_reach(around) {
+                if from == c.get(limb) {
+                    continue;
+                }
+                let p = c.with(limb, from);
+                if !rules.is_legal(env, &p) || rules.check_move(env, &p, limb, c.get(limb)).is_err()
+                {
+                    continue;
+                }
+                let b = p.body;
+                let rel = |x: Cell| Cell::new(x.x - b.x, x.y - b.y);
+                let local = Config::new(p.feet.map(rel), Cell::new(0, 0));
+                let d = action_duration(lim, &local, limb, rel(c.get(limb)));
+                out.push((p, (d * 1e6).ceil() as u64));
+            }
+        }
+        out
+    }
+
+    /// Exact time-to-go to `goal` of every configuration within `cap` microseconds of it:
+    /// Dijkstra backwards over all legal configurations, independent of the packing, the
+    /// move tables and the search kernel.
+    fn time_to_go(
+        env: &Env,
+        rules: &Profile,
+        lim: &Limits,
+        goal: Config,
+        cap: u64,
+    ) -> HashMap<Config, u64> {
+        let mut d = HashMap::from([(goal, 0u64)]);
+        let mut heap = BinaryHeap::from([Reverse((0u64, goal))]);
+        while let Some(Reverse((dc, c))) = heap.pop() {
+            if d[&c] < dc {
+                continue;
+            }
+            for (p, cost) in into(env, rules, lim, &c) {
+                let dp = dc + cost;
+                if dp <= cap && d.get(&p).is_none_or(|&old| dp < old) {
+                    d.insert(p, dp);
+                    heap.push(Reverse((dp, p)));
+                }
+            }
+        }
+        d
+    }
+
+    /// `h(s) <= time-to-go(s)` for every configuration within the cap of the goal, and
+    /// `h(p) <= cost(p, c) + h(c)` along every legal move between them, for both
+    /// heuristics the time searches build on and both profiles.
+    #[test]
+    fn time_heuristic_is_admissible_and_consistent_on_small_worlds() {
+        let worlds = [
+            (World::empty(5, 5), 2.0, Cell::new(2, 2)),
+            (
+                World {
+                    width: 6,
+                    height: 5,
+                    obstacles: vec![Rect::new(Cell::new(3, 2), Cell::new(4, 3))],
+                    anchors: None,
+                },
+                2.0,
+                Cell::new(1, 1),
+            ),
+        ];
+        let mut checked = 0usize;
+        let mut tight = 0usize;
+        for (world, reach, body) in worlds {
+            let env = Env::new(world, Robot { max_reach: reach });
+            let lim = Limits::defaults(env.robot());
+            for name in [crate::ProfileName::Paper, crate::ProfileName::Strict] {
+                let rules = Profile::new(name);
+                let goal = Config::default_stance(body);
+                assert!(rules.is_legal(&env, &goal));
+                let cap = 120_000_000; // 120 s: every configuration within several actions
+                let d = time_to_go(&env, &rules, &lim, goal, cap);
+                let p = Problem::new(env.clone(), Profile::new(name), goal, goal);
+                let pk = Packing::new(&env).unwrap();
+                let moves = MoveGen::new(&p, pk);
+                let shapes = PatternShapes::new(&moves);
+                let term = Termination::start(Budget::default());
+                for kind in [HeuristicKind::Parts, HeuristicKind::Patterns] {
+                    let g = PatternGoal::Config(goal);
+                    let window = (
+                        Cell::new(0, 0),
+                        Cell::new(env.world().width - 1, env.world().height - 1),
+                    );
+                    let a = Heuristic::build(
+                        kind,
+                        &moves,
+                        || Ok(shapes.as_ref()),
+                        g,
+                        window,
+                        ALL_PAIRINGS,
+                        &term,
+                    )
+                    .unwrap();
+                    let th = TimeHeuristic::new(a, g, lim, &env);
+                    for (c, &dc) in &d {
+                        let h = th.h(&env, &pk, pk.encode(c).unwrap());
+                        assert!(h <= dc, "{c}: h {h} > time-to-go {dc}");
+                        tight += usize::from(h * 2 >= dc);
+                        for (q, cost) in into(&env, &rules, &lim, c) {
+                            if d.contains_key(&q) {
+                                let hq = th.h(&env, &pk, pk.encode(&q).unwrap());
+                                assert!(hq <= cost + h, "{q} -> {c}: {hq} > {cost} + {h}");
+                            }
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        // The check covers many configurations, and the bound is not vacuous.
+        assert!(checked > 1000 && tight > checked / 10, "{checked} {tight}");
+    }
 
     #[test]
     fn costs_round_up_and_bounds_round_down() {
@@ -303,7 +447,10 @@ mod tests {
         // A foot move and a body move, from the table and the cache, equal the model's
         // durations rounded up, wherever they happen.
         let a = Config::default_stance(Cell::new(4, 4));
-        for (limb, to) in [(Limb::Foot1, Cell::new(3, 6)), (Limb::Body, Cell::new(5, 4))] {
+        for (limb, to) in [
+            (Limb::Foot1, Cell::new(3, 6)),
+            (Limb::Body, Cell::new(5, 4)),
+        ] {
             let b = a.with(limb, to);
             let d = action_duration(&lim, &a, limb, to);
             let c = costs.cost(pk.encode(&a).unwrap(), pk.encode(&b).unwrap());

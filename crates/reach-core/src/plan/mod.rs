@@ -13,13 +13,13 @@ mod lenient;
 
 pub use check::{check_plan, CheckReport, PlanViolation};
 
+use crate::exact::time::action_cost;
 use crate::guide::{BodyRoute, SubgoalKind};
+use crate::motion::Limits;
 use crate::planner::{Outcome, Problem, Stats, Step};
 use crate::scenario::files::{read_capped, write_atomic};
 use crate::scenario::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
 use crate::scenario::{ron_options, Scenario};
-use crate::exact::time::action_cost;
-use crate::motion::Limits;
 use crate::{Cell, Config, Objective, ObjectiveName, ProfileName, RenderSettings, Robot, World};
 
 /// A plan's execution time in whole microseconds: its actions' costs as the time searches

@@ -5,8 +5,8 @@ use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
-use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::TableCache;
 use crate::search::astar::{BestFirst, Lazy};
 use crate::search::drive;
@@ -121,7 +121,10 @@ pub(crate) fn solve_best_first(
             None,
         );
         let end = drive(&mut search, term, &mut stats);
-        return (finish(outcome(&setup, end, quality, None, stats), term), None);
+        return (
+            finish(outcome(&setup, end, quality, None, stats), term),
+            None,
+        );
     }
     let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(

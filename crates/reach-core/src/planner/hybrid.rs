@@ -4,8 +4,8 @@ use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
-use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
 use crate::search::astar::{BestFirst, Lazy};
@@ -209,9 +209,9 @@ impl Hybrid {
                 Node::new(cur, None),
                 |n: &Node| setup.successors(n),
                 Lazy {
-                estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-            },
+                    estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
+                    exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
+                },
                 |n: &Node| th.h(env, &setup.pk, n.key()),
                 success,
                 1.0,

@@ -85,7 +85,11 @@ impl Planner for WAStar {
             let run = BestFirstRun {
                 kind: self.heuristic,
                 tables: &self.tables,
-                pairings: if self.all_pairings { ALL_PAIRINGS } else { &[0] },
+                pairings: if self.all_pairings {
+                    ALL_PAIRINGS
+                } else {
+                    &[0]
+                },
                 opts: BestFirstOptions {
                     weight: w,
                     upper_bound: None,

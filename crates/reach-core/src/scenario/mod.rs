@@ -25,8 +25,8 @@ pub(crate) mod validate;
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
-use crate::planner::{planner_by_name, PlannerSettings, Problem};
 use crate::motion::Limits;
+use crate::planner::{planner_by_name, PlannerSettings, Problem};
 use crate::{Env, Objective, ObjectiveName, Profile, ProfileName, Robot, Stance, Violation, World};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
 use serde::{Deserialize, Serialize};
