@@ -828,6 +828,33 @@ fn cases() -> Vec<Case> {
             ],
             2,
         ),
+        c(
+            "objective time for a planner that cannot minimise it",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "greedy", "--objective", "time"],
+            2,
+        ),
+        c(
+            "objective time in the file for bfs",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (name: \"bfs\", objective: time),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "objective time with a depth limit",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "astar", "--objective", "time", "--max-depth", "5"],
+            2,
+        ),
+        c(
+            "unknown objective flag value",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--objective", "speed"],
+            2,
+        ),
     ]
 }
 
