@@ -60,6 +60,11 @@ impl TableCache {
         moves: &MoveGen<'_>,
         term: &Termination,
     ) -> Result<Option<(Arc<PatternShapes>, Reservation)>, Limit> {
+        // Shapes are keyed by reach only: a problem whose moves they do not describe (a
+        // profile other than `paper`) must not be handed another problem's shapes.
+        if moves.shapes().is_none() {
+            return Ok(None);
+        }
         let key = (moves.packing().reach_cells(), moves.reach_sq());
         let cached = self.shapes.lock().ok().and_then(|c| {
             c.iter()
@@ -78,5 +83,46 @@ impl TableCache {
                 })
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::packing::Packing;
+    use crate::planner::Problem;
+    use crate::search::Budget;
+    use crate::{Cell, Config, Env, Profile, Robot, World};
+
+    /// Shapes cached for a paper problem are not handed to a strict one of the same reach
+    /// (they describe the paper profile's moves; under strict they once made A* call a
+    /// reachable goal unreachable).
+    #[test]
+    fn shapes_of_one_profile_are_not_served_to_another() {
+        let env = Env::new(World::empty(6, 6), Robot { max_reach: 2.0 });
+        let cache = TableCache::new();
+        let term = Termination::start(Budget::default());
+        let (s, g) = (Cell::new(2, 2), Cell::new(3, 3));
+        let paper = Problem::new(
+            env.clone(),
+            Profile::paper(),
+            Config::default_stance(s),
+            Config::default_stance(g),
+        );
+        let strict = Problem::new(
+            env.clone(),
+            Profile::strict(),
+            Config::default_stance(s),
+            Config::default_stance(g),
+        );
+        let pk = Packing::new(&env).unwrap();
+        assert!(cache
+            .shapes(&MoveGen::new(&paper, pk), &term)
+            .unwrap()
+            .is_some());
+        assert!(cache
+            .shapes(&MoveGen::new(&strict, pk), &term)
+            .unwrap()
+            .is_none());
     }
 }
