@@ -89,6 +89,8 @@ fn plan(
         message: String::new(),
         stats: Stats::default(),
         render: None,
+        objective: None,
+        cost_s: None,
     }
 }
 

@@ -1,6 +1,6 @@
 //! Execution time as the cost of the exact searches: each action's duration under the
 //! motion model in whole microseconds ([`TimeCosts`]), and an admissible, consistent
-//! heuristic in the same unit ([`TimeHeuristic`]).
+//! heuristic in the same unit (`TimeHeuristic`, crate-internal).
 //!
 //! **Why whole microseconds, rounded up.** Durations are `f64`s computed from `+ - * /
 //! sqrt` (deterministic on every IEEE-754 machine), but a sum of `f64`s depends on its
