@@ -27,7 +27,7 @@ pub use validate::robot as validate_robot;
 
 use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
-use crate::{Env, Profile, ProfileName, Robot, Stance, Violation, World};
+use crate::{Env, Objective, ObjectiveName, Profile, ProfileName, Robot, Stance, Violation, World};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -195,7 +195,8 @@ impl Scenario {
         self.robot.motion_limits()
     }
 
-    /// The planning problem this scenario describes.
+    /// The planning problem this scenario describes, with its objective
+    /// ([`Scenario::objective`]).
     pub fn problem(&self) -> Problem {
         Problem::new(
             Env::new(self.world.clone(), self.robot),
@@ -203,5 +204,20 @@ impl Scenario {
             self.start.config(),
             self.goal.config(),
         )
+        .with_objective(self.objective())
+    }
+
+    /// The objective `planner.objective` names: actions, or execution time under
+    /// [`Scenario::motion_limits`].
+    pub fn objective(&self) -> Objective {
+        match self.planner.objective.unwrap_or_default() {
+            ObjectiveName::Actions => Objective::Actions,
+            // Reading a scenario refuses a physical model without limits, so only a
+            // hand-built, unvalidated scenario falls back to the default model here.
+            ObjectiveName::Time => Objective::Time(
+                self.motion_limits()
+                    .unwrap_or_else(|_| Limits::defaults(&self.robot)),
+            ),
+        }
     }
 }
