@@ -14,24 +14,27 @@ use std::path::{Path, PathBuf};
 const ALLOWED: &[(&str, &[&str])] = &[
     ("model", &[]),
     ("rules", &["model"]),
-    ("problem", &["model", "rules"]),
+    ("problem", &["model", "rules", "motion"]),
     ("search", &[]),
     ("guide", &["model", "rules", "problem", "search"]),
-    ("exact", &["model", "rules", "problem", "search"]),
+    ("exact", &["model", "rules", "problem", "search", "motion"]),
     (
         "planner",
-        &["model", "rules", "problem", "search", "guide", "exact"],
+        &[
+            "model", "rules", "problem", "search", "guide", "exact", "motion",
+        ],
     ),
     (
         "scenario",
         &[
-            "model", "rules", "problem", "search", "guide", "exact", "planner",
+            "model", "rules", "problem", "search", "guide", "exact", "planner", "motion",
         ],
     ),
     (
         "plan",
         &[
             "model", "rules", "problem", "search", "guide", "exact", "planner", "scenario",
+            "motion",
         ],
     ),
     ("motion", &["model"]),

@@ -1,6 +1,7 @@
 //! The model: grid cells, the robot's five parts, configurations, the world and robot with
 //! their derived tables, the exact planar geometry every rule is decided in, and the statics
-//! of the body (when leg tensions can hold it).
+//! of the body (when leg tensions can hold it), and the robot's physical model (boom,
+//! swivel and body limits: the data the motion layer times plans with).
 //!
 //! Nothing here knows a rule, a planner or a file format beyond the serde of its own types.
 
@@ -9,6 +10,7 @@ mod config;
 mod env;
 pub(crate) mod geometry;
 mod limb;
+pub(crate) mod physical;
 pub(crate) mod statics;
 mod world;
 

@@ -2,8 +2,8 @@
 //! anchor cells; the robot's parameters.
 
 use super::geometry::{centre, P2};
+use super::physical::{Limits, MotionModel, MotionModelError};
 use super::Cell;
-use crate::motion::{Limits, MotionModel, MotionModelError};
 use serde::{Deserialize, Serialize};
 
 /// An axis-aligned obstacle rectangle with integer corners in continuous coordinates.

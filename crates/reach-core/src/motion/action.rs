@@ -1,9 +1,9 @@
 //! The timed motion of one action: a foot move's five phases or a body translation.
 
 use super::kinematics::{body_point, boom, foot_point, shoulder, swivel, turned, Polar, V2};
-use super::model::Limits;
 use super::path::BodyPath;
 use super::ramp::Ramp;
+use crate::model::physical::Limits;
 use crate::{Config, Limb};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -389,7 +389,7 @@ pub fn action_duration(lim: &Limits, from: &Config, limb: Limb, to: crate::Cell)
 /// extending to the shortest leg a configuration can have.
 pub fn foot_move_lower_bound(lim: &Limits) -> f64 {
     let ramp = Ramp::new(
-        super::model::SHORTEST_LEG - lim.boom_min,
+        crate::model::physical::SHORTEST_LEG - lim.boom_min,
         lim.extend_speed,
         lim.extend_accel,
     );

@@ -6,8 +6,8 @@
 //! IEEE-754 basic operations only (see [`super::angle`]).
 
 use super::action::{Phase, PhaseSpan};
-use super::model::Limits;
 use super::trajectory::{RobotState, Trajectory};
+use crate::model::physical::Limits;
 use crate::{Cell, Config, Limb};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;

@@ -22,7 +22,6 @@ mod action;
 pub mod angle;
 mod file;
 mod kinematics;
-mod model;
 mod path;
 mod ramp;
 mod tension;
@@ -38,7 +37,9 @@ pub use file::{
     ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
-pub use model::{
+// The physical model is data of the robot (model/physical.rs); the motion layer times
+// plans with it and keeps its public paths.
+pub use crate::model::physical::{
     longest_leg, Limits, MotionModel, MotionModelError, DEFAULT_BOOM_MIN, SHORTEST_LEG,
 };
 pub use path::{body_lower_bound, BodyPath};

@@ -28,7 +28,7 @@
 //! al. 1985); `docs/motion.md` quotes how far it is from the limit.
 
 use super::kinematics::{body_point, foot_point, shoulder, V2};
-use super::model::Limits;
+use crate::model::physical::Limits;
 use crate::Cell;
 
 /// Coefficient ranges of one constraint on one interval: `g` multiplies `x`, `h`

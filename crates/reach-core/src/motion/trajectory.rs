@@ -3,8 +3,8 @@
 
 use super::action::{ActionMotion, Kinematics, NotOneMove, Phase};
 use super::kinematics::{body_point, boom, unit, V2};
-use super::model::Limits;
 use super::tension::{hold, TensionBounds, TensionLimit};
+use crate::model::physical::Limits;
 use crate::{Config, Limb};
 use std::fmt;
 

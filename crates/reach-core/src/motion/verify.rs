@@ -13,7 +13,7 @@ use super::action::Phase;
 use super::angle::wrap;
 use super::file::{Sample, TrajectoryFile};
 use super::kinematics::{body_point, boom};
-use super::model::MotionModel;
+use crate::model::physical::MotionModel;
 use crate::{Config, Robot};
 use std::fmt;
 
