@@ -46,7 +46,7 @@ pub struct GenArgs {
     #[arg(long, value_name = "R", default_value_t = 5.0)]
     pub max_reach: f64,
     /// Planner named in the scenarios.
-    #[arg(long, value_name = "NAME", default_value = "greedy")]
+    #[arg(long, value_name = "NAME", default_value = "auto")]
     pub planner: String,
     /// Skip the check that a body path joins start and goal (the reference's behaviour).
     #[arg(long)]

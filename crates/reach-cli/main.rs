@@ -9,6 +9,7 @@ mod check_cmd;
 mod exit;
 mod fault;
 mod gen_cmd;
+mod interrupt;
 mod plan_cmd;
 mod progress;
 mod render_cmd;

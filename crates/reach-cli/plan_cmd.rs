@@ -5,15 +5,15 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
-use reach_core::planner::{planner_by_name, Outcome, Status};
+use reach_core::planner::{planner_by_name, Outcome, Status, Termination};
 use reach_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 /// Options that choose and limit the planner, shared by every command that plans.
 #[derive(Args, Debug, Clone, Default)]
 pub struct PlannerArgs {
-    /// Planner to use instead of the scenario's: greedy, greedy-recover, bfs-tree, bfs,
-    /// iddfs, astar, wastar, hybrid.
+    /// Planner to use instead of the scenario's (`auto` when neither names one): auto,
+    /// greedy, greedy-recover, bfs-tree, bfs, iddfs, astar, wastar, hybrid.
     #[arg(long, value_name = "NAME")]
     pub planner: Option<String>,
     /// Constraint profile instead of the scenario's (paper, ...).
@@ -100,7 +100,15 @@ pub fn plan_loaded(mut scenario: Scenario, origin: &str, args: &PlannerArgs) -> 
     args.apply(&mut scenario, origin)?;
     let planner = planner_by_name(&scenario.planner)?;
     let problem = scenario.problem();
-    let outcome = planner.solve(&problem, &scenario.planner.budget);
+    let budget = scenario.planner.budget;
+    let outcome = crate::interrupt::during_solve(|cancel| {
+        let term = Termination::start(budget);
+        let term = match cancel {
+            Some(flag) => term.with_cancel(flag),
+            None => term,
+        };
+        planner.solve_with(&problem, &term)
+    });
     let mut plan = PlanFile::from_outcome(&scenario, planner.name(), &outcome);
     if args.no_timing {
         plan.stats.seconds = 0.0;
@@ -135,6 +143,20 @@ pub fn exit_code(status: &Status) -> u8 {
     }
 }
 
+/// `48 actions`, with a proved lower bound `48 actions, optimum >= 45 (gap 6.7%)`, or
+/// `45 actions, optimal` when the bound meets the plan (the gap is the plan's excess over
+/// the bound, relative to the bound).
+pub fn actions_and_bound(actions: usize, lower_bound: Option<u32>, reached: bool) -> String {
+    match lower_bound.filter(|_| reached) {
+        Some(lb) if lb as usize >= actions => format!("{actions} actions, optimal"),
+        Some(lb) if lb > 0 => {
+            let gap = 100.0 * (actions as f64 - f64::from(lb)) / f64::from(lb);
+            format!("{actions} actions, optimum >= {lb} (gap {gap:.1}%)")
+        }
+        _ => format!("{actions} actions"),
+    }
+}
+
 /// The one-line summary printed after planning: scenario, planner, the status code (the
 /// plan file's `status`, the bench CSV's `status` column), the status in words, figures.
 pub fn summary(p: &Planned) -> String {
@@ -146,12 +168,16 @@ pub fn summary(p: &Planned) -> String {
         .map(|n| format!("; {n}"))
         .unwrap_or_default();
     format!(
-        "{}: {} {}: {}: {} actions, {} subgoals, {} expanded, {:.3} ms{route}",
+        "{}: {} {}: {}: {}, {} subgoals, {} expanded, {:.3} ms{route}",
         p.scenario.name,
         p.plan.planner,
         p.outcome.status.code(),
-        p.outcome.status,
-        s.actions,
+        p.outcome.message(),
+        actions_and_bound(
+            s.actions,
+            p.outcome.lower_bound,
+            p.outcome.status.reaches_goal()
+        ),
         s.subgoals,
         s.expanded,
         s.seconds * 1e3

@@ -86,6 +86,7 @@ fn plan(
         steps,
         reached_goal: true,
         status: String::new(),
+        lower_bound: None,
         message: String::new(),
         stats: Stats::default(),
         render: None,

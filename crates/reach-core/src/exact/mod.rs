@@ -7,11 +7,13 @@
 //! The planners set a problem up for search with these in `planner/search_setup.rs`.
 
 mod cache;
+pub(crate) mod fast_patterns;
 pub mod heuristic;
 pub mod moves;
 pub mod offset_tables;
 pub mod packing;
 pub mod patterns;
+pub(crate) mod strict_moves;
 
 pub use cache::TableCache;
 pub use heuristic::HeuristicKind;

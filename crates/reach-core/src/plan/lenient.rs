@@ -120,6 +120,8 @@ pub(super) struct PlanFileIn {
     #[serde(default)]
     status: String,
     #[serde(default)]
+    lower_bound: Option<u32>,
+    #[serde(default)]
     message: String,
     #[serde(default)]
     stats: Stats,
@@ -166,6 +168,7 @@ impl From<PlanFileIn> for PlanFile {
             steps,
             reached_goal: p.reached_goal,
             status,
+            lower_bound: p.lower_bound,
             message: p.message,
             stats: p.stats,
             render: p.render.map(|r| r.0),

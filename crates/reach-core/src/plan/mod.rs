@@ -68,6 +68,11 @@ pub struct PlanFile {
     /// `solved` reads as `feasible`.
     #[serde(default)]
     pub status: String,
+    /// The largest lower bound on the fewest actions of any plan that the planner proved
+    /// (`auto`; equal to the plan's length when it is optimal): an added key, left out when
+    /// none is known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound: Option<u32>,
     /// The planner's status in words: an added key.
     #[serde(default)]
     pub message: String,
@@ -203,7 +208,8 @@ impl PlanFile {
             steps: outcome.steps.clone(),
             reached_goal: last == goal,
             status: outcome.status.code().to_string(),
-            message: outcome.status.to_string(),
+            lower_bound: outcome.lower_bound,
+            message: outcome.message(),
             stats: outcome.stats.clone(),
             render: None,
         }

@@ -1,6 +1,8 @@
 //! Planners: one interface, one outcome type, one statistics type.
 
+mod action_elimination;
 mod astar;
+mod auto;
 mod bfs;
 mod bfs_tree;
 mod gait;
@@ -12,11 +14,13 @@ mod outcome;
 mod registry;
 mod search_setup;
 mod wastar;
+mod window_improve;
 
 pub use crate::exact::{HeuristicKind, TableCache};
 pub use crate::guide::{GivenGuide, SubgoalStance, TAILOR_STEPS};
 pub use crate::search::{Budget, Clock, Limit, Reservation, Stats, Termination};
 pub use astar::AStar;
+pub use auto::{Auto, AutoEvent, AUTO_DEFAULT_SECONDS};
 pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
 pub use gait::HindDistance;
@@ -30,6 +34,7 @@ pub use registry::{
 };
 pub use search_setup::{DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_SECONDS};
 pub use wastar::WAStar;
+pub use window_improve::WindowSettings;
 
 pub use crate::problem::{IllegalEnd, Problem};
 

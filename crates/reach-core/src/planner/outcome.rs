@@ -227,6 +227,12 @@ pub struct Outcome {
     pub subgoal_kinds: Vec<SubgoalKind>,
     /// What the search did.
     pub stats: Stats,
+    /// The largest lower bound on the fewest actions of any plan that the planner proved
+    /// (`None` when it proved none; equal to the plan's length when the plan is optimal).
+    pub lower_bound: Option<u32>,
+    /// The limit that ended an anytime search that holds a plan before it proved the plan
+    /// optimal (`auto`: the time budget, or the cancel flag on Ctrl-C); `None` otherwise.
+    pub stopped: Option<Limit>,
 }
 
 impl Outcome {
@@ -240,6 +246,25 @@ impl Outcome {
             subgoals: Vec::new(),
             subgoal_kinds: Vec::new(),
             stats,
+            lower_bound: None,
+            stopped: None,
+        }
+    }
+
+    /// The status in words, with what ended an anytime search early (the plan file's
+    /// `message`).
+    pub fn message(&self) -> String {
+        match self.stopped {
+            Some(Limit::Cancelled) => format!(
+                "{}; interrupted (cancelled) before a proof of optimality",
+                self.status
+            ),
+            Some(limit) => format!(
+                "{}; stopped by the budget ({}) before a proof of optimality",
+                self.status,
+                limit.as_str()
+            ),
+            None => self.status.to_string(),
         }
     }
 }
@@ -256,6 +281,8 @@ impl Outcome {
             subgoals: guide.subgoals,
             subgoal_kinds: guide.kinds,
             stats,
+            lower_bound: None,
+            stopped: None,
         }
     }
 }

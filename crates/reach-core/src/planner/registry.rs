@@ -1,8 +1,8 @@
 //! Planners by name, as scenario files and the command line select them.
 
 use super::{
-    AStar, Bfs, BfsTree, Budget, GivenGuide, Greedy, GreedyRecover, HindDistance, Hybrid, Iddfs,
-    Planner, SubgoalStance, TableCache, WAStar,
+    AStar, Auto, Bfs, BfsTree, Budget, GivenGuide, Greedy, GreedyRecover, HindDistance, Hybrid,
+    Iddfs, Planner, SubgoalStance, TableCache, WAStar,
 };
 use crate::Cell;
 use crate::Stance;
@@ -11,6 +11,7 @@ use thiserror::Error;
 
 /// Names of the built-in planners.
 pub const PLANNER_NAMES: &[&str] = &[
+    "auto",
     "greedy",
     "greedy-recover",
     "bfs-tree",
@@ -25,7 +26,7 @@ pub const PLANNER_NAMES: &[&str] = &[
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerSettings {
-    /// Planner name (see [`PLANNER_NAMES`]).
+    /// Planner name (see [`PLANNER_NAMES`]); `auto` when a scenario names none.
     pub name: String,
     /// Cells by which obstacles and the border grow for the body path (paper: 2).
     pub inflate: u32,
@@ -63,7 +64,7 @@ pub struct PlannerSettings {
 impl Default for PlannerSettings {
     fn default() -> Self {
         Self {
-            name: "greedy".into(),
+            name: "auto".into(),
             inflate: 2,
             budget: Budget::default(),
             stance: None,
@@ -139,6 +140,10 @@ pub fn planner_with_tables(
     tables: &TableCache,
 ) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
     match settings.name.as_str() {
+        "auto" => Ok(Box::new(Auto {
+            inflate: settings.inflate,
+            ..Auto::default()
+        })),
         "greedy" => Ok(Box::new(greedy(settings))),
         "greedy-recover" => Ok(Box::new(GreedyRecover {
             inflate: settings.inflate,

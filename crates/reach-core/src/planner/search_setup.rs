@@ -111,9 +111,14 @@ impl<'a> SearchSetup<'a> {
     /// translation may be blocked where two are not).
     pub fn successors(&self, n: &Node) -> Vec<Node> {
         let mut out = Vec::with_capacity(128);
-        let skip = n.last().filter(|&l| self.skip_repeat[l as usize]);
-        self.moves.successors(n.key(), skip, &mut out);
+        self.moves.successors(n.key(), self.skip(n), &mut out);
         out
+    }
+
+    /// The part whose move may be skipped after `n` (see [`successors`](Self::successors)),
+    /// for other successor generators of the same problem.
+    pub fn skip(&self, n: &Node) -> Option<Limb> {
+        n.last().filter(|&l| self.skip_repeat[l as usize])
     }
 
     /// The plan's steps along a path of nodes.
@@ -191,6 +196,8 @@ pub(crate) fn outcome(
             subgoals: Vec::new(),
             subgoal_kinds: Vec::new(),
             stats,
+            lower_bound: None,
+            stopped: None,
         },
         SearchEnd::Exhausted { complete } => Outcome::failed(
             Status::Infeasible {

@@ -1,0 +1,43 @@
+//! Ctrl-C (SIGINT) while a planner runs: the first one raises the solve's cancel flag, so the
+//! search stops and the best plan so far is written (`auto` keeps its incumbent; a search
+//! without a plan ends `budget_exhausted`, limit `cancelled`, exit 3). Outside a solve, or
+//! a second Ctrl-C, ends the process at once with exit code 130 (128 + SIGINT), as the
+//! default action would.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+
+/// The cancel flag of the running solve, once the handler is installed.
+static CANCEL: OnceLock<Option<Arc<AtomicBool>>> = OnceLock::new();
+/// Whether a solve is running (only then does Ctrl-C cancel rather than end the process).
+static SOLVING: AtomicBool = AtomicBool::new(false);
+
+/// The flag, installing the handler on first use (`None` when it cannot be installed: then
+/// Ctrl-C keeps its default action).
+fn flag() -> Option<Arc<AtomicBool>> {
+    CANCEL
+        .get_or_init(|| {
+            let flag = Arc::new(AtomicBool::new(false));
+            let raised = Arc::clone(&flag);
+            ctrlc::set_handler(move || {
+                if !SOLVING.load(Ordering::SeqCst) || raised.swap(true, Ordering::SeqCst) {
+                    std::process::exit(130);
+                }
+            })
+            .ok()
+            .map(|()| flag)
+        })
+        .clone()
+}
+
+/// Runs a solve with the Ctrl-C cancel flag (`None` when no handler could be installed).
+pub fn during_solve<T>(solve: impl FnOnce(Option<Arc<AtomicBool>>) -> T) -> T {
+    let flag = flag();
+    if let Some(f) = &flag {
+        f.store(false, Ordering::SeqCst);
+    }
+    SOLVING.store(true, Ordering::SeqCst);
+    let out = solve(flag);
+    SOLVING.store(false, Ordering::SeqCst);
+    out
+}

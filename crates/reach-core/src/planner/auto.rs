@@ -1,0 +1,520 @@
+//! `auto`: the anytime planner a user runs without choosing one. A first legal plan in
+//! milliseconds, then shorter plans and a rising lower bound until the budget runs out, the
+//! caller cancels, or the plan is proved optimal.
+//!
+//! 1. **First plan**: `greedy-recover` (whose body path already falls back to less
+//!    inflation), shortened by action elimination.
+//! 2. **Heuristic**: the pattern tables of [`crate::exact::fast_patterns`] with the
+//!    profile's tension rule (`Box` for `paper`, positive spanning for `strict`: the paper
+//!    tables are not admissible under `strict`; see `docs/search.md`), two pairings of the
+//!    feet, the first built alone so the weighted searches can start; the per-part bound
+//!    where no table fits (reach above 5 cells, tables over their memory share).
+//! 3. **Restarting weighted A*** (as LAMA, Richter et al. 2010): one search per weight of a
+//!    falling schedule, each from scratch, each pruned by the incumbent (`g + h >= best` is
+//!    dropped), each plan shortened by action elimination. The last weight is 1: A* bounded
+//!    by the incumbent, which finds a shorter plan, proves the incumbent optimal (its open
+//!    list empties) or leaves its largest expanded `f` as a lower bound.
+//! 4. **Windows**: with time left and no proof (or no tables), every window of the
+//!    incumbent is re-planned exactly ([`super::window_improve`]).
+//!
+//! The lower bound is the largest of `h(start)`, `ceil(L / w)` for each weighted search that
+//! found a plan of length `L`, `ceil(U / w)` for each that emptied its open list under the
+//! incumbent `U`, and the largest `f` a stopped A* expanded (arguments in `docs/search.md`).
+
+use super::action_elimination::eliminate_actions;
+use super::outcome::finish;
+use super::search_setup::{with_defaults, SearchSetup};
+use super::window_improve::{improve_sweep, WindowMoves, WindowSettings};
+use super::{
+    Budget, GreedyRecover, Limit, Outcome, Planner, Problem, Quality, Reservation, Stats, Status,
+    Step, Termination,
+};
+use crate::exact::fast_patterns::{CellMask, FastPatterns, Goal, Shapes, Tension};
+use crate::exact::heuristic;
+use crate::exact::moves::MoveGen;
+use crate::exact::packing::Node;
+use crate::exact::strict_moves::StrictMoves;
+use crate::rules::ProfileName;
+use crate::search::astar::BestFirst;
+use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
+use crate::Cell;
+
+/// Seconds `auto` searches when the budget sets none.
+pub const AUTO_DEFAULT_SECONDS: f64 = 1.0;
+
+/// One improvement of the anytime loop (for tests and measurements).
+#[derive(Clone, Debug)]
+pub struct AutoEvent {
+    /// Seconds since the solve started.
+    pub seconds: f64,
+    /// The incumbent plan (empty when there is none yet).
+    pub plan: Vec<Step>,
+    /// Whether there is an incumbent (a plan reaching the goal).
+    pub has_plan: bool,
+    /// The lower bound known then.
+    pub lower_bound: u32,
+    /// What produced it.
+    pub source: String,
+}
+
+/// The anytime planner `auto` (see the module documentation and `docs/search.md`).
+#[derive(Clone, Debug)]
+pub struct Auto {
+    /// Cells by which obstacles grow for greedy-recover's body path.
+    pub inflate: u32,
+    /// Weights of the restarting weighted A*, falling, ending with 1.
+    pub weights: Vec<f64>,
+    /// Most MiB the pattern tables may take (the per-part bound beyond; also at most a
+    /// quarter of the memory budget).
+    pub max_table_mb: u64,
+    /// Threads building the pattern tables.
+    pub threads: usize,
+    /// The second pairing's tables are built before the first search whose weight is below
+    /// this.
+    pub full_below: f64,
+    /// Windowed exact re-planning of the incumbent.
+    pub windows: WindowSettings,
+}
+
+impl Default for Auto {
+    fn default() -> Self {
+        Self {
+            inflate: 2,
+            // 1.2 on the first pairing reaches 48 on cluttered in about 0.4 s, where
+            // stopping at 1.25 leaves 49 until the other pairing is built.
+            weights: vec![3.0, 2.0, 1.5, 1.25, 1.2, 1.15, 1.1, 1.0],
+            max_table_mb: 512,
+            threads: 2,
+            full_below: 1.2,
+            windows: WindowSettings {
+                k: 24,
+                margin: 2,
+                max_expansions: 20_000,
+            },
+        }
+    }
+}
+
+/// The two pairings of the feet the tables use (indices into `PAIRINGS`): top/bottom and
+/// left/right pairs. The diagonal pairing adds almost nothing (A* expansions within 1% on
+/// the measured maps) and is the largest, so it is left out.
+const AUTO_PAIRINGS: [usize; 2] = [0, 1];
+
+/// Most expansions of one weighted search on the first pairing's tables alone.
+const STAGED_EXPANSIONS: u64 = 10_000;
+
+/// The successor generator of the whole-problem searches.
+enum Moves<'a> {
+    /// The setup's own (the paper fast path, or the generic path).
+    Setup,
+    /// The strict fast path.
+    Strict(Box<StrictMoves<'a>>),
+}
+
+/// The incumbent and the bound, reported to a listener at every change.
+struct Anytime<'e> {
+    best: Option<Vec<Step>>,
+    lb: u32,
+    on_event: &'e mut dyn FnMut(&AutoEvent),
+}
+
+impl Anytime<'_> {
+    fn emit(&mut self, term: &Termination, source: &str) {
+        (self.on_event)(&AutoEvent {
+            seconds: term.elapsed(),
+            plan: self.best.clone().unwrap_or_default(),
+            has_plan: self.best.is_some(),
+            lower_bound: self.lb,
+            source: source.to_string(),
+        });
+    }
+
+    /// Takes `steps` when shorter than the incumbent; reports it.
+    fn offer(&mut self, steps: Vec<Step>, term: &Termination, source: &str) {
+        if self.best.as_ref().is_none_or(|b| steps.len() < b.len()) {
+            self.best = Some(steps);
+            self.emit(term, source);
+        }
+    }
+
+    fn raise(&mut self, lb: u32, term: &Termination, source: &str) {
+        if lb > self.lb {
+            self.lb = lb;
+            self.emit(term, source);
+        }
+    }
+
+    fn proved(&self) -> bool {
+        self.best
+            .as_ref()
+            .is_some_and(|b| self.lb as usize >= b.len())
+    }
+}
+
+/// `ceil(x / w)` for a bound that must stay a lower bound (`w` read as the search reads it,
+/// to 1/1000).
+fn div_ceil_weight(x: u32, w: f64) -> u32 {
+    let milli = (w.clamp(1.0, 1000.0) * 1000.0).round() as u64;
+    (u64::from(x) * 1000).div_ceil(milli) as u32
+}
+
+/// `x` rounded up to 1/1000, so a bound stays true and prints short.
+fn round_up(x: f64) -> f64 {
+    (x * 1000.0).ceil() / 1000.0
+}
+
+impl Auto {
+    /// Solves within `term`, calling `on_event` at every new incumbent or bound.
+    pub fn solve_anytime(
+        &self,
+        problem: &Problem,
+        term: &Termination,
+        on_event: &mut dyn FnMut(&AutoEvent),
+    ) -> Outcome {
+        let seconds = term.budget().max_seconds.unwrap_or(AUTO_DEFAULT_SECONDS);
+        let outer = term.narrowed(with_defaults(&Budget {
+            max_seconds: Some(seconds),
+            ..*term.budget()
+        }));
+        // Stop a little early to leave time for checking and writing the plan.
+        let term = outer.narrowed(Budget {
+            max_seconds: Some(seconds * 0.95),
+            ..*outer.budget()
+        });
+        let mut stats = Stats::default();
+        let mut any = Anytime {
+            best: None,
+            lb: 0,
+            on_event,
+        };
+        if let Err(e) = problem.validate() {
+            return finish(Outcome::failed(e.into(), stats), &term);
+        }
+        // 1. The first plan, within a share of the budget: under `strict` its recovery
+        // searches can be slow, and the weighted searches below find first plans too.
+        let first = term.narrowed(Budget {
+            max_seconds: Some(seconds * 0.25),
+            max_expansions: None,
+            ..*term.budget()
+        });
+        let gr = GreedyRecover {
+            inflate: self.inflate,
+            ..GreedyRecover::default()
+        };
+        let o = gr.solve_with(problem, &first);
+        stats.expanded += o.stats.expanded;
+        stats.generated += o.stats.generated;
+        match o.status {
+            Status::Solved { .. } => {
+                let steps = eliminate_actions(problem, &o.steps);
+                any.offer(steps, &term, "greedy-recover and action elimination");
+            }
+            // A proof that no plan exists.
+            Status::NoBodyPath => return finish(o, &term),
+            _ => {}
+        }
+        let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
+        any.raise(parts, &term, "per-part bound");
+        let end = match SearchSetup::new(problem, &term) {
+            Ok(setup) => self.search(problem, &setup, &term, &mut stats, &mut any),
+            // Too large for the packing, or the move tables over the memory budget: the
+            // first plan and the per-part bound are what there is.
+            Err(_) => term.exceeded(0, 0),
+        };
+        self.outcome(any, end, stats, &term)
+    }
+
+    /// Steps 2 to 4 on a problem set up for search; returns the limit that stopped them
+    /// before a proof, if any. An infeasibility proof leaves no incumbent and a bound of
+    /// [`DEAD_END`].
+    fn search(
+        &self,
+        problem: &Problem,
+        setup: &SearchSetup<'_>,
+        term: &Termination,
+        stats: &mut Stats,
+        any: &mut Anytime<'_>,
+    ) -> Option<Limit> {
+        let strict = problem.profile.name() == ProfileName::Strict;
+        let pk = setup.pk;
+        let moves = match StrictMoves::new(problem, pk) {
+            Some(m) if strict => Moves::Strict(Box::new(m)),
+            _ => Moves::Setup,
+        };
+        let tension = if strict {
+            Tension::Spanning
+        } else {
+            Tension::Box
+        };
+        let env = &problem.env;
+        let shapes = Shapes::new(&pk, env.reach_sq(), tension);
+        let cells = CellMask::new(env, false);
+        let (w, h) = (env.world().width, env.world().height);
+        let memory_mb = term.budget().max_memory_mb.unwrap_or(u64::MAX);
+        let table_mb = self.max_table_mb.min(memory_mb / 4);
+        let fits = shapes.as_ref().is_some_and(|sh| {
+            let per_cell: usize = sh.pair_counts().iter().sum();
+            (w as u64 * h as u64 * per_cell as u64) >> 20 <= table_mb
+        });
+        let mut held: Vec<Reservation> = Vec::new();
+        let build = |pairings: &[usize], held: &mut Vec<Reservation>| {
+            let sh = shapes.as_ref().filter(|_| fits)?;
+            let t = FastPatterns::build(
+                &pk,
+                sh,
+                &cells,
+                Goal::Config(problem.goal),
+                (Cell::new(0, 0), Cell::new(w - 1, h - 1)),
+                pairings,
+                None,
+                self.threads,
+                term,
+            )
+            .ok()?;
+            held.push(term.reserve(t.bytes()).ok()?);
+            Some(t)
+        };
+        let mut rest = AUTO_PAIRINGS[1..].to_vec();
+        let mut tables = build(&AUTO_PAIRINGS[..1], &mut held);
+        let hfun = |t: &Option<FastPatterns<'_>>, k: u64| -> u32 {
+            match t {
+                Some(t) => t.h(&pk, k).unwrap_or(DEAD_END),
+                None => heuristic::parts(env, &pk.decode(k), &problem.goal),
+            }
+        };
+        let h0 = hfun(&tables, setup.start);
+        if h0 == DEAD_END {
+            // Complete admissible tables prove that no plan exists.
+            any.best = None;
+            any.lb = DEAD_END;
+            return None;
+        }
+        any.raise(h0, term, "pattern tables: h(start)");
+        // 3. Restarting weighted A*. Without tables the per-part bound leads the
+        // whole-problem searches nowhere in useful time: go to the windows.
+        let mut k = if tables.is_none() && any.best.is_some() {
+            self.weights.len()
+        } else {
+            0
+        };
+        let mut stopped = None;
+        let mut force_full = false;
+        while k < self.weights.len() {
+            let wt = self.weights[k];
+            k += 1;
+            if !rest.is_empty() && (wt < self.full_below || force_full) && tables.is_some() {
+                if let Some(more) = build(&rest, &mut held) {
+                    if let Some(t) = tables.as_mut() {
+                        t.merge(more);
+                    }
+                    let h1 = hfun(&tables, setup.start);
+                    if h1 != DEAD_END {
+                        any.raise(h1, term, "both pairings: h(start)");
+                    }
+                }
+                rest.clear();
+            }
+            if any.proved() {
+                return None;
+            }
+            if let Some(limit) = term.exceeded(stats.expanded, 0) {
+                return Some(limit);
+            }
+            let bound = any.best.as_ref().map(|b| b.len() as u32);
+            let tref = &tables;
+            let mut search = BestFirst::new(
+                setup.start_node(),
+                |n: &Node| {
+                    let mut out = Vec::with_capacity(256);
+                    match &moves {
+                        Moves::Setup => return setup.successors(n),
+                        Moves::Strict(m) => m.successors(n.key(), setup.skip(n), &mut out),
+                    }
+                    out
+                },
+                |n: &Node| hfun(tref, n.key()),
+                |n: &Node| setup.is_goal(n),
+                BestFirstOptions {
+                    weight: wt,
+                    upper_bound: bound,
+                },
+            );
+            let mut s = Stats {
+                expanded: stats.expanded,
+                ..Stats::default()
+            };
+            // On the first pairing alone, a weighted search that fails to find a plan can
+            // expand far more than the same search on both (empty10: 53,000 against 6,000
+            // to exhaust under the incumbent): cap it, and build the other pairing first.
+            let staged_cap = (!rest.is_empty() && tables.is_some())
+                .then(|| stats.expanded + STAGED_EXPANSIONS)
+                .filter(|&c| term.budget().max_expansions.is_none_or(|m| c < m));
+            let capped;
+            let run_term = match staged_cap {
+                Some(c) => {
+                    capped = term.narrowed(Budget {
+                        max_expansions: Some(c),
+                        ..*term.budget()
+                    });
+                    &capped
+                }
+                None => term,
+            };
+            let end = drive(&mut search, run_term, &mut s);
+            stats.expanded = s.expanded;
+            stats.generated += s.generated;
+            stats.duplicates += s.duplicates;
+            stats.peak_visited = stats.peak_visited.max(s.peak_visited);
+            stats.depth = stats.depth.max(s.depth);
+            match end {
+                SearchEnd::Found(path) => {
+                    let steps = setup.steps(&path);
+                    let l = steps.len() as u32;
+                    any.raise(div_ceil_weight(l, wt), term, "weighted A*: plan found");
+                    let steps = eliminate_actions(problem, &steps);
+                    any.offer(steps, term, &format!("weighted A* (w {wt})"));
+                }
+                SearchEnd::Exhausted { .. } => match bound {
+                    Some(u) => {
+                        any.raise(div_ceil_weight(u, wt), term, "weighted A*: nothing shorter");
+                        // Nothing shorter at this weight: the weights in between would cost
+                        // nearly as much as A* and prove less, so go to 1.
+                        if wt > 1.0 {
+                            k = self.weights.len() - 1;
+                        }
+                    }
+                    None => {
+                        // No plan at all, and the heuristic is admissible: infeasible.
+                        any.lb = DEAD_END;
+                        return None;
+                    }
+                },
+                SearchEnd::Stopped {
+                    limit: Limit::Expansions,
+                    ..
+                } if staged_cap.is_some() => {
+                    // The incumbent is hard to beat: build the other pairing and go to A*,
+                    // which proves it optimal or improves it.
+                    force_full = true;
+                    k = self.weights.len() - 1;
+                }
+                SearchEnd::Stopped { limit, lower_bound } => {
+                    if wt <= 1.0 {
+                        if let Some(l) = lower_bound.filter(|&l| l != DEAD_END) {
+                            any.raise(l, term, "A*: f frontier");
+                        }
+                    }
+                    // A memory stop of one search leaves time for the windows.
+                    if limit != Limit::Memory {
+                        return Some(limit);
+                    }
+                    stopped = Some(limit);
+                    break;
+                }
+            }
+        }
+        drop(tables);
+        drop(held);
+        if any.proved() {
+            return None;
+        }
+        // 4. Windowed exact re-planning of the incumbent while time remains.
+        let Some(mut plan) = any.best.clone() else {
+            return stopped.or_else(|| term.exceeded(0, 0));
+        };
+        let mut wm = match StrictMoves::new(problem, pk) {
+            Some(m) if strict => WindowMoves::Strict(m),
+            _ => WindowMoves::Table(MoveGen::new(problem, pk)),
+        };
+        let mut k = self.windows.k;
+        loop {
+            if let Some(limit) = term.exceeded(0, 0) {
+                return Some(limit);
+            }
+            let settings = WindowSettings { k, ..self.windows };
+            let (next, st) = improve_sweep(
+                problem,
+                setup,
+                &mut wm,
+                shapes.as_ref(),
+                &cells,
+                &plan,
+                settings,
+                term,
+            );
+            stats.expanded += st.expanded;
+            let better = next.len() < plan.len();
+            plan = eliminate_actions(problem, &next);
+            any.offer(plan.clone(), term, &format!("windows of {k} actions"));
+            if any.proved() {
+                return None;
+            }
+            if !better {
+                if k >= plan.len() {
+                    // Every window, up to the whole plan, searched without a shorter path.
+                    return stopped;
+                }
+                k *= 2;
+            }
+        }
+    }
+
+    /// The outcome of the loop's end state.
+    fn outcome(
+        &self,
+        any: Anytime<'_>,
+        stopped: Option<Limit>,
+        stats: Stats,
+        term: &Termination,
+    ) -> Outcome {
+        if any.lb == DEAD_END {
+            let mut o = Outcome::failed(Status::Infeasible { max_depth: None }, stats);
+            o.lower_bound = None;
+            return finish(o, term);
+        }
+        let lb = any.lb;
+        let o = match any.best {
+            Some(steps) => {
+                let len = steps.len() as u32;
+                let lb = lb.min(len);
+                let quality = if lb >= len {
+                    Quality::Optimal
+                } else if lb > 0 {
+                    Quality::Bounded {
+                        factor: round_up(f64::from(len) / f64::from(lb)),
+                    }
+                } else {
+                    Quality::Feasible
+                };
+                let mut o = Outcome::failed(Status::Solved { quality }, stats);
+                o.steps = steps;
+                o.lower_bound = Some(lb);
+                o.stopped = if lb >= len { None } else { stopped };
+                o
+            }
+            None => {
+                let limit = stopped.unwrap_or(Limit::Seconds);
+                let mut o = Outcome::failed(
+                    Status::BudgetExhausted {
+                        limit,
+                        lower_bound: Some(lb).filter(|&b| b > 0),
+                    },
+                    stats,
+                );
+                o.lower_bound = Some(lb).filter(|&b| b > 0);
+                o
+            }
+        };
+        finish(o, term)
+    }
+}
+
+impl Planner for Auto {
+    fn name(&self) -> &'static str {
+        "auto"
+    }
+
+    fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
+        self.solve_anytime(problem, term, &mut |_| {})
+    }
+}

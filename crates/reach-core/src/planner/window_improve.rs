@@ -1,0 +1,168 @@
+//! Windowed exact re-planning of an incumbent plan (`auto`'s improvement step where the
+//! whole-problem searches cannot finish).
+//!
+//! Cut the plan into windows of `k` actions (consecutive windows overlap by half). For a
+//! window from state `s_a` (before action `a`) to state `s_b` (after action `b - 1`), run
+//! A* from `s_a` to the full configuration `s_b`, the body kept inside the bounding box of
+//! the window's body cells grown by `margin`, with pattern tables built for that box and
+//! goal, and the incumbent's `b - a` as the upper bound. A shorter path replaces the
+//! window: it ends on the same configuration, so the rest of the plan stays legal, and
+//! every move comes from the successor generator, so the new plan is legal; it is never
+//! longer than the last.
+
+use super::search_setup::SearchSetup;
+use super::{Budget, Problem, Stats, Step, Termination};
+use crate::exact::fast_patterns::{CellMask, FastPatterns, Goal, Shapes};
+use crate::exact::moves::MoveGen;
+use crate::exact::packing::Node;
+use crate::exact::strict_moves::StrictMoves;
+use crate::search::astar::BestFirst;
+use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
+use crate::{Cell, Config};
+
+/// The successor generator a window search uses.
+pub(crate) enum WindowMoves<'a> {
+    /// The paper fast path or the generic one.
+    Table(MoveGen<'a>),
+    /// The strict fast path.
+    Strict(StrictMoves<'a>),
+}
+
+impl WindowMoves<'_> {
+    fn set_window(&mut self, w: Option<(Cell, Cell)>) {
+        match self {
+            WindowMoves::Table(m) => m.set_window(w),
+            WindowMoves::Strict(m) => m.set_window(w),
+        }
+    }
+
+    fn successors(&self, key: u64, skip: Option<crate::Limb>, out: &mut Vec<Node>) {
+        match self {
+            WindowMoves::Table(m) => m.successors(key, skip, out),
+            WindowMoves::Strict(m) => m.successors(key, skip, out),
+        }
+    }
+}
+
+/// Settings of one improvement sweep.
+#[derive(Clone, Copy, Debug)]
+pub struct WindowSettings {
+    /// Actions per window.
+    pub k: usize,
+    /// Cells by which a window's body box grows.
+    pub margin: i32,
+    /// Most expansions of one window's search.
+    pub max_expansions: u64,
+}
+
+/// Counters of a sweep.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct SweepStats {
+    /// Windows searched.
+    pub windows: usize,
+    /// Windows that found a shorter path.
+    pub improved: usize,
+    /// Expansions over all windows.
+    pub expanded: u64,
+}
+
+/// One sweep over the plan; returns the (possibly) shorter plan.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn improve_sweep(
+    problem: &Problem,
+    setup: &SearchSetup<'_>,
+    moves: &mut WindowMoves<'_>,
+    shapes: Option<&Shapes>,
+    cells: &CellMask,
+    plan: &[Step],
+    ws: WindowSettings,
+    term: &Termination,
+) -> (Vec<Step>, SweepStats) {
+    let mut plan = plan.to_vec();
+    let mut st = SweepStats::default();
+    let pk = setup.pk;
+    let (w, h) = (problem.env.world().width, problem.env.world().height);
+    let mut a = 0usize;
+    while a + 1 < plan.len() {
+        if term.exceeded(0, 0).is_some() {
+            break;
+        }
+        let b = (a + ws.k).min(plan.len());
+        let before = |i: usize, plan: &[Step]| -> Config {
+            if i == 0 {
+                problem.start
+            } else {
+                plan[i - 1].state
+            }
+        };
+        let (sa, sb) = (before(a, &plan), plan[b - 1].state);
+        let (mut lo, mut hi) = (sa.body, sa.body);
+        for s in &plan[a..b] {
+            lo = Cell::new(lo.x.min(s.state.body.x), lo.y.min(s.state.body.y));
+            hi = Cell::new(hi.x.max(s.state.body.x), hi.y.max(s.state.body.y));
+        }
+        let lo = Cell::new((lo.x - ws.margin).max(0), (lo.y - ws.margin).max(0));
+        let hi = Cell::new((hi.x + ws.margin).min(w - 1), (hi.y + ws.margin).min(h - 1));
+        let (Some(ka), Some(kb)) = (pk.encode(&sa), pk.encode(&sb)) else {
+            a += ws.k.div_ceil(2);
+            continue;
+        };
+        let tables = shapes.and_then(|sh| {
+            // The window's tables count in the solve's memory ledger while they live.
+            FastPatterns::build(
+                &pk,
+                sh,
+                cells,
+                Goal::Config(sb),
+                (lo, hi),
+                &[0, 1],
+                None,
+                1,
+                term,
+            )
+            .ok()
+        });
+        let hf = |k: u64| -> u32 {
+            match &tables {
+                Some(t) => t.h(&pk, k).unwrap_or(DEAD_END),
+                None => crate::exact::heuristic::parts(&problem.env, &pk.decode(k), &sb),
+            }
+        };
+        moves.set_window(Some((lo, hi)));
+        let _held = tables.as_ref().and_then(|t| term.reserve(t.bytes()).ok());
+        // The solve's clock, cancel flag and ledger; its own expansion cap.
+        let inner = term.narrowed(Budget {
+            max_expansions: Some(ws.max_expansions),
+            ..*term.budget()
+        });
+        let mv = &*moves;
+        let mut search = BestFirst::new(
+            Node::new(ka, None),
+            |n: &Node| {
+                let mut out = Vec::with_capacity(256);
+                mv.successors(n.key(), setup.skip(n), &mut out);
+                out
+            },
+            |n: &Node| hf(n.key()),
+            |n: &Node| n.key() == kb,
+            BestFirstOptions {
+                weight: 1.0,
+                upper_bound: Some((b - a) as u32),
+            },
+        );
+        let mut s = Stats::default();
+        let end = drive(&mut search, &inner, &mut s);
+        st.windows += 1;
+        st.expanded += s.expanded;
+        if let SearchEnd::Found(path) = end {
+            let steps = setup.steps(&path);
+            if steps.len() < b - a {
+                st.improved += 1;
+                plan.splice(a..b, steps);
+            }
+        }
+        moves.set_window(None);
+        a += ws.k.div_ceil(2);
+    }
+    (plan, st)
+}
