@@ -10,8 +10,8 @@ use reach_core::exact::patterns::PatternShapes;
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
-    AStar, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Outcome, Planner, Problem,
-    Quality, Status, WAStar,
+    AStar, Auto, Bfs, BfsTree, Budget, Greedy, HeuristicKind, Hybrid, Iddfs, Outcome, Planner,
+    Problem, Quality, Status, WAStar,
 };
 use reach_core::{Cell, Config, Env, Limb, Profile, ProfileName};
 use std::collections::{HashMap, VecDeque};
@@ -71,6 +71,11 @@ fn false_claim(p: &Problem, name: &str, o: &Outcome, optimum: Option<u32>) -> Op
     let len = o.steps.len() as f64;
     let reached = file.reached_goal;
     let says = |what: &str| Some(format!("{what}; optimum {optimum:?}, status {}", o.status));
+    if let (Some(b), Some(opt)) = (o.lower_bound, optimum) {
+        if b > opt {
+            return says(&format!("a lower bound of {b}"));
+        }
+    }
     match (&o.status, optimum) {
         (Status::Solved { .. }, _) if !reached => says("solved but the plan ends off the goal"),
         (Status::Solved { .. }, None) => says("a plan where none exists"),
@@ -156,6 +161,10 @@ fn planners(optimum: Option<u32>) -> Vec<Box<dyn Planner>> {
             inflate: 0,
             tables: tables(),
             ..Hybrid::default()
+        }),
+        Box::new(Auto {
+            inflate: 0,
+            ..Auto::default()
         }),
     ]
 }

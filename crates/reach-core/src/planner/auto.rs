@@ -393,10 +393,9 @@ impl Auto {
                     limit: Limit::Expansions,
                     ..
                 } if staged_cap.is_some() => {
-                    // The incumbent is hard to beat: build the other pairing and go to A*,
-                    // which proves it optimal or improves it.
+                    // Build the other pairing before the next weight (going straight to A*
+                    // instead costs dearly under `strict`, where A* rarely finishes).
                     force_full = true;
-                    k = self.weights.len() - 1;
                 }
                 SearchEnd::Stopped { limit, lower_bound } => {
                     if wt <= 1.0 {
