@@ -85,7 +85,7 @@ fn bad_bench_input_gets_exact_errors() {
         ),
         (
             &["bench", "--gen", "0,2", "--planners", "greedy,nope"],
-            "reach: error: --planners: unknown planner `nope` (known: greedy, greedy-recover, bfs-tree, bfs, iddfs, astar, wastar, hybrid)\n",
+            "reach: error: --planners: unknown planner `nope` (known: auto, greedy, greedy-recover, bfs-tree, bfs, iddfs, astar, wastar, hybrid)\n",
         ),
         (
             &["bench", "--gen", "0,2", "--planners", "greedy,greedy"],

@@ -154,6 +154,6 @@ fn bad_arguments_are_exact_errors_with_exit_2_and_write_nothing() {
     );
     // (The list of known planners grows with the planners.)
     assert!(err(&["--planner", "nope"])
-        .starts_with("reach: error: unknown planner `nope` (known: greedy"));
+        .starts_with("reach: error: unknown planner `nope` (known: auto, greedy"));
     assert!(files(dir.path()).is_empty(), "nothing written");
 }

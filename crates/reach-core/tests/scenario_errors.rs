@@ -125,7 +125,7 @@ fn unknown_planner_and_profile() {
         "goal: (body: (8, 8)), planner: (name: \"magic\"),",
     );
     assert!(
-        err(&t).starts_with("s.ron: unknown planner `magic` (known: greedy"),
+        err(&t).starts_with("s.ron: unknown planner `magic` (known: auto, greedy"),
         "{}",
         err(&t)
     );
