@@ -51,9 +51,9 @@ fn csv_is_the_same_for_any_number_of_jobs_and_shards_concatenate() {
     let two = run_suite(d.path(), "j2", &["--jobs", "2"]);
     assert_eq!(without_seconds(&one), without_seconds(&two));
     assert_eq!(one.lines().count(), 1 + 6 * 2);
-    assert!(
-        one.starts_with("scenario,planner,status,actions,expanded,recoveries,checked,seconds\n")
-    );
+    assert!(one.starts_with(
+        "scenario,planner,status,actions,expanded,recoveries,checked,lower_bound,seconds\n"
+    ));
     assert!(one.lines().skip(1).all(|l| l.contains(",ok,")), "{one}");
     assert!(d.path().join("j1/bench.png").is_file());
     assert!(std::fs::read_to_string(d.path().join("j1/summary.md"))

@@ -91,6 +91,8 @@ pub struct Row {
     pub recoveries: u32,
     /// Whether the plan (partial or not) passed the checker.
     pub checked: bool,
+    /// The lower bound on the fewest actions the planner proved, if any.
+    pub lower_bound: Option<u32>,
     /// Wall time of the solve.
     pub seconds: f64,
 }
@@ -115,6 +117,7 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
         expanded: 0,
         recoveries: 0,
         checked: true,
+        lower_bound: None,
         seconds: 0.0,
     };
     // With another profile the start or goal may be illegal; the planner says so.
@@ -133,6 +136,7 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
         expanded: outcome.stats.expanded,
         recoveries: outcome.stats.recoveries,
         checked,
+        lower_bound: outcome.lower_bound,
         seconds: outcome.stats.seconds,
     }
 }

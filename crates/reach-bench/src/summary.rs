@@ -23,6 +23,11 @@ pub struct PlannerSummary {
     pub median_ratio: Option<f64>,
     /// Largest such ratio.
     pub max_ratio: Option<f64>,
+    /// Median over its solved scenarios with a proved lower bound (from any planner) of
+    /// its actions divided by the best such bound (1 = proved optimal).
+    pub median_bound_ratio: Option<f64>,
+    /// Largest such ratio.
+    pub max_bound_ratio: Option<f64>,
     /// Median seconds per run.
     pub median_seconds: f64,
     /// 95th percentile of seconds per run (nearest rank).
@@ -69,12 +74,22 @@ fn median(sorted: &[f64]) -> Option<f64> {
 pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
     use std::collections::BTreeMap;
     let mut best: BTreeMap<&str, usize> = BTreeMap::new();
+    // The best proved lower bound per scenario: any planner's bound, and an optimal plan's
+    // length (its own bound).
+    let mut bound: BTreeMap<&str, u32> = BTreeMap::new();
     let mut names: std::collections::BTreeSet<&str> = Default::default();
     for r in rows {
         names.insert(&r.scenario);
         if r.solved {
             let b = best.entry(&r.scenario).or_insert(r.actions);
             *b = (*b).min(r.actions);
+        }
+        let proved = r
+            .lower_bound
+            .or((r.solved && r.status == "optimal").then_some(r.actions as u32));
+        if let Some(l) = proved.filter(|&l| l > 0) {
+            let b = bound.entry(&r.scenario).or_insert(l);
+            *b = (*b).max(l);
         }
     }
     let planners = planners
@@ -94,6 +109,14 @@ pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
                 })
                 .collect();
             ratios.sort_by(f64::total_cmp);
+            let mut bound_ratios: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.solved)
+                .filter_map(|r| {
+                    Some(r.actions as f64 / f64::from(*bound.get(r.scenario.as_str())?))
+                })
+                .collect();
+            bound_ratios.sort_by(f64::total_cmp);
             let mut secs: Vec<f64> = mine.iter().map(|r| r.seconds).collect();
             secs.sort_by(f64::total_cmp);
             let solved = mine.iter().filter(|r| r.solved).count();
@@ -104,6 +127,8 @@ pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
                 solved_of_solvable: solved,
                 median_ratio: median(&ratios),
                 max_ratio: ratios.last().copied(),
+                median_bound_ratio: median(&bound_ratios),
+                max_bound_ratio: bound_ratios.last().copied(),
                 median_seconds: median(&secs).unwrap_or(0.0),
                 p95_seconds: percentile(&secs, 0.95),
                 total_seconds: secs.iter().sum(),
@@ -135,14 +160,14 @@ impl Summary {
     pub fn markdown(&self) -> String {
         let mut out = format!(
             "{} scenarios, {} solved by some planner.\n\n\
-             | planner | solved | of solvable | actions / best (median) | (max) | median s | p95 s | total s | plans checked |\n\
-             |---|---|---|---|---|---|---|---|---|\n",
+             | planner | solved | of solvable | actions / best (median) | (max) | actions / best lower bound (median) | (max) | median s | p95 s | total s | plans checked |\n\
+             |---|---|---|---|---|---|---|---|---|---|---|\n",
             self.scenarios, self.solvable
         );
         for p in &self.planners {
             let _ = writeln!(
                 out,
-                "| {} | {}/{} ({}) | {} | {} | {} | {:.4} | {:.4} | {:.2} | {}/{} |",
+                "| {} | {}/{} ({}) | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {}/{} |",
                 p.planner,
                 p.solved,
                 p.runs,
@@ -150,6 +175,8 @@ impl Summary {
                 pct(p.solved_of_solvable, self.solvable),
                 ratio(p.median_ratio),
                 ratio(p.max_ratio),
+                ratio(p.median_bound_ratio),
+                ratio(p.max_bound_ratio),
                 p.median_seconds,
                 p.p95_seconds,
                 p.total_seconds,
@@ -202,5 +229,50 @@ mod tests {
         assert_eq!(percentile(&v, 0.95), 19.0);
         assert_eq!(median(&v), Some(10.5));
         assert_eq!(median(&[]), None);
+    }
+
+    fn row(scenario: &str, planner: &str, status: &str, actions: usize, lb: Option<u32>) -> Row {
+        Row {
+            scenario: scenario.into(),
+            planner: planner.into(),
+            status: status.into(),
+            solved: true,
+            actions,
+            expanded: 0,
+            recoveries: 0,
+            checked: true,
+            lower_bound: lb,
+            seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn plans_are_measured_against_the_best_proved_bound() {
+        let rows = [
+            // a: auto proves 40, astar's optimal 45 is a better bound.
+            row("a", "auto", "bounded", 48, Some(40)),
+            row("a", "astar", "optimal", 45, None),
+            row("a", "greedy", "feasible", 90, None),
+            // b: only auto's bound, 20.
+            row("b", "auto", "bounded", 25, Some(20)),
+            row("b", "astar", "budget_exhausted", 0, Some(18)),
+            row("b", "greedy", "feasible", 30, None),
+            // c: no bound at all.
+            row("c", "greedy", "feasible", 10, None),
+        ];
+        let names: Vec<String> = ["auto", "astar", "greedy"].map(String::from).to_vec();
+        let mut rows = rows.to_vec();
+        rows[4].solved = false;
+        let s = summarize(&rows, &names);
+        let auto = &s.planners[0];
+        assert_eq!(
+            auto.median_bound_ratio,
+            Some((48.0 / 45.0 + 25.0 / 20.0) / 2.0)
+        );
+        assert_eq!(auto.max_bound_ratio, Some(1.25));
+        assert_eq!(s.planners[1].max_bound_ratio, Some(1.0));
+        // greedy on c has no bound: only a and b count.
+        assert_eq!(s.planners[2].max_bound_ratio, Some(2.0));
+        assert_eq!(s.planners[2].median_bound_ratio, Some((2.0 + 1.5) / 2.0));
     }
 }

@@ -4,7 +4,8 @@
 use crate::suite::Row;
 
 /// The CSV header.
-pub const CSV_HEADER: &str = "scenario,planner,status,actions,expanded,recoveries,checked,seconds";
+pub const CSV_HEADER: &str =
+    "scenario,planner,status,actions,expanded,recoveries,checked,lower_bound,seconds";
 
 /// The rows as CSV, with the header when `header` (fields quoted only where they must be:
 /// a comma, a quote or a line break).
@@ -25,6 +26,7 @@ pub fn csv(rows: &[Row], header: bool) -> String {
             r.expanded.to_string(),
             r.recoveries.to_string(),
             if r.checked { "ok" } else { "FAILED" }.to_string(),
+            r.lower_bound.map_or(String::new(), |b| b.to_string()),
             format!("{:.6}", r.seconds),
         ])
         .expect("writing to memory");
@@ -47,6 +49,7 @@ mod tests {
             expanded: 34,
             recoveries: 0,
             checked: true,
+            lower_bound: None,
             seconds: 0.25,
         }
     }
@@ -61,15 +64,15 @@ mod tests {
         ];
         assert_eq!(
             csv(&rows, true),
-            "scenario,planner,status,actions,expanded,recoveries,checked,seconds\n\
-             plain,greedy,feasible,12,34,0,ok,0.250000\n\
-             \"with,comma\",greedy,feasible,12,34,0,ok,0.250000\n\
-             \"say \"\"hi\"\"\",greedy,feasible,12,34,0,ok,0.250000\n\
-             \"two\nlines\",greedy,feasible,12,34,0,ok,0.250000\n"
+            "scenario,planner,status,actions,expanded,recoveries,checked,lower_bound,seconds\n\
+             plain,greedy,feasible,12,34,0,ok,,0.250000\n\
+             \"with,comma\",greedy,feasible,12,34,0,ok,,0.250000\n\
+             \"say \"\"hi\"\"\",greedy,feasible,12,34,0,ok,,0.250000\n\
+             \"two\nlines\",greedy,feasible,12,34,0,ok,,0.250000\n"
         );
         assert_eq!(
             csv(&rows[..1], false),
-            "plain,greedy,feasible,12,34,0,ok,0.250000\n"
+            "plain,greedy,feasible,12,34,0,ok,,0.250000\n"
         );
     }
 }
