@@ -567,7 +567,8 @@ fn astar_on_empty10_pins_its_counts() {
     assert_eq!(o.steps.len(), 13);
     assert_eq!(
         (o.stats.expanded, o.stats.generated, o.stats.duplicates),
-        (5_617, 422_292, 198_125)
+        // Two pairings (the diagonal one left out): 5,617 expansions with all three.
+        (6_212, 466_736, 216_664)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
     assert_eq!(w.steps.len(), 13);

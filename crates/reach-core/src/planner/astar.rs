@@ -5,7 +5,7 @@ use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
-use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
+use crate::exact::patterns::{PatternGoal, ASTAR_PAIRINGS};
 use crate::exact::TableCache;
 use crate::search::astar::BestFirst;
 use crate::search::drive;
@@ -38,7 +38,7 @@ impl Planner for AStar {
         let run = BestFirstRun {
             kind: self.heuristic,
             tables: &self.tables,
-            pairings: ALL_PAIRINGS,
+            pairings: ASTAR_PAIRINGS,
             opts,
             quality: Quality::Optimal,
             max_depth: self.max_depth,

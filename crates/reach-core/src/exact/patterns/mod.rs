@@ -50,6 +50,12 @@ pub const PAIRINGS: [(usize, usize); 3] = [(0, 5), (1, 4), (2, 3)];
 /// Every pairing, the strongest bound.
 pub const ALL_PAIRINGS: &[usize] = &[0, 1, 2];
 
+/// The pairings `astar` uses: top/bottom and left/right pairs. The diagonal pairing (the
+/// largest table) adds almost nothing to the other two: A* expansions within 1% on the
+/// measured maps (cluttered 698,282 against 698,221 with all three) for 60% of the table
+/// work.
+pub const ASTAR_PAIRINGS: &[usize] = &[0, 1];
+
 /// The set bits of a mask, lowest first.
 pub(super) fn bits(mut m: u128) -> impl Iterator<Item = u32> {
     std::iter::from_fn(move || {
