@@ -871,7 +871,10 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
          holding only the files the case lays out. Exit codes: 0 success, 1 no plan or invalid plan,\n\
          2 bad input or usage, 3 budget exhausted, 4 internal error (a bug in `reach`: a plan the\n\
          checker rejects, or a panic). The internal errors below are injected on purpose with\n\
-         `REACH_DEBUG_FAULT`, which only debug builds obey.\n\n",
+         `REACH_DEBUG_FAULT`, which only debug builds obey. Ctrl-C (SIGINT) while planning is not\n\
+         an error: the search stops and the best plan so far is written; the exit code is the one\n\
+         a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`); a second\n\
+         Ctrl-C, or one outside planning, ends the process with 130 (`tests/auto_cli.rs`).\n\n",
     );
     for (i, case, code, msg) in rows {
         let _ = writeln!(
