@@ -929,4 +929,75 @@ mod tests {
             assert!(seen.len() >= 20_000);
         }
     }
+
+    /// Exact `strict` distances to the goal (breadth-first from the goal over
+    /// `Profile::check_move`; strict moves are reversible) on every configuration that
+    /// reaches it, against the tables of each tension rule: the spanning and free tables
+    /// never exceed them and claim no dead end; the box (paper) tables call some
+    /// strict-legal configuration a dead end, which is why `strict` must not use them.
+    #[test]
+    fn spanning_and_free_tables_are_admissible_under_strict_and_box_tables_are_not() {
+        let env = Env::new(World::empty(7, 7), Robot { max_reach: 2.5 });
+        let goal = Config::default_stance(Cell::new(3, 3));
+        let strict = Profile::strict();
+        assert!(strict.is_legal(&env, &goal));
+        let pk = Packing::new(&env).expect("packs");
+        let term = Termination::start(Budget::default());
+        let cells = CellMask::new(&env, false);
+        let window = (Cell::new(0, 0), Cell::new(6, 6));
+        let mut dist = std::collections::HashMap::from([(goal, 0u32)]);
+        let mut q = VecDeque::from([goal]);
+        while let Some(c) = q.pop_front() {
+            let d = dist[&c];
+            for limb in crate::Limb::ALL {
+                let around = if limb == crate::Limb::Body {
+                    c.feet[0]
+                } else {
+                    c.body
+                };
+                for to in env.cells_within_reach(around) {
+                    if to != c.get(limb) && strict.check_move(&env, &c, limb, to).is_ok() {
+                        let n = c.with(limb, to);
+                        dist.entry(n).or_insert_with(|| {
+                            q.push_back(n);
+                            d + 1
+                        });
+                    }
+                }
+            }
+        }
+        assert!(dist.len() > 10_000, "{} states", dist.len());
+        let mut box_dead = 0;
+        for (t, expect_admissible) in [
+            (Tension::Spanning, true),
+            (Tension::Free, true),
+            (Tension::Box, false),
+        ] {
+            let shapes = Shapes::new(&pk, env.reach_sq(), t).expect("shapes");
+            let tab = FastPatterns::build(
+                &pk,
+                &shapes,
+                &cells,
+                Goal::Config(goal),
+                window,
+                &[0, 1],
+                None,
+                1,
+                &term,
+            )
+            .expect("tables");
+            for (c, &d) in &dist {
+                let k = pk.encode(c).expect("packs");
+                match tab.h(&pk, k) {
+                    Some(h) => assert!(h <= d, "{t:?}: h {h} > {d} at {c}"),
+                    None if expect_admissible => panic!("{t:?}: false dead end at {c}"),
+                    None => box_dead += 1,
+                }
+            }
+        }
+        assert!(
+            box_dead > 0,
+            "the box tables claim no dead end under strict"
+        );
+    }
 }
