@@ -190,10 +190,12 @@ impl Auto {
         if let Err(e) = problem.validate() {
             return finish(Outcome::failed(e.into(), stats), &term);
         }
-        // 1. The first plan, within a share of the budget: under `strict` its recovery
-        // searches can be slow, and the weighted searches below find first plans too.
+        // 1. The first plan, within half the budget: under `strict` its recovery searches
+        // can take long, but on a loaded machine the weighted searches below rarely get to a
+        // first plan within the rest either (a quarter left 8 of 10 strict 40x40 maps
+        // without a plan in 1 s at load 11, where greedy-recover alone solves 6).
         let first = term.narrowed(Budget {
-            max_seconds: Some(seconds * 0.25),
+            max_seconds: Some(seconds * 0.5),
             max_expansions: None,
             ..*term.budget()
         });
