@@ -52,7 +52,8 @@ fn good_plan() -> String {
         GOOD.replace("obstacles: [(min: (4, 4), max: (6, 6))]", "obstacles: []")
             .replace(
                 "goal: (body: (8, 8)),",
-                "goal: (body: (8, 8)), planner: (inflate: 0),",
+                // greedy: deterministic (an anytime planner's plan depends on the clock).
+                "goal: (body: (8, 8)), planner: (name: \"greedy\", inflate: 0),",
             ),
     )
     .unwrap();
@@ -644,7 +645,8 @@ fn cases() -> Vec<Case> {
             {
                 let mut f = scenario(
                     "goal: (body: (8, 8)),",
-                    "goal: (body: (8, 8)), planner: (inflate: 0),",
+                    // greedy: deterministic (an anytime planner's plan depends on the clock).
+                "goal: (body: (8, 8)), planner: (name: \"greedy\", inflate: 0),",
                 );
                 f.push(("file", b"x".to_vec()));
                 f
