@@ -224,6 +224,8 @@ fn a_goal_just_above_an_obstacle_routes_over_cells() {
     assert!(body_path(&p.env, p.start.body, p.goal.body, 0).is_none());
     let routed = route_body(&p.env, &p.profile, p.start.body, p.goal.body, 2).expect("route");
     assert_eq!(routed.route, BodyRoute::Cells);
+    // The greedy gait follows the body route (auto, the default, need not).
+    sc.planner.name = "greedy".into();
     let planner = planner_by_name(&sc.planner).unwrap();
     let o = planner.solve(&p, &Budget::default());
     assert_eq!(o.body_route, Some(BodyRoute::Cells));

@@ -79,7 +79,14 @@ fn solve_until(p: &dyn Planner, sc: &Scenario, fire_at: u64) -> (Outcome, u64) {
     (o, a.reads().saturating_sub(fire_at))
 }
 
-fn stopped_by_time(s: &Status) -> bool {
+/// Whether the time limit stopped the solve: a status that says so, or (`auto`, whose
+/// budget ending with a plan in hand is its normal end) a plan with `stopped` set.
+fn stopped_by_time(o: &Outcome) -> bool {
+    o.stopped == Some(Limit::Seconds) && o.status.reaches_goal()
+        || stopped_by_time_status(&o.status)
+}
+
+fn stopped_by_time_status(s: &Status) -> bool {
     matches!(
         s,
         Status::BudgetExhausted {
@@ -147,12 +154,15 @@ fn every_planner_stops_where_the_clock_fires() {
         for fire_at in points {
             let (o, after) = solve_until(p.as_ref(), &sc, fire_at);
             assert!(
-                stopped_by_time(&o.status),
+                stopped_by_time(&o),
                 "{name} fired at read {fire_at} of {total}: {}",
                 o.status
             );
+            // `auto` unwinds through two phases that each report once (greedy-recover's
+            // solve inside it, then its own), so it may read the clock twice more.
+            let allowed = if *name == "auto" { 5 } else { 3 };
             assert!(
-                after <= 3,
+                after <= allowed,
                 "{name}: {after} reads after firing at {fire_at}"
             );
         }
@@ -171,7 +181,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     assert!(full.status.is_solved());
     let total = a.reads();
     let (o, _) = solve_until(hybrid.as_ref(), &sc, total * 3 / 4);
-    assert!(stopped_by_time(&o.status), "{}", o.status);
+    assert!(stopped_by_time(&o), "{}", o.status);
     assert!(
         !o.steps.is_empty() && o.steps.len() < full.steps.len(),
         "{} of {} steps kept",
@@ -189,7 +199,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     let mut in_recovery = 0;
     for fire_at in 1..total {
         let (o, after) = solve_until(recover.as_ref(), &sc, fire_at);
-        assert!(stopped_by_time(&o.status), "read {fire_at}: {}", o.status);
+        assert!(stopped_by_time(&o), "read {fire_at}: {}", o.status);
         assert!(after <= 3, "{after} reads after firing at {fire_at}");
         // Stopped inside a recovery: the moves kept end where the gait got stuck, and that
         // recovery is counted.

@@ -17,7 +17,7 @@ fn err(text: &str) -> String {
 #[test]
 fn good_scenario_loads_with_defaults() {
     let s = Scenario::from_ron(GOOD, "s.ron").unwrap();
-    assert_eq!(s.planner.name, "greedy");
+    assert_eq!(s.planner.name, "auto");
     assert_eq!(s.planner.inflate, 2);
     assert_eq!(s.constraints.as_str(), "paper");
 }

@@ -255,7 +255,9 @@ fn greedy_on_random_strict_maps_stays_legal() {
         };
         let mut solved = 0;
         for seed in 0..10 {
-            let sc = generate(&settings, seed).expect("generates");
+            let mut sc = generate(&settings, seed).expect("generates");
+            // The paper's greedy gait (generated scenarios name auto).
+            sc.planner.name = "greedy".into();
             let planner = planner_by_name(&sc.planner).expect("planner");
             let outcome = planner.solve(&sc.problem(), &Budget::default());
             let plan = PlanFile::from_outcome(&sc, planner.name(), &outcome);

@@ -115,7 +115,9 @@ fn sparse_anchors_favour_relaxed_stances() {
     };
     let mut solved = [0; 3];
     for seed in 0..40 {
-        let sc = generate(&s, seed).expect("generates");
+        let mut sc = generate(&s, seed).expect("generates");
+        // The greedy gait's stances (generated scenarios name auto).
+        sc.planner.name = "greedy".into();
         for (i, stance) in [
             SubgoalStance::Default,
             SubgoalStance::BodyOnly,

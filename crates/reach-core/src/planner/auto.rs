@@ -42,11 +42,10 @@ use crate::Cell;
 /// Seconds `auto` searches when the budget sets none.
 pub const AUTO_DEFAULT_SECONDS: f64 = 1.0;
 
-/// One improvement of the anytime loop (for tests and measurements).
+/// One improvement of the anytime loop (for tests and measurements; the listener reads the
+/// clock itself if it wants the time: the solve reads it only to stop).
 #[derive(Clone, Debug)]
 pub struct AutoEvent {
-    /// Seconds since the solve started.
-    pub seconds: f64,
     /// The incumbent plan (empty when there is none yet).
     pub plan: Vec<Step>,
     /// Whether there is an incumbent (a plan reaching the goal).
@@ -119,9 +118,8 @@ struct Anytime<'e> {
 }
 
 impl Anytime<'_> {
-    fn emit(&mut self, term: &Termination, source: &str) {
+    fn emit(&mut self, _term: &Termination, source: &str) {
         (self.on_event)(&AutoEvent {
-            seconds: term.elapsed(),
             plan: self.best.clone().unwrap_or_default(),
             has_plan: self.best.is_some(),
             lower_bound: self.lb,
@@ -217,6 +215,9 @@ impl Auto {
         }
         let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
         any.raise(parts, &term, "per-part bound");
+        if let Some(limit) = term.exceeded(stats.expanded, 0) {
+            return self.outcome(any, Some(limit), stats, &term);
+        }
         let end = match SearchSetup::new(problem, &term) {
             Ok(setup) => self.search(problem, &setup, &term, &mut stats, &mut any),
             // Too large for the packing, or the move tables over the memory budget: the
@@ -259,9 +260,15 @@ impl Auto {
             (w as u64 * h as u64 * per_cell as u64) >> 20 <= table_mb
         });
         let mut held: Vec<Reservation> = Vec::new();
-        let build = |pairings: &[usize], held: &mut Vec<Reservation>| {
-            let sh = shapes.as_ref().filter(|_| fits)?;
-            let t = FastPatterns::build(
+        // `Ok(None)` where no table fits (the per-part bound instead); `Err` when the time
+        // budget or the cancel flag stopped the build: the solve ends there.
+        let build = |pairings: &[usize],
+                     held: &mut Vec<Reservation>|
+         -> Result<Option<FastPatterns<'_>>, Limit> {
+            let Some(sh) = shapes.as_ref().filter(|_| fits) else {
+                return Ok(None);
+            };
+            let built = FastPatterns::build(
                 &pk,
                 sh,
                 &cells,
@@ -271,13 +278,21 @@ impl Auto {
                 None,
                 self.threads,
                 term,
-            )
-            .ok()?;
-            held.push(term.reserve(t.bytes()).ok()?);
-            Some(t)
+            );
+            match built {
+                Ok(t) => Ok(term.reserve(t.bytes()).ok().map(|r| {
+                    held.push(r);
+                    t
+                })),
+                Err(Limit::Memory | Limit::Expansions) => Ok(None),
+                Err(limit) => Err(limit),
+            }
         };
         let mut rest = AUTO_PAIRINGS[1..].to_vec();
-        let mut tables = build(&AUTO_PAIRINGS[..1], &mut held);
+        let mut tables = match build(&AUTO_PAIRINGS[..1], &mut held) {
+            Ok(t) => t,
+            Err(limit) => return Some(limit),
+        };
         let hfun = |t: &Option<FastPatterns<'_>>, k: u64| -> u32 {
             match t {
                 Some(t) => t.h(&pk, k).unwrap_or(DEAD_END),
@@ -305,14 +320,18 @@ impl Auto {
             let wt = self.weights[k];
             k += 1;
             if !rest.is_empty() && (wt < self.full_below || force_full) && tables.is_some() {
-                if let Some(more) = build(&rest, &mut held) {
-                    if let Some(t) = tables.as_mut() {
-                        t.merge(more);
+                match build(&rest, &mut held) {
+                    Ok(Some(more)) => {
+                        if let Some(t) = tables.as_mut() {
+                            t.merge(more);
+                        }
+                        let h1 = hfun(&tables, setup.start);
+                        if h1 != DEAD_END {
+                            any.raise(h1, term, "both pairings: h(start)");
+                        }
                     }
-                    let h1 = hfun(&tables, setup.start);
-                    if h1 != DEAD_END {
-                        any.raise(h1, term, "both pairings: h(start)");
-                    }
+                    Ok(None) => {}
+                    Err(limit) => return Some(limit),
                 }
                 rest.clear();
             }
