@@ -38,7 +38,7 @@ def test_the_good_example_is_good(tmp_path: Path) -> None:
     path = tmp_path / "tiny.ron"
     path.write_text(GOOD)
     s = reachbot.Scenario.load(path)
-    assert (s.name, s.planner, s.constraints) == ("tiny", "greedy", "paper")
+    assert (s.name, s.planner, s.constraints) == ("tiny", "auto", "paper")
     assert reachbot.Scenario.from_ron(GOOD) == s
 
 
