@@ -1,4 +1,4 @@
-//! Research prototype: the (body, foot i, foot j) pattern tables of `patterns.rs`, built
+//! The (body, foot i, foot j) pattern tables of `patterns`, built
 //! faster, with a choice of tension rule, and optionally bounded.
 //!
 //! Same abstraction and the same distances as [`super::patterns`] when `tension` is
@@ -9,7 +9,7 @@
 //!   strict profile's positive spanning ([`Tension::Spanning`]) or none ([`Tension::Free`]).
 //!   A pattern table is admissible for a profile when every configuration legal under the
 //!   profile obeys the rules the completions use, and every legal move of the profile is a
-//!   projected move (see `docs/auto-design.md`): `Box` for `paper`, `Spanning` for
+//!   projected move (see `docs/search.md`, `auto`): `Box` for `paper`, `Spanning` for
 //!   `strict`, `Free` for both.
 //! - **Speed**: a body cell whose every in-reach offset is a free foot cell (most cells of a
 //!   40x40 map) needs no per-state validity or body-move test: the world-independent shape
@@ -444,7 +444,7 @@ impl CellMask {
     }
 }
 
-/// Counters of one build (for the research notes).
+/// Counters of one build (for measurements).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BuildCounts {
     /// States settled, over all tables.

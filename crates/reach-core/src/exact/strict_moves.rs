@@ -1,7 +1,7 @@
-//! Research prototype: a fast successor generator for the `strict` profile, with the
+//! A fast successor generator for the `strict` profile (used by `auto`), with the
 //! contract of [`super::moves::MoveGen`]: exactly the moves `Profile::strict().check_move`
-//! accepts (verified move by move on sampled worlds: `examples/research_strict_moves.rs`
-//! and the test at the end of this file).
+//! accepts (verified move by move on random walks in worlds with obstacles by the test at
+//! the end of this file).
 //!
 //! Where the generic path calls the whole profile on every candidate cell (about 300 calls
 //! an expansion, most of the time in the equilibrium test and the exact sweep), this one
