@@ -17,7 +17,7 @@ fn err(text: &str) -> String {
 #[test]
 fn good_scenario_loads_with_defaults() {
     let s = Scenario::from_ron(GOOD, "s.ron").unwrap();
-    assert_eq!(s.planner.name, "greedy");
+    assert_eq!(s.planner.name, "auto");
     assert_eq!(s.planner.inflate, 2);
     assert_eq!(s.constraints.as_str(), "paper");
 }
@@ -128,7 +128,7 @@ fn unknown_planner_and_profile() {
         "goal: (body: (8, 8)), planner: (name: \"magic\"),",
     );
     assert!(
-        err(&t).starts_with("s.ron: unknown planner `magic` (known: greedy"),
+        err(&t).starts_with("s.ron: unknown planner `magic` (known: auto, greedy"),
         "{}",
         err(&t)
     );

@@ -5,7 +5,7 @@
 use reach_core::motion::{action_duration, Limits};
 use reach_core::plan::{check_plan, plan_micros, PlanFile};
 use reach_core::planner::{
-    AStar, Budget, HeuristicKind, Hybrid, Outcome, Planner, Problem, Quality, Status, WAStar,
+    AStar, Auto, Budget, HeuristicKind, Hybrid, Outcome, Planner, Problem, Quality, Status, WAStar,
 };
 use reach_core::{Cell, Config, Env, Limb, Objective, Profile, ProfileName};
 use std::cmp::Reverse;
@@ -91,6 +91,14 @@ fn planners() -> Vec<(Box<dyn Planner>, f64)> {
                 ..WAStar::default()
             }),
             1.5,
+        ),
+        // auto claims time-optimality only when its A* on time finished.
+        (
+            Box::new(Auto {
+                inflate: 0,
+                ..Auto::default()
+            }),
+            1.0,
         ),
         (
             Box::new(Hybrid {

@@ -23,6 +23,10 @@ use std::path::PathBuf;
 /// records only its status, so a loaded file gives its length when `optimal` and nothing
 /// else (when plan files carry the bound, read it here).
 pub fn lower_bound(file: &PlanFile, outcome: Option<&Outcome>) -> Option<u32> {
+    // A bound the planner proved and the plan file carries comes first.
+    if let Some(b) = file.lower_bound.or_else(|| outcome.and_then(|o| o.lower_bound)) {
+        return Some(b);
+    }
     let actions = file.steps.len();
     let over = |factor: f64| -> Option<u32> {
         // Fewest = actions / factor at the least; an integer, so rounded up (less a hair,

@@ -118,6 +118,8 @@ pub(super) struct PlanFileIn {
     #[serde(default)]
     status: String,
     #[serde(default)]
+    lower_bound: Option<u32>,
+    #[serde(default)]
     message: String,
     #[serde(default)]
     stats: Stats,
@@ -170,6 +172,7 @@ impl From<PlanFileIn> for PlanFile {
             steps,
             reached_goal: p.reached_goal,
             status,
+            lower_bound: p.lower_bound,
             message: p.message,
             stats: p.stats,
             render: p.render.map(|r| r.0),

@@ -6,7 +6,7 @@ ReachBot is a climbing robot with four extendable booms on a 2D grid. This modul
     import reachbot
     scenario = reachbot.Scenario.load("scenarios/cluttered.ron")
     plan = scenario.plan()         # the planner reachbot.DEFAULT_PLANNER names
-    plan.status, plan.actions      # ('feasible', 98) with greedy
+    plan.status, plan.actions      # e.g. ('bounded', 48) with auto
     plan.states.shape              # (99, 5, 2): four feet then the body, (x, y) cells
     plan.check()                   # raises reachbot.PlanError on a broken rule
     plan.save("cluttered.plan.json")
@@ -26,7 +26,7 @@ from ._types import Trajectory
 
 #: The planner `Scenario.plan()` runs when given none (read at each call, so a session may
 #: change it). `planner=scenario.planner` runs the scenario's own instead.
-DEFAULT_PLANNER: str = "greedy"
+DEFAULT_PLANNER: str = "auto"
 
 __all__ = [
     "DEFAULT_PLANNER",
