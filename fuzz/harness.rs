@@ -29,19 +29,59 @@ pub fn plan_check(data: &[u8]) {
     }
 }
 
-/// A registered planner (chosen by a byte) on an arbitrary small world with a small budget:
-/// whatever it returns must be a plan the checker accepts.
+/// Pattern shapes (the reach-only part of the pattern tables) shared by every input of the
+/// `planners` target, as a long-lived caller would share them: built once per reach, not
+/// once per input.
+fn fuzz_tables() -> &'static reach_core::planner::TableCache {
+    static TABLES: std::sync::OnceLock<reach_core::planner::TableCache> =
+        std::sync::OnceLock::new();
+    TABLES.get_or_init(reach_core::planner::TableCache::new)
+}
+
+/// Search budget of the fuzzed planner: expansions and memory only, so that a solve is
+/// deterministic (no wall clock) and small enough for hundreds of inputs a second.
+const FUZZ_EXPANSIONS: u64 = 400;
+
+/// Budget of the reference `bfs` whose answer the fuzzed planner's claims are checked
+/// against.
+const REFERENCE_EXPANSIONS: u64 = 600;
+
+/// The planners that search configurations exhaustively (or partly so: `wastar`'s search,
+/// `hybrid`'s segments) get worlds of 3..8 cells a side, where a search of a thousand
+/// expansions settles many problems; the greedy family 3..16.
+fn exact_family(name: &str) -> bool {
+    !matches!(name, "greedy" | "greedy-recover")
+}
+
+/// A registered planner (chosen by a byte) on an arbitrary small world, profile, reach, start
+/// and goal, with a small deterministic budget. What must hold:
+/// - it returns (no panic), and the same outcome when run again on the same problem;
+/// - it says `invalid_start` (`invalid_goal`) exactly when the start (goal) breaks a rule;
+/// - any plan it returns passes the independent checker;
+/// - its claims agree with `bfs` (the plain exact search) wherever `bfs` settles the problem
+///   within its budget: an `optimal` plan has the fewest actions, a `bounded` one at most
+///   its factor times as many, any plan at least as many; "no plan exists" (`infeasible`,
+///   `no_body_path`) only where `bfs` proves it, "none within d actions" only where the
+///   fewest is more than d, a budget's lower bound at most the fewest.
 pub fn planners(data: &[u8]) {
-    use reach_core::planner::{planner_by_name, Budget, PlannerSettings, PLANNER_NAMES};
+    use reach_core::planner::{
+        planner_with_tables, Budget, Outcome, PlannerSettings, Problem, Quality, Status,
+        PLANNER_NAMES,
+    };
     use reach_core::{Cell, Config, Env, Profile, ProfileName, Rect, Robot, World};
     if data.len() < 9 {
         return;
     }
-    let w = 3 + i32::from(data[0] % 14);
-    let h = 3 + i32::from(data[1] % 14);
+    let name = PLANNER_NAMES[usize::from(data[8]) % PLANNER_NAMES.len()];
+    let side = if exact_family(name) { 6 } else { 14 };
+    let w = 3 + i32::from(data[0] % side);
+    let h = 3 + i32::from(data[1] % side);
     let reach = 1.0 + f64::from(data[2] % 40) / 8.0;
-    let start = Cell::new(i32::from(data[3]) % w, i32::from(data[4]) % h);
-    let goal = Cell::new(i32::from(data[5]) % w, i32::from(data[6]) % h);
+    // Bodies one cell in from the border, where the default stance's feet are on the grid:
+    // obstacles and the rules still make many ends illegal.
+    let inner = |b: u8, side: i32| 1 + i32::from(b) % (side - 2);
+    let start = Cell::new(inner(data[3], w), inner(data[4], h));
+    let goal = Cell::new(inner(data[5], w), inner(data[6], h));
     let mut obstacles = Vec::new();
     for c in data[9..].chunks_exact(4).take(4) {
         let (x0, y0) = (i32::from(c[0]) % w, i32::from(c[1]) % h);
@@ -52,35 +92,91 @@ pub fn planners(data: &[u8]) {
     let robot = Robot { max_reach: reach };
     let profiles = ProfileName::ALL;
     let profile_name = profiles[usize::from(data[7] >> 2) % profiles.len()];
-    let name = PLANNER_NAMES[usize::from(data[8]) % PLANNER_NAMES.len()];
     let settings = PlannerSettings {
         name: name.to_string(),
         inflate: u32::from(data[7] % 3),
         ..PlannerSettings::default()
     };
-    let planner = planner_by_name(&settings).expect("registered");
-    let problem = reach_core::planner::Problem::new(
-        Env::new(world.clone(), robot),
+    let planner = planner_with_tables(&settings, fuzz_tables()).expect("registered");
+    let problem = Problem::new(
+        Env::new(world, robot),
         Profile::new(profile_name),
         Config::default_stance(start),
         Config::default_stance(goal),
     );
-    let budget = Budget { max_expansions: Some(2_000), max_seconds: Some(0.5), max_memory_mb: Some(64) };
-    let outcome = planner.solve(&problem, &budget);
-    let scenario = reach_core::scenario::Scenario {
-        name: "fuzz".into(),
-        world,
-        robot,
-        start: reach_core::Stance { body: start, feet: None },
-        goal: reach_core::Stance { body: goal, feet: None },
-        constraints: profile_name,
-        planner: settings,
-        render: Default::default(),
+    let budget = |expansions| Budget {
+        max_expansions: Some(expansions),
+        max_seconds: None,
+        max_memory_mb: Some(64),
     };
-    let file = reach_core::plan::PlanFile::from_outcome(&scenario, planner.name(), &outcome);
-    if outcome.status.is_solved() || !outcome.steps.is_empty() {
+    // Wall time is the one field allowed to differ between two runs.
+    let timeless = |mut o: Outcome| {
+        o.stats.seconds = 0.0;
+        o
+    };
+    let outcome = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
+    let again = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
+    assert!(outcome == again, "{name} is not deterministic:\n{outcome:?}\n{again:?}");
+
+    let start_ok = problem.profile.is_legal(&problem.env, &problem.start);
+    let goal_ok = problem.profile.is_legal(&problem.env, &problem.goal);
+    let status = &outcome.status;
+    assert_eq!(matches!(status, Status::InvalidStart(_)), !start_ok, "{name}: {status}");
+    assert_eq!(
+        matches!(status, Status::InvalidGoal(_)),
+        start_ok && !goal_ok,
+        "{name}: {status}"
+    );
+    let file = reach_core::plan::PlanFile::new("fuzz", &problem, planner.name(), &outcome);
+    if status.reaches_goal() || !outcome.steps.is_empty() {
         if let Err(v) = reach_core::plan::check_plan(&file) {
-            panic!("{name} made an invalid plan: {v}");
+            panic!("{name} made an invalid plan ({status}): {v}");
+        }
+    }
+    // Past 8 cells a side (the greedy family's larger worlds) `bfs` rarely settles a
+    // problem within its budget: no reference there.
+    if !start_ok || !goal_ok || w > 8 || h > 8 {
+        return;
+    }
+
+    // The fewest actions, where `bfs` settles it: Some(n), or None when no plan exists.
+    let reference = if name == "bfs" {
+        outcome.clone()
+    } else {
+        let bfs = PlannerSettings { name: "bfs".into(), ..PlannerSettings::default() };
+        let bfs = planner_with_tables(&bfs, fuzz_tables()).expect("registered");
+        bfs.solve(&problem, &budget(REFERENCE_EXPANSIONS))
+    };
+    let fewest = match reference.status {
+        Status::Solved { quality: Quality::Optimal } => Some(reference.steps.len()),
+        Status::Infeasible { max_depth: None } => None,
+        _ => return,
+    };
+    let n = outcome.steps.len();
+    let claim = format!("{name} says {status} with {n} actions; bfs: {fewest:?}");
+    match fewest {
+        None => assert!(!status.reaches_goal(), "{claim}"),
+        Some(m) => {
+            if status.reaches_goal() {
+                assert!(n >= m, "{claim}");
+            }
+            match *status {
+                Status::Solved { quality: Quality::Optimal } => assert_eq!(n, m, "{claim}"),
+                Status::Solved { quality: Quality::Bounded { factor } } => {
+                    assert!(n as f64 <= factor * m as f64 + 1e-9, "{claim}")
+                }
+                Status::SeedKept { factor: Some(factor), .. } => {
+                    assert!(n as f64 <= factor * m as f64 + 1e-9, "{claim}")
+                }
+                Status::Infeasible { max_depth: None } | Status::NoBodyPath => {
+                    panic!("{claim}")
+                }
+                Status::Infeasible { max_depth: Some(d) } => assert!(m > d as usize, "{claim}"),
+                Status::BudgetExhausted { lower_bound: Some(b), .. } => {
+                    assert!(m >= b as usize, "{claim}")
+                }
+                _ => {}
+            }
         }
     }
 }
