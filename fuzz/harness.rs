@@ -5,20 +5,36 @@
 /// The scenario parser and validator on arbitrary text: parse, validate, and for a valid
 /// scenario build its problem and check its start and goal again.
 pub fn scenario(data: &[u8]) {
-    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(s) = reach_core::scenario::Scenario::from_ron(text, "fuzz.ron") {
         let p = s.problem();
-        assert!(p.profile.is_legal(&p.env, &p.start), "validated start must be legal");
-        assert!(p.profile.is_legal(&p.env, &p.goal), "validated goal must be legal");
+        assert!(
+            p.profile.is_legal(&p.env, &p.start),
+            "validated start must be legal"
+        );
+        assert!(
+            p.profile.is_legal(&p.env, &p.goal),
+            "validated goal must be legal"
+        );
     }
 }
 
 /// The plan reader and checker on arbitrary JSON and RON: the first byte picks the encoding.
 pub fn plan_check(data: &[u8]) {
     use reach_core::plan::{PlanEncoding, PlanFile};
-    let Some((&sel, rest)) = data.split_first() else { return };
-    let Ok(text) = std::str::from_utf8(rest) else { return };
-    let enc = if sel % 2 == 0 { PlanEncoding::Json } else { PlanEncoding::Ron };
+    let Some((&sel, rest)) = data.split_first() else {
+        return;
+    };
+    let Ok(text) = std::str::from_utf8(rest) else {
+        return;
+    };
+    let enc = if sel % 2 == 0 {
+        PlanEncoding::Json
+    } else {
+        PlanEncoding::Ron
+    };
     if let Ok(plan) = PlanFile::parse(text, enc, "fuzz") {
         let _ = reach_core::plan::check_plan(&plan);
         // A plan that parsed must survive a round trip through both encodings.
@@ -40,15 +56,15 @@ fn fuzz_tables() -> &'static reach_core::planner::TableCache {
 
 /// Search budget of the fuzzed planner: expansions and memory only, so that a solve is
 /// deterministic (no wall clock) and small enough for hundreds of inputs a second.
-const FUZZ_EXPANSIONS: u64 = 400;
+const FUZZ_EXPANSIONS: u64 = 300;
 
 /// Budget of the reference `bfs` whose answer the fuzzed planner's claims are checked
 /// against.
-const REFERENCE_EXPANSIONS: u64 = 600;
+const REFERENCE_EXPANSIONS: u64 = 500;
 
 /// The planners that search configurations exhaustively (or partly so: `wastar`'s search,
-/// `hybrid`'s segments) get worlds of 3..8 cells a side, where a search of a thousand
-/// expansions settles many problems; the greedy family 3..16.
+/// `hybrid`'s segments) get worlds of 3..8 cells a side (3..6 at reach 5 and more), where a
+/// search of a few hundred expansions settles many problems; the greedy family 3..16.
 fn exact_family(name: &str) -> bool {
     !matches!(name, "greedy" | "greedy-recover")
 }
@@ -73,10 +89,17 @@ pub fn planners(data: &[u8]) {
         return;
     }
     let name = PLANNER_NAMES[usize::from(data[8]) % PLANNER_NAMES.len()];
-    let side = if exact_family(name) { 6 } else { 14 };
+    let reach_eighths = data[2] % 40;
+    let reach = 1.0 + f64::from(reach_eighths) / 8.0;
+    // Reach 5 (the widest pattern masks, 121 of 128 bits) makes the pattern tables of the
+    // exact family several times dearer: its worlds stop at 6 cells a side.
+    let side = match (exact_family(name), reach_eighths >= 32) {
+        (false, _) => 14,
+        (true, false) => 6,
+        (true, true) => 4,
+    };
     let w = 3 + i32::from(data[0] % side);
     let h = 3 + i32::from(data[1] % side);
-    let reach = 1.0 + f64::from(data[2] % 40) / 8.0;
     // Bodies one cell in from the border, where the default stance's feet are on the grid:
     // obstacles and the rules still make many ends illegal.
     let inner = |b: u8, side: i32| 1 + i32::from(b) % (side - 2);
@@ -86,9 +109,17 @@ pub fn planners(data: &[u8]) {
     for c in data[9..].chunks_exact(4).take(4) {
         let (x0, y0) = (i32::from(c[0]) % w, i32::from(c[1]) % h);
         let (x1, y1) = (x0 + 1 + i32::from(c[2]) % 4, y0 + 1 + i32::from(c[3]) % 4);
-        obstacles.push(Rect::new(Cell::new(x0, y0), Cell::new(x1.min(w), y1.min(h))));
+        obstacles.push(Rect::new(
+            Cell::new(x0, y0),
+            Cell::new(x1.min(w), y1.min(h)),
+        ));
     }
-    let world = World { width: w, height: h, obstacles, anchors: None };
+    let world = World {
+        width: w,
+        height: h,
+        obstacles,
+        anchors: None,
+    };
     let robot = Robot { max_reach: reach };
     let profiles = ProfileName::ALL;
     let profile_name = profiles[usize::from(data[7] >> 2) % profiles.len()];
@@ -116,12 +147,19 @@ pub fn planners(data: &[u8]) {
     };
     let outcome = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
     let again = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
-    assert!(outcome == again, "{name} is not deterministic:\n{outcome:?}\n{again:?}");
+    assert!(
+        outcome == again,
+        "{name} is not deterministic:\n{outcome:?}\n{again:?}"
+    );
 
     let start_ok = problem.profile.is_legal(&problem.env, &problem.start);
     let goal_ok = problem.profile.is_legal(&problem.env, &problem.goal);
     let status = &outcome.status;
-    assert_eq!(matches!(status, Status::InvalidStart(_)), !start_ok, "{name}: {status}");
+    assert_eq!(
+        matches!(status, Status::InvalidStart(_)),
+        !start_ok,
+        "{name}: {status}"
+    );
     assert_eq!(
         matches!(status, Status::InvalidGoal(_)),
         start_ok && !goal_ok,
@@ -143,12 +181,17 @@ pub fn planners(data: &[u8]) {
     let reference = if name == "bfs" {
         outcome.clone()
     } else {
-        let bfs = PlannerSettings { name: "bfs".into(), ..PlannerSettings::default() };
+        let bfs = PlannerSettings {
+            name: "bfs".into(),
+            ..PlannerSettings::default()
+        };
         let bfs = planner_with_tables(&bfs, fuzz_tables()).expect("registered");
         bfs.solve(&problem, &budget(REFERENCE_EXPANSIONS))
     };
     let fewest = match reference.status {
-        Status::Solved { quality: Quality::Optimal } => Some(reference.steps.len()),
+        Status::Solved {
+            quality: Quality::Optimal,
+        } => Some(reference.steps.len()),
         Status::Infeasible { max_depth: None } => None,
         _ => return,
     };
@@ -161,18 +204,28 @@ pub fn planners(data: &[u8]) {
                 assert!(n >= m, "{claim}");
             }
             match *status {
-                Status::Solved { quality: Quality::Optimal } => assert_eq!(n, m, "{claim}"),
-                Status::Solved { quality: Quality::Bounded { factor } } => {
+                Status::Solved {
+                    quality: Quality::Optimal,
+                } => assert_eq!(n, m, "{claim}"),
+                Status::Solved {
+                    quality: Quality::Bounded { factor },
+                } => {
                     assert!(n as f64 <= factor * m as f64 + 1e-9, "{claim}")
                 }
-                Status::SeedKept { factor: Some(factor), .. } => {
+                Status::SeedKept {
+                    factor: Some(factor),
+                    ..
+                } => {
                     assert!(n as f64 <= factor * m as f64 + 1e-9, "{claim}")
                 }
                 Status::Infeasible { max_depth: None } | Status::NoBodyPath => {
                     panic!("{claim}")
                 }
                 Status::Infeasible { max_depth: Some(d) } => assert!(m > d as usize, "{claim}"),
-                Status::BudgetExhausted { lower_bound: Some(b), .. } => {
+                Status::BudgetExhausted {
+                    lower_bound: Some(b),
+                    ..
+                } => {
                     assert!(m >= b as usize, "{claim}")
                 }
                 _ => {}
