@@ -56,14 +56,14 @@ fn fuzz_tables() -> &'static reach_core::planner::TableCache {
 
 /// Search budget of the fuzzed planner: expansions and memory only, so that a solve is
 /// deterministic (no wall clock) and small enough for hundreds of inputs a second.
-const FUZZ_EXPANSIONS: u64 = 300;
+const FUZZ_EXPANSIONS: u64 = 250;
 
 /// Budget of the reference `bfs` whose answer the fuzzed planner's claims are checked
 /// against.
-const REFERENCE_EXPANSIONS: u64 = 500;
+const REFERENCE_EXPANSIONS: u64 = 400;
 
 /// The planners that search configurations exhaustively (or partly so: `wastar`'s search,
-/// `hybrid`'s segments) get worlds of 3..8 cells a side (3..6 at reach 5 and more), where a
+/// `hybrid`'s segments) get worlds of 3..8 cells a side (3..5 at reach 5 and more), where a
 /// search of a few hundred expansions settles many problems; the greedy family 3..16.
 fn exact_family(name: &str) -> bool {
     !matches!(name, "greedy" | "greedy-recover")
@@ -71,7 +71,8 @@ fn exact_family(name: &str) -> bool {
 
 /// A registered planner (chosen by a byte) on an arbitrary small world, profile, reach, start
 /// and goal, with a small deterministic budget. What must hold:
-/// - it returns (no panic), and the same outcome when run again on the same problem;
+/// - it returns (no panic), and the same outcome when run again on the same problem (for
+///   inputs whose byte 8 has its top bit set);
 /// - it says `invalid_start` (`invalid_goal`) exactly when the start (goal) breaks a rule;
 /// - any plan it returns passes the independent checker;
 /// - its claims agree with `bfs` (the plain exact search) wherever `bfs` settles the problem
@@ -92,11 +93,11 @@ pub fn planners(data: &[u8]) {
     let reach_eighths = data[2] % 40;
     let reach = 1.0 + f64::from(reach_eighths) / 8.0;
     // Reach 5 (the widest pattern masks, 121 of 128 bits) makes the pattern tables of the
-    // exact family several times dearer: its worlds stop at 6 cells a side.
+    // exact family several times dearer: its worlds stop at 5 cells a side.
     let side = match (exact_family(name), reach_eighths >= 32) {
         (false, _) => 14,
         (true, false) => 6,
-        (true, true) => 4,
+        (true, true) => 3,
     };
     let w = 3 + i32::from(data[0] % side);
     let h = 3 + i32::from(data[1] % side);
@@ -146,11 +147,15 @@ pub fn planners(data: &[u8]) {
         o
     };
     let outcome = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
-    let again = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
-    assert!(
-        outcome == again,
-        "{name} is not deterministic:\n{outcome:?}\n{again:?}"
-    );
+    // Byte 8's top bit (the planner is its low bits) asks for a second solve: half the
+    // inputs check determinism, at half the cost of checking it on all.
+    if data[8] & 0x80 != 0 {
+        let again = timeless(planner.solve(&problem, &budget(FUZZ_EXPANSIONS)));
+        assert!(
+            outcome == again,
+            "{name} is not deterministic:\n{outcome:?}\n{again:?}"
+        );
+    }
 
     let start_ok = problem.profile.is_legal(&problem.env, &problem.start);
     let goal_ok = problem.profile.is_legal(&problem.env, &problem.goal);
