@@ -121,7 +121,7 @@ pub fn planners(data: &[u8]) {
         obstacles,
         anchors: None,
     };
-    let robot = Robot { max_reach: reach };
+    let robot = Robot::new(reach);
     let profiles = ProfileName::ALL;
     let profile_name = profiles[usize::from(data[7] >> 2) % profiles.len()];
     let settings = PlannerSettings {

@@ -23,6 +23,12 @@ impl Case {
         self
     }
 
+    /// An environment variable set for the command (shown in the catalogue).
+    fn env(mut self, name: &'static str, value: &'static str) -> Self {
+        self.env.push((name, value));
+        self
+    }
+
     /// A fault injected on purpose (`crates/reach-cli/fault.rs`; debug builds only), to
     /// show what a bug looks like to a user.
     fn fault(mut self, name: &'static str) -> Self {
@@ -67,6 +73,18 @@ fn plan_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8
     v["stats"]["seconds"] = 0.into();
     edit(&mut v);
     vec![("p.json", v.to_string().into_bytes())]
+}
+
+/// The trajectory file of [`good_plan`], edited.
+fn trajectory_edit(edit: impl Fn(&mut serde_json::Value)) -> Vec<(&'static str, Vec<u8>)> {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("p.json"), good_plan()).unwrap();
+    let o = run_in(d.path(), &["trajectory", "p.json", "-o", "t.json"]);
+    assert!(o.0 <= 1, "{}", o.1);
+    let text = std::fs::read_to_string(d.path().join("t.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    edit(&mut v);
+    vec![("t.json", v.to_string().into_bytes())]
 }
 
 /// A plan as a person or another tool might write it: limbs and targets only. Its second
@@ -141,6 +159,38 @@ fn tiny_png(w: u32, h: u32) -> Vec<u8> {
 
 fn huge_png() -> Vec<u8> {
     png(100_000, 100_000, &[0; 16])
+}
+
+/// The manifests and CSVs of shards `shards` of 3 of a small suite run with `planners`,
+/// laid out in folder `dir`.
+fn shard_files(planners: &str, shards: &[usize], dir: &str) -> Vec<(&'static str, Vec<u8>)> {
+    let d = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for i in shards {
+        let shard = format!("{i}/3");
+        let args = [
+            "bench",
+            "--gen",
+            "0,3",
+            "--planners",
+            planners,
+            "--max-expansions",
+            "50000",
+            "--no-timing",
+            "--shard",
+            &shard,
+            "--out",
+            "o",
+        ];
+        let (code, msg) = run_in(d.path(), &args);
+        assert_eq!(code, 0, "{msg}");
+        for ext in ["ron", "csv"] {
+            let name = format!("bench.shard-{i}-of-3.{ext}");
+            let bytes = std::fs::read(d.path().join("o").join(&name)).unwrap();
+            files.push((&*Box::leak(format!("{dir}/{name}").into_boxed_str()), bytes));
+        }
+    }
+    files
 }
 
 fn cases() -> Vec<Case> {
@@ -828,6 +878,220 @@ fn cases() -> Vec<Case> {
             ],
             2,
         ),
+        c(
+            "bench: --shard slurm outside a Slurm job array",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        ),
+        c(
+            "bench: --shard slurm in a stepped job array (sbatch --array=0-9:2)",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "5")
+        .env("SLURM_ARRAY_TASK_MIN", "0")
+        .env("SLURM_ARRAY_TASK_MAX", "8")
+        .env("SLURM_ARRAY_TASK_STEP", "2"),
+        c(
+            "bench: --shard slurm in a job array with gaps (a rerun, sbatch --array=17,63)",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "17")
+        .env("SLURM_ARRAY_TASK_COUNT", "2")
+        .env("SLURM_ARRAY_TASK_MIN", "17")
+        .env("SLURM_ARRAY_TASK_MAX", "63"),
+        c(
+            "bench: --shard slurm/N@B with an array index outside the study",
+            vec![],
+            &["bench", "--gen", "0,4", "--shard", "slurm/4@1"],
+            2,
+        )
+        .env("SLURM_ARRAY_TASK_ID", "5"),
+        c(
+            "bench merge: a shard missing",
+            shard_files("greedy", &[1, 3], "s"),
+            &["bench", "merge", "s", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: a shard there twice",
+            [shard_files("greedy", &[1, 2, 3], "a"), shard_files("greedy", &[2], "b")].concat(),
+            &["bench", "merge", "a", "b", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: shards of suites run with other settings",
+            [shard_files("greedy", &[1, 2], "a"), shard_files("greedy-recover", &[3], "b")].concat(),
+            &["bench", "merge", "a", "b", "--out", "m"],
+            2,
+        ),
+        c(
+            "bench merge: a folder without shards",
+            vec![("a/bench.csv", b"scenario\n".to_vec())],
+            &["bench", "merge", "a", "--out", "m"],
+            2,
+        ),
+        c(
+            "robot: boom_max shorter than the longest leg within reach",
+            scenario("max_reach: 5.0", "max_reach: 5.0, boom_max: 4.0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: boom_min of 0",
+            scenario("max_reach: 5.0", "max_reach: 5.0, boom_min: 0.0"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: negative extension speed",
+            scenario("max_reach: 5.0", "max_reach: 5.0, extend_speed: -0.5"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: tension_max below tension_min",
+            scenario(
+                "max_reach: 5.0",
+                "max_reach: 5.0, tension_min: 2.0, tension_max: 1.0",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: a load that is not finite",
+            scenario("max_reach: 5.0", "max_reach: 5.0, load: (0.0, inf)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: a misspelt field",
+            scenario("max_reach: 5.0", "max_reach: 5.0, extend_sped: 0.4"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "plan file: a robot whose grasp takes negative time",
+            plan_edit(|v| v["robot"]["grasp_s"] = (-1.0).into()),
+            &["check", "p.json"],
+            2,
+        ),
+        c(
+            "render: smooth animation at 0 fps",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--fps", "0"],
+            2,
+        ),
+        c(
+            "run: smooth animation at 51 fps",
+            scenario("x", "x"),
+            &["run", "s.ron", "--smooth", "--fps", "51"],
+            2,
+        ),
+        c(
+            "render: smooth animation at a negative speed",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--speed", "-2"],
+            2,
+        ),
+        c(
+            "render: --fps without --smooth",
+            scenario("x", "x"),
+            &["render", "s.ron", "--fps", "10"],
+            2,
+        ),
+        c(
+            "render: --frame-ms with --smooth",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--frame-ms", "40"],
+            2,
+        ),
+        c(
+            "render: smooth animation with more frames than the cap",
+            scenario("x", "x"),
+            &["render", "s.ron", "--smooth", "--speed", "0.001"],
+            2,
+        ),
+        c(
+            "trajectory: output neither .json nor .csv",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "-o", "t.txt"],
+            2,
+        ),
+        c(
+            "trajectory: sampling rate 0",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "--rate", "0"],
+            2,
+        ),
+        c(
+            "trajectory: negative sampling rate",
+            plan_edit(|_| {}),
+            &["trajectory", "p.json", "--rate", "-10"],
+            2,
+        ),
+        c(
+            "trajectory: plan file missing",
+            vec![],
+            &["trajectory", "missing.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file missing",
+            vec![],
+            &["check", "--trajectory", "missing.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file that is not JSON",
+            vec![("t.json", b"samples: []".to_vec())],
+            &["check", "--trajectory", "t.json"],
+            2,
+        ),
+        c(
+            "check: trajectory file of another format version",
+            trajectory_edit(|v| v["format"] = "reachbot-trajectory/0".into()),
+            &["check", "--trajectory", "t.json"],
+            2,
+        ),
+        c(
+            "check: neither a plan nor a trajectory",
+            vec![],
+            &["check"],
+            2,
+        ),
+        c(
+            "objective time for a planner that cannot minimise it",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "greedy", "--objective", "time"],
+            2,
+        ),
+        c(
+            "objective time in the file for bfs",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (name: \"bfs\", objective: time),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "objective time with a depth limit",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "astar", "--objective", "time", "--max-depth", "5"],
+            2,
+        ),
+        c(
+            "unknown objective flag value",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--objective", "speed"],
+            2,
+        ),
     ]
 }
 
@@ -836,7 +1100,14 @@ fn run_in(dir: &Path, args: &[&str]) -> (i32, String) {
 }
 
 fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_reach"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_reach"));
+    // Only the case's own Slurm variables (a test run inside a Slurm job has others).
+    for (k, _) in std::env::vars() {
+        if k.starts_with("SLURM_") {
+            command.env_remove(k);
+        }
+    }
+    let o = command
         .args(args)
         .envs(env.iter().copied())
         .current_dir(dir)
@@ -876,8 +1147,13 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
     for (i, case, code, msg) in rows {
         let _ = writeln!(
             s,
-            "## {i}. {}\n\n`reach {}` exits {code}:\n\n```\n{msg}\n```\n",
+            "## {i}. {}\n\n`{}reach {}` exits {code}:\n\n```\n{msg}\n```\n",
             case.what,
+            case.env
+                .iter()
+                .filter(|(k, _)| *k != "REACH_DEBUG_FAULT")
+                .map(|(k, v)| format!("{k}={v} "))
+                .collect::<String>(),
             case.args.join(" ")
         );
     }

@@ -38,6 +38,10 @@ pub struct PlannerArgs {
     /// Deepest plan `bfs-tree`, `iddfs` and `astar` look for, in actions.
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
+    /// What to minimise instead of the scenario's: `actions` (default) or `time`, the
+    /// plan's execution time under the motion model (astar, wastar, hybrid only).
+    #[arg(long, value_name = "actions|time")]
+    pub objective: Option<String>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
     /// byte-identical from run to run and machine to machine.
     #[arg(long)]
@@ -56,6 +60,9 @@ impl PlannerArgs {
         }
         if let Some(i) = self.inflate {
             scenario.planner.inflate = i;
+        }
+        if let Some(o) = &self.objective {
+            scenario.planner.objective = Some(o.parse().context("--objective")?);
         }
         scenario.planner.weight = self.weight.or(scenario.planner.weight);
         scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
@@ -76,6 +83,10 @@ pub struct PlanArgs {
     /// Where to write the plan: `.json` or `.ron` by extension.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Record each step's `start` and `duration` (s) in the plan file: its trajectory under
+    /// the robot's physical model (`reach trajectory` gives the whole motion).
+    #[arg(long)]
+    pub timed: bool,
     #[command(flatten)]
     pub planner: PlannerArgs,
 }
@@ -145,8 +156,14 @@ pub fn summary(p: &Planned) -> String {
         .and_then(|r| r.fallback_note(p.scenario.planner.inflate))
         .map(|n| format!("; {n}"))
         .unwrap_or_default();
+    // With the objective time, the execution time the planner minimised.
+    let time = p
+        .plan
+        .cost_s
+        .map(|t| format!(", execution time {t:.6} s"))
+        .unwrap_or_default();
     format!(
-        "{}: {} {}: {}: {} actions, {} subgoals, {} expanded, {:.3} ms{route}",
+        "{}: {} {}: {}: {} actions{time}, {} subgoals, {} expanded, {:.3} ms{route}",
         p.scenario.name,
         p.plan.planner,
         p.outcome.status.code(),
@@ -165,7 +182,11 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
             bail!("{}: plan files end in .json or .ron", out.display());
         }
     }
-    let planned = plan_scenario(&args.scenario, &args.planner)?;
+    let mut planned = plan_scenario(&args.scenario, &args.planner)?;
+    if args.timed {
+        let traj = planned.plan.trajectory().context("--timed")?;
+        planned.plan.set_timing(&traj);
+    }
     if let Some(out) = &args.output {
         planned.plan.save(out)?;
     }

@@ -40,7 +40,7 @@ fn worst_tension_ratio_of_strict_stances() {
         (5.0, 1263925, 7680, 64.0312),
     ];
     for (reach, count, above, worst_expected) in expected {
-        let env = Env::new(World::empty(16, 16), Robot { max_reach: reach });
+        let env = Env::new(World::empty(16, 16), Robot::new(reach));
         let strict = Profile::strict();
         let body = Cell::new(8, 8);
         let cells: Vec<Cell> = env
@@ -75,9 +75,9 @@ fn worst_tension_ratio_of_strict_stances() {
     }
 }
 
-/// greedy-recover on the strict paper scenarios and random strict maps: the worst tension
-/// ratio at stances and along body moves, and the body moves that bring a shoulder within
-/// `boom_min` of a foot.
+/// greedy-recover on the strict paper scenarios and random strict maps: no violation of the
+/// default model at all, the worst tension ratio at stances and along body moves, and no
+/// body move bringing a shoulder within `boom_min` of a foot.
 #[test]
 #[ignore]
 fn strict_plans_against_the_model() {
@@ -102,6 +102,20 @@ fn strict_plans_against_the_model() {
         let p = planner_by_name(&sc.planner).unwrap();
         let o = p.solve(&sc.problem(), &Budget::default());
         if !o.status.is_solved() {
+            // Which maps the boom_min bound costs: solved with a boom retracting further.
+            let mut short_boom = sc.clone();
+            short_boom.robot.motion.boom_min = Some(0.01);
+            let again = p.solve(&short_boom.problem(), &Budget::default());
+            println!(
+                "{}: not solved: {}{}",
+                sc.name,
+                o.status,
+                if again.status.is_solved() {
+                    "; solved with boom_min 0.01"
+                } else {
+                    ""
+                }
+            );
             continue;
         }
         solved += 1;
@@ -113,7 +127,6 @@ fn strict_plans_against_the_model() {
         for v in &tr.violations {
             println!("{}: {v}", sc.name);
             violations += 1;
-            assert_eq!(v.limit, MotionLimit::BoomMin, "only the boom_min gap");
         }
         for s in &o.steps {
             let r = least_ratio(&dirs_at(body_at(s.state.body), &s.state.feet)).unwrap();
@@ -153,9 +166,15 @@ fn strict_plans_against_the_model() {
         "{slowed} of {moves} body moves slowed by their booms (over 0.1%); on average {:.3} x the body's own ramp",
         slow_sum / f64::from(moves)
     );
-    assert_eq!((solved, moves, short.len(), violations), (23, 476, 3, 3));
+    // Strict's body_translation rule bounds every leg by boom_min along a body move, so a
+    // plan legal under strict breaks nothing in the default model.
+    assert_eq!((short.len(), violations), (0, 0), "{short:?}");
+    // Before strict bounded legs by boom_min: 23 solved, 476 body moves (3 below
+    // boom_min), 145 slowed; the rule costs greedy-recover one random map (rand-17, which
+    // it solves with a boom retracting to 0.01 cells).
+    assert_eq!((solved, moves), (22, 455));
     assert!(stance < 64.04 && along < 30.0);
-    assert_eq!(slowed, 145);
+    assert_eq!(slowed, 135);
 }
 
 fn scenario_plan(name: &str, planner: &str) -> (Scenario, Vec<reach_core::planner::Step>) {

@@ -4,7 +4,7 @@
 //! Scenario(
 //!     name: "empty10",
 //!     world: (width: 10, height: 10, obstacles: []),
-//!     robot: (max_reach: 5.0),
+//!     robot: (max_reach: 5.0),   // and, optionally, the physical model: docs/motion.md
 //!     start: (body: (1, 1)),
 //!     goal: (body: (8, 8)),
 //!     constraints: paper,
@@ -25,8 +25,9 @@ pub(crate) mod validate;
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
+use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
-use crate::{Env, Profile, ProfileName, Robot, Stance, Violation, World};
+use crate::{Env, Objective, ObjectiveName, Profile, ProfileName, Robot, Stance, Violation, World};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -187,7 +188,15 @@ impl Scenario {
         validate::guide(self, &env, &profile).map_err(invalid)
     }
 
-    /// The planning problem this scenario describes.
+    /// The physical limits of the scenario's robot (`robot:` fields with their defaults
+    /// filled in): what its plans' trajectories obey. Always `Ok` for a scenario that was
+    /// read or validated.
+    pub fn motion_limits(&self) -> Result<Limits, MotionModelError> {
+        self.robot.motion_limits()
+    }
+
+    /// The planning problem this scenario describes, with its objective
+    /// ([`Scenario::objective`]).
     pub fn problem(&self) -> Problem {
         Problem::new(
             Env::new(self.world.clone(), self.robot),
@@ -195,5 +204,20 @@ impl Scenario {
             self.start.config(),
             self.goal.config(),
         )
+        .with_objective(self.objective())
+    }
+
+    /// The objective `planner.objective` names: actions, or execution time under
+    /// [`Scenario::motion_limits`].
+    pub fn objective(&self) -> Objective {
+        match self.planner.objective.unwrap_or_default() {
+            ObjectiveName::Actions => Objective::Actions,
+            // Reading a scenario refuses a physical model without limits, so only a
+            // hand-built, unvalidated scenario falls back to the default model here.
+            ObjectiveName::Time => Objective::Time(
+                self.motion_limits()
+                    .unwrap_or_else(|_| Limits::defaults(&self.robot)),
+            ),
+        }
     }
 }
