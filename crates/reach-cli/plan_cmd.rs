@@ -39,7 +39,7 @@ pub struct PlannerArgs {
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
     /// What to minimise instead of the scenario's: `actions` (default) or `time`, the
-    /// plan's execution time under the motion model (astar, wastar, hybrid only).
+    /// plan's execution time under the motion model (auto, astar, wastar, hybrid only).
     #[arg(long, value_name = "actions|time")]
     pub objective: Option<String>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are

@@ -338,6 +338,21 @@ impl<'a> StrictMoves<'a> {
         });
         let dd: V = [i64::from(2 * ddx), i64::from(2 * ddy)];
         let corner: [V; 4] = CORNER_OFFSETS.map(|(x, y)| [i64::from(2 * x), i64::from(2 * y)]);
+        // Every leg stays at least boom_min long (the rule's `first_too_short`, same
+        // doubled coordinates): the shoulder runs along w + tD, t in [0, 1], w = corner -
+        // foot; the leg is too short somewhere exactly when the closest approach lies inside
+        // the move and is below boom_min.
+        let boom_min = self._problem.env.robot().motion.boom_min_or_default();
+        let limit = 4.0 * boom_min * boom_min;
+        let d2 = dd[0] * dd[0] + dd[1] * dd[1];
+        for f in 0..4 {
+            let w = sub(corner[f], feet[f]);
+            let wd = w[0] * dd[0] + w[1] * dd[1];
+            let ww = w[0] * w[0] + w[1] * w[1];
+            if d2 > 0 && 0 < -wd && -wd < d2 && ((ww * d2 - wd * wd) as f64) < limit * d2 as f64 {
+                return false;
+            }
+        }
         // The geometry's bounding box, grown by 2; obstacles are clipped to it (an open box
         // meets geometry strictly inside the clip box exactly when its clipped part does).
         let mut lo = [0.min(dd[0]) - 2, 0.min(dd[1]) - 2];
@@ -538,13 +553,21 @@ mod tests {
             (12, 5.0, &[((5, 2), (6, 4))]),
         ];
         let mut moves_seen = 0usize;
-        for (size, reach, rects) in worlds {
+        // The default boom_min, and the longest the legal stances allow (sqrt(2)/2 cells),
+        // which refuses many more body moves whose legs shorten half-way.
+        let booms = [None, Some(0.7)];
+        for ((size, reach, rects), boom_min) in booms
+            .iter()
+            .flat_map(|&m| worlds.iter().map(move |&w| (w, m)))
+        {
             let mut w = World::empty(size, size);
             w.obstacles = rects
                 .iter()
                 .map(|&(a, b)| Rect::new(Cell::from(a), Cell::from(b)))
                 .collect();
-            let env = Env::new(w, Robot::new(reach));
+            let mut robot = Robot::new(reach);
+            robot.motion.boom_min = boom_min;
+            let env = Env::new(w, robot);
             let start = (1..size - 1)
                 .flat_map(|x| (1..size - 1).map(move |y| Cell::new(x, y)))
                 .map(Config::default_stance)
@@ -573,6 +596,6 @@ mod tests {
                 key = kb[rng.below(kb.len() as u64) as usize];
             }
         }
-        assert!(moves_seen > 5_000, "{moves_seen} moves compared");
+        assert!(moves_seen > 10_000, "{moves_seen} moves compared");
     }
 }
