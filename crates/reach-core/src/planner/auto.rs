@@ -195,16 +195,7 @@ impl Auto {
         // can take long, but on a loaded machine the weighted searches below rarely get to a
         // first plan within the rest either (a quarter left 8 of 10 strict 40x40 maps
         // without a plan in 1 s at load 11, where greedy-recover alone solves 6).
-        let first = term.narrowed(Budget {
-            max_seconds: Some(seconds * 0.5),
-            max_expansions: None,
-            ..*term.budget()
-        });
-        let gr = GreedyRecover {
-            inflate: self.inflate,
-            ..GreedyRecover::default()
-        };
-        let o = gr.solve_with(problem, &first);
+        let o = self.first_plan(problem, &term, seconds);
         stats.expanded += o.stats.expanded;
         stats.generated += o.stats.generated;
         match o.status {
@@ -230,13 +221,8 @@ impl Auto {
         self.outcome(any, end, stats, &term)
     }
 
-    /// Under the time objective: a first legal plan from greedy-recover (its gait minimises
-    /// nothing, so the plan claims only `feasible`), then A* on execution time with the rest
-    /// of the budget. The A* plan replaces the first one only when its search finishes, which
-    /// proves it time-optimal; a stopped time search keeps no incumbent and proves no bound
-    /// on time (`lower_bound` counts actions), so the first plan is kept with what stopped
-    /// the search.
-    fn solve_time(&self, problem: &Problem, term: &Termination, seconds: f64) -> Outcome {
+    /// greedy-recover's plan within half the budget, no expansion cap.
+    fn first_plan(&self, problem: &Problem, term: &Termination, seconds: f64) -> Outcome {
         let first = term.narrowed(Budget {
             max_seconds: Some(seconds * 0.5),
             max_expansions: None,
@@ -246,7 +232,17 @@ impl Auto {
             inflate: self.inflate,
             ..GreedyRecover::default()
         };
-        let mut first_plan = gr.solve_with(problem, &first);
+        gr.solve_with(problem, &first)
+    }
+
+    /// Under the time objective: a first legal plan from greedy-recover (its gait minimises
+    /// nothing, so the plan claims only `feasible`), then A* on execution time with the rest
+    /// of the budget. The A* plan replaces the first one only when its search finishes, which
+    /// proves it time-optimal; a stopped time search keeps no incumbent and proves no bound
+    /// on time (`lower_bound` counts actions), so the first plan is kept with what stopped
+    /// the search.
+    fn solve_time(&self, problem: &Problem, term: &Termination, seconds: f64) -> Outcome {
+        let mut first_plan = self.first_plan(problem, term, seconds);
         if first_plan.status == Status::NoBodyPath {
             return finish(first_plan, term);
         }
