@@ -19,7 +19,7 @@ use super::offset_tables::ShapeTables;
 use super::packing::{Node, Packing};
 use crate::model::geometry::{segment_enters_open_rect, Segment, P2};
 use crate::model::CORNER_OFFSETS;
-use crate::planner::Problem;
+use crate::problem::Problem;
 use crate::{Cell, Limb};
 use std::cell::OnceCell;
 
