@@ -24,7 +24,10 @@ use std::path::PathBuf;
 /// else (when plan files carry the bound, read it here).
 pub fn lower_bound(file: &PlanFile, outcome: Option<&Outcome>) -> Option<u32> {
     // A bound the planner proved and the plan file carries comes first.
-    if let Some(b) = file.lower_bound.or_else(|| outcome.and_then(|o| o.lower_bound)) {
+    if let Some(b) = file
+        .lower_bound
+        .or_else(|| outcome.and_then(|o| o.lower_bound))
+    {
         return Some(b);
     }
     let actions = file.steps.len();
