@@ -98,9 +98,15 @@ def test_trajectory_is_the_cli_trajectory_file(tmp_path: Path, greedy) -> None:
     if not cli_knows("trajectory"):
         pytest.skip("this checkout's `reach` has no `trajectory` command")
     greedy.save(tmp_path / "plan.json")
-    run_reach("trajectory", tmp_path / "plan.json", "-o", tmp_path / "t.json", "--rate", "10")
+    # The paper-profile greedy plan breaks the default physical model in places (tensions):
+    # the CLI then exits 1 and still writes the whole trajectory.
+    run_reach(
+        "trajectory", tmp_path / "plan.json", "-o", tmp_path / "t.json", "--rate", "10",
+        check_code=(1,),
+    )
     cli = json.loads((tmp_path / "t.json").read_text())
     tr = greedy.trajectory(rate_hz=10.0)
+    assert len(tr["violations"]) == len(cli["violations"]) > 0
     assert tr["total_s"] == cli["total_s"]
     assert tr["t"].tolist() == [s["t"] for s in cli["samples"]]
     assert tr["length"].tolist() == [[b["length"] for b in s["booms"]] for s in cli["samples"]]
