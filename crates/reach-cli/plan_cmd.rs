@@ -178,11 +178,19 @@ pub fn summary(p: &Planned) -> String {
         .and_then(|r| r.fallback_note(p.scenario.planner.inflate))
         .map(|n| format!("; {n}"))
         .unwrap_or_default();
-    // With the objective time, the execution time the planner minimised.
+    // With the objective time, the execution time the planner minimised and the bound on
+    // it the planner proved.
     let time = p
         .plan
         .cost_s
-        .map(|t| format!(", execution time {t:.6} s"))
+        .map(|t| match p.plan.lower_bound_s.filter(|&b| b > 0.0) {
+            Some(b) if b >= t => format!(", execution time {t:.6} s, optimal"),
+            Some(b) => format!(
+                ", execution time {t:.6} s, fastest >= {b:.6} s (gap {:.1}%)",
+                100.0 * (t - b) / b
+            ),
+            None => format!(", execution time {t:.6} s"),
+        })
         .unwrap_or_default();
     format!(
         "{}: {} {}: {}: {}{time}, {} subgoals, {} expanded, {:.3} ms{route}",

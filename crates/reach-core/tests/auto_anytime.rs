@@ -6,10 +6,14 @@
 //! `paper` and `strict`, with and without obstacles, run to the end and stopped early.
 
 use reach_core::plan::{check_plan, PlanFile};
-use reach_core::planner::{Auto, Budget, Outcome, Problem, Quality, Status, Termination};
+use reach_core::planner::{
+    Auto, Budget, Clock, GreedyRecover, Outcome, Planner, Problem, Quality, Status, Termination,
+};
 use reach_core::{Config, Env, Limb, Profile, ProfileName};
 use std::collections::{HashMap, VecDeque};
-use support::{env, stance};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use support::{env, scenario, stance};
 
 mod support;
 
@@ -207,4 +211,66 @@ fn auto_is_the_registry_default_and_proves_small_optima() {
     assert_eq!(o.status.code(), "optimal", "{}", o.status);
     assert_eq!(o.steps.len() as u32, opt.unwrap());
     assert_eq!(o.lower_bound, opt);
+}
+
+/// A termination on a clock that advances a microsecond at every reading, so that a budget
+/// in seconds is a deterministic number of readings (of every loop that asks the clock).
+fn ticking(max_seconds: f64) -> (Arc<AtomicU64>, Termination) {
+    let reads = Arc::new(AtomicU64::new(0));
+    let r = Arc::clone(&reads);
+    let clock: Clock = Arc::new(move || r.fetch_add(1, Ordering::Relaxed) as f64 * 1e-6);
+    let budget = Budget {
+        max_seconds: Some(max_seconds),
+        ..Budget::default()
+    };
+    (reads, Termination::start(budget).with_clock(clock))
+}
+
+/// The first plan is never lost: with a budget just above what greedy-recover alone needs
+/// (on the ticking clock), `auto` still returns a plan no longer than greedy-recover's.
+/// (When the first phase had half the budget, it ended with none.)
+#[test]
+fn auto_keeps_greedy_recovers_plan_at_a_tiny_budget() {
+    let empty10 = scenario("empty10.ron").problem();
+    let mut strict10 = scenario("empty10.ron").problem();
+    strict10.profile = Profile::new(ProfileName::Strict);
+    let cluttered = scenario("cluttered.ron").problem();
+    for (name, p) in [
+        ("empty10 paper", empty10),
+        ("empty10 strict", strict10),
+        ("cluttered paper", cluttered),
+    ] {
+        let gr = GreedyRecover::default();
+        let (reads, term) = ticking(1e6);
+        let alone = gr.solve_with(&p, &term);
+        assert!(alone.status.reaches_goal(), "{name}: {}", alone.status);
+        let needed = reads.load(Ordering::Relaxed) as f64 * 1e-6;
+        // A tenth more than greedy-recover used, and a few readings for auto's own start.
+        let budget = needed * 1.1 + 1e-4;
+        let (_, term) = ticking(budget);
+        let alone = gr.solve_with(&p, &term);
+        assert!(
+            alone.status.reaches_goal(),
+            "{name}: greedy-recover at {budget} s"
+        );
+        let (_, term) = ticking(budget);
+        let o = Auto::default().solve_with(&p, &term);
+        assert!(
+            o.status.reaches_goal(),
+            "{name}: auto at {budget} s: {}",
+            o.status
+        );
+        assert!(
+            o.steps.len() <= alone.steps.len(),
+            "{name}: auto {} actions ({}, {:?}), greedy-recover {} ({}, {:?})",
+            o.steps.len(),
+            o.status,
+            o.stats,
+            alone.steps.len(),
+            alone.status,
+            alone.stats
+        );
+        let file = PlanFile::new("tiny", &p, "auto", &o);
+        assert!(check_plan(&file).is_ok() && file.reached_goal, "{name}");
+    }
 }

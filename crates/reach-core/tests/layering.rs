@@ -171,3 +171,61 @@ fn a_kernel_importing_a_planner_type_is_caught() {
         ["planner", "model", "planner"]
     );
 }
+
+/// Every file or folder that docs/architecture.md's table of modules names (a backticked
+/// `name.rs` or `name/` in a module's row) exists in that module (at any depth below it:
+/// `shapes.rs` in the row of `exact/` is `exact/patterns/shapes.rs`), so the table cannot
+/// outlive a module it describes.
+#[test]
+fn architecture_names_only_modules_that_exist() {
+    let doc = src().join("../../../docs/architecture.md");
+    let text = std::fs::read_to_string(&doc).expect("docs/architecture.md");
+    let mut files = Vec::new();
+    rust_files(&src(), &mut files);
+    let rel: Vec<String> = files
+        .iter()
+        .map(|f| {
+            f.strip_prefix(src())
+                .unwrap()
+                .to_string_lossy()
+                .replace('\\', "/")
+        })
+        .collect();
+    let mut missing = Vec::new();
+    let mut named = 0;
+    for line in text.lines().filter(|l| l.starts_with("| `")) {
+        let spans: Vec<&str> = line.split('`').skip(1).step_by(2).collect();
+        let Some(module) = spans.first() else {
+            continue;
+        };
+        if !module.ends_with('/') && !module.ends_with(".rs") {
+            continue;
+        }
+        let base = module.trim_end_matches('/');
+        for span in &spans {
+            let is_path = span.ends_with(".rs") || span.ends_with('/');
+            if !is_path || span.contains(' ') || span.starts_with("docs") {
+                continue;
+            }
+            named += 1;
+            let name = span.trim_end_matches('/');
+            let found = rel.iter().any(|r| {
+                let inside = r == base || r.starts_with(&format!("{base}/"));
+                let hit = r.ends_with(&format!("/{name}"))
+                    || r == name
+                    || r.contains(&format!("/{name}/"))
+                    || r.starts_with(&format!("{name}/"));
+                (inside || span == module) && hit
+            });
+            if !found {
+                missing.push(format!("{module}: `{span}`"));
+            }
+        }
+    }
+    assert!(named >= 30, "only {named} paths read from the module table");
+    assert!(
+        missing.is_empty(),
+        "docs/architecture.md names what does not exist:\n{}",
+        missing.join("\n")
+    );
+}

@@ -141,6 +141,53 @@ fn false_claim(p: &Problem, o: &Outcome, best: Option<u64>, factor: f64) -> Opti
     }
 }
 
+/// What is false in `auto`'s time claims on `p` (whose problem under the action
+/// objective is `a`), given the least time `best`: its time plan is never slower than its
+/// own plan under the action objective at the same budget, and its time bound
+/// (`lower_bound_us`, stated when the time search stopped early or finished) is never above
+/// the least time, at a budget that stops the time search early and at one that does not.
+fn auto_time_claims(p: &Problem, a: &Problem, best: Option<u64>) -> Option<String> {
+    let Objective::Time(lim) = p.objective else {
+        unreachable!()
+    };
+    let auto = Auto {
+        inflate: 0,
+        ..Auto::default()
+    };
+    for max_expansions in [Some(40), Some(200_000)] {
+        let budget = Budget {
+            max_expansions,
+            ..Budget::default()
+        };
+        let timed = auto.solve(p, &budget);
+        if let Some(lb) = timed.lower_bound_us {
+            if best.is_none_or(|b| lb > b) {
+                return Some(format!("time bound {lb} us, least {best:?} us"));
+            }
+        }
+        if timed.lower_bound.is_some() {
+            return Some("an action bound under the time objective".into());
+        }
+        let fewest = auto.solve(a, &budget);
+        match (fewest.status.reaches_goal(), timed.status.reaches_goal()) {
+            (true, false) => return Some(format!("no time plan: {}", timed.status)),
+            (true, true) => {
+                let (tf, tt) = (
+                    plan_micros(&lim, a.start, &fewest.steps),
+                    plan_micros(&lim, p.start, &timed.steps),
+                );
+                if tt > tf {
+                    return Some(format!(
+                        "time plan {tt} us slower than the action plan {tf} us ({max_expansions:?})"
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 struct Case {
     name: &'static str,
     env: Env,
@@ -228,6 +275,9 @@ fn check_all(profile: ProfileName) -> (Vec<String>, usize, Vec<String>) {
             }
             // The fewest actions, timed.
             let a = Problem::new(case.env.clone(), Profile::new(profile), case.start, goal);
+            if let Some(why) = auto_time_claims(&p, &a, best) {
+                wrong.push(format!("{profile} {} -> {goal}: auto: {why}", case.name));
+            }
             let o = AStar {
                 tables: tables(),
                 ..AStar::default()

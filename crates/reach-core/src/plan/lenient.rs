@@ -129,6 +129,8 @@ pub(super) struct PlanFileIn {
     objective: Option<ObjectiveName>,
     #[serde(default)]
     cost_s: Option<f64>,
+    #[serde(default)]
+    lower_bound_s: Option<f64>,
 }
 
 impl From<PlanFileIn> for PlanFile {
@@ -178,6 +180,7 @@ impl From<PlanFileIn> for PlanFile {
             render: p.render.map(|r| r.0),
             objective: p.objective,
             cost_s: p.cost_s,
+            lower_bound_s: p.lower_bound_s,
         }
     }
 }

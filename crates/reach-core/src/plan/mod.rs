@@ -18,26 +18,14 @@ mod timing;
 pub use check::{check_plan, CheckReport, PlanViolation};
 pub use timing::PlanTimingError;
 
-use crate::exact::time::action_cost;
 use crate::guide::{BodyRoute, SubgoalKind};
-use crate::motion::Limits;
+pub use crate::planner::plan_micros;
 use crate::planner::{Outcome, Problem, Stats, Step};
 use crate::scenario::files::{read_capped, write_atomic};
 use crate::scenario::limits::{MAX_FILE_BYTES, MAX_PLAN_STEPS};
 use crate::scenario::{ron_options, Scenario};
 use crate::{Cell, Config, Objective, ObjectiveName, ProfileName, RenderSettings, Robot, World};
 
-/// A plan's execution time in whole microseconds: its actions' costs as the time searches
-/// add them ([`action_cost`]).
-pub fn plan_micros(lim: &Limits, start: Config, steps: &[Step]) -> u64 {
-    let mut cur = start;
-    let mut total = 0u64;
-    for s in steps {
-        total = total.saturating_add(action_cost(lim, &cur, s.limb, s.to));
-        cur = s.state;
-    }
-    total
-}
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -110,6 +98,12 @@ pub struct PlanFile {
     /// key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost_s: Option<f64>,
+    /// With the objective `time`: the largest lower bound on the execution time (s) of any
+    /// plan that the planner proved (`auto`; whole microseconds as the time searches cost
+    /// actions; equal to `cost_s` when the plan is time-optimal): an added key. Under
+    /// `time`, `lower_bound` (which counts actions) is left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound_s: Option<f64>,
 }
 
 /// Why a plan file could not be read or written.
@@ -255,6 +249,7 @@ impl PlanFile {
             render: None,
             objective: None,
             cost_s: None,
+            lower_bound_s: outcome.lower_bound_us.map(|us| us as f64 / 1e6),
         }
     }
 

@@ -9,7 +9,7 @@ use crate::exact::patterns::{PatternGoal, ASTAR_PAIRINGS};
 use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::TableCache;
 use crate::search::astar::{BestFirst, Lazy};
-use crate::search::drive;
+use crate::search::{drive, SearchEnd};
 use crate::search::{BestFirstOptions, DEAD_END};
 use crate::Objective;
 
@@ -47,8 +47,9 @@ impl Planner for AStar {
             opts,
             quality: Quality::Optimal,
             max_depth: self.max_depth,
+            time_upper_bound: None,
         };
-        solve_best_first(problem, &term, run).0
+        solve_best_first(problem, &term, run).outcome
     }
 }
 
@@ -66,17 +67,31 @@ pub(crate) struct BestFirstRun<'a> {
     pub quality: Quality,
     /// Deepest plan looked for.
     pub max_depth: Option<u32>,
+    /// Under the time objective: nodes with `g + h` at least this many microseconds are
+    /// dropped (an incumbent's execution time).
+    pub time_upper_bound: Option<u64>,
 }
 
-/// One best-first search over the whole problem: builds the heuristic, searches, reports;
-/// also returns `h(start)`, a lower bound on the plan length, when the problem could be set
-/// up (from the heuristic searched with, or the per-part bound when the budget stopped the
-/// heuristic's build) and finite.
+/// How [`solve_best_first`] ended.
+pub(crate) struct BestFirstEnd {
+    /// The outcome.
+    pub outcome: Outcome,
+    /// `h(start)`, a lower bound on the plan length, when the problem could be set up (from
+    /// the heuristic searched with, or the per-part bound when the budget stopped the
+    /// heuristic's build) and finite; `None` under the time objective.
+    pub h_start: Option<u32>,
+    /// Under the time objective, a search that stopped: a lower bound on the execution
+    /// time of any plan (us), from the largest `f` expanded.
+    pub time_bound: Option<u64>,
+}
+
+/// One best-first search over the whole problem: builds the heuristic, searches, reports
+/// (with the bounds of [`BestFirstEnd`]).
 pub(crate) fn solve_best_first(
     problem: &Problem,
     term: &Termination,
     run: BestFirstRun<'_>,
-) -> (Outcome, Option<u32>) {
+) -> BestFirstEnd {
     let BestFirstRun {
         kind,
         tables,
@@ -84,11 +99,17 @@ pub(crate) fn solve_best_first(
         opts,
         quality,
         max_depth,
+        time_upper_bound,
     } = run;
+    let ended = |outcome, h_start| BestFirstEnd {
+        outcome,
+        h_start,
+        time_bound: None,
+    };
     let mut stats = Stats::default();
     let setup = match SearchSetup::new(problem, term) {
         Ok(s) => s,
-        Err(status) => return (finish(Outcome::failed(status, stats), term), None),
+        Err(status) => return ended(finish(Outcome::failed(status, stats), term), None),
     };
     let goal = PatternGoal::Config(problem.goal);
     let h = match setup.heuristic(kind, tables, goal, whole_grid(problem), pairings, term) {
@@ -99,7 +120,7 @@ pub(crate) fn solve_best_first(
                 limit,
                 lower_bound: Some(parts).filter(|&b| b > 0),
             };
-            return (finish(Outcome::failed(status, stats), term), Some(parts));
+            return ended(finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
     if let Objective::Time(lim) = problem.objective {
@@ -118,13 +139,18 @@ pub(crate) fn solve_best_first(
             |n: &Node| th.h(env, &setup.pk, n.key()),
             |n: &Node| setup.is_goal(n),
             opts.weight,
-            None,
+            time_upper_bound,
         );
         let end = drive(&mut search, term, &mut stats);
-        return (
-            finish(outcome(&setup, end, quality, None, stats), term),
-            None,
-        );
+        let time_bound = match end {
+            SearchEnd::Stopped { .. } => search.cost_lower_bound(),
+            _ => None,
+        };
+        return BestFirstEnd {
+            outcome: finish(outcome(&setup, end, quality, None, stats), term),
+            h_start: None,
+            time_bound,
+        };
     }
     let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(
@@ -135,7 +161,7 @@ pub(crate) fn solve_best_first(
         opts,
     );
     let end = drive(&mut search, term, &mut stats);
-    (
+    ended(
         finish(outcome(&setup, end, quality, max_depth, stats), term),
         h_start,
     )

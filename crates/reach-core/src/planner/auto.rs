@@ -22,19 +22,24 @@
 //! incumbent `U`, and the largest `f` a stopped A* expanded (arguments in `docs/search.md`).
 
 use super::action_elimination::eliminate_actions;
-use super::outcome::finish;
+use super::astar::{solve_best_first, BestFirstRun};
+use super::outcome::plan_micros;
+use super::outcome::{finish, quality_of};
 use super::search_setup::{with_defaults, SearchSetup};
 use super::window_improve::{improve_sweep, WindowMoves, WindowSettings};
 use super::{
-    AStar, Budget, GreedyRecover, Limit, Outcome, Planner, Problem, Quality, Reservation, Stats,
-    Status, Step, Termination,
+    Budget, GreedyRecover, Limit, Outcome, Planner, Problem, Quality, Reservation, Stats, Status,
+    Step, Termination,
 };
 use crate::exact::fast_patterns::{CellMask, FastPatterns, Goal, Shapes, Tension};
-use crate::exact::heuristic;
+use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
+use crate::exact::patterns::ASTAR_PAIRINGS;
 use crate::exact::strict_moves::StrictMoves;
-use crate::rules::ProfileName;
+use crate::exact::TableCache;
+use crate::motion::Limits;
+use crate::rules::{Profile, ProfileName};
 use crate::search::astar::BestFirst;
 use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
 use crate::{Cell, Objective};
@@ -156,11 +161,6 @@ fn div_ceil_weight(x: u32, w: f64) -> u32 {
     (u64::from(x) * 1000).div_ceil(milli) as u32
 }
 
-/// `x` rounded up to 1/1000, so a bound stays true and prints short.
-fn round_up(x: f64) -> f64 {
-    (x * 1000.0).ceil() / 1000.0
-}
-
 impl Auto {
     /// Solves within `term`, calling `on_event` at every new incumbent or bound.
     pub fn solve_anytime(
@@ -179,54 +179,87 @@ impl Auto {
             max_seconds: Some(seconds * 0.95),
             ..*outer.budget()
         });
-        let mut stats = Stats::default();
         let mut any = Anytime {
             best: None,
             lb: 0,
             on_event,
         };
+        let Objective::Time(lim) = problem.objective else {
+            return match self.fewest_actions(problem, &outer, &term, &mut any) {
+                Ok((stopped, stats)) => self.outcome(any, stopped, stats, &term),
+                Err(o) => o,
+            };
+        };
+        // Under the time objective the action phases run first, with half the budget (the
+        // first plan with all of it if it needs it): their plan, timed, is the incumbent
+        // the time search must beat, so `auto` never returns a plan slower than its own
+        // action-objective plan.
+        let actions = Problem::new(
+            problem.env.clone(),
+            Profile::new(problem.profile.name()),
+            problem.start,
+            problem.goal,
+        );
+        let half = term.narrowed(Budget {
+            max_seconds: Some(seconds * 0.5),
+            ..*term.budget()
+        });
+        match self.fewest_actions(&actions, &outer, &half, &mut any) {
+            Ok((_, stats)) if any.lb == DEAD_END => self.outcome(any, None, stats, &term),
+            Ok((_, stats)) => self.fastest(problem, lim, &term, any.best, stats),
+            Err(o) => o,
+        }
+    }
+
+    /// Steps 1 to 4 under the action objective: the limit that stopped them before a
+    /// proof, if any, and the statistics; `Err` with the whole outcome when the problem is
+    /// invalid or has no body path.
+    fn fewest_actions(
+        &self,
+        problem: &Problem,
+        outer: &Termination,
+        term: &Termination,
+        any: &mut Anytime<'_>,
+    ) -> Result<(Option<Limit>, Stats), Outcome> {
+        let mut stats = Stats::default();
         if let Err(e) = problem.validate() {
-            return finish(Outcome::failed(e.into(), stats), &term);
+            return Err(finish(Outcome::failed(e.into(), stats), term));
         }
-        if let Objective::Time(_) = problem.objective {
-            return self.solve_time(problem, &term, seconds);
-        }
-        // 1. The first plan, within half the budget: under `strict` its recovery searches
-        // can take long, but on a loaded machine the weighted searches below rarely get to a
-        // first plan within the rest either (a quarter left 8 of 10 strict 40x40 maps
-        // without a plan in 1 s at load 11, where greedy-recover alone solves 6).
-        let o = self.first_plan(problem, &term, seconds);
-        stats.expanded += o.stats.expanded;
-        stats.generated += o.stats.generated;
+        // 1. The first plan, with the whole budget if it needs it: a fixed share lost plans
+        // that greedy-recover alone finds in the budget (under `strict` its recovery
+        // searches can take most of it), and on a loaded machine the weighted searches
+        // rarely get to a first plan in the rest either.
+        let o = self.first_plan(problem, outer);
+        stats.absorb(&o.stats);
         match o.status {
             Status::Solved { .. } => {
                 let steps = eliminate_actions(problem, &o.steps);
-                any.offer(steps, &term, "greedy-recover and action elimination");
+                any.offer(steps, term, "greedy-recover and action elimination");
             }
             // A proof that no plan exists.
-            Status::NoBodyPath => return finish(o, &term),
+            Status::NoBodyPath => return Err(finish(o, term)),
             _ => {}
         }
         let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
-        any.raise(parts, &term, "per-part bound");
+        any.raise(parts, term, "per-part bound");
         if let Some(limit) = term.exceeded(stats.expanded, 0) {
-            return self.outcome(any, Some(limit), stats, &term);
+            return Ok((Some(limit), stats));
         }
-        let end = match SearchSetup::new(problem, &term) {
-            Ok(setup) => self.search(problem, &setup, &term, &mut stats, &mut any),
+        let end = match SearchSetup::new(problem, term) {
+            Ok(setup) => self.search(problem, &setup, term, &mut stats, any),
             // Too large for the packing, or the move tables over the memory budget: the
             // first plan and the per-part bound are what there is.
             Err(_) => term.exceeded(0, 0),
         };
-        self.outcome(any, end, stats, &term)
+        Ok((end, stats))
     }
 
-    /// greedy-recover's plan within half the budget, no expansion cap.
-    fn first_plan(&self, problem: &Problem, term: &Termination, seconds: f64) -> Outcome {
-        let first = term.narrowed(Budget {
-            max_seconds: Some(seconds * 0.5),
+    /// greedy-recover's plan within the whole budget `outer` (not the early stop of the
+    /// later phases), no expansion cap.
+    fn first_plan(&self, problem: &Problem, outer: &Termination) -> Outcome {
+        let first = outer.narrowed(Budget {
             max_expansions: None,
-            ..*term.budget()
+            ..*outer.budget()
         });
         let gr = GreedyRecover {
             inflate: self.inflate,
@@ -235,40 +268,64 @@ impl Auto {
         gr.solve_with(problem, &first)
     }
 
-    /// Under the time objective: a first legal plan from greedy-recover (its gait minimises
-    /// nothing, so the plan claims only `feasible`), then A* on execution time with the rest
-    /// of the budget. The A* plan replaces the first one only when its search finishes, which
-    /// proves it time-optimal; a stopped time search keeps no incumbent and proves no bound
-    /// on time (`lower_bound` counts actions), so the first plan is kept with what stopped
-    /// the search.
-    fn solve_time(&self, problem: &Problem, term: &Termination, seconds: f64) -> Outcome {
-        let mut first_plan = self.first_plan(problem, term, seconds);
-        if first_plan.status == Status::NoBodyPath {
-            return finish(first_plan, term);
-        }
-        let mut best = AStar::default().solve_with(problem, term);
-        let mut stats = first_plan.stats;
+    /// Under the time objective, after the action phases left `seed` (the plan with the
+    /// fewest actions they found): A* on execution time with the rest of the budget,
+    /// pruned by the seed's time, so that a plan it finds is faster than the seed and
+    /// optimal, and an open list that empties proves the seed time-optimal. Stopped, it
+    /// keeps the seed and states the largest `f` it expanded as a bound on the time
+    /// (`lower_bound_us`; `lower_bound`, which counts actions, is left out).
+    fn fastest(
+        &self,
+        problem: &Problem,
+        lim: Limits,
+        term: &Termination,
+        seed: Option<Vec<Step>>,
+        mut stats: Stats,
+    ) -> Outcome {
+        let seed_us = seed.as_ref().map(|s| plan_micros(&lim, problem.start, s));
+        let rest = term.narrowed(Budget {
+            max_expansions: term
+                .budget()
+                .max_expansions
+                .map(|m| m.saturating_sub(stats.expanded)),
+            ..*term.budget()
+        });
+        let run = BestFirstRun {
+            kind: HeuristicKind::default(),
+            tables: &TableCache::new(),
+            pairings: ASTAR_PAIRINGS,
+            opts: BestFirstOptions::default(),
+            quality: Quality::Optimal,
+            max_depth: None,
+            time_upper_bound: seed_us,
+        };
+        let end = solve_best_first(problem, &rest, run);
+        let mut best = end.outcome;
         stats.absorb(&best.stats);
-        let proved = matches!(
-            best.status,
-            Status::Solved {
-                quality: Quality::Optimal
-            } | Status::Infeasible { .. }
-        );
-        if proved || !first_plan.status.reaches_goal() {
-            best.stats = stats;
+        best.stats = stats;
+        if best.status.is_solved() {
+            best.lower_bound_us = Some(plan_micros(&lim, problem.start, &best.steps));
             return finish(best, term);
         }
-        first_plan.status = Status::Solved {
-            quality: Quality::Feasible,
+        let Some(steps) = seed else {
+            // No seed: whatever the time search found out (a proof of infeasibility, or
+            // what stopped it).
+            return finish(best, term);
         };
-        first_plan.lower_bound = None;
-        first_plan.stopped = match best.status {
-            Status::BudgetExhausted { limit, .. } => Some(limit),
-            _ => term.exceeded(stats.expanded, 0),
+        let seed_us = seed_us.unwrap_or(u64::MAX);
+        let (lb, stopped) = match best.status {
+            // Nothing faster than the seed exists.
+            Status::Infeasible { .. } => (seed_us, None),
+            Status::BudgetExhausted { limit, .. } => (end.time_bound.unwrap_or(0), Some(limit)),
+            _ => (0, term.exceeded(best.stats.expanded, 0)),
         };
-        first_plan.stats = stats;
-        finish(first_plan, term)
+        let lb = lb.min(seed_us);
+        let quality = quality_of(seed_us, lb);
+        let mut o = Outcome::failed(Status::Solved { quality }, best.stats);
+        o.steps = steps;
+        o.lower_bound_us = Some(lb).filter(|&b| b > 0);
+        o.stopped = if lb >= seed_us { None } else { stopped };
+        finish(o, term)
     }
 
     /// Steps 2 to 4 on a problem set up for search; returns the limit that stopped them
@@ -404,8 +461,10 @@ impl Auto {
                     upper_bound: bound,
                 },
             );
+            // The search counts on from the solve's expansions, so the budget's cap holds.
+            let before = stats.expanded;
             let mut s = Stats {
-                expanded: stats.expanded,
+                expanded: before,
                 ..Stats::default()
             };
             // On the first pairing alone, a weighted search that fails to find a plan can
@@ -426,11 +485,8 @@ impl Auto {
                 None => term,
             };
             let end = drive(&mut search, run_term, &mut s);
-            stats.expanded = s.expanded;
-            stats.generated += s.generated;
-            stats.duplicates += s.duplicates;
-            stats.peak_visited = stats.peak_visited.max(s.peak_visited);
-            stats.depth = stats.depth.max(s.depth);
+            s.expanded -= before;
+            stats.absorb(&s);
             match end {
                 SearchEnd::Found(path) => {
                     let steps = setup.steps(&path);
@@ -541,15 +597,7 @@ impl Auto {
             Some(steps) => {
                 let len = steps.len() as u32;
                 let lb = lb.min(len);
-                let quality = if lb >= len {
-                    Quality::Optimal
-                } else if lb > 0 {
-                    Quality::Bounded {
-                        factor: round_up(f64::from(len) / f64::from(lb)),
-                    }
-                } else {
-                    Quality::Feasible
-                };
+                let quality = quality_of(u64::from(len), u64::from(lb));
                 let mut o = Outcome::failed(Status::Solved { quality }, stats);
                 o.steps = steps;
                 o.lower_bound = Some(lb);

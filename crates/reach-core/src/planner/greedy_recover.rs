@@ -13,9 +13,14 @@
 //!   the body strictly nearer (L1) the subgoal's body than at any stuck point of this
 //!   subproblem so far, or, with the body there, the feet strictly nearer (summed L1) their
 //!   subgoal cells. The gait then resumes from there. Progress is strict, so a subproblem
-//!   recovers only finitely often; each search is capped at
-//!   [`recovery_expansions`](GreedyRecover::recovery_expansions) expansions, and when one
-//!   finds nothing the planner reports `stuck` with its partial plan.
+//!   recovers only finitely often. Each search starts capped at
+//!   [`recovery_expansions`](GreedyRecover::recovery_expansions) expansions; one that hits
+//!   its cap is run again with four times the cap, up to
+//!   [`RECOVERY_ESCALATION`] times the first (under `strict` a body move needs the feet
+//!   arranged first, so the nearest progress can lie beyond the first cap: cluttered with
+//!   the paper's subgoals needs more than the first cap in its fourth subproblem). When the search
+//!   exhausts its reachable configurations, or the last cap finds nothing, the planner
+//!   reports `stuck` with its partial plan.
 //! - **Subgoal stances** ([`SubgoalStance`]): `tailored` unless the scenario says otherwise
 //!   (measured best, `docs/bench.md`).
 //!
@@ -33,6 +38,8 @@ use crate::Config;
 
 /// Expansions one recovery search may use unless set otherwise.
 pub const DEFAULT_RECOVERY_EXPANSIONS: u64 = 2000;
+/// How many times the first cap a stuck recovery may grow to (by fourfold steps).
+pub const RECOVERY_ESCALATION: u64 = 64;
 /// Memory (MiB) one recovery search may hold when the budget sets no limit.
 pub const RECOVERY_MEMORY_MB: u64 = 256;
 
@@ -79,21 +86,25 @@ fn potential(target: &GaitTarget, c: &Config) -> (i64, i64) {
 enum Recovery {
     /// The moves to a configuration that completes the subproblem or makes progress.
     Found(Vec<Step>),
-    /// Nothing within the recovery's own limit.
+    /// No configuration within reach completes the subproblem or makes progress.
     Failed,
+    /// Nothing within the recovery's own expansion cap.
+    Capped,
     /// The solve's budget ran out.
     OutOfBudget(Limit),
 }
 
 impl GreedyRecover {
     /// Breadth-first search from `from` for the nearest configuration that completes the
-    /// subproblem or has a potential below `best`.
+    /// subproblem or has a potential below `best`, within `cap` expansions.
+    #[allow(clippy::too_many_arguments)]
     fn recover(
         &self,
         setup: &SearchSetup<'_>,
         from: &Config,
         target: &GaitTarget,
         best: (i64, i64),
+        cap: u64,
         stats: &mut Stats,
         term: &Termination,
     ) -> Recovery {
@@ -104,7 +115,7 @@ impl GreedyRecover {
         let remaining = outer
             .max_expansions
             .map_or(u64::MAX, |m| m.saturating_sub(stats.expanded));
-        let own = self.recovery_expansions.min(remaining);
+        let own = cap.min(remaining);
         // The solve's clock, cancel flag and memory ledger, with the recovery's own caps.
         let sub = term.narrowed(Budget {
             max_expansions: Some(own),
@@ -133,7 +144,10 @@ impl GreedyRecover {
                 // The recovery's own expansion cap is a failed recovery; anything else (or
                 // the solve's own cap) is the solve's budget running out.
                 let solve_cap = outer.max_expansions.is_some_and(|m| stats.expanded >= m);
-                if limit == Limit::Expansions && own == self.recovery_expansions && !solve_cap {
+                if limit == Limit::Expansions && own == cap && !solve_cap {
+                    Recovery::Capped
+                } else if limit == Limit::Memory && outer.max_memory_mb.is_none() {
+                    // The recovery's own memory cap: as far as it can go.
                     Recovery::Failed
                 } else {
                     Recovery::OutOfBudget(limit)
@@ -189,7 +203,16 @@ impl GreedyRecover {
             };
             best = best.min(potential(target, cur));
             stats.recoveries += 1;
-            match self.recover(setup, cur, target, best, stats, term) {
+            let mut cap = self.recovery_expansions.max(1);
+            let max_cap = cap.saturating_mul(RECOVERY_ESCALATION);
+            let found = loop {
+                match self.recover(setup, cur, target, best, cap, stats, term) {
+                    Recovery::Capped if cap < max_cap => cap = cap.saturating_mul(4).min(max_cap),
+                    Recovery::Capped => break Recovery::Failed,
+                    r => break r,
+                }
+            };
+            match found {
                 Recovery::Found(moves) => {
                     if let Some(last) = moves.last() {
                         *cur = last.state;
@@ -200,7 +223,7 @@ impl GreedyRecover {
                         return None;
                     }
                 }
-                Recovery::Failed => return Some(stuck),
+                Recovery::Failed | Recovery::Capped => return Some(stuck),
                 Recovery::OutOfBudget(limit) => {
                     return Some(Status::BudgetExhausted {
                         limit,

@@ -25,10 +25,12 @@ pub use bfs::Bfs;
 pub use bfs_tree::BfsTree;
 pub use gait::HindDistance;
 pub use greedy::Greedy;
-pub use greedy_recover::{GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_MEMORY_MB};
+pub use greedy_recover::{
+    GreedyRecover, DEFAULT_RECOVERY_EXPANSIONS, RECOVERY_ESCALATION, RECOVERY_MEMORY_MB,
+};
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
-pub use outcome::{Outcome, Quality, Status, Step};
+pub use outcome::{plan_micros, Outcome, Quality, Status, Step};
 pub use registry::{
     planner_by_name, planner_with_tables, PlannerSettings, UnknownPlanner, PLANNER_NAMES,
     TIME_PLANNERS,

@@ -1,7 +1,9 @@
 //! What a planner returns.
 
 use super::{IllegalEnd, Limit, Stats};
+use crate::exact::time::action_cost;
 use crate::guide::{BodyRoute, Guide, NoGuide, SubgoalKind};
+use crate::motion::Limits;
 use crate::{Cell, Config, Limb, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -252,6 +254,10 @@ pub struct Outcome {
     /// The largest lower bound on the fewest actions of any plan that the planner proved
     /// (`None` when it proved none; equal to the plan's length when the plan is optimal).
     pub lower_bound: Option<u32>,
+    /// Under the time objective: the largest lower bound on the execution time of any plan
+    /// (whole microseconds, each action's duration rounded up as the time searches cost it)
+    /// that the planner proved (`auto`; equal to the plan's time when it is time-optimal).
+    pub lower_bound_us: Option<u64>,
     /// The limit that ended an anytime search that holds a plan before it proved the plan
     /// optimal (`auto`: the time budget, or the cancel flag on Ctrl-C); `None` otherwise.
     pub stopped: Option<Limit>,
@@ -269,6 +275,7 @@ impl Outcome {
             subgoal_kinds: Vec::new(),
             stats,
             lower_bound: None,
+            lower_bound_us: None,
             stopped: None,
         }
     }
@@ -304,6 +311,7 @@ impl Outcome {
             subgoal_kinds: guide.kinds,
             stats,
             lower_bound: None,
+            lower_bound_us: None,
             stopped: None,
         }
     }
@@ -316,4 +324,36 @@ pub(crate) fn finish(mut o: Outcome, term: &super::Termination) -> Outcome {
     o.stats.subgoals = o.subgoals.len();
     o.stats.seconds = term.elapsed();
     o
+}
+
+/// A plan's execution time in whole microseconds: its actions' costs as the time searches
+/// add them ([`action_cost`]).
+pub fn plan_micros(lim: &Limits, start: Config, steps: &[Step]) -> u64 {
+    let mut cur = start;
+    let mut total = 0u64;
+    for s in steps {
+        total = total.saturating_add(action_cost(lim, &cur, s.limb, s.to));
+        cur = s.state;
+    }
+    total
+}
+
+/// `x` rounded up to 1/1000, so a bound stays true and prints short.
+pub(crate) fn round_up(x: f64) -> f64 {
+    (x * 1000.0).ceil() / 1000.0
+}
+
+/// What a plan of cost `cost` is known to be given a proven lower bound `lb` on every
+/// plan's cost (`lb <= cost`): optimal when they meet, bounded by their ratio when the
+/// bound is positive.
+pub(crate) fn quality_of(cost: u64, lb: u64) -> Quality {
+    if lb >= cost {
+        Quality::Optimal
+    } else if lb > 0 {
+        Quality::Bounded {
+            factor: round_up(cost as f64 / lb as f64),
+        }
+    } else {
+        Quality::Feasible
+    }
 }

@@ -198,6 +198,7 @@ pub(crate) fn outcome(
             subgoal_kinds: Vec::new(),
             stats,
             lower_bound: None,
+            lower_bound_us: None,
             stopped: None,
         },
         SearchEnd::Exhausted { complete } => Outcome::failed(

@@ -1,7 +1,7 @@
 //! `wastar`: weighted A*, seeded by the greedy plan.
 
 use super::astar::{solve_best_first, BestFirstRun};
-use super::outcome::finish;
+use super::outcome::{finish, round_up};
 use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
 use crate::exact::patterns::ALL_PAIRINGS;
@@ -57,11 +57,6 @@ impl Default for WAStar {
     }
 }
 
-/// `x` rounded up to 1/1000, so a bound stays true and prints short.
-fn round_up(x: f64) -> f64 {
-    (x * 1000.0).ceil() / 1000.0
-}
-
 impl Planner for WAStar {
     fn name(&self) -> &'static str {
         "wastar"
@@ -96,8 +91,9 @@ impl Planner for WAStar {
                 },
                 quality,
                 max_depth: None,
+                time_upper_bound: None,
             };
-            return solve_best_first(problem, &term, run).0;
+            return solve_best_first(problem, &term, run).outcome;
         }
         let greedy = &self.seed;
         // The seed's gait steps are not search expansions: only time, memory and the cancel
@@ -125,8 +121,10 @@ impl Planner for WAStar {
             opts,
             quality: Quality::Feasible,
             max_depth: None,
+            time_upper_bound: None,
         };
-        let (o, h_start) = solve_best_first(problem, &term, run);
+        let end = solve_best_first(problem, &term, run);
+        let (o, h_start) = (end.outcome, end.h_start);
         let seeded = |mut o: Outcome, status: Status| {
             o.status = status;
             o.steps = seed.steps.clone();

@@ -374,6 +374,22 @@ where
         }
     }
 
+    /// A lower bound on the cost of any path to a goal, in the search's own cost unit
+    /// (edges, or microseconds of execution time): with `w = 1` and a consistent heuristic,
+    /// `f` never decreases along the expansion order, so the largest `f` expanded bounds
+    /// every path to a goal from below; otherwise only `h(start)` is known. `None` at a
+    /// dead-end start.
+    pub(crate) fn cost_lower_bound(&self) -> Option<C> {
+        if self.h_start == C::DEAD_END {
+            return None;
+        }
+        Some(if self.weight_milli == 1000 {
+            self.best_f.max(self.h_start)
+        } else {
+            self.h_start
+        })
+    }
+
     /// `1000 g + 1000 w h`, exact for `u32` costs, saturating for larger ones.
     #[inline]
     fn f(&self, g: C, h: C) -> u64 {
@@ -575,14 +591,9 @@ where
     /// order, so the largest `f` expanded bounds every path to a goal from below; otherwise
     /// only `h(start)` is known. A bound on edges, so only for unit costs.
     fn lower_bound(&self) -> Option<u32> {
-        if !self.unit || self.h_start == C::DEAD_END {
+        if !self.unit {
             return None;
         }
-        let b = if self.weight_milli == 1000 {
-            self.best_f.max(self.h_start)
-        } else {
-            self.h_start
-        };
-        u32::try_from(b.to_u64()).ok()
+        u32::try_from(self.cost_lower_bound()?.to_u64()).ok()
     }
 }
