@@ -114,7 +114,7 @@ fn table_building_reads_the_clock_often_and_stops_when_it_fires() {
         .expect("the alarm never fires");
     let cells = 40 * 40;
     // One reading per cell and table, one per 1024 states settled in each table.
-    let at_least = 6 * cells + tables.settled / 1024 - 6;
+    let at_least = 6 * cells + tables.counts.settled / 1024 - 6;
     assert!(
         a.reads() >= at_least,
         "{} reads, {at_least} expected",

@@ -6,7 +6,7 @@
 
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::Packing;
-use reach_core::exact::patterns::PatternShapes;
+use reach_core::exact::patterns::{PatternShapes, Tension};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
@@ -371,16 +371,20 @@ fn every_claim_holds_under_strict() {
     }
 }
 
-/// The pattern tables are exact distances of the paper profile's projected moves; `strict`
-/// allows configurations `paper` refuses (and the reverse), so the tables are never built
-/// for it, and `astar` falls back to the per-part bound there.
+/// The pattern tables take the tension rule of the problem's profile: `strict` allows
+/// configurations `paper` refuses (and the reverse), so the paper's box rule is never used
+/// for it; its tables keep positive spanning (admissible: see `docs/search.md` and the
+/// exhaustive checks in `tests/exact.rs`).
 #[test]
-fn pattern_tables_are_built_only_for_the_paper_moves() {
+fn pattern_tables_take_the_profiles_tension_rule() {
     let e = env(6, 6, &[], 2.0);
-    for (profile, built) in [(Profile::paper(), true), (Profile::strict(), false)] {
+    for (profile, rule) in [
+        (Profile::paper(), Tension::Box),
+        (Profile::strict(), Tension::Spanning),
+    ] {
         let p = Problem::new(e.clone(), profile, stance(2, 2), stance(3, 3));
         let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
-        assert_eq!(PatternShapes::new(&moves).is_some(), built);
+        assert_eq!(PatternShapes::new(&moves).map(|s| s.tension()), Some(rule));
     }
 }
 

@@ -1,88 +1,183 @@
-//! The cache of pattern shapes that solves share.
+//! The cache of pattern shapes and tables that solves share.
 
 use super::moves::MoveGen;
-use super::patterns::PatternShapes;
+use super::patterns::{CellMask, PatternShapes, Patterns, TableSpec, Tension};
 use crate::search::{Limit, Reservation, Termination};
 use std::fmt;
 use std::sync::{Arc, Mutex};
 
 /// Pattern shapes ([`PatternShapes`]: the world-independent part of the pattern tables,
-/// about 50 ms and 29 MB to build at reach 5), built once per reach and shared by every solve
-/// that holds this cache.
+/// about 50 ms and 29 MB to build at reach 5), built once per reach and tension rule, and
+/// the pattern tables themselves ([`Patterns`]), shared by every solve that holds this cache.
 ///
 /// The caller owns it: create one, hand clones of it to the planners that should share it
 /// (clones share one store; [`planner_with_tables`](crate::planner::planner_with_tables)
-/// makes a registry planner with it), and drop it to free the shapes once no solve holds
-/// them. A planner made without one gets a cache of its own, so nothing is kept between
-/// planners behind the caller's back.
+/// makes a registry planner with it), and drop it to free what it holds once no solve holds
+/// it. A planner made without one gets a cache of its own, so nothing is kept between
+/// planners behind the caller's back. Tables are kept up to [`TableCache::KEEP_BYTES`]
+/// (the oldest dropped first); a solve counts whatever it takes from the cache in its own
+/// memory ledger while it holds it.
 #[derive(Clone, Default)]
 pub struct TableCache {
-    shapes: Arc<Mutex<Vec<CacheEntry>>>,
+    store: Arc<Mutex<Store>>,
 }
 
-/// What the shapes depend on: whole cells of reach and `floor(max_reach^2)`.
-type CacheKey = (i32, i64);
+/// What the shapes depend on: whole cells of reach, `floor(max_reach^2)`, the tension rule.
+type ShapesKey = (i32, i64, Tension);
 
-/// One reach's shapes.
-type CacheEntry = (CacheKey, Arc<PatternShapes>);
+/// What a set of tables depends on: its shapes, the cells of the world, the spec.
+#[derive(PartialEq, Eq)]
+struct TablesKey {
+    shapes: ShapesKey,
+    cells: CellMask,
+    spec: TableSpec,
+}
+
+#[derive(Default)]
+struct Store {
+    shapes: Vec<(ShapesKey, Arc<PatternShapes>)>,
+    /// Oldest first.
+    tables: Vec<(TablesKey, Arc<Patterns>)>,
+}
+
+/// Tables taken from (or put in) a cache, with their bytes in the ledger of the solve that
+/// holds them.
+#[derive(Debug)]
+pub struct HeldTables {
+    /// The tables.
+    pub tables: Arc<Patterns>,
+    _held: Reservation,
+}
 
 impl fmt::Debug for TableCache {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let held = self.shapes.lock().map_or(0, |s| s.len());
+        let (s, t) = self
+            .store
+            .lock()
+            .map_or((0, 0), |s| (s.shapes.len(), s.tables.len()));
         f.debug_struct("TableCache")
-            .field("reaches", &held)
+            .field("shapes", &s)
+            .field("tables", &t)
             .finish()
     }
 }
 
+fn shapes_key(moves: &MoveGen<'_>) -> Option<ShapesKey> {
+    let tension = Tension::of(&moves.problem().profile)?;
+    Some((moves.packing().reach_cells(), moves.reach_sq(), tension))
+}
+
 impl TableCache {
+    /// Most bytes of tables the cache keeps between solves.
+    pub const KEEP_BYTES: u64 = 256 << 20;
+
     /// A new, empty cache.
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// How many sets of shapes (one per reach) the cache holds.
+    /// How many sets of shapes (one per reach and tension rule) the cache holds.
     pub fn len(&self) -> usize {
-        self.shapes.lock().map_or(0, |s| s.len())
+        self.store.lock().map_or(0, |s| s.shapes.len())
+    }
+
+    /// How many sets of tables the cache holds.
+    pub fn tables_len(&self) -> usize {
+        self.store.lock().map_or(0, |s| s.tables.len())
     }
 
     /// Whether the cache holds nothing.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.store
+            .lock()
+            .map_or(true, |s| s.shapes.is_empty() && s.tables.is_empty())
     }
 
-    /// The shapes for the generator's problem, from the cache or built now within `term`
-    /// (and then kept), with their bytes reserved in `term`'s ledger while the caller holds
-    /// the reservation. `Ok(None)` where pattern tables do not apply; `Err` when the budget
-    /// stopped the build.
+    /// The shapes for the generator's problem (its reach and its profile's tension rule),
+    /// from the cache or built now within `term` (and then kept), with their bytes reserved
+    /// in `term`'s ledger while the caller holds the reservation. `Ok(None)` where pattern
+    /// tables do not apply; `Err` when the budget stopped the build.
     pub(crate) fn shapes(
         &self,
         moves: &MoveGen<'_>,
         term: &Termination,
     ) -> Result<Option<(Arc<PatternShapes>, Reservation)>, Limit> {
-        // Shapes are keyed by reach only: a problem whose moves they do not describe (a
-        // profile other than `paper`) must not be handed another problem's shapes.
-        if moves.shapes().is_none() {
+        let Some(key) = shapes_key(moves) else {
             return Ok(None);
-        }
-        let key = (moves.packing().reach_cells(), moves.reach_sq());
-        let cached = self.shapes.lock().ok().and_then(|c| {
-            c.iter()
+        };
+        let cached = self.store.lock().ok().and_then(|c| {
+            c.shapes
+                .iter()
                 .find(|(k, _)| *k == key)
                 .map(|(_, s)| Arc::clone(s))
         });
-        match cached {
-            Some(s) => term.reserve(s.bytes()).map(|held| Some((s, held))),
-            None => PatternShapes::budgeted(moves, term).map(|built| {
-                built.map(|(s, held)| {
-                    let s = Arc::new(s);
-                    if let Ok(mut c) = self.shapes.lock() {
-                        c.push((key, Arc::clone(&s)));
-                    }
-                    (s, held)
-                })
-            }),
+        if let Some(s) = cached {
+            return term.reserve(s.bytes()).map(|held| Some((s, held)));
         }
+        let built = PatternShapes::budgeted(&moves.packing(), key.1, key.2, term)?;
+        Ok(built.map(|(s, held)| {
+            let s = Arc::new(s);
+            if let Ok(mut c) = self.store.lock() {
+                c.shapes.push((key, Arc::clone(&s)));
+            }
+            (s, held)
+        }))
+    }
+
+    /// The tables of `spec` over the cells of the generator's problem, from the cache or
+    /// built now from `shapes` (on up to `threads` threads) and kept; their bytes are
+    /// reserved in `term`'s ledger before they are built (or taken). `Ok(None)` when they
+    /// would take more than `max_bytes`; `Err` when the budget stopped the build.
+    pub(crate) fn tables(
+        &self,
+        moves: &MoveGen<'_>,
+        shapes: &PatternShapes,
+        spec: &TableSpec,
+        threads: usize,
+        max_bytes: Option<u64>,
+        term: &Termination,
+    ) -> Result<Option<HeldTables>, Limit> {
+        if max_bytes.is_some_and(|m| spec.bytes(shapes) > m) {
+            return Ok(None);
+        }
+        let key = TablesKey {
+            shapes: (
+                moves.packing().reach_cells(),
+                moves.reach_sq(),
+                shapes.tension(),
+            ),
+            cells: CellMask::new(moves),
+            spec: spec.clone(),
+        };
+        let cached = self.store.lock().ok().and_then(|c| {
+            c.tables
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, t)| Arc::clone(t))
+        });
+        if let Some(tables) = cached {
+            let held = term.reserve(tables.bytes())?;
+            return Ok(Some(HeldTables {
+                tables,
+                _held: held,
+            }));
+        }
+        let (t, held) =
+            Patterns::build_spec(&moves.packing(), shapes, &key.cells, spec, threads, term)?;
+        let tables = Arc::new(t);
+        if tables.bytes() <= Self::KEEP_BYTES {
+            if let Ok(mut c) = self.store.lock() {
+                c.tables.push((key, Arc::clone(&tables)));
+                let mut kept: u64 = c.tables.iter().map(|(_, t)| t.bytes()).sum();
+                while kept > Self::KEEP_BYTES {
+                    kept -= c.tables.remove(0).1.bytes();
+                }
+            }
+        }
+        Ok(Some(HeldTables {
+            tables,
+            _held: held,
+        }))
     }
 }
 
@@ -90,39 +185,76 @@ impl TableCache {
 mod tests {
     use super::*;
     use crate::exact::packing::Packing;
+    use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
     use crate::planner::Problem;
     use crate::search::Budget;
     use crate::{Cell, Config, Env, Profile, Robot, World};
 
     /// Shapes cached for a paper problem are not handed to a strict one of the same reach
-    /// (they describe the paper profile's moves; under strict they once made A* call a
-    /// reachable goal unreachable).
+    /// (the box rule is not admissible under strict: it once made A* call a reachable goal
+    /// unreachable); each profile gets its own rule.
     #[test]
     fn shapes_of_one_profile_are_not_served_to_another() {
         let env = Env::new(World::empty(6, 6), Robot::new(2.0));
         let cache = TableCache::new();
         let term = Termination::start(Budget::default());
         let (s, g) = (Cell::new(2, 2), Cell::new(3, 3));
-        let paper = Problem::new(
+        let problem = |p: Profile| {
+            Problem::new(
+                env.clone(),
+                p,
+                Config::default_stance(s),
+                Config::default_stance(g),
+            )
+        };
+        let (paper, strict) = (problem(Profile::paper()), problem(Profile::strict()));
+        let pk = Packing::new(&env).unwrap();
+        let tension = |p: &Problem| {
+            cache
+                .shapes(&MoveGen::new(p, pk), &term)
+                .unwrap()
+                .map(|(s, _)| s.tension())
+        };
+        assert_eq!(tension(&paper), Some(Tension::Box));
+        assert_eq!(tension(&strict), Some(Tension::Spanning));
+        assert_eq!(cache.len(), 2);
+    }
+
+    /// Tables are served again for the same problem and spec, and not for another goal.
+    #[test]
+    fn tables_are_served_for_the_same_key_only() {
+        let env = Env::new(World::empty(8, 8), Robot::new(2.0));
+        let cache = TableCache::new();
+        let term = Termination::start(Budget::default());
+        let p = Problem::new(
             env.clone(),
             Profile::paper(),
-            Config::default_stance(s),
-            Config::default_stance(g),
+            Config::default_stance(Cell::new(2, 2)),
+            Config::default_stance(Cell::new(5, 5)),
         );
-        let strict = Problem::new(
-            env.clone(),
-            Profile::strict(),
-            Config::default_stance(s),
-            Config::default_stance(g),
-        );
-        let pk = Packing::new(&env).unwrap();
-        assert!(cache
-            .shapes(&MoveGen::new(&paper, pk), &term)
-            .unwrap()
-            .is_some());
-        assert!(cache
-            .shapes(&MoveGen::new(&strict, pk), &term)
-            .unwrap()
-            .is_none());
+        let moves = MoveGen::new(&p, Packing::new(&env).unwrap());
+        let (shapes, _held) = cache.shapes(&moves, &term).unwrap().unwrap();
+        let window = (Cell::new(0, 0), Cell::new(7, 7));
+        let spec = |c: Cell| {
+            TableSpec::new(
+                PatternGoal::Config(Config::default_stance(c)),
+                window,
+                ALL_PAIRINGS,
+            )
+        };
+        let get = |s: &TableSpec| {
+            cache
+                .tables(&moves, &shapes, s, 1, None, &term)
+                .unwrap()
+                .unwrap()
+                .tables
+        };
+        let a = get(&spec(Cell::new(5, 5)));
+        assert!(Arc::ptr_eq(&a, &get(&spec(Cell::new(5, 5)))));
+        assert!(!Arc::ptr_eq(&a, &get(&spec(Cell::new(4, 5)))));
+        assert_eq!(cache.tables_len(), 2);
+        // Over `max_bytes`: not built.
+        let none = cache.tables(&moves, &shapes, &spec(Cell::new(3, 3)), 1, Some(1), &term);
+        assert!(none.unwrap().is_none());
     }
 }

@@ -2,11 +2,10 @@
 //! can carry it to its goal cell ([`parts`]), and the pattern tables ([`super::patterns`]),
 //! chosen by [`HeuristicKind`].
 
-use super::moves::MoveGen;
+use super::cache::HeldTables;
 use super::packing::Packing;
-use super::patterns::{PatternGoal, PatternShapes, Patterns};
+use super::patterns::PatternGoal;
 use crate::search::Limit;
-use crate::search::Termination;
 use crate::search::DEAD_END;
 use crate::{Cell, Config, Env, Limb};
 
@@ -16,11 +15,10 @@ pub enum HeuristicKind {
     /// Per part, the fewest actions its distance needs (admissible under every profile:
     /// it uses only the reach rule).
     Parts,
-    /// The (body, foot i, foot j) pattern tables, max over pairings. They are exact
-    /// distances in projections of the paper profile's moves, so they are built only where
-    /// the moves are the paper's (the fast move tables: the `paper` profile, with or
-    /// without anchors) and the reach is at most 5 cells; elsewhere, and when the tables do
-    /// not fit the memory budget, [`Parts`](HeuristicKind::Parts) is used.
+    /// The (body, foot i, foot j) pattern tables, max over pairings, with the completions
+    /// of the profile's tension rule (see [`super::patterns::Tension::of`]). Built where
+    /// the reach is at most 5 cells; elsewhere, and when the tables do not fit the memory
+    /// budget, [`Parts`](HeuristicKind::Parts) is used.
     #[default]
     Patterns,
 }
@@ -31,37 +29,51 @@ pub(crate) enum Heuristic {
     Parts(Config),
     /// [`body_only`] toward a body cell.
     Body(Cell),
-    /// The pattern tables.
-    Patterns(Box<Patterns>),
+    /// Sets of pattern tables toward one goal; the bound is the largest of theirs.
+    Patterns(Vec<HeldTables>),
 }
 
 impl Heuristic {
-    /// Builds the heuristic toward `goal` (window: body cells the tables cover), with the
-    /// pattern shapes `shapes` asks for (called only for [`HeuristicKind::Patterns`]; `None`
-    /// where they do not apply). Pattern tables that do not fit the memory budget give way
-    /// to the per-part bound; `Err` when another limit stopped the build.
-    pub fn build<'s>(
+    /// Builds the heuristic `kind` toward `goal`, with the pattern tables `tables` gives
+    /// (called only for [`HeuristicKind::Patterns`]; `None` where they do not apply).
+    /// Pattern tables that do not fit the memory budget give way to the per-part bound;
+    /// `Err` when another limit stopped the build.
+    pub fn build(
         kind: HeuristicKind,
-        moves: &MoveGen<'_>,
-        shapes: impl FnOnce() -> Result<Option<&'s PatternShapes>, Limit>,
+        tables: impl FnOnce() -> Result<Option<HeldTables>, Limit>,
         goal: PatternGoal,
-        window: (Cell, Cell),
-        pairings: &[usize],
-        term: &Termination,
     ) -> Result<Self, Limit> {
         if kind == HeuristicKind::Patterns {
-            if let Some(shapes) = shapes()? {
-                match Patterns::build(moves, shapes, goal, window, pairings, term) {
-                    Ok(p) => return Ok(Heuristic::Patterns(Box::new(p))),
-                    Err(Limit::Memory) => {}
-                    Err(limit) => return Err(limit),
-                }
+            match tables() {
+                Ok(Some(t)) => return Ok(Heuristic::Patterns(vec![t])),
+                Ok(None) | Err(Limit::Memory) => {}
+                Err(limit) => return Err(limit),
             }
         }
-        Ok(match goal {
+        Ok(Self::fallback(goal))
+    }
+
+    /// The per-part bound toward `goal`.
+    pub fn fallback(goal: PatternGoal) -> Self {
+        match goal {
             PatternGoal::Config(c) => Heuristic::Parts(c),
             PatternGoal::Body(b) => Heuristic::Body(b),
-        })
+        }
+    }
+
+    /// Whether pattern tables back it.
+    pub fn has_tables(&self) -> bool {
+        matches!(self, Heuristic::Patterns(_))
+    }
+
+    /// Adds tables toward the same goal (a staged build: a search starts on one pairing
+    /// while the others are built); the bound becomes the largest of all. A heuristic
+    /// without tables becomes these tables.
+    pub fn add(&mut self, more: HeldTables) {
+        match self {
+            Heuristic::Patterns(v) => v.push(more),
+            _ => *self = Heuristic::Patterns(vec![more]),
+        }
     }
 
     /// `h` of a key; [`DEAD_END`] where no plan exists.
@@ -71,7 +83,16 @@ impl Heuristic {
             Heuristic::Body(b) => body_only(env, &pk.decode(key), *b),
             // The per-part bound adds nothing measurable to the pattern bound and costs
             // a decode per node, so it is left out.
-            Heuristic::Patterns(p) => p.h(pk, key).unwrap_or(DEAD_END),
+            Heuristic::Patterns(sets) => {
+                let mut best = 0;
+                for t in sets {
+                    match t.tables.h(pk, key) {
+                        Some(v) => best = best.max(v),
+                        None => return DEAD_END,
+                    }
+                }
+                best
+            }
         }
     }
 }

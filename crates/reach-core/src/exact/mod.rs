@@ -8,7 +8,6 @@
 //! The planners set a problem up for search with these in `planner/search_setup.rs`.
 
 mod cache;
-pub(crate) mod fast_patterns;
 pub mod heuristic;
 pub mod moves;
 pub mod offset_tables;
@@ -17,5 +16,5 @@ pub mod patterns;
 pub(crate) mod strict_moves;
 pub mod time;
 
-pub use cache::TableCache;
+pub use cache::{HeldTables, TableCache};
 pub use heuristic::HeuristicKind;

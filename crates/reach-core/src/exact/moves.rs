@@ -1,20 +1,35 @@
 //! Successor generation: every legal single-part move from a packed configuration.
 //!
-//! Two implementations with one contract, "exactly the moves `Profile::check_move`
-//! accepts" (tested against each other exhaustively on small worlds):
+//! One generator, a back end per profile chosen inside it, one contract: "exactly the
+//! moves `Profile::check_move` accepts" (tested against each other move by move on small
+//! worlds):
 //! - the fast path, for the paper profile as built by `Profile::paper()` (with or without
 //!   anchor points). Every paper rule except "inside the grid" and "not blocked" is invariant under
 //!   translation, so it is a property of the four foot offsets from the body alone. Tables
 //!   over offsets ([`super::offset_tables`]) answer "leg i clear of the body" and "legs i and j cross" by lookup, and a
 //!   foot move re-checks only the moved foot's pairs;
+//! - the strict back end ([`super::strict_moves`]) for the `strict` profile as built by
+//!   `Profile::strict()`, where [`MoveGen::fast_backend_sound`] holds;
 //! - the generic path for any other profile: candidate cells within reach, then
 //!   `Profile::check_move`.
 
 use super::offset_tables::{ShapeTables, MAX_OFFSETS, PAIRS};
 use super::packing::{Node, Packing};
+use super::strict_moves::StrictMoves;
 use crate::problem::Problem;
 use crate::search::{Budget, Limit, Reservation, Termination};
 use crate::{Cell, Limb};
+
+/// The back end a [`MoveGen`] chose for its problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// The paper profile's offset tables.
+    PaperTables,
+    /// The strict profile's fast generator.
+    Strict,
+    /// Every candidate through `Profile::check_move`.
+    Generic,
+}
 
 /// The successor generator of one problem.
 #[derive(Debug)]
@@ -33,6 +48,8 @@ pub struct MoveGen<'a> {
     /// Per offset index, its step in `padded`.
     lin: Vec<isize>,
     window: Option<(Cell, Cell)>,
+    /// The strict back end, where it applies.
+    strict: Option<Box<StrictMoves<'a>>>,
     /// The tables' bytes in the memory ledger of the solve that built them.
     _held: Option<Reservation>,
 }
@@ -92,10 +109,34 @@ impl<'a> MoveGen<'a> {
                 }
                 m
             }
-            None => Self::with_tables(problem, pk, None),
+            None => {
+                let mut m = Self::with_tables(problem, pk, None);
+                if problem
+                    .profile
+                    .state_rules()
+                    .any(|r| r.name() == "on_anchors")
+                {
+                    // The generic path checks every rule anyway; the anchors narrow the
+                    // cells the pattern tables let a foot use.
+                    m.hold_feet_to_anchors();
+                }
+                if Self::fast_backend_sound(problem) {
+                    m.strict = StrictMoves::new(problem, pk).map(Box::new);
+                }
+                m
+            }
         };
         m._held = Some(held);
         Ok(m)
+    }
+
+    /// Whether the strict back end may generate this problem's moves: it implements the
+    /// `strict` rules for a robot under no load, so a problem whose rules depend on a load
+    /// on the body must keep the generic path (every move through `Profile::check_move`).
+    /// The one gate between the back end and the rules: a rule the back end does not
+    /// implement must turn it off here.
+    pub fn fast_backend_sound(problem: &Problem) -> bool {
+        problem.profile.name() == crate::ProfileName::Strict
     }
 
     /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).
@@ -148,6 +189,7 @@ impl<'a> MoveGen<'a> {
             pad_w,
             lin,
             window: None,
+            strict: None,
             _held: None,
         }
     }
@@ -156,6 +198,23 @@ impl<'a> MoveGen<'a> {
     /// window): body moves leaving it are not generated.
     pub fn set_window(&mut self, window: Option<(Cell, Cell)>) {
         self.window = window;
+        if let Some(s) = self.strict.as_mut() {
+            s.set_window(window);
+        }
+    }
+
+    /// Which back end generates the moves.
+    pub fn backend(&self) -> Backend {
+        match (&self.strict, &self.shapes) {
+            (Some(_), _) => Backend::Strict,
+            (None, Some(_)) => Backend::PaperTables,
+            (None, None) => Backend::Generic,
+        }
+    }
+
+    /// The problem whose moves these are.
+    pub fn problem(&self) -> &'a Problem {
+        self.problem
     }
 
     /// The packing.
@@ -200,6 +259,9 @@ impl<'a> MoveGen<'a> {
     /// Appends to `out` every configuration one legal move away from `key`, skipping moves
     /// of `skip`; each node carries the part moved. Order: foot1..foot4, then the body.
     pub fn successors(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        if let Some(s) = &self.strict {
+            return s.successors(key, skip, out);
+        }
         match &self.shapes {
             Some(t) => self.fast(t, key, skip, out),
             None => self.slow(key, skip, out),

@@ -1,5 +1,5 @@
-//! A fast successor generator for the `strict` profile (used by `auto`), with the
-//! contract of [`super::moves::MoveGen`]: exactly the moves `Profile::strict().check_move`
+//! The strict back end of [`super::moves::MoveGen`] (which chooses it for the `strict`
+//! profile where `MoveGen::fast_backend_sound` holds), with its contract: exactly the moves `Profile::strict().check_move`
 //! accepts (verified move by move on random walks in worlds with obstacles by the test at
 //! the end of this file).
 //!
@@ -535,14 +535,15 @@ fn gcd(mut a: i64, mut b: i64) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exact::moves::MoveGen;
+    use crate::exact::moves::{Backend, MoveGen};
     use crate::{Config, Env, Profile, Rect, Robot, World};
     use reach_bench::rng::SplitMix64;
 
     /// Obstacle rectangles as corner pairs.
     type Rects = &'static [((i32, i32), (i32, i32))];
 
-    /// Exactly the moves `Profile::check_move` accepts, on random walks in worlds with
+    /// The one generator's strict back end gives exactly the moves `Profile::check_move`
+    /// accepts, on random walks in worlds with
     /// obstacles near the robot (legs, body and sweeps meet them).
     #[test]
     fn strict_moves_equal_check_move() {
@@ -575,7 +576,9 @@ mod tests {
                 .expect("a legal stance");
             let problem = Problem::new(env, Profile::strict(), start, start);
             let pk = Packing::new(&problem.env).expect("packs");
-            let fast = StrictMoves::new(&problem, pk).expect("strict");
+            // The one generator picks the strict back end by itself.
+            let fast = MoveGen::new(&problem, pk);
+            assert_eq!(fast.backend(), Backend::Strict);
             let slow = MoveGen::generic(&problem, pk);
             let mut key = pk.encode(&start).expect("start");
             let (mut a, mut b) = (Vec::new(), Vec::new());

@@ -302,7 +302,8 @@ mod tests {
     use super::*;
     use crate::exact::heuristic::HeuristicKind;
     use crate::exact::moves::MoveGen;
-    use crate::exact::patterns::{PatternShapes, ALL_PAIRINGS};
+    use crate::exact::patterns::{TableSpec, ALL_PAIRINGS};
+    use crate::exact::TableCache;
     use crate::planner::Problem;
     use crate::search::{Budget, Termination};
     use crate::{Profile, Rect, Robot, World};
@@ -397,7 +398,7 @@ mod tests {
                 let p = Problem::new(env.clone(), Profile::new(name), goal, goal);
                 let pk = Packing::new(&env).unwrap();
                 let moves = MoveGen::new(&p, pk);
-                let shapes = PatternShapes::new(&moves);
+                let cache = TableCache::new();
                 let term = Termination::start(Budget::default());
                 for kind in [HeuristicKind::Parts, HeuristicKind::Patterns] {
                     let g = PatternGoal::Config(goal);
@@ -405,16 +406,14 @@ mod tests {
                         Cell::new(0, 0),
                         Cell::new(env.world().width - 1, env.world().height - 1),
                     );
-                    let a = Heuristic::build(
-                        kind,
-                        &moves,
-                        || Ok(shapes.as_ref()),
-                        g,
-                        window,
-                        ALL_PAIRINGS,
-                        &term,
-                    )
-                    .unwrap();
+                    let spec = TableSpec::new(g, window, ALL_PAIRINGS);
+                    let tables = || {
+                        let Some((shapes, _)) = cache.shapes(&moves, &term)? else {
+                            return Ok(None);
+                        };
+                        cache.tables(&moves, &shapes, &spec, 1, None, &term)
+                    };
+                    let a = Heuristic::build(kind, tables, g).unwrap();
                     let th = TimeHeuristic::new(a, g, lim, &env);
                     for (c, &dc) in &d {
                         let h = th.h(&env, &pk, pk.encode(c).unwrap());

@@ -4,7 +4,8 @@
 //!
 //! 1. **First plan**: `greedy-recover` (whose body path already falls back to less
 //!    inflation), shortened by action elimination.
-//! 2. **Heuristic**: the pattern tables of [`crate::exact::fast_patterns`] with the
+//! 2. **Heuristic**: the pattern tables of [`crate::exact::patterns`] (from the planner's
+//!    [`TableCache`]) with the
 //!    profile's tension rule (`Box` for `paper`, positive spanning for `strict`: the paper
 //!    tables are not admissible under `strict`; see `docs/search.md`), two pairings of the
 //!    feet, the first built alone so the weighted searches can start; the per-part bound
@@ -23,21 +24,20 @@
 
 use super::action_elimination::eliminate_actions;
 use super::outcome::finish;
-use super::search_setup::{with_defaults, SearchSetup};
-use super::window_improve::{improve_sweep, WindowMoves, WindowSettings};
+use super::search_setup::{whole_grid, with_defaults, SearchSetup};
+use super::window_improve::{improve_sweep, WindowSettings};
 use super::{
-    AStar, Budget, GreedyRecover, Limit, Outcome, Planner, Problem, Quality, Reservation, Stats,
-    Status, Step, Termination,
+    AStar, Budget, GreedyRecover, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step,
+    Termination,
 };
-use crate::exact::fast_patterns::{CellMask, FastPatterns, Goal, Shapes, Tension};
-use crate::exact::heuristic;
+use crate::exact::heuristic::{self, Heuristic};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
-use crate::exact::strict_moves::StrictMoves;
-use crate::rules::ProfileName;
+use crate::exact::patterns::{PatternGoal, TableSpec};
+use crate::exact::{HeldTables, TableCache};
 use crate::search::astar::BestFirst;
 use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
-use crate::{Cell, Objective};
+use crate::Objective;
 
 /// Seconds `auto` searches when the budget sets none.
 pub const AUTO_DEFAULT_SECONDS: f64 = 1.0;
@@ -73,6 +73,8 @@ pub struct Auto {
     pub full_below: f64,
     /// Windowed exact re-planning of the incumbent.
     pub windows: WindowSettings,
+    /// Where the pattern shapes and tables come from (and stay for later solves).
+    pub tables: TableCache,
 }
 
 impl Default for Auto {
@@ -90,6 +92,7 @@ impl Default for Auto {
                 margin: 2,
                 max_expansions: 20_000,
             },
+            tables: TableCache::default(),
         }
     }
 }
@@ -101,14 +104,6 @@ const AUTO_PAIRINGS: [usize; 2] = [0, 1];
 
 /// Most expansions of one weighted search on the first pairing's tables alone.
 const STAGED_EXPANSIONS: u64 = 10_000;
-
-/// The successor generator of the whole-problem searches.
-enum Moves<'a> {
-    /// The setup's own (the paper fast path, or the generic path).
-    Setup,
-    /// The strict fast path.
-    Strict(Box<StrictMoves<'a>>),
-}
 
 /// The incumbent and the bound, reported to a listener at every change.
 struct Anytime<'e> {
@@ -282,67 +277,29 @@ impl Auto {
         stats: &mut Stats,
         any: &mut Anytime<'_>,
     ) -> Option<Limit> {
-        let strict = problem.profile.name() == ProfileName::Strict;
         let pk = setup.pk;
-        let moves = match StrictMoves::new(problem, pk) {
-            Some(m) if strict => Moves::Strict(Box::new(m)),
-            _ => Moves::Setup,
-        };
-        let tension = if strict {
-            Tension::Spanning
-        } else {
-            Tension::Box
-        };
         let env = &problem.env;
-        let shapes = Shapes::new(&pk, env.reach_sq(), tension);
-        let cells = CellMask::new(env, false);
-        let (w, h) = (env.world().width, env.world().height);
         let memory_mb = term.budget().max_memory_mb.unwrap_or(u64::MAX);
-        let table_mb = self.max_table_mb.min(memory_mb / 4);
-        let fits = shapes.as_ref().is_some_and(|sh| {
-            let per_cell: usize = sh.pair_counts().iter().sum();
-            (w as u64 * h as u64 * per_cell as u64) >> 20 <= table_mb
-        });
-        let mut held: Vec<Reservation> = Vec::new();
+        let table_bytes = self.max_table_mb.min(memory_mb / 4) << 20;
+        let goal = PatternGoal::Config(problem.goal);
+        let window = whole_grid(problem);
         // `Ok(None)` where no table fits (the per-part bound instead); `Err` when the time
         // budget or the cancel flag stopped the build: the solve ends there.
-        let build = |pairings: &[usize],
-                     held: &mut Vec<Reservation>|
-         -> Result<Option<FastPatterns<'_>>, Limit> {
-            let Some(sh) = shapes.as_ref().filter(|_| fits) else {
-                return Ok(None);
-            };
-            let built = FastPatterns::build(
-                &pk,
-                sh,
-                &cells,
-                Goal::Config(problem.goal),
-                (Cell::new(0, 0), Cell::new(w - 1, h - 1)),
-                pairings,
-                None,
-                self.threads,
-                term,
-            );
-            match built {
-                Ok(t) => Ok(term.reserve(t.bytes()).ok().map(|r| {
-                    held.push(r);
-                    t
-                })),
-                Err(Limit::Memory | Limit::Expansions) => Ok(None),
-                Err(limit) => Err(limit),
+        let build = |pairings: &[usize]| -> Result<Option<HeldTables>, Limit> {
+            let spec = TableSpec::new(goal, window, pairings);
+            match setup.pattern_tables(&self.tables, &spec, self.threads, Some(table_bytes), term) {
+                Err(Limit::Expansions) => Ok(None),
+                r => r,
             }
         };
         let mut rest = AUTO_PAIRINGS[1..].to_vec();
-        let mut tables = match build(&AUTO_PAIRINGS[..1], &mut held) {
-            Ok(t) => t,
+        let mut tables = Heuristic::fallback(goal);
+        match build(&AUTO_PAIRINGS[..1]) {
+            Ok(Some(t)) => tables.add(t),
+            Ok(None) => {}
             Err(limit) => return Some(limit),
-        };
-        let hfun = |t: &Option<FastPatterns<'_>>, k: u64| -> u32 {
-            match t {
-                Some(t) => t.h(&pk, k).unwrap_or(DEAD_END),
-                None => heuristic::parts(env, &pk.decode(k), &problem.goal),
-            }
-        };
+        }
+        let hfun = |t: &Heuristic, k: u64| -> u32 { t.h(env, &pk, k) };
         let h0 = hfun(&tables, setup.start);
         if h0 == DEAD_END {
             // Complete admissible tables prove that no plan exists.
@@ -353,7 +310,7 @@ impl Auto {
         any.raise(h0, term, "pattern tables: h(start)");
         // 3. Restarting weighted A*. Without tables the per-part bound leads the
         // whole-problem searches nowhere in useful time: go to the windows.
-        let mut k = if tables.is_none() && any.best.is_some() {
+        let mut k = if !tables.has_tables() && any.best.is_some() {
             self.weights.len()
         } else {
             0
@@ -363,12 +320,10 @@ impl Auto {
         while k < self.weights.len() {
             let wt = self.weights[k];
             k += 1;
-            if !rest.is_empty() && (wt < self.full_below || force_full) && tables.is_some() {
-                match build(&rest, &mut held) {
+            if !rest.is_empty() && (wt < self.full_below || force_full) && tables.has_tables() {
+                match build(&rest) {
                     Ok(Some(more)) => {
-                        if let Some(t) = tables.as_mut() {
-                            t.merge(more);
-                        }
+                        tables.add(more);
                         let h1 = hfun(&tables, setup.start);
                         if h1 != DEAD_END {
                             any.raise(h1, term, "both pairings: h(start)");
@@ -389,14 +344,7 @@ impl Auto {
             let tref = &tables;
             let mut search = BestFirst::new(
                 setup.start_node(),
-                |n: &Node| {
-                    let mut out = Vec::with_capacity(256);
-                    match &moves {
-                        Moves::Setup => return setup.successors(n),
-                        Moves::Strict(m) => m.successors(n.key(), setup.skip(n), &mut out),
-                    }
-                    out
-                },
+                |n: &Node| setup.successors(n),
                 |n: &Node| hfun(tref, n.key()),
                 |n: &Node| setup.is_goal(n),
                 BestFirstOptions {
@@ -411,7 +359,7 @@ impl Auto {
             // On the first pairing alone, a weighted search that fails to find a plan can
             // expand far more than the same search on both (empty10: 53,000 against 6,000
             // to exhaust under the incumbent): cap it, and build the other pairing first.
-            let staged_cap = (!rest.is_empty() && tables.is_some())
+            let staged_cap = (!rest.is_empty() && tables.has_tables())
                 .then(|| stats.expanded + STAGED_EXPANSIONS)
                 .filter(|&c| term.budget().max_expansions.is_none_or(|m| c < m));
             let capped;
@@ -478,7 +426,6 @@ impl Auto {
             }
         }
         drop(tables);
-        drop(held);
         if any.proved() {
             return None;
         }
@@ -486,26 +433,15 @@ impl Auto {
         let Some(mut plan) = any.best.clone() else {
             return stopped.or_else(|| term.exceeded(0, 0));
         };
-        let mut wm = match StrictMoves::new(problem, pk) {
-            Some(m) if strict => WindowMoves::Strict(m),
-            _ => WindowMoves::Table(MoveGen::new(problem, pk)),
-        };
+        let mut wm = MoveGen::new(problem, pk);
         let mut k = self.windows.k;
         loop {
             if let Some(limit) = term.exceeded(0, 0) {
                 return Some(limit);
             }
             let settings = WindowSettings { k, ..self.windows };
-            let (next, st) = improve_sweep(
-                problem,
-                setup,
-                &mut wm,
-                shapes.as_ref(),
-                &cells,
-                &plan,
-                settings,
-                term,
-            );
+            let (next, st) =
+                improve_sweep(problem, setup, &mut wm, &self.tables, &plan, settings, term);
             stats.expanded += st.expanded;
             let better = next.len() < plan.len();
             plan = eliminate_actions(problem, &next);

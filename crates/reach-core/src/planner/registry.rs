@@ -169,6 +169,7 @@ pub fn planner_with_tables(
     match settings.name.as_str() {
         "auto" => Ok(Box::new(Auto {
             inflate: settings.inflate,
+            tables: tables.clone(),
             ..Auto::default()
         })),
         "greedy" => Ok(Box::new(greedy(settings))),

@@ -8,8 +8,8 @@ use super::{Budget, Limit, Outcome, Problem, Quality, Reservation, Stats, Status
 use crate::exact::heuristic::{Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::{Node, Packing};
-use crate::exact::patterns::{PatternGoal, PatternShapes};
-use crate::exact::TableCache;
+use crate::exact::patterns::{PatternGoal, PatternShapes, TableSpec};
+use crate::exact::{HeldTables, TableCache};
 use crate::search::SearchEnd;
 use crate::{Cell, Limb, Objective};
 use std::cell::OnceCell;
@@ -152,8 +152,30 @@ impl<'a> SearchSetup<'a> {
         n.key() == self.goal
     }
 
+    /// The pattern tables of `spec` for this problem (its profile's tension rule), from
+    /// `cache` or built there now on up to `threads` threads, reserved in the solve's
+    /// ledger before they are built. `Ok(None)` where tables do not apply, do not fit the
+    /// memory budget, or would take more than `max_bytes`; `Err` when another limit
+    /// stopped the build.
+    pub fn pattern_tables(
+        &self,
+        cache: &TableCache,
+        spec: &TableSpec,
+        threads: usize,
+        max_bytes: Option<u64>,
+        term: &Termination,
+    ) -> Result<Option<HeldTables>, Limit> {
+        let Some(shapes) = self.pattern_shapes(cache, term)? else {
+            return Ok(None);
+        };
+        match cache.tables(&self.moves, shapes, spec, threads, max_bytes, term) {
+            Err(Limit::Memory) => Ok(None),
+            r => r,
+        }
+    }
+
     /// The heuristic `kind` toward `goal` for bodies in `window` (see [`Heuristic::build`]),
-    /// with pattern shapes from `cache`.
+    /// with pattern tables from `cache` built on up to two threads.
     pub fn heuristic(
         &self,
         kind: HeuristicKind,
@@ -163,8 +185,10 @@ impl<'a> SearchSetup<'a> {
         pairings: &[usize],
         term: &Termination,
     ) -> Result<Heuristic, Limit> {
-        let shapes = || self.pattern_shapes(cache, term);
-        Heuristic::build(kind, &self.moves, shapes, goal, window, pairings, term)
+        let spec = TableSpec::new(goal, window, pairings);
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+        let tables = || self.pattern_tables(cache, &spec, threads, None, term);
+        Heuristic::build(kind, tables, goal)
     }
 
     /// `h` of a key under a heuristic built for this setup.

@@ -12,37 +12,14 @@
 
 use super::search_setup::SearchSetup;
 use super::{Budget, Problem, Stats, Step, Termination};
-use crate::exact::fast_patterns::{CellMask, FastPatterns, Goal, Shapes};
+use crate::exact::heuristic::Heuristic;
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
-use crate::exact::strict_moves::StrictMoves;
+use crate::exact::patterns::{PatternGoal, TableSpec};
+use crate::exact::TableCache;
 use crate::search::astar::BestFirst;
-use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
+use crate::search::{drive, BestFirstOptions, SearchEnd};
 use crate::{Cell, Config};
-
-/// The successor generator a window search uses.
-pub(crate) enum WindowMoves<'a> {
-    /// The paper fast path or the generic one.
-    Table(MoveGen<'a>),
-    /// The strict fast path.
-    Strict(StrictMoves<'a>),
-}
-
-impl WindowMoves<'_> {
-    fn set_window(&mut self, w: Option<(Cell, Cell)>) {
-        match self {
-            WindowMoves::Table(m) => m.set_window(w),
-            WindowMoves::Strict(m) => m.set_window(w),
-        }
-    }
-
-    fn successors(&self, key: u64, skip: Option<crate::Limb>, out: &mut Vec<Node>) {
-        match self {
-            WindowMoves::Table(m) => m.successors(key, skip, out),
-            WindowMoves::Strict(m) => m.successors(key, skip, out),
-        }
-    }
-}
 
 /// Settings of one improvement sweep.
 #[derive(Clone, Copy, Debug)]
@@ -71,9 +48,8 @@ pub(crate) struct SweepStats {
 pub(crate) fn improve_sweep(
     problem: &Problem,
     setup: &SearchSetup<'_>,
-    moves: &mut WindowMoves<'_>,
-    shapes: Option<&Shapes>,
-    cells: &CellMask,
+    moves: &mut MoveGen<'_>,
+    cache: &TableCache,
     plan: &[Step],
     ws: WindowSettings,
     term: &Termination,
@@ -107,29 +83,15 @@ pub(crate) fn improve_sweep(
             a += ws.k.div_ceil(2);
             continue;
         };
-        let tables = shapes.and_then(|sh| {
-            // The window's tables count in the solve's memory ledger while they live.
-            FastPatterns::build(
-                &pk,
-                sh,
-                cells,
-                Goal::Config(sb),
-                (lo, hi),
-                &[0, 1],
-                None,
-                1,
-                term,
-            )
-            .ok()
-        });
-        let hf = |k: u64| -> u32 {
-            match &tables {
-                Some(t) => t.h(&pk, k).unwrap_or(DEAD_END),
-                None => crate::exact::heuristic::parts(&problem.env, &pk.decode(k), &sb),
-            }
-        };
+        // The window's tables count in the solve's memory ledger while they live.
+        let goal = PatternGoal::Config(sb);
+        let spec = TableSpec::new(goal, (lo, hi), &[0, 1]);
+        let mut tables = Heuristic::fallback(goal);
+        if let Ok(Some(t)) = setup.pattern_tables(cache, &spec, 1, None, term) {
+            tables.add(t);
+        }
+        let hf = |k: u64| -> u32 { tables.h(&problem.env, &pk, k) };
         moves.set_window(Some((lo, hi)));
-        let _held = tables.as_ref().and_then(|t| term.reserve(t.bytes()).ok());
         // The solve's clock, cancel flag and ledger; its own expansion cap.
         let inner = term.narrowed(Budget {
             max_expansions: Some(ws.max_expansions),

@@ -1,102 +1,39 @@
-//! Filling one pattern table: the validity of every projected state of the window, then a
-//! Dijkstra with bucketed costs 1 and 2 from the goal states, within the solve's budget.
+//! One projection's distances: a bucketed Dijkstra from the goal's projection over the
+//! projected moves (foot moves cost 2, body moves 1, in doubled units).
 
-use super::tables::{Frame, Pattern};
-use super::{bits, PatternGoal, FAR, NONE};
-use crate::search::{Limit, Reservation, Termination};
-use std::sync::atomic::Ordering;
+use super::tables::{BuildCounts, Frame, Table};
+use super::{bits, PatternGoal, FAR, NONE, TOP};
+use crate::search::{Limit, Termination};
 
-const LIMITS: [Limit; 4] = [
-    Limit::Expansions,
-    Limit::Seconds,
-    Limit::Memory,
-    Limit::Cancelled,
-];
-
-/// Fails the whole build (and tells the other builds) with `limit`.
-fn fail<T>(f: &Frame<'_>, limit: Limit) -> Result<T, Limit> {
-    let code = LIMITS
-        .iter()
-        .position(|&l| l == limit)
-        .map_or(0, |i| i as u8 + 1);
-    let _ = f
-        .failed
-        .compare_exchange(0, code, Ordering::Relaxed, Ordering::Relaxed);
-    Err(limit)
-}
-
-/// `term`'s verdict, or the limit that stopped another build of the same call.
-fn stopped(f: &Frame<'_>, term: &Termination) -> Option<Limit> {
-    match f.failed.load(Ordering::Relaxed) {
-        0 => term.exceeded(0, 0),
-        code => LIMITS.get(usize::from(code) - 1).copied(),
-    }
-}
-
-/// One bit per (window cell, offset): whether that foot-move clique was relaxed.
-struct Flags(Vec<u64>);
-
-impl Flags {
-    fn new(len: usize) -> Self {
-        Self(vec![0; len.div_ceil(64)])
-    }
-    /// Sets bit `k`; whether it was clear.
-    fn set(&mut self, k: usize) -> bool {
-        let (w, b) = (k / 64, 1u64 << (k % 64));
-        let clear = self.0[w] & b == 0;
-        self.0[w] |= b;
-        clear
-    }
-}
-
-/// The Dijkstra's queue for costs 1 and 2: buckets `g`, `g + 1`, `g + 2` in a ring, their
-/// growth reserved in the memory ledger before it happens.
-struct Ring {
-    buckets: [Vec<u32>; 3],
-    held: Reservation,
-}
-
-impl Ring {
-    fn push(&mut self, g: usize, s: usize) -> Result<(), Limit> {
-        let b = &mut self.buckets[g % 3];
-        if b.len() == b.capacity() {
-            let more = b.capacity().max(1024);
-            self.held.grow(more as u64 * 4)?;
-            b.reserve_exact(more);
-        }
-        b.push(s as u32);
-        Ok(())
-    }
-}
-
-/// Distances of pattern `which`: validity of every projected state of the window, then a
-/// Dijkstra (bucketed, costs 1 and 2) from the goal states. The distances themselves were
-/// reserved by the caller; the clique flags and the queue are reserved here.
-pub(super) fn build_pattern(
+/// Fills one projection's table (`which`: index into the shapes' six projections). The
+/// kept distances were reserved by the caller; the scratch space is reserved here.
+pub(super) fn build_table(
     f: &Frame<'_>,
     which: usize,
     term: &Termination,
-) -> Result<(Pattern, u64), Limit> {
+) -> Result<(Table, BuildCounts), Limit> {
     let sh = f.shapes;
     let sp = &sh.pats[which];
     let (i, j, n) = (sp.i, sp.j, sh.n);
     let np = sp.pairs.len();
     let cells = (f.ww * f.wh) as usize;
-    let flag_bytes = 2 * (cells * n).div_ceil(64) as u64 * 8;
-    let mut ring = match term.reserve(flag_bytes) {
-        Ok(held) => Ring {
-            buckets: Default::default(),
-            held,
-        },
-        Err(limit) => return fail(f, limit),
-    };
-    // Valid states start FAR (unreached), invalid ones 0 (so nothing relaxes them).
-    let mut dist = vec![0u16; cells * np];
+    // Scratch: the clique flags, the interior flags and the move steps now; the bucket
+    // queues as they grow.
+    let mut held = term.reserve((2 * cells * n + cells + sp.moves.len() * 8) as u64)?;
+    let mut queued = 0usize;
+    let mut counts = BuildCounts::default();
+    // Valid states start FAR, invalid ones 0 (nothing relaxes them).
+    let mut dist = vec![0u8; cells * np];
     for (cell, &mb) in f.free.iter().enumerate() {
-        if let Some(limit) = stopped(f, term) {
-            return fail(f, limit);
+        if let Some(limit) = term.exceeded(0, 0) {
+            return Err(limit);
         }
         if mb == 0 {
+            continue;
+        }
+        let row = &mut dist[cell * np..(cell + 1) * np];
+        if f.full[cell] {
+            row.fill(FAR);
             continue;
         }
         for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
@@ -104,11 +41,18 @@ pub(super) fn build_pattern(
                 continue;
             }
             if bits(sp.nonempty[p] & mb).any(|ok| sp.comp[p * n + ok as usize] & mb != 0) {
-                dist[cell * np + p] = FAR;
+                row[p] = FAR;
             }
         }
     }
-    let mut goals = Vec::new();
+    let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); 3];
+    let mut seed = |cell: usize, p: usize, dist: &mut Vec<u8>| {
+        let s = cell * np + p;
+        if dist[s] == FAR {
+            dist[s] = 0;
+            buckets[0].push(s as u32);
+        }
+    };
     match f.goal {
         PatternGoal::Config(g) => {
             let (dxi, dyi) = (g.feet[i].x - g.body.x, g.feet[i].y - g.body.y);
@@ -118,109 +62,156 @@ pub(super) fn build_pattern(
                     let q = f.pk.offset_index(dxi, dyi) as usize * n
                         + f.pk.offset_index(dxj, dyj) as usize;
                     if sp.pid[q] != NONE {
-                        goals.push(cell * np + sp.pid[q] as usize);
+                        seed(cell, sp.pid[q] as usize, &mut dist);
                     }
                 }
             }
         }
         PatternGoal::Body(b) => {
             if let Some(cell) = f.local(b) {
-                goals.extend((0..np).map(|p| cell * np + p));
+                for p in 0..np {
+                    seed(cell, p, &mut dist);
+                }
             }
         }
     }
-    for s in goals {
-        if dist[s] == FAR {
-            dist[s] = 0;
-            if let Err(limit) = ring.push(0, s) {
-                return fail(f, limit);
-            }
+    // Per listed move, the step in `dist` from its source state to its target (for cells
+    // far enough from the window's edge that no move leaves it).
+    let mut deltas = vec![0isize; sp.moves.len()];
+    for p in 0..np {
+        let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
+        for (m, d) in sp.moves[range.clone()].iter().zip(&mut deltas[range]) {
+            let step = i64::from(m.dy) * i64::from(f.ww) + i64::from(m.dx);
+            *d = (step * np as i64 + i64::from(m.pid2) - p as i64) as isize;
         }
     }
-    let mut clique_i = Flags::new(cells * n);
-    let mut clique_j = Flags::new(cells * n);
-    let mut settled = 0u64;
+    let reach2 = 2 * sh.r;
+    let interior: Vec<bool> = (0..cells)
+        .map(|l| {
+            let (x, y) = (l as i32 % f.ww, l as i32 / f.ww);
+            x >= reach2 && y >= reach2 && x < f.ww - reach2 && y < f.wh - reach2
+        })
+        .collect();
+    let mut clique_i = vec![false; cells * n];
+    let mut clique_j = vec![false; cells * n];
     let mut g = 0usize;
-    loop {
-        let Some(s) = ring.buckets[g % 3].pop() else {
-            if ring.buckets.iter().all(Vec::is_empty) {
-                break;
-            }
+    let cap = usize::from(f.cap.unwrap_or(TOP).min(TOP - 1));
+    let mut stopped_at = None;
+    while g < buckets.len() {
+        if g > cap {
+            stopped_at = Some(g);
+            break;
+        }
+        let Some(s) = buckets[g].pop() else {
             g += 1;
             continue;
         };
         let s = s as usize;
-        // Distances saturate at FAR - 1 (never reached on grids within the limits; a
-        // saturated distance only weakens the bound).
-        if usize::from(dist[s]) != g.min(usize::from(FAR - 1)) {
+        if usize::from(dist[s]) != g {
             continue;
         }
-        settled += 1;
-        if settled.is_multiple_of(1024) {
-            if let Some(limit) = stopped(f, term) {
-                return fail(f, limit);
+        counts.settled += 1;
+        if counts.settled.is_multiple_of(1024) {
+            if let Some(limit) = term.exceeded(0, 0) {
+                return Err(limit);
             }
+            let now: usize = buckets.iter().map(Vec::capacity).sum();
+            if now > queued {
+                held.grow(((now - queued) * 4) as u64)?;
+                queued = now;
+            }
+        }
+        if buckets.len() < g + 3 {
+            buckets.resize_with(g + 3, Vec::new);
         }
         let (cell, p) = (s / np, s % np);
         let (oi, oj) = sp.pairs[p];
         let mb = f.free[cell];
-        let g1 = (g + 1).min(usize::from(FAR - 1)) as u16;
-        let g2 = (g + 2).min(usize::from(FAR - 1)) as u16;
-        // Foot i anywhere that keeps the state valid (foot j fixed): one clique per (b, oj);
-        // the first member settled is the nearest, so each clique is relaxed once.
-        let mut relax = |s2: usize, d: u16, dist: &mut Vec<u16>| -> Result<(), Limit> {
-            if dist[s2] > d {
-                dist[s2] = d;
-                ring.push(usize::from(d), s2)?;
+        let full = f.full[cell];
+        counts.full_settled += u64::from(full);
+        let g1 = (g + 1) as u8;
+        let g2 = (g + 2) as u8;
+        // Foot i (then j) anywhere that keeps the state valid, the other foot fixed: one
+        // clique per (cell, other offset); the first member settled is the nearest, so each
+        // clique is relaxed once.
+        for (flags, moved, fixed, of) in [(&mut clique_i, i, j, oj), (&mut clique_j, j, i, oi)] {
+            if flags[cell * n + of as usize] {
+                continue;
             }
-            Ok(())
-        };
-        let mut step = || -> Result<(), Limit> {
-            if clique_i.set(cell * n + oj as usize) {
-                for oi2 in bits(sh.cm(j, oj, i) & mb) {
-                    let p2 = sp.pid[oi2 as usize * n + oj as usize];
-                    if p2 != NONE {
-                        relax(cell * np + p2 as usize, g2, &mut dist)?;
-                    }
-                }
-            }
-            if clique_j.set(cell * n + oi as usize) {
-                for oj2 in bits(sh.cm(i, oi, j) & mb) {
-                    let p2 = sp.pid[oi as usize * n + oj2 as usize];
-                    if p2 != NONE {
-                        relax(cell * np + p2 as usize, g2, &mut dist)?;
-                    }
-                }
-            }
-            // The body, feet fixed, when one completion is legal at both ends.
-            let b = f.cell(cell);
-            for m in &sp.moves[sp.moves_start[p]..sp.moves_start[p + 1]] {
-                let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
-                let Some(cell2) = f.local(b.offset(dx, dy)) else {
-                    continue;
+            flags[cell * n + of as usize] = true;
+            for o2 in bits(sh.cm(fixed, of, moved) & mb) {
+                let q = if moved == i {
+                    o2 as usize * n + of as usize
+                } else {
+                    of as usize * n + o2 as usize
                 };
-                let s2 = cell2 * np + m.pid2 as usize;
+                let p2 = sp.pid[q];
+                let s2 = cell * np + p2 as usize;
+                if p2 != NONE && dist[s2] > g2 {
+                    dist[s2] = g2;
+                    buckets[g + 2].push(s2 as u32);
+                }
+            }
+        }
+        let (m0, m1) = (sp.moves_start[p] as usize, sp.moves_start[p + 1] as usize);
+        if interior[cell] {
+            // No move leaves the window: the target state is `s + delta`.
+            for (m, &delta) in sp.moves[m0..m1].iter().zip(&deltas[m0..m1]) {
+                let s2 = (s as isize + delta) as usize;
                 if dist[s2] <= g1 {
                     continue;
                 }
-                if sh.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
-                    relax(s2, g1, &mut dist)?;
+                if !full {
+                    counts.edge_tests += 1;
+                    if !sh.edge(sp, p, m.pid2 as usize, i32::from(m.dx), i32::from(m.dy), mb) {
+                        continue;
+                    }
+                }
+                dist[s2] = g1;
+                buckets[g + 1].push(s2 as u32);
+            }
+            continue;
+        }
+        // Near the window's edge: the same step, once the target cell is inside.
+        let (x, y) = ((cell % f.ww as usize) as i32, (cell / f.ww as usize) as i32);
+        for (m, &delta) in sp.moves[m0..m1].iter().zip(&deltas[m0..m1]) {
+            let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
+            if ((x + dx) as u32) >= f.ww as u32 || ((y + dy) as u32) >= f.wh as u32 {
+                continue;
+            }
+            let s2 = (s as isize + delta) as usize;
+            if dist[s2] <= g1 {
+                continue;
+            }
+            // With every offset free the world-independent edge holds as listed.
+            if !full {
+                counts.edge_tests += 1;
+                if !sh.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
+                    continue;
                 }
             }
-            Ok(())
-        };
-        if let Err(limit) = step() {
-            return fail(f, limit);
+            dist[s2] = g1;
+            buckets[g + 1].push(s2 as u32);
         }
     }
+    if let Some(level) = stopped_at {
+        // Every state not settled has a distance above the last level settled.
+        let floor = (level.min(usize::from(TOP))) as u8;
+        for v in dist.iter_mut() {
+            if *v > floor {
+                *v = floor;
+            }
+        }
+        // States settled keep their exact values (all <= cap < floor).
+    }
     Ok((
-        Pattern {
+        Table {
             i,
             j,
             pid: sp.pid.clone(),
             npairs: np,
             dist,
         },
-        settled,
+        counts,
     ))
 }

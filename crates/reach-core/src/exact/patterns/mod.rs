@@ -1,38 +1,43 @@
-//! The strong admissible heuristic: exact distances in projections onto (body, foot i,
-//! foot j), combined over the three pairings of the four feet.
+//! The pattern tables: the one admissible table heuristic of every informed planner
+//! (`astar`, `wastar`, `hybrid`, `auto`, its windows, and the time heuristic built on them).
+//! Exact distances in projections onto (body, foot i, foot j), combined over pairings of
+//! the four feet.
 //!
 //! A projected state `(b, fi, fj)` is valid when some placement of the other two feet
-//! completes it to a legal configuration. Projected moves: foot i (or j) to any cell that
-//! keeps the state valid, cost 2; the body to `b'` when one completion is legal at both `b`
-//! and `b'` (the feet stay put), cost 1. `D_ij` is the exact distance to the goal's
-//! projection. Every real action costs exactly 2 across the two patterns of a pairing
-//! `{ij, kl}` (a foot move 2 in its own pattern and 0 in the other, a body move 1 in each),
-//! and every real path maps to a path in each projection, so `D_ij + D_kl <= 2 * h*` and
-//! `ceil((D_ij + D_kl) / 2)` is admissible; so is the max over the three pairings. Each term
-//! changes by at most 2 along a real action, so the bound is also consistent. The proof is
-//! written out in `docs/search.md`.
+//! completes it to a shape that obeys the pairwise rules (reach, distinct cells, legs clear
+//! of the body and of each other) and the profile's [`Tension`] rule. Projected moves: foot
+//! i (or j) to any cell that keeps the state valid, cost 2; the body to `b'` when one
+//! completion is valid at both `b` and `b'` (the feet stay put), cost 1. `D_ij` is the exact
+//! distance to the goal's projection. Every real action costs exactly 2 across the two
+//! patterns of a pairing `{ij, kl}`, and every real path maps to a path in each projection,
+//! so `ceil((D_ij + D_kl) / 2)` is admissible, and so is the max over pairings; each term
+//! changes by at most 2 along an action, so the bound is also consistent. A table is
+//! admissible for a profile when every configuration legal under it obeys the completions'
+//! rules: [`Tension::Box`] for `paper`, [`Tension::Spanning`] for `strict`,
+//! [`Tension::Free`] for both (the proof is in `docs/search.md`).
 //!
-//! The projection uses the paper profile's translation invariance: completions are
-//! enumerated once over offsets from the body (bit masks over the `(2R+1)^2` offsets, so
-//! `R <= 5`), and a world enters only through which cells are free. The tables are built
-//! for a world window (the whole grid for `astar`, a box around a segment for `hybrid`) and
-//! a goal: a full configuration, or every valid state whose body is on a cell.
-//!
-//! `shapes.rs` holds what depends only on the reach ([`PatternShapes`], built once and shared
-//! through a [`TableCache`](super::TableCache)); `tables.rs` the distances for one goal and
-//! window ([`Patterns`]), each table filled by the bucketed Dijkstra of `dijkstra.rs`.
+//! The projection is translation invariant: completions are enumerated once over offsets
+//! from the body (bit masks over the `(2R+1)^2` offsets, so `R <= 5`) in
+//! [`PatternShapes`] (`shapes.rs`, per reach and tension rule, shared through a
+//! [`TableCache`](super::TableCache)); a world enters only through which cells a body and a
+//! foot may occupy ([`CellMask`]). [`Patterns`] (`tables.rs`) holds the distances for one
+//! goal and window, each table filled by the bucketed Dijkstra of `dijkstra.rs`: `u8`
+//! distances (saturating, which keeps them lower bounds), a fast path on cells whose every
+//! in-reach offset is free, and an optional level cap (states not settled by then get the
+//! cap plus one, a lower bound).
 
 mod dijkstra;
 mod shapes;
 mod tables;
 
 pub use shapes::PatternShapes;
-pub use tables::Patterns;
+pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
 
+use crate::rules::Profile;
 use crate::{Cell, Config};
 
 /// The goal the distances are measured to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PatternGoal {
     /// The projections of this configuration.
     Config(Config),
@@ -40,8 +45,48 @@ pub enum PatternGoal {
     Body(Cell),
 }
 
+/// The four-foot rule the completions obey.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Tension {
+    /// The paper's bounding box: some foot strictly left, right, below and above the body.
+    Box,
+    /// The strict profile's equilibrium: the four leg directions positively span the plane.
+    Spanning,
+    /// No tension rule (a relaxation of both).
+    Free,
+}
+
+impl Tension {
+    /// The strongest rule every configuration legal under `profile` obeys, or `None` when
+    /// the profile lacks one of the pairwise rules the completions assume (no table is
+    /// admissible for it then).
+    pub fn of(profile: &Profile) -> Option<Tension> {
+        let names: Vec<&str> = profile.state_rules().map(|r| r.name()).collect();
+        let has = |n: &str| names.contains(&n);
+        let pairwise = [
+            "distinct_cells",
+            "reach",
+            "legs_clear_of_body",
+            "legs_do_not_cross",
+        ];
+        if !pairwise.iter().all(|n| has(n)) {
+            return None;
+        }
+        Some(if has("tension_box") {
+            Tension::Box
+        } else if has("tension_equilibrium") {
+            Tension::Spanning
+        } else {
+            Tension::Free
+        })
+    }
+}
+
 pub(super) const NONE: u32 = u32::MAX;
-pub(super) const FAR: u16 = u16::MAX;
+/// Not (yet) reached.
+pub(super) const FAR: u8 = u8::MAX;
+/// Largest stored distance; larger ones saturate here (a lower bound).
+pub(super) const TOP: u8 = FAR - 1;
 
 /// The three ways to split four feet into two pairs, as indices into `PAIRS`: top and
 /// bottom feet, left and right feet, the diagonals.
@@ -65,4 +110,97 @@ pub(super) fn bits(mut m: u128) -> impl Iterator<Item = u32> {
             b
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::moves::MoveGen;
+    use crate::exact::packing::Packing;
+    use crate::planner::{Budget, Problem};
+    use crate::search::Termination;
+    use crate::{Env, Limb, Robot, World};
+    use std::collections::{HashMap, VecDeque};
+
+    /// Exact `strict` distances to the goal (breadth-first from the goal over
+    /// `Profile::check_move`; strict moves are reversible) on every configuration that
+    /// reaches it, against the tables of each tension rule: the spanning tables (what
+    /// `strict` gets) and the free ones never exceed them, claim no dead end and are
+    /// consistent along every strict move; the box (paper) tables call some strict-legal
+    /// configuration a dead end, which is why `strict` must not use them.
+    #[test]
+    fn spanning_and_free_tables_are_admissible_under_strict_and_box_tables_are_not() {
+        let env = Env::new(World::empty(7, 7), Robot::new(2.5));
+        let goal = Config::default_stance(Cell::new(3, 3));
+        let strict = Profile::strict();
+        assert!(strict.is_legal(&env, &goal));
+        let pk = Packing::new(&env).expect("packs");
+        let term = Termination::start(Budget::default());
+        let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
+        let moves = MoveGen::new(&problem, pk);
+        assert_eq!(Tension::of(&strict), Some(Tension::Spanning));
+        let window = (Cell::new(0, 0), Cell::new(6, 6));
+        let mut dist = HashMap::from([(goal, 0u32)]);
+        let mut edges = Vec::new();
+        let mut q = VecDeque::from([goal]);
+        while let Some(c) = q.pop_front() {
+            let d = dist[&c];
+            for limb in Limb::ALL {
+                let around = if limb == Limb::Body {
+                    c.feet[0]
+                } else {
+                    c.body
+                };
+                for to in env.cells_within_reach(around) {
+                    if to != c.get(limb) && strict.check_move(&env, &c, limb, to).is_ok() {
+                        let n = c.with(limb, to);
+                        edges.push((c, n));
+                        dist.entry(n).or_insert_with(|| {
+                            q.push_back(n);
+                            d + 1
+                        });
+                    }
+                }
+            }
+        }
+        assert!(dist.len() > 10_000, "{} states", dist.len());
+        let mut box_dead = 0;
+        for (t, expect_admissible) in [
+            (Tension::Spanning, true),
+            (Tension::Free, true),
+            (Tension::Box, false),
+        ] {
+            let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+            let tab = Patterns::build(
+                &moves,
+                &shapes,
+                PatternGoal::Config(goal),
+                window,
+                ASTAR_PAIRINGS,
+                &term,
+            )
+            .expect("tables");
+            let h = |c: &Config| tab.h(&pk, pk.encode(c).expect("packs"));
+            for (c, &d) in &dist {
+                match h(c) {
+                    Some(h) => assert!(h <= d, "{t:?}: h {h} > {d} at {c}"),
+                    None if expect_admissible => panic!("{t:?}: false dead end at {c}"),
+                    None => box_dead += 1,
+                }
+            }
+            if expect_admissible {
+                for (a, b) in &edges {
+                    let (ha, hb) = (h(a).expect("finite"), h(b).expect("finite"));
+                    assert!(
+                        ha <= hb + 1,
+                        "{t:?}: not consistent {a} -> {b}: {ha} > {hb} + 1"
+                    );
+                }
+            }
+        }
+        assert!(
+            box_dead > 0,
+            "the box tables claim no dead end under strict"
+        );
+    }
 }

@@ -1,13 +1,20 @@
-//! The world-independent part of the projections: which offset pairs of two feet some
-//! placement of the other two completes to a legal shape, those completions as bit masks,
-//! and the body moves some completion allows at both ends. Depends only on the reach.
+//! The world-independent part of the projections for one reach and tension rule.
 
-use super::{bits, NONE};
+use super::tables::CellMask;
+use super::{bits, Tension, NONE};
 use crate::exact::moves::MoveGen;
-use crate::exact::offset_tables::PAIRS;
+use crate::exact::offset_tables::{ShapeTables, PAIRS};
 use crate::exact::packing::Packing;
+use crate::model::CORNER_OFFSETS;
 use crate::search::{Budget, Limit, Reservation, Termination};
-use crate::Cell;
+
+/// A doubled leg direction (exact).
+type Dir = [i128; 2];
+
+/// The cross product of two directions.
+fn dir_cross(a: Dir, b: Dir) -> i128 {
+    a[0] * b[1] - a[1] * b[0]
+}
 
 #[derive(Clone, Copy, Debug)]
 pub(super) struct BodyMove {
@@ -16,9 +23,6 @@ pub(super) struct BodyMove {
     pub(super) pid2: u32,
 }
 
-/// The world-independent part of one projection (body, foot i, foot j): the pairs of
-/// offsets `(oi, oj)` that some `(ok, ol)` completes to a legal shape, those completions as
-/// bit masks, and the body moves some completion allows at both ends.
 #[derive(Debug)]
 pub(super) struct ShapePattern {
     pub(super) i: usize,
@@ -30,52 +34,157 @@ pub(super) struct ShapePattern {
     pub(super) comp: Vec<u128>,
     /// Per pair, the `ok` with some completion.
     pub(super) nonempty: Vec<u128>,
-    pub(super) moves_start: Vec<usize>,
+    pub(super) moves_start: Vec<u32>,
     pub(super) moves: Vec<BodyMove>,
 }
 
-/// Everything about the projections that depends only on the reach: built once per reach
-/// in a process (the exact planners cache it) and shared by every table built from it (the
-/// `hybrid` planner builds one set of tables per segment).
+impl ShapePattern {
+    fn bytes(&self) -> u64 {
+        (self.pid.len() * 4
+            + self.pairs.len() * 8
+            + (self.comp.len() + self.nonempty.len()) * 16
+            + self.moves_start.len() * 4
+            + self.moves.len() * std::mem::size_of::<BodyMove>()) as u64
+    }
+}
+
+/// Precomputed masks for the tension rules.
+struct TensionAux {
+    /// Sides (bit 0 left, 1 right, 2 below, 3 above) of each offset.
+    sides: Vec<u8>,
+    /// Offsets on each side.
+    side: [u128; 4],
+    /// `pos[(f * n + o) * 4 + l]`: offsets `ol` of foot `l` with `cross(u_f(o), u_l(ol)) > 0`.
+    pos: Vec<u128>,
+    neg: Vec<u128>,
+    /// Doubled leg directions per foot and offset.
+    dirs: Vec<Dir>,
+}
+
+impl TensionAux {
+    fn new(pk: &Packing, disc: &[u32]) -> Self {
+        let n = pk.offsets();
+        let sides: Vec<u8> = (0..n as u32)
+            .map(|o| {
+                let (dx, dy) = pk.offset(o);
+                u8::from(dx < 0)
+                    | u8::from(dx > 0) << 1
+                    | u8::from(dy < 0) << 2
+                    | u8::from(dy > 0) << 3
+            })
+            .collect();
+        let mut side = [0u128; 4];
+        for &o in disc {
+            for (s, m) in side.iter_mut().enumerate() {
+                if sides[o as usize] >> s & 1 == 1 {
+                    *m |= 1 << o;
+                }
+            }
+        }
+        let dirs: Vec<Dir> = (0..4)
+            .flat_map(|f| (0..n as u32).map(move |o| (f, o)))
+            .map(|(f, o)| leg_dir(f, pk.offset(o)))
+            .collect();
+        let mut pos = vec![0u128; 4 * n * 4];
+        let mut neg = vec![0u128; 4 * n * 4];
+        for f in 0..4 {
+            for &o in disc {
+                let a = dirs[f * n + o as usize];
+                for l in 0..4 {
+                    for &ol in disc {
+                        let b = dirs[l * n + ol as usize];
+                        let c = dir_cross(a, b);
+                        if c > 0 {
+                            pos[(f * n + o as usize) * 4 + l] |= 1 << ol;
+                        } else if c < 0 {
+                            neg[(f * n + o as usize) * 4 + l] |= 1 << ol;
+                        }
+                    }
+                }
+            }
+        }
+        Self {
+            sides,
+            side,
+            pos,
+            neg,
+            dirs,
+        }
+    }
+
+    fn cross(&self, fa: usize, oa: u32, fb: usize, ob: u32, n: usize) -> i128 {
+        dir_cross(
+            self.dirs[fa * n + oa as usize],
+            self.dirs[fb * n + ob as usize],
+        )
+    }
+}
+
+/// Everything about the six projections that depends only on the reach and the tension
+/// rule: which offset pairs of two feet some placement of the other two completes, those
+/// completions as bit masks, and the body moves some completion allows at both ends. Built
+/// once per reach and rule (a [`TableCache`](crate::exact::TableCache) keeps them) and
+/// shared by every table built from them.
 #[derive(Debug)]
 pub struct PatternShapes {
     pub(super) n: usize,
     pub(super) r: i32,
-    pub(super) side: i32,
+    side: i32,
     /// `cm[(a * n + oa) * 4 + b]`: offsets of foot b compatible with foot a at `oa`.
-    pub(super) cm: Vec<u128>,
-    pub(super) colmask: Vec<u128>,
+    cm: Vec<u128>,
+    colmask: Vec<u128>,
     pub(super) disc: Vec<u32>,
+    pub(super) disc_mask: u128,
     pub(super) pats: Vec<ShapePattern>,
+    tension: Tension,
+}
+
+/// Doubled direction of foot `f`'s leg at offset `(dx, dy)` from the body.
+fn leg_dir(f: usize, (dx, dy): (i32, i32)) -> Dir {
+    let (cx, cy) = CORNER_OFFSETS[f];
+    [
+        i128::from(2 * dx + 1 - 2 * cx),
+        i128::from(2 * dy + 1 - 2 * cy),
+    ]
 }
 
 impl PatternShapes {
-    /// The shapes for a problem's fast move tables, or `None` when the fast path is not in
-    /// use (a profile other than `paper`) or the reach is longer than 5 cells.
+    /// The shapes for a problem's moves (the tension rule of its profile), or `None` where
+    /// no table is admissible ([`Tension::of`]) or the reach is above 5 cells (the masks
+    /// are `u128` over the `(2R+1)^2` offsets).
     pub fn new(moves: &MoveGen<'_>) -> Option<Self> {
+        let tension = Tension::of(&moves.problem().profile)?;
+        Self::with_tension(&moves.packing(), moves.reach_sq(), tension)
+    }
+
+    /// The shapes for a packing's reach and a tension rule, or `None` when the reach is
+    /// above 5 cells.
+    pub fn with_tension(pk: &Packing, reach_sq: i64, tension: Tension) -> Option<Self> {
         let unlimited = Termination::start(Budget::default());
-        Self::budgeted(moves, &unlimited)
+        Self::budgeted(pk, reach_sq, tension, &unlimited)
             .ok()
             .flatten()
             .map(|(s, _)| s)
     }
 
-    /// [`new`](Self::new) within a solve's budget: each projection's bytes are reserved
-    /// in the memory ledger as soon as it is built (so the ledger runs at most one
-    /// projection, about 5 MB at reach 5, behind), and the clock is checked between
-    /// projections. The reservation is returned with the shapes.
+    /// [`with_tension`](Self::with_tension) within a solve's budget: the shared masks are
+    /// reserved in the memory ledger before they are built, each projection as soon as it
+    /// is (so the ledger runs at most one projection, a few MB at reach 5, behind), and the
+    /// clock is checked between projections. The reservation is returned with the shapes.
     pub fn budgeted(
-        moves: &MoveGen<'_>,
+        pk: &Packing,
+        reach_sq: i64,
+        tension: Tension,
         term: &Termination,
     ) -> Result<Option<(Self, Reservation)>, Limit> {
-        let Some(t) = moves.shapes() else {
-            return Ok(None);
-        };
-        let pk = moves.packing();
         let n = pk.offsets();
         if n > 128 {
             return Ok(None);
         }
+        let mut held = term.reserve((4 * n * 4 * 16 + 2 * n * 4) as u64)?;
+        let Some(t) = ShapeTables::new(*pk, reach_sq) else {
+            return Ok(None);
+        };
         let (r, side) = (pk.reach_cells(), pk.side());
         let mut cm = vec![0u128; 4 * n * 4];
         for a in 0..4 {
@@ -86,15 +195,6 @@ impl PatternShapes {
                         .iter()
                         .filter(|&&ob| t.pair_ok(a, oa, b, ob))
                         .fold(0u128, |m, &ob| m | 1 << ob);
-                }
-            }
-        }
-        let mut dir = [0u128; 4];
-        for &o in &t.disc {
-            let (dx, dy) = pk.offset(o);
-            for (k, cond) in [dx < 0, dx > 0, dy < 0, dy > 0].into_iter().enumerate() {
-                if cond {
-                    dir[k] |= 1 << o;
                 }
             }
         }
@@ -111,32 +211,68 @@ impl PatternShapes {
                     & all
             })
             .collect();
-        let mut shapes = Self {
+        let disc_mask = t.disc.iter().fold(0u128, |m, &o| m | 1 << o);
+        let mut s = Self {
             n,
             r,
             side,
             cm,
             colmask,
             disc: t.disc.clone(),
+            disc_mask,
             pats: Vec::with_capacity(6),
+            tension,
         };
-        let mut held = term.reserve(shapes.bytes())?;
+        let aux = TensionAux::new(pk, &s.disc);
         for &(i, j) in &PAIRS {
             if let Some(limit) = term.exceeded(0, 0) {
                 return Err(limit);
             }
-            let p = shapes.shape_pattern(&pk, &dir, i, j);
-            held.grow(ShapePattern::bytes(&p))?;
-            shapes.pats.push(p);
+            let p = s.shape_pattern(pk, &aux, i, j);
+            held.grow(p.bytes())?;
+            s.pats.push(p);
         }
-        Ok(Some((shapes, held)))
+        Ok(Some((s, held)))
+    }
+
+    /// The tension rule the completions obey.
+    pub fn tension(&self) -> Tension {
+        self.tension
+    }
+
+    /// Bytes the shapes hold.
+    pub fn bytes(&self) -> u64 {
+        ((self.cm.len() + self.colmask.len()) * 16 + self.disc.len() * 4) as u64
+            + self.pats.iter().map(ShapePattern::bytes).sum::<u64>()
+    }
+
+    /// The number of configurations of the world whose shape the completions accept,
+    /// from the completion masks of the first projection (body, foot1, foot2): per free
+    /// body cell, per pair of free offsets, per free `o3`, the free `o4` completing them.
+    /// Under `paper` (box rule) these are exactly the legal configurations: a third way to
+    /// count them (the tests also count with the constraint checks and with the moves).
+    pub fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
+        let (cells, pk) = (CellMask::new(moves), moves.packing());
+        let sp = &self.pats[0];
+        let mut total = 0u64;
+        for bi in 0..pk.cells() as u32 {
+            let mb = cells.offsets_free(self, &pk, pk.cell(bi));
+            for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
+                if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
+                    continue;
+                }
+                for ok in bits(sp.nonempty[p] & mb) {
+                    total += u64::from((sp.comp[p * self.n + ok as usize] & mb).count_ones());
+                }
+            }
+        }
+        total
     }
 
     pub(super) fn cm(&self, a: usize, oa: u32, b: usize) -> u128 {
         self.cm[(a * self.n + oa as usize) * 4 + b]
     }
 
-    /// `x` over offsets from `b + d` as a mask over offsets from `b`.
     pub(super) fn shift(&self, x: u128, dx: i32, dy: i32) -> u128 {
         let k = dy * self.side + dx;
         let y = if k >= 0 { x << k } else { x >> -k };
@@ -163,7 +299,63 @@ impl PatternShapes {
         })
     }
 
-    fn shape_pattern(&self, pk: &Packing, dir: &[u128; 4], i: usize, j: usize) -> ShapePattern {
+    /// The `ol` completing `(oi, oj, ok)` (feet `i, j, k`; `l` the fourth) under the
+    /// tension rule, given the pairwise-compatible candidates `ml`. Mask operations only:
+    /// `side[s]` holds the offsets on side `s` of the body (box rule); `pos`/`neg` the
+    /// offsets of foot `l` whose leg turns left/right of a given leg (spanning rule).
+    #[allow(clippy::too_many_arguments)]
+    fn tension_filter(
+        &self,
+        aux: &TensionAux,
+        (i, oi): (usize, u32),
+        (j, oj): (usize, u32),
+        (k, ok): (usize, u32),
+        l: usize,
+        mut ml: u128,
+    ) -> u128 {
+        match self.tension {
+            Tension::Free => ml,
+            Tension::Box => {
+                let have = aux.sides[oi as usize] | aux.sides[oj as usize] | aux.sides[ok as usize];
+                for s in 0..4 {
+                    if have >> s & 1 == 0 {
+                        ml &= aux.side[s];
+                    }
+                }
+                ml
+            }
+            Tension::Spanning => {
+                let v = [(i, oi), (j, oj), (k, ok)];
+                let n = self.n;
+                let pos = |f: usize, o: u32| aux.pos[(f * n + o as usize) * 4 + l];
+                let neg = |f: usize, o: u32| aux.neg[(f * n + o as usize) * 4 + l];
+                let (mut any_pos, mut any_neg) = (0u128, 0u128);
+                for (a, &(fa, oa)) in v.iter().enumerate() {
+                    // Vector a needs a vector on each side; the other two may provide them.
+                    let (mut left, mut right) = (false, false);
+                    for (b, &(fb, ob)) in v.iter().enumerate() {
+                        if a != b {
+                            let c = aux.cross(fa, oa, fb, ob, n);
+                            left |= c > 0;
+                            right |= c < 0;
+                        }
+                    }
+                    if !left {
+                        ml &= pos(fa, oa);
+                    }
+                    if !right {
+                        ml &= neg(fa, oa);
+                    }
+                    any_pos |= pos(fa, oa);
+                    any_neg |= neg(fa, oa);
+                }
+                // The fourth vector needs one of the three on each side of it too.
+                ml & any_pos & any_neg
+            }
+        }
+    }
+
+    fn shape_pattern(&self, pk: &Packing, aux: &TensionAux, i: usize, j: usize) -> ShapePattern {
         let n = self.n;
         let mut rest = (0..4).filter(|&f| f != i && f != j);
         let (k, l) = (
@@ -186,21 +378,8 @@ impl PatternShapes {
                 let mut ne = 0u128;
                 row.fill(0);
                 for ok in bits(self.cm(i, oi, k) & self.cm(j, oj, k)) {
-                    let mut ml = self.cm(i, oi, l) & self.cm(j, oj, l) & self.cm(k, ok, l);
-                    // The tension box: whatever side the three feet leave empty, foot l fills.
-                    let mut have = [false; 4];
-                    for o in [oi, oj, ok] {
-                        let (dx, dy) = pk.offset(o);
-                        have[0] |= dx < 0;
-                        have[1] |= dx > 0;
-                        have[2] |= dy < 0;
-                        have[3] |= dy > 0;
-                    }
-                    for (side, &h) in have.iter().enumerate() {
-                        if !h {
-                            ml &= dir[side];
-                        }
-                    }
+                    let ml = self.cm(i, oi, l) & self.cm(j, oj, l) & self.cm(k, ok, l);
+                    let ml = self.tension_filter(aux, (i, oi), (j, oj), (k, ok), l, ml);
                     if ml != 0 {
                         row[ok as usize] = ml;
                         ne |= 1 << ok;
@@ -215,7 +394,7 @@ impl PatternShapes {
             }
         }
         for p1 in 0..sp.pairs.len() {
-            sp.moves_start.push(sp.moves.len());
+            sp.moves_start.push(sp.moves.len() as u32);
             let (oi, oj) = sp.pairs[p1];
             let ((ix, iy), (jx, jy)) = (pk.offset(oi), pk.offset(oj));
             for dy in -2 * self.r..=2 * self.r {
@@ -239,59 +418,13 @@ impl PatternShapes {
                 }
             }
         }
-        sp.moves_start.push(sp.moves.len());
+        sp.moves_start.push(sp.moves.len() as u32);
         sp
     }
 
-    /// The number of legal configurations of the world, from the completion masks of the
-    /// first projection (body, foot1, foot2): per free body cell, per pair of free offsets,
-    /// per free `o3`, the free `o4` completing them. A third way to count them (the tests
-    /// also count with the constraint checks and with the move tables).
-    pub fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
-        let pk = moves.packing();
-        let (w, h) = moves.world_size();
-        let sp = &self.pats[0];
-        let inside = |c: Cell| c.x >= 0 && c.y >= 0 && c.x < w && c.y < h;
-        let mut total = 0u64;
-        for bi in 0..pk.cells() as u32 {
-            let b = pk.cell(bi);
-            if !moves.free_index(bi) {
-                continue;
-            }
-            let mb = self
-                .disc
-                .iter()
-                .filter(|&&o| {
-                    let (dx, dy) = pk.offset(o);
-                    let c = b.offset(dx, dy);
-                    inside(c) && moves.foot_free_index(pk.cell_index(c))
-                })
-                .fold(0u128, |m, &o| m | 1 << o);
-            for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
-                if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
-                    continue;
-                }
-                for ok in bits(sp.nonempty[p] & mb) {
-                    total += u64::from((sp.comp[p * self.n + ok as usize] & mb).count_ones());
-                }
-            }
-        }
-        total
-    }
-
-    /// Bytes held.
-    pub fn bytes(&self) -> u64 {
-        let own = (self.cm.len() + self.colmask.len()) * 16 + self.disc.len() * 4;
-        own as u64 + self.pats.iter().map(ShapePattern::bytes).sum::<u64>()
-    }
-}
-
-impl ShapePattern {
-    pub(super) fn bytes(&self) -> u64 {
-        (self.pid.len() * 4
-            + self.pairs.len() * 8
-            + (self.comp.len() + self.nonempty.len()) * 16
-            + self.moves_start.len() * 8
-            + self.moves.len() * std::mem::size_of::<BodyMove>()) as u64
+    /// Valid `(oi, oj)` pairs of each of the six projections (the size of a table is this
+    /// times the window's cells).
+    pub fn pair_counts(&self) -> [usize; 6] {
+        std::array::from_fn(|k| self.pats[k].pairs.len())
     }
 }

@@ -1,43 +1,172 @@
 //! The pattern tables for one goal and one window of the world: the exact distance of
 //! every projected state to the goal's projection, and the bound they give a configuration.
 
-use super::dijkstra::build_pattern;
+use super::dijkstra::build_table;
 use super::shapes::PatternShapes;
 use super::{PatternGoal, FAR, NONE, PAIRINGS};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Packing;
 use crate::search::{Limit, Reservation, Termination};
 use crate::Cell;
-use std::sync::atomic::AtomicU8;
 
-/// One projection's distances.
+/// Which cells a body and a foot may occupy: the world's free cells, feet only on anchors
+/// where the profile holds them there, or every cell of the grid (`ignore_obstacles`, the
+/// world-independent relaxation: obstacles only remove configurations and moves).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct CellMask {
+    width: i32,
+    height: i32,
+    body: Vec<bool>,
+    foot: Vec<bool>,
+}
+
+impl CellMask {
+    /// The cells a problem's moves allow (its world, and its profile's anchor rule).
+    pub fn new(moves: &MoveGen<'_>) -> Self {
+        let (w, h) = moves.world_size();
+        let n = (w * h) as u32;
+        Self {
+            width: w,
+            height: h,
+            body: (0..n).map(|i| moves.free_index(i)).collect(),
+            foot: (0..n).map(|i| moves.foot_free_index(i)).collect(),
+        }
+    }
+
+    /// Every cell of a `width` x `height` grid (the world without its obstacles).
+    pub fn open(width: i32, height: i32) -> Self {
+        let n = (width.max(0) * height.max(0)) as usize;
+        Self {
+            width,
+            height,
+            body: vec![true; n],
+            foot: vec![true; n],
+        }
+    }
+
+    fn inside(&self, c: Cell) -> bool {
+        c.x >= 0 && c.y >= 0 && c.x < self.width && c.y < self.height
+    }
+
+    fn body_ok(&self, c: Cell) -> bool {
+        self.inside(c) && self.body[(c.y * self.width + c.x) as usize]
+    }
+
+    fn foot_ok(&self, c: Cell) -> bool {
+        self.inside(c) && self.foot[(c.y * self.width + c.x) as usize]
+    }
+
+    /// The in-reach offsets around body cell `b` a foot may stand on (0 when the body may
+    /// not stand on `b`).
+    pub(super) fn offsets_free(&self, shapes: &PatternShapes, pk: &Packing, b: Cell) -> u128 {
+        if !self.body_ok(b) {
+            return 0;
+        }
+        shapes
+            .disc
+            .iter()
+            .filter(|&&o| {
+                let (dx, dy) = pk.offset(o);
+                self.foot_ok(b.offset(dx, dy))
+            })
+            .fold(0u128, |m, &o| m | 1 << o)
+    }
+
+    /// Width and height of the grid.
+    pub fn size(&self) -> (i32, i32) {
+        (self.width, self.height)
+    }
+}
+
+/// What one set of tables is built for (with the shapes' reach and tension rule and the
+/// cells, everything the distances depend on).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TableSpec {
+    /// The goal the distances are measured to.
+    pub goal: PatternGoal,
+    /// The body cells the tables cover (closed rectangle).
+    pub window: (Cell, Cell),
+    /// Indices into [`PAIRINGS`].
+    pub pairings: Vec<usize>,
+    /// Stop the Dijkstra after this distance level (doubled units); `None`: the whole
+    /// projection.
+    pub cap: Option<u8>,
+}
+
+impl TableSpec {
+    /// The whole projection toward `goal` for bodies in `window`.
+    pub fn new(goal: PatternGoal, window: (Cell, Cell), pairings: &[usize]) -> Self {
+        Self {
+            goal,
+            window,
+            pairings: pairings.to_vec(),
+            cap: None,
+        }
+    }
+
+    /// The six projections' indices the spec's pairings use, two per pairing.
+    fn projections(&self) -> Vec<usize> {
+        self.pairings
+            .iter()
+            .filter_map(|&p| PAIRINGS.get(p))
+            .flat_map(|&(a, b)| [a, b])
+            .collect()
+    }
+
+    fn dims(&self) -> (i32, i32) {
+        let (lo, hi) = self.window;
+        ((hi.x - lo.x + 1).max(1), (hi.y - lo.y + 1).max(1))
+    }
+
+    /// Bytes the tables of this spec keep (the distances, one byte per window cell and
+    /// projected pair, and the pair ids), known before anything is built.
+    pub fn bytes(&self, shapes: &PatternShapes) -> u64 {
+        let (ww, wh) = self.dims();
+        let cells = (ww * wh) as u64;
+        self.projections()
+            .iter()
+            .map(|&p| {
+                cells * shapes.pats[p].pairs.len() as u64 + shapes.pats[p].pid.len() as u64 * 4
+            })
+            .sum()
+    }
+}
+
+/// Counters of one build (for measurements).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BuildCounts {
+    /// States settled, over all tables.
+    pub settled: u64,
+    /// Body-move edges tested with the world mask (not the full-mask fast path).
+    pub edge_tests: u64,
+    /// Settled states on cells with every offset free.
+    pub full_settled: u64,
+}
+
 #[derive(Debug)]
-pub(super) struct Pattern {
+pub(super) struct Table {
     pub(super) i: usize,
     pub(super) j: usize,
     pub(super) pid: Vec<u32>,
     pub(super) npairs: usize,
     /// Distance (doubled units) per window cell and pair id; 0 for invalid states (never
     /// asked for: legal configurations project to valid states).
-    pub(super) dist: Vec<u16>,
+    pub(super) dist: Vec<u8>,
 }
 
-/// The pattern tables for one goal and window.
+/// The tables of some pairings toward one goal, for bodies in a window.
 #[derive(Debug)]
 pub struct Patterns {
     n: usize,
     lo: Cell,
     ww: i32,
     wh: i32,
-    whole: bool,
-    pats: Vec<Pattern>,
-    /// Pairs of positions in `pats` that make a pairing.
+    tables: Vec<Table>,
+    /// Pairs of positions in `tables` that make a pairing.
     pairings: Vec<(usize, usize)>,
+    /// Counters of the build.
+    pub counts: BuildCounts,
     bytes: u64,
-    /// Projected states settled while building (all patterns).
-    pub settled: u64,
-    /// The tables' bytes in the memory ledger of the solve that built them.
-    _held: Reservation,
 }
 
 /// The world, window and goal of one build.
@@ -46,13 +175,13 @@ pub(super) struct Frame<'a> {
     pub(super) pk: Packing,
     /// Free, in-reach offsets per window cell (0 when the cell itself is not free).
     pub(super) free: Vec<u128>,
+    /// Whether every in-reach offset of the cell is free.
+    pub(super) full: Vec<bool>,
     pub(super) lo: Cell,
     pub(super) ww: i32,
     pub(super) wh: i32,
     pub(super) goal: PatternGoal,
-    /// The limit that stopped the first build to fail (0: none yet), so the others stop
-    /// too and report the same limit.
-    pub(super) failed: AtomicU8,
+    pub(super) cap: Option<u8>,
 }
 
 impl Frame<'_> {
@@ -60,25 +189,13 @@ impl Frame<'_> {
         let (x, y) = (c.x - self.lo.x, c.y - self.lo.y);
         (x >= 0 && y >= 0 && x < self.ww && y < self.wh).then(|| (y * self.ww + x) as usize)
     }
-
-    pub(super) fn cell(&self, l: usize) -> Cell {
-        Cell::new(
-            self.lo.x + l as i32 % self.ww,
-            self.lo.y + l as i32 / self.ww,
-        )
-    }
 }
 
 impl Patterns {
-    /// Builds the tables of the given pairings (indices into [`PAIRINGS`]; two tables
-    /// each) toward `goal` for bodies inside `window`; `Err` when the budget ran out. They
-    /// are built on up to two threads (the result does not depend on it).
-    ///
-    /// Memory: the kept tables (a `u16` per window cell and projected pair, so about
-    /// 4 kB per cell and table at reach 5) and the per-cell free masks are reserved in
-    /// `term`'s ledger before anything is allocated, and each build's scratch space (clique
-    /// flags, the Dijkstra's bucket queues) as it grows; the clock is checked every window
-    /// cell while states are classified and every 1024 states settled.
+    /// The whole tables of `pairings` toward `goal` for bodies in `window`, over the cells
+    /// of a problem's moves, on up to two threads (the result does not depend on it), for
+    /// tests and tools: the planners take theirs from a [`TableCache`](crate::exact::TableCache),
+    /// which keeps their bytes in the solve's ledger while they are used.
     pub fn build(
         moves: &MoveGen<'_>,
         shapes: &PatternShapes,
@@ -87,102 +204,108 @@ impl Patterns {
         pairings: &[usize],
         term: &Termination,
     ) -> Result<Self, Limit> {
-        let which: Vec<usize> = pairings
-            .iter()
-            .filter_map(|&p| PAIRINGS.get(p))
-            .flat_map(|&(a, b)| [a, b])
-            .collect();
-        let pk = moves.packing();
-        let (lo, hi) = window;
-        let (ww, wh) = ((hi.x - lo.x + 1).max(1), (hi.y - lo.y + 1).max(1));
-        let (w, h) = moves.world_size();
-        let cells = (ww * wh) as u64;
-        let kept: u64 = which
-            .iter()
-            .map(|&p| {
-                cells * shapes.pats[p].pairs.len() as u64 * 2 + shapes.pats[p].pid.len() as u64 * 4
-            })
-            .sum();
-        let held = term.reserve(kept + cells * 16)?;
-        let inside = |c: Cell| c.x >= 0 && c.y >= 0 && c.x < w && c.y < h;
-        let body_ok = |c: Cell| inside(c) && moves.free_index(pk.cell_index(c));
-        let foot_ok = |c: Cell| inside(c) && moves.foot_free_index(pk.cell_index(c));
-        let free = (0..(ww * wh) as usize)
-            .map(|l| {
-                let b = Cell::new(lo.x + l as i32 % ww, lo.y + l as i32 / ww);
-                if !body_ok(b) {
-                    return 0;
-                }
-                shapes
-                    .disc
-                    .iter()
-                    .filter(|&&o| {
-                        let (dx, dy) = pk.offset(o);
-                        foot_ok(b.offset(dx, dy))
-                    })
-                    .fold(0u128, |m, &o| m | 1 << o)
-            })
-            .collect();
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+        let spec = TableSpec::new(goal, window, pairings);
+        let cells = CellMask::new(moves);
+        Self::build_spec(&moves.packing(), shapes, &cells, &spec, threads, term).map(|(t, _)| t)
+    }
+
+    /// Builds the tables of `spec` over `cells` on up to `threads` threads; `Err` when the
+    /// budget ran out.
+    ///
+    /// Memory: the kept tables ([`TableSpec::bytes`], a byte per window cell and projected
+    /// pair) and the per-cell masks are reserved in `term`'s ledger before anything is
+    /// allocated and returned with the tables; each build's scratch space (clique flags,
+    /// the bucket queues) as it grows. The clock is checked every window cell while states
+    /// are classified and every 1024 states settled.
+    pub fn build_spec(
+        pk: &Packing,
+        shapes: &PatternShapes,
+        cells: &CellMask,
+        spec: &TableSpec,
+        threads: usize,
+        term: &Termination,
+    ) -> Result<(Self, Reservation), Limit> {
+        let which = spec.projections();
+        let (lo, _) = spec.window;
+        let (ww, wh) = spec.dims();
+        let held = term.reserve(spec.bytes(shapes) + (ww * wh) as u64 * 17)?;
+        let mut free = Vec::with_capacity((ww * wh) as usize);
+        let mut full = Vec::with_capacity((ww * wh) as usize);
+        for l in 0..(ww * wh) {
+            let m = cells.offsets_free(shapes, pk, Cell::new(lo.x + l % ww, lo.y + l / ww));
+            full.push(m == shapes.disc_mask);
+            free.push(m);
+        }
         let frame = Frame {
             shapes,
-            pk,
+            pk: *pk,
             free,
+            full,
             lo,
             ww,
             wh,
-            goal,
-            failed: AtomicU8::new(0),
+            goal: spec.goal,
+            cap: spec.cap,
         };
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
-        let results: Vec<Result<(Pattern, u64), Limit>> = if threads > 1 {
-            let mut slots: Vec<Option<Result<(Pattern, u64), Limit>>> =
-                which.iter().map(|_| None).collect();
+        let threads = threads.clamp(1, which.len().max(1));
+        let mut results: Vec<Option<Result<(Table, BuildCounts), Limit>>> =
+            which.iter().map(|_| None).collect();
+        if threads > 1 {
             std::thread::scope(|scope| {
                 let (frame, which) = (&frame, &which);
                 let handles: Vec<_> = (0..threads)
                     .map(|t| {
                         scope.spawn(move || {
-                            (t..which.len())
-                                .step_by(threads)
-                                .map(|k| (k, build_pattern(frame, which[k], term)))
-                                .collect::<Vec<_>>()
+                            // The first to fail stops this thread; the others stop at
+                            // their next check of the same limit.
+                            let mut out = Vec::new();
+                            for k in (t..which.len()).step_by(threads) {
+                                let r = build_table(frame, which[k], term);
+                                let failed = r.is_err();
+                                out.push((k, r));
+                                if failed {
+                                    break;
+                                }
+                            }
+                            out
                         })
                     })
                     .collect();
                 for h in handles {
                     for (p, r) in h.join().unwrap_or_default() {
-                        slots[p] = Some(r);
+                        results[p] = Some(r);
                     }
                 }
             });
-            slots
-                .into_iter()
-                .map(|r| r.unwrap_or(Err(Limit::Memory)))
-                .collect()
         } else {
-            which
-                .iter()
-                .map(|&p| build_pattern(&frame, p, term))
-                .collect()
-        };
+            for (k, &p) in which.iter().enumerate() {
+                let r = build_table(&frame, p, term);
+                let failed = r.is_err();
+                results[k] = Some(r);
+                if failed {
+                    break;
+                }
+            }
+        }
         let mut out = Self {
             n: shapes.n,
             lo,
             ww,
             wh,
-            whole: lo == Cell::new(0, 0) && (ww, wh) == (w, h),
-            pats: Vec::with_capacity(which.len()),
+            tables: Vec::with_capacity(which.len()),
             pairings: (0..which.len() / 2).map(|k| (2 * k, 2 * k + 1)).collect(),
+            counts: BuildCounts::default(),
             bytes: held.bytes(),
-            settled: 0,
-            _held: held,
         };
         for r in results {
-            let (p, settled) = r?;
-            out.settled += settled;
-            out.pats.push(p);
+            let (t, c) = r.unwrap_or(Err(Limit::Memory))?;
+            out.counts.settled += c.settled;
+            out.counts.edge_tests += c.edge_tests;
+            out.counts.full_settled += c.full_settled;
+            out.tables.push(t);
         }
-        Ok(out)
+        Ok((out, held))
     }
 
     /// Bytes the tables hold (the shared shapes not included).
@@ -194,23 +317,19 @@ impl Patterns {
     /// when some projection cannot reach the goal (no plan from there).
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
         let (body, offs) = pk.unpack(key);
-        let l = if self.whole {
-            body as usize
-        } else {
-            let b = pk.cell(body);
-            let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
-            if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-                return Some(0);
-            }
-            (y * self.ww + x) as usize
-        };
+        let b = pk.cell(body);
+        let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
+        if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
+            return Some(0);
+        }
+        let l = (y * self.ww + x) as usize;
         let mut d = [0u32; 6];
-        for (k, p) in self.pats.iter().enumerate() {
-            let pid = p.pid[offs[p.i] as usize * self.n + offs[p.j] as usize];
+        for (k, t) in self.tables.iter().enumerate() {
+            let pid = t.pid[offs[t.i] as usize * self.n + offs[t.j] as usize];
             if pid == NONE {
                 return None;
             }
-            let v = p.dist[l * p.npairs + pid as usize];
+            let v = t.dist[l * t.npairs + pid as usize];
             if v == FAR {
                 return None;
             }
