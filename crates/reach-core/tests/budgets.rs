@@ -69,7 +69,10 @@ fn alarm(fire_at: u64) -> (Alarm, Termination) {
 /// Solves with the clock firing at `fire_at`; returns the outcome and how many more times
 /// the clock was read after it fired (each loop stops at its next reading, then the solve
 /// unwinds and `finish` reads it once for `stats.seconds`).
-fn solve_until(p: &dyn Planner, sc: &Scenario, fire_at: u64) -> (Outcome, u64) {
+/// A fresh planner each time: a planner's table cache keeps its tables between its solves,
+/// so a second solve with the same planner reads the clock less often.
+fn solve_until(name: &str, sc: &Scenario, fire_at: u64) -> (Outcome, u64) {
+    let p = planner(name, sc);
     let (a, term) = alarm(fire_at);
     let o = p.solve_with(&sc.problem(), &term);
     let plan = PlanFile::from_outcome(sc, p.name(), &o);
@@ -152,7 +155,7 @@ fn every_planner_stops_where_the_clock_fires() {
         // Up to 12/13 of the way: at the very end the full solve stops by its own caps.
         let points: Vec<u64> = (1..=12).map(|k| 1 + total * k / 13).collect();
         for fire_at in points {
-            let (o, after) = solve_until(p.as_ref(), &sc, fire_at);
+            let (o, after) = solve_until(name, &sc, fire_at);
             assert!(
                 stopped_by_time(&o),
                 "{name} fired at read {fire_at} of {total}: {}",
@@ -180,7 +183,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     let full = hybrid.solve_with(&sc.problem(), &term);
     assert!(full.status.is_solved());
     let total = a.reads();
-    let (o, _) = solve_until(hybrid.as_ref(), &sc, total * 3 / 4);
+    let (o, _) = solve_until("hybrid", &sc, total * 3 / 4);
     assert!(stopped_by_time(&o), "{}", o.status);
     assert!(
         !o.steps.is_empty() && o.steps.len() < full.steps.len(),
@@ -198,7 +201,7 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     let total = a.reads();
     let mut in_recovery = 0;
     for fire_at in 1..total {
-        let (o, after) = solve_until(recover.as_ref(), &sc, fire_at);
+        let (o, after) = solve_until("greedy-recover", &sc, fire_at);
         assert!(stopped_by_time(&o), "read {fire_at}: {}", o.status);
         assert!(after <= 3, "{after} reads after firing at {fire_at}");
         // Stopped inside a recovery: the moves kept end where the gait got stuck, and that

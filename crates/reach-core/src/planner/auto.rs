@@ -452,7 +452,7 @@ impl Auto {
             if !better {
                 if k >= plan.len() {
                     // Every window, up to the whole plan, searched without a shorter path.
-                    return stopped;
+                    return stopped.or_else(|| term.exceeded(0, 0));
                 }
                 k *= 2;
             }
