@@ -1143,7 +1143,9 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
          the test fails when any message or exit code here changes. Each command runs in a folder\n\
          holding only the files the case lays out. Exit codes: 0 success, 1 no plan or invalid plan,\n\
          2 bad input or usage, 3 budget exhausted, 4 internal error (a bug in `reach`: a plan the\n\
-         checker rejects, or a panic). The internal errors below are injected on purpose with\n\
+         checker rejects, or a panic), 5 the machine refused (disk or quota full, permission\n\
+         denied, a read-only folder, the output set locked by another run: the outputs under their\n\
+         final names are left as they were; `tests/faults.rs`). The internal errors below are injected on purpose with\n\
          `REACH_DEBUG_FAULT`, which only debug builds obey. Ctrl-C (SIGINT) while planning is not\n\
          an error: the search stops and the best plan so far is written; the exit code is the one\n\
          a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`); a second\n\

@@ -16,8 +16,9 @@ use reach_bench::source::{SourceError, SuiteSource};
 use reach_bench::suite::{run_suite, Row, SuiteSpec};
 use reach_bench::BenchError;
 use reach_core::planner::{Budget, TableCache};
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::ProfileName;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Most scenarios one suite runs.
 pub const MAX_SCENARIOS: u64 = reach_bench::source::MAX_SCENARIOS as u64;
@@ -249,8 +250,27 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     } else {
         String::new()
     };
-    let report = write_report(
-        &args.out,
+    // The run's files are one output set (the manifest too), written all or nothing.
+    let mut finals: Vec<PathBuf> = report_files(&args.out, &suffix);
+    let manifest = args.shard.is_some().then(|| ShardManifest {
+        format: FORMAT.to_string(),
+        shard: shard.index,
+        shards: shard.count,
+        first: block.start,
+        end: block.end,
+        suite: suite.clone(),
+        array,
+        wall_seconds: wall,
+        jobs,
+        rows: rows.clone(),
+    });
+    if let Some(m) = &manifest {
+        finals.push(m.path_in(&args.out));
+    }
+    let set = OutputSet::begin(&finals)?;
+    let staged = staged_dir(&set, &finals[0]);
+    let mut report = write_report(
+        &staged,
         &suffix,
         &rows,
         &suite,
@@ -258,23 +278,31 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         mine.len(),
         &format!("Wall time {wall:.2} s with {jobs} jobs"),
     )?;
-    if args.shard.is_some() {
-        ShardManifest {
-            format: FORMAT.to_string(),
-            shard: shard.index,
-            shards: shard.count,
-            first: block.start,
-            end: block.end,
-            suite,
-            array,
-            wall_seconds: wall,
-            jobs,
-            rows,
-        }
-        .write(&args.out)?;
+    if let Some(m) = &manifest {
+        m.write(&staged)?;
     }
+    crate::interrupt::during_commit(|| set.commit())?;
+    report.csv_path = finals[0].clone();
     print!("{}", report.markdown);
     Ok(unchecked_exit(&report))
+}
+
+/// The files [`write_report`] writes into `dir`, the CSV first.
+fn report_files(dir: &Path, suffix: &str) -> Vec<PathBuf> {
+    ["csv", "md", "png"]
+        .iter()
+        .map(|ext| {
+            let stem = if *ext == "md" { "summary" } else { "bench" };
+            dir.join(format!("{stem}{suffix}.{ext}"))
+        })
+        .collect()
+}
+
+/// The staging folder of the set's outputs in the folder of `first`.
+fn staged_dir(set: &OutputSet, first: &Path) -> PathBuf {
+    set.stage(first)
+        .parent()
+        .map_or_else(PathBuf::new, Path::to_path_buf)
 }
 
 /// Exit 0, or 4 (a bug) after saying how many plans failed the checker.
@@ -297,8 +325,10 @@ fn unchecked_exit(report: &Report) -> u8 {
 /// Runs `reach bench merge`: the shards' rows into the whole suite's files.
 fn merge(args: &MergeArgs) -> Result<u8> {
     let merged = merge_shards(&args.dirs)?;
-    let report = write_report(
-        &args.out,
+    let finals = report_files(&args.out, "");
+    let set = OutputSet::begin(&finals)?;
+    let mut report = write_report(
+        &staged_dir(&set, &finals[0]),
         "",
         &merged.rows,
         &merged.suite,
@@ -306,6 +336,8 @@ fn merge(args: &MergeArgs) -> Result<u8> {
         merged.suite.scenarios,
         &merged.wall_line(),
     )?;
+    crate::interrupt::during_commit(|| set.commit())?;
+    report.csv_path = finals[0].clone();
     print!("{}", report.markdown);
     Ok(unchecked_exit(&report))
 }

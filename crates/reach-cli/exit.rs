@@ -6,12 +6,17 @@ use std::process::ExitCode;
 pub const SUCCESS: u8 = 0;
 /// No plan: the planner got stuck or proved none exists; or a checked plan is invalid.
 pub const NO_PLAN: u8 = 1;
-/// Bad input or usage: unreadable or invalid files, flags, impossible scenarios, I/O errors.
+/// Bad input or usage: unreadable or invalid files, flags, impossible scenarios.
 pub const BAD_INPUT: u8 = 2;
 /// A search budget ran out before a plan or a proof was found.
 pub const BUDGET_EXHAUSTED: u8 = 3;
 /// A bug in `reach`: a planner's plan failed the built-in re-check, or the program panicked.
 pub const INTERNAL_ERROR: u8 = 4;
+
+/// The machine refused, not the input: the disk or quota full, permission denied, a
+/// read-only folder, or the output set locked by another run. The same command may succeed
+/// once that is fixed; the outputs under their final names are as before (one whole set).
+pub const MACHINE: u8 = 5;
 
 /// What every report of a bug ends with.
 pub const REPORT_REQUEST: &str =
@@ -32,4 +37,49 @@ impl std::error::Error for InternalError {}
 /// The exit code as the process returns it.
 pub fn code(c: u8) -> ExitCode {
     ExitCode::from(c)
+}
+
+/// Whether an operating system error is the machine's (exit [`MACHINE`]) rather than the
+/// input's: no space, no quota, no permission, a read-only file system, a failing device.
+fn machine_io(e: &std::io::Error) -> bool {
+    use std::io::ErrorKind as K;
+    matches!(
+        e.kind(),
+        K::StorageFull
+            | K::QuotaExceeded
+            | K::PermissionDenied
+            | K::ReadOnlyFilesystem
+            | K::FileTooLarge
+    ) || e.raw_os_error() == Some(5) // EIO
+}
+
+/// Whether an error is a failure of the machine rather than of the input: some cause in its
+/// chain is an operating system error of that kind (the libraries' I/O errors hold it as a
+/// field, not a source), or an output set locked by another run.
+pub fn is_machine_failure(e: &anyhow::Error) -> bool {
+    use reach_core::scenario::output_set::OutputError;
+    e.chain().any(|c| {
+        if let Some(o) = c.downcast_ref::<OutputError>() {
+            return matches!(o, OutputError::Busy { .. }) || o.io_error().is_some_and(machine_io);
+        }
+        let io = c.downcast_ref::<std::io::Error>().or_else(|| {
+            use reach_bench::report::ReportError;
+            use reach_render::RenderError;
+            let render =
+                c.downcast_ref::<RenderError>()
+                    .or(match c.downcast_ref::<ReportError>() {
+                        // Transparent: the chain skips the render error inside.
+                        Some(ReportError::Plot(r)) => Some(r),
+                        _ => None,
+                    });
+            match render {
+                Some(RenderError::Io { cause, .. }) => Some(cause),
+                _ => match c.downcast_ref::<reach_core::plan::PlanFileError>() {
+                    Some(reach_core::plan::PlanFileError::Io { cause, .. }) => Some(cause),
+                    _ => None,
+                },
+            }
+        });
+        io.is_some_and(machine_io)
+    })
 }

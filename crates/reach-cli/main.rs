@@ -2,7 +2,7 @@
 //!
 //! Thin by design: argument parsing and wiring; the work is in `reach-core` and
 //! `reach-render`. Every error is printed once, as one paragraph: exit code 2 for bad input,
-//! 4 for a bug (a plan the checker rejects, or a panic, caught by the hook below).
+//! 5 for a failure of the machine (disk full, no permission), 4 for a bug (a plan the checker rejects, or a panic, caught by the hook below).
 
 mod bench_cmd;
 mod check_cmd;
@@ -29,7 +29,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
     long_about = None,
     after_help = "Exit codes: 0 plan found, plan valid, frames equal; 1 no plan, plan invalid, \
                   frames differ; 2 bad input or usage; 3 budget exhausted; 4 internal error \
-                  (a bug in reach: please report it)."
+                  (a bug in reach: please report it); 5 the machine refused (disk full, \
+                  permission denied, read-only folder, output locked by another run: the \
+                  previous outputs are left whole)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -158,7 +160,11 @@ fn parse_and_run() -> ExitCode {
         }
         Err(e) => {
             eprintln!("reach: error: {}", one_paragraph(&e));
-            exit::code(exit::BAD_INPUT)
+            exit::code(if exit::is_machine_failure(&e) {
+                exit::MACHINE
+            } else {
+                exit::BAD_INPUT
+            })
         }
     }
 }

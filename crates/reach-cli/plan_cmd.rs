@@ -6,6 +6,7 @@ use clap::Args;
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Outcome, Status, Termination};
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -214,7 +215,9 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         planned.plan.set_timing(&traj);
     }
     if let Some(out) = &args.output {
-        planned.plan.save(out)?;
+        let set = OutputSet::begin([out])?;
+        planned.plan.save(set.stage(out))?;
+        crate::interrupt::during_commit(|| set.commit())?;
     }
     println!("{}", summary(&planned));
     Ok(exit_code(&planned.outcome.status))

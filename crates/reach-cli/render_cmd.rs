@@ -7,10 +7,12 @@ use clap::Args;
 use reach_core::plan::{PlanEncoding, PlanFile, PLAN_FORMAT};
 use reach_core::scenario::files::read_capped;
 use reach_core::scenario::limits::MAX_FILE_BYTES;
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::scenario::Scenario;
 use reach_render::diff::compare_dirs;
 use reach_render::output::{self, render_animation, Targets};
 use reach_render::smooth::{self, SmoothOptions};
+use reach_render::timeline::path_beside;
 use reach_render::Scene;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -157,36 +159,16 @@ fn load(path: &Path, planner: &PlannerArgs) -> Result<Loaded> {
     })
 }
 
-/// Removes frame PNGs (`NNNN.png`, number `count` or more) that a previous, longer
-/// animation left in `dir`. Run after the new frames are written, so an interrupted run
-/// never loses a good frame.
-fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Ok(());
-    };
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let stem = name.strip_suffix(".png").unwrap_or("");
-        let number = (stem.len() >= 4 && stem.bytes().all(|b| b.is_ascii_digit()))
-            .then(|| stem.parse::<usize>().ok())
-            .flatten();
-        if number.is_some_and(|n| n >= count) {
-            std::fs::remove_file(e.path())
-                .with_context(|| format!("{}: cannot remove old frame", e.path().display()))?;
-        }
-    }
-    Ok(())
-}
-
-/// Draws the animation (stepwise, or smooth with `smooth` options) and prints the
-/// one-line summary.
+/// Draws the animation (stepwise, or smooth with `smooth` options) into `targets` (staged
+/// paths) and returns the one-line summary, naming the final paths `shown`.
 fn draw(
     plan: &PlanFile,
     scene: &Scene,
     smooth: Option<SmoothOptions>,
     targets: &Targets,
+    shown: &Targets,
     started: Instant,
-) -> Result<()> {
+) -> Result<String> {
     let name = &plan.scenario;
     let (rendered, timeline, about) = match smooth {
         None => {
@@ -220,26 +202,22 @@ fn draw(
             (r.rendered, r.timeline, about)
         }
     };
-    if let Some(dir) = &targets.frames_dir {
-        remove_stale_frames(dir, rendered.frames)?;
-    }
     let mut line = format!("{name}: {} frames{about}", rendered.frames);
-    if let Some(gif) = &targets.gif {
+    if let Some(gif) = &shown.gif {
         line.push_str(&format!(
             ", {} {:.0} KiB",
             gif.display(),
             rendered.gif_bytes as f64 / 1024.0
         ));
     }
-    if let Some(dir) = &targets.frames_dir {
+    if let Some(dir) = &shown.frames_dir {
         line.push_str(&format!(", frames in {}", dir.display()));
     }
-    if let Some(t) = &timeline {
-        line.push_str(&format!(", timeline {}", t.display()));
+    if let (Some(_), Some(gif)) = (&timeline, &shown.gif) {
+        line.push_str(&format!(", timeline {}", path_beside(gif).display()));
     }
     line.push_str(&format!(", {:.2} s", started.elapsed().as_secs_f64()));
-    println!("{line}");
-    Ok(())
+    Ok(line)
 }
 
 /// Whether a path ends in the extension (any case).
@@ -275,7 +253,8 @@ fn check_outputs(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// Runs `reach render`.
+/// Runs `reach render`: the GIF (with its timeline), the frames and the SVG asked for are
+/// one output set, written all or nothing.
 pub fn render(args: &RenderArgs) -> Result<u8> {
     let started = Instant::now();
     check_outputs(args)?;
@@ -287,7 +266,7 @@ pub fn render(args: &RenderArgs) -> Result<u8> {
     }
     let name = loaded.plan.scenario.clone();
     let nothing_asked = args.output.is_none() && args.frames.is_none() && args.svg.is_none();
-    let targets = Targets {
+    let shown = Targets {
         frames_dir: args.frames.clone(),
         gif: if nothing_asked {
             Some(PathBuf::from("out").join(format!("{name}.gif")))
@@ -295,26 +274,62 @@ pub fn render(args: &RenderArgs) -> Result<u8> {
             args.output.clone()
         },
     };
+    let timeline = shown.gif.as_deref().map(path_beside);
+    let finals: Vec<&Path> = [
+        shown.gif.as_deref(),
+        timeline.as_deref(),
+        shown.frames_dir.as_deref(),
+        args.svg.as_deref(),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let set = OutputSet::begin(&finals)?;
+    let targets = Targets {
+        frames_dir: shown
+            .frames_dir
+            .as_ref()
+            .map(|p| set.stage(p).to_path_buf()),
+        gif: shown.gif.as_ref().map(|p| set.stage(p).to_path_buf()),
+    };
+    let mut lines = Vec::new();
     if let Some(svg) = &args.svg {
-        output::write_svg(svg, &scene)?;
-        println!("{name}: overview figure {}", svg.display());
+        output::write_svg(set.stage(svg), &scene)?;
+        lines.push(format!("{name}: overview figure {}", svg.display()));
     }
     if targets.gif.is_some() || targets.frames_dir.is_some() {
-        draw(&loaded.plan, &scene, smooth, &targets, started)?;
+        lines.push(draw(
+            &loaded.plan,
+            &scene,
+            smooth,
+            &targets,
+            &shown,
+            started,
+        )?);
+    }
+    crate::interrupt::during_commit(|| set.commit())?;
+    for l in lines {
+        println!("{l}");
     }
     Ok(loaded.code)
 }
 
-/// Runs `reach run`: plan, then write OUT/NAME.plan.json, OUT/NAME.gif and the frames.
+/// Runs `reach run`: plan, then write OUT/NAME.plan.json, OUT/NAME.gif (and its timeline
+/// with --smooth) and OUT/NAME/frames/ as one output set, all or nothing.
 pub fn run(args: &RunArgs) -> Result<u8> {
     let started = Instant::now();
     let smooth = args.smooth.options()?;
     let planned = plan_scenario(&args.scenario, &args.planner)?;
     let name = planned.scenario.name.clone();
     let plan_path = args.out.join(format!("{name}.plan.json"));
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create folder", args.out.display()))?;
-    planned.plan.save(&plan_path)?;
+    let shown = Targets {
+        frames_dir: Some(args.out.join(&name).join("frames")),
+        gif: Some(args.out.join(format!("{name}.gif"))),
+    };
+    let gif = args.out.join(format!("{name}.gif"));
+    let frames = args.out.join(&name).join("frames");
+    let set = OutputSet::begin([&plan_path, &gif, &path_beside(&gif), &frames])?;
+    planned.plan.save(set.stage(&plan_path))?;
     if !planned.outcome.status.is_solved() {
         eprintln!(
             "reach: warning: {name}: {}; drawing the plan as far as it goes",
@@ -323,10 +338,12 @@ pub fn run(args: &RunArgs) -> Result<u8> {
     }
     let scene = Scene::from_plan(&planned.plan);
     let targets = Targets {
-        frames_dir: Some(args.out.join(&name).join("frames")),
-        gif: Some(args.out.join(format!("{name}.gif"))),
+        frames_dir: Some(set.stage(&frames).to_path_buf()),
+        gif: Some(set.stage(&gif).to_path_buf()),
     };
-    draw(&planned.plan, &scene, smooth, &targets, started)?;
+    let line = draw(&planned.plan, &scene, smooth, &targets, &shown, started)?;
+    crate::interrupt::during_commit(|| set.commit())?;
+    println!("{line}");
     Ok(exit_code(&planned.outcome.status))
 }
 

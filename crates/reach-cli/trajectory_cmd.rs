@@ -7,6 +7,7 @@ use clap::Args;
 use reach_core::motion::{check_rate, Trajectory, TrajectoryFile};
 use reach_core::plan::{check_plan, PlanFile};
 use reach_core::scenario::files::write_atomic;
+use reach_core::scenario::output_set::OutputSet;
 use std::path::{Path, PathBuf};
 
 /// `reach trajectory` arguments.
@@ -86,11 +87,10 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.trajectory.json", plan.scenario)));
     let format = format_of(&out).unwrap_or(Format::Json);
     let (text, file) = encode(&traj, args.rate, format)?;
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create folder", dir.display()))?;
-    }
-    write_atomic(&out, text.as_bytes()).with_context(|| format!("{}", out.display()))?;
+    let set = OutputSet::begin([&out])?;
+    write_atomic(set.stage(&out), text.as_bytes())
+        .with_context(|| format!("{}: cannot write", out.display()))?;
+    crate::interrupt::during_commit(|| set.commit())?;
     let broken = traj.violations.len();
     println!(
         "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}; {}",

@@ -1,31 +1,49 @@
-//! Writing output files so that an interrupted run never leaves a truncated file behind.
+//! Reading input files within a cap, and writing one output file so that an interrupted run
+//! never leaves a truncated file behind (a set of outputs: [`super::output_set`]).
 
 use std::io::{self, Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// Writes `bytes` to `path` atomically: into a temporary file in the same folder, flushed
-/// to disk, then renamed over `path`. A reader sees the old file or the new one, never half.
+/// Writes `bytes` to `path` atomically: into a temporary file of a unique name in the same
+/// folder (made by `tempfile`, so two writers of one path never share it), flushed to disk,
+/// then renamed over `path`. A reader sees the old file or the new one, never half. The
+/// folder is not synced: a file that must survive a power cut belongs to an
+/// [`OutputSet`](super::output_set::OutputSet), whose commit syncs the folders.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let tmp = temp_path(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// The temporary name used next to `path` while writing it.
-pub fn temp_path(path: &Path) -> PathBuf {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}.tmp-"))
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    // On error the temporary file is removed when `tmp` drops.
+    tmp.persist(path).map(drop).map_err(|e| e.error)
+}
+
+/// Flushes a folder's entries to disk (names created, renamed or removed in it), so a
+/// rename survives a power cut. A no-op where folders cannot be opened (Windows).
+pub fn sync_dir(dir: &Path) -> io::Result<()> {
+    #[cfg(unix)]
+    {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        std::fs::File::open(dir)?.sync_all()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(())
+    }
 }
 
 /// Reads a whole file of at most `max_bytes`, counting what is actually read: the size a

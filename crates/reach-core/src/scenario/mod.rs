@@ -19,6 +19,7 @@
 
 pub mod files;
 pub mod limits;
+pub mod output_set;
 mod render;
 pub(crate) mod validate;
 
