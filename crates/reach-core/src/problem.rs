@@ -2,6 +2,7 @@
 //! and what a plan's cost is.
 
 use crate::motion::Limits;
+use crate::rules::{unholdable, Unholdable};
 use crate::{Config, Env, Profile, Violation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -89,13 +90,17 @@ pub struct Problem {
     pub objective: Objective,
 }
 
-/// The start or the goal of a problem breaks a rule of its profile.
+/// The start or the goal of a problem breaks a rule of its profile, or a quick bound
+/// proves that no plan joins them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IllegalEnd {
     /// The start configuration's first broken rule.
     Start(Violation),
     /// The goal configuration's first broken rule.
     Goal(Violation),
+    /// Under `strict` with a load: a foot that must move leaves three booms too weak for
+    /// the load ([`crate::rules::unholdable`]), so no plan exists.
+    Unholdable(Unholdable),
 }
 
 impl fmt::Display for IllegalEnd {
@@ -103,6 +108,7 @@ impl fmt::Display for IllegalEnd {
         match self {
             IllegalEnd::Start(v) => write!(f, "invalid start: {v}"),
             IllegalEnd::Goal(v) => write!(f, "invalid goal: {v}"),
+            IllegalEnd::Unholdable(u) => write!(f, "no plan exists: {u}"),
         }
     }
 }
@@ -127,13 +133,20 @@ impl Problem {
         self
     }
 
-    /// `Err` with the start's or goal's first broken rule.
+    /// `Err` with the start's or goal's first broken rule, or, under `strict` with a load,
+    /// a proof that three booms cannot carry it while a foot that must move is in the air
+    /// (a bound over every geometry within reach, in microseconds: docs/strict.md).
     pub fn validate(&self) -> Result<(), IllegalEnd> {
         self.profile
             .check(&self.env, &self.start)
             .map_err(IllegalEnd::Start)?;
         self.profile
             .check(&self.env, &self.goal)
-            .map_err(IllegalEnd::Goal)
+            .map_err(IllegalEnd::Goal)?;
+        let supported = self.profile.motion_rules().any(|m| m.name() == "support");
+        match unholdable(&self.env, &self.start, &self.goal) {
+            Some(u) if supported => Err(IllegalEnd::Unholdable(u)),
+            _ => Ok(()),
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! The world and robot with their lookup tables, built once: what every rule and planner
 //! reads.
 
+use super::physical::Limits;
 use super::{Cell, Robot, World};
 
 /// A world and robot with lookup tables built once, shared by every check and planner.
@@ -15,6 +16,10 @@ pub struct Env {
     reach_sq: i64,
     blocked: Vec<bool>,
     anchor: Option<Vec<bool>>,
+    /// The robot's physical limits, resolved once (the strict rules read the load on the
+    /// body and the tension limits from them); `None` for a robot whose model is invalid,
+    /// which scenario and plan files never are.
+    limits: Option<Limits>,
 }
 
 impl Env {
@@ -50,6 +55,10 @@ impl Env {
         });
         Self {
             reach_sq: robot.reach_sq(),
+            // Resolving walks every cell within reach: skip a reach no file accepts.
+            limits: (robot.max_reach > 0.0 && robot.max_reach <= 1024.0)
+                .then(|| robot.motion_limits().ok())
+                .flatten(),
             world,
             robot,
             blocked,
@@ -97,6 +106,12 @@ impl Env {
             (Some(a), Some(i)) => a[i],
             (Some(_), None) => false,
         }
+    }
+
+    /// The robot's physical limits (its motion model with the defaults filled in), or
+    /// `None` when the model is invalid.
+    pub fn limits(&self) -> Option<&Limits> {
+        self.limits.as_ref()
     }
 
     /// `floor(max_reach^2)`.

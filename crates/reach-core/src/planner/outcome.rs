@@ -83,6 +83,9 @@ pub enum Status {
         /// The depth limit of the proof, if any.
         max_depth: Option<u32>,
     },
+    /// Proved before any search: under a load, a foot that must move leaves three booms
+    /// that cannot carry it ([`crate::rules::unholdable`]). Code `infeasible`.
+    Unholdable(crate::rules::Unholdable),
     /// The world is too large for the planner's packed configurations (an exact search
     /// packs each configuration in 61 bits, which a large grid with a long reach exceeds):
     /// the planner cannot take this problem, though another may.
@@ -120,6 +123,7 @@ impl From<IllegalEnd> for Status {
         match e {
             IllegalEnd::Start(v) => Status::InvalidStart(v),
             IllegalEnd::Goal(v) => Status::InvalidGoal(v),
+            IllegalEnd::Unholdable(u) => Status::Unholdable(u),
         }
     }
 }
@@ -163,7 +167,7 @@ impl Status {
             Status::InvalidStart(_) => "invalid_start",
             Status::InvalidGoal(_) => "invalid_goal",
             Status::NoBodyPath => "no_body_path",
-            Status::Infeasible { .. } => "infeasible",
+            Status::Infeasible { .. } | Status::Unholdable(_) => "infeasible",
             Status::TooLarge { .. } => "too_large",
             Status::BudgetExhausted { .. } | Status::SeedKept { .. } => "budget_exhausted",
         }
@@ -197,6 +201,7 @@ impl fmt::Display for Status {
                 write!(f, "no plan of at most {d} actions exists")
             }
             Status::Infeasible { max_depth: None } => write!(f, "no plan exists"),
+            Status::Unholdable(u) => write!(f, "{u}: no plan exists"),
             Status::TooLarge {
                 width,
                 height,

@@ -19,7 +19,11 @@ mod tension_box;
 mod tension_equilibrium;
 // Motion rules.
 mod body_translation;
+// The load on the body, shared by the tension and motion rules.
+mod load;
+// A quick proof that no plan exists under a load.
 mod support;
+mod unholdable;
 // The lists and what a broken rule reports.
 mod profile;
 mod violation;
@@ -30,6 +34,7 @@ pub use in_grid::InGrid;
 pub use legs_clear_of_body::LegsClearOfBody;
 pub use legs_clear_of_obstacles::LegsClearOfObstacles;
 pub use legs_do_not_cross::LegsDoNotCross;
+pub use load::HoldLimit;
 pub use not_blocked::NotBlocked;
 pub use on_anchors::OnAnchors;
 pub use profile::{Profile, ProfileName, UnknownProfile};
@@ -37,9 +42,17 @@ pub use reach::Reach;
 pub use support::SupportWhileLifted;
 pub use tension_box::TensionBox;
 pub use tension_equilibrium::TensionEquilibrium;
+pub use unholdable::{unholdable, Unholdable};
 pub use violation::{MotionCause, Violation, ViolationKind};
 
 use crate::{Cell, Config, Env, Limb};
+
+/// Whether the strict rules see a load on the env's robot (an external load or a mass):
+/// then they decide tensions within the limits, not force closure alone, and fast move
+/// generators that assume force closure must defer to [`Profile::check_move`].
+pub fn under_load(env: &Env) -> bool {
+    load::Loading::of(env).is_some()
+}
 
 /// A rule on a single configuration (a state-validity check).
 pub trait Constraint: Send + Sync {

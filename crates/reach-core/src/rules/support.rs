@@ -1,5 +1,6 @@
 //! Motion rule (strict): while a foot is in the air, the other three legs hold the body.
 
+use super::load::Loading;
 use super::{MotionConstraint, Violation, ViolationKind};
 use crate::model::statics::{admit_equilibrium, leg_direction, Dir};
 use crate::{Cell, Config, Env, Limb};
@@ -16,6 +17,13 @@ use crate::{Cell, Config, Env, Limb};
 /// default stance and the robot could not take a single step. With non-negative tensions
 /// the two opposed legs hold the body and the third goes slack for the moment. Body moves
 /// are unaffected: all four feet grip then.
+///
+/// Under a load (the robot's `load`, or a mass) the three legs must hold it with tensions
+/// within `[tension_min_stepping, tension_max]` totalling at least the preload
+/// (`tension_min`), as the motion model demands from release to grasp. The body is at
+/// rest during a foot move and the three legs keep their feet, so their directions and the
+/// load are the same at every instant of it: one check of the three-leg stance covers the
+/// whole move, whatever the moving boom does (it carries nothing).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SupportWhileLifted;
 
@@ -28,7 +36,7 @@ impl MotionConstraint for SupportWhileLifted {
     }
     fn check_motion(
         &self,
-        _env: &Env,
+        env: &Env,
         from: &Config,
         limb: Limb,
         _to: Cell,
@@ -36,6 +44,16 @@ impl MotionConstraint for SupportWhileLifted {
         let Some(lifted) = limb.foot_index() else {
             return Ok(());
         };
+        if let Some(ld) = Loading::of(env) {
+            return ld.hold_lifted(from, lifted).map_err(|limit| {
+                let kind = ViolationKind::LoadNotHeld {
+                    lifted: Some(limb),
+                    limit,
+                    load_cn: ld.load_cn(),
+                };
+                Violation::new(self.name(), kind)
+            });
+        }
         let mut dirs: [Dir; 3] = [Dir::zeros(); 3];
         for (slot, i) in (0..4).filter(|&i| i != lifted).enumerate() {
             dirs[slot] = leg_direction(from, i);

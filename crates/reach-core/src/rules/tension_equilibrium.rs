@@ -1,5 +1,6 @@
 //! Rule (strict): tension as physics: positive leg tensions hold the body in equilibrium.
 
+use super::load::Loading;
 use super::{Constraint, Violation, ViolationKind};
 use crate::model::statics::{leg_directions, positively_span};
 use crate::{Config, Env};
@@ -10,6 +11,10 @@ use crate::{Config, Env};
 /// bounding-box approximation ([`TensionBox`](super::TensionBox)); the force model (forces
 /// only, no moment balance) is documented in `model/statics.rs`. Exact integer arithmetic on
 /// doubled coordinates.
+///
+/// Under a load (the robot's `load`, or a mass), the rule is the physical one instead:
+/// four tensions within `[tension_min, tension_max]` balance the load (docs/strict.md,
+/// "Holding a load"), decided with a safety margin.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TensionEquilibrium;
 
@@ -20,7 +25,17 @@ impl Constraint for TensionEquilibrium {
     fn rule(&self) -> &'static str {
         "positive tensions along the four legs hold the body in equilibrium (the leg directions positively span the plane)"
     }
-    fn check(&self, _env: &Env, cfg: &Config) -> Result<(), Violation> {
+    fn check(&self, env: &Env, cfg: &Config) -> Result<(), Violation> {
+        if let Some(ld) = Loading::of(env) {
+            return ld.hold_stance(cfg).map_err(|limit| {
+                let kind = ViolationKind::LoadNotHeld {
+                    lifted: None,
+                    limit,
+                    load_cn: ld.load_cn(),
+                };
+                Violation::new(self.name(), kind)
+            });
+        }
         if positively_span(&leg_directions(cfg)) {
             Ok(())
         } else {

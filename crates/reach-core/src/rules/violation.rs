@@ -1,5 +1,6 @@
 //! Why a configuration or motion is illegal.
 
+use super::HoldLimit;
 use crate::{Cell, Limb};
 use std::fmt;
 
@@ -83,6 +84,15 @@ pub enum ViolationKind {
         /// Its cell.
         cell: Cell,
     },
+    /// Under a load, the gripping legs cannot hold it with tensions within their limits.
+    LoadNotHeld {
+        /// The foot in the air (`None`: all four grip).
+        lifted: Option<Limb>,
+        /// The limit that leaves no tensions.
+        limit: HoldLimit,
+        /// The load's magnitude (centinewtons).
+        load_cn: u32,
+    },
     /// A motion between two legal configurations passes through an illegal one.
     MotionBlocked {
         /// The part that moves.
@@ -131,6 +141,12 @@ pub enum MotionCause {
         /// The leg.
         foot: Limb,
     },
+    /// Under a load, the four legs cannot hold it plus the body's inertia (mass x
+    /// acceleration, up to `body_accel` either way along the move) within their limits.
+    LoadNotHeld {
+        /// The limit that leaves no tensions.
+        limit: HoldLimit,
+    },
 }
 
 impl fmt::Display for MotionCause {
@@ -152,6 +168,11 @@ impl fmt::Display for MotionCause {
             MotionCause::BoomTooShort { foot } => write!(
                 f,
                 "the leg of {foot} gets shorter than the fully retracted boom (`robot.boom_min`)"
+            ),
+            MotionCause::LoadNotHeld { limit } => write!(
+                f,
+                "the legs cannot hold the load and the body's inertia within the tension limits: {limit} (limit `{}`)",
+                limit.name()
             ),
         }
     }
@@ -183,6 +204,7 @@ impl Violation {
             | LegThroughObstacle { foot, .. }
             | NotAnAnchor { foot, .. } => vec![foot],
             NoSupport { lifted } => vec![lifted],
+            LoadNotHeld { lifted, .. } => vec![lifted.unwrap_or(Limb::Body)],
             MotionBlocked { limb, .. } => vec![limb],
             OutsideFeetBox { .. } | NoTensionEquilibrium => vec![Limb::Body],
         }
@@ -227,6 +249,25 @@ impl fmt::Display for Violation {
                 )
             }
             NotAnAnchor { foot, cell } => write!(f, "{foot} at {cell} is not on an anchor point"),
+            LoadNotHeld {
+                lifted,
+                limit,
+                load_cn,
+            } => {
+                let load = f64::from(load_cn) / 100.0;
+                match lifted {
+                    Some(l) => write!(
+                        f,
+                        "while {l} is lifted the other three legs cannot hold the load of {load:.2} N within the tension limits: {limit} (limit `{}`)",
+                        limit.name()
+                    ),
+                    None => write!(
+                        f,
+                        "the four legs cannot hold the load of {load:.2} N within the tension limits: {limit} (limit `{}`)",
+                        limit.name()
+                    ),
+                }
+            }
             MotionBlocked {
                 limb,
                 at_permille,

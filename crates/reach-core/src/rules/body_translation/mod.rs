@@ -3,8 +3,9 @@
 
 mod sweep;
 
+use super::load::Loading;
 use super::{MotionConstraint, Violation, ViolationKind};
-use crate::{Cell, Config, Env, Limb};
+use crate::{Cell, Config, Env, Limb, MotionCause};
 use sweep::body_move_failure;
 
 /// A body move translates the body in a straight line with the feet fixed; every
@@ -14,6 +15,11 @@ use sweep::body_move_failure;
 /// Decided exactly, not sampled (the module's `sweep`). Foot moves are not judged here: a
 /// foot move retracts its boom, swivels and extends it, so only its end configuration and
 /// the [`SupportWhileLifted`](super::SupportWhileLifted) rule matter.
+///
+/// Under a load (the robot's `load`, or a mass) the four legs must also hold, all along
+/// the move, the load plus the body's inertia (mass x acceleration, at most `body_accel`
+/// either way along the move) with tensions within `[tension_min, tension_max]`: proved by
+/// interval bounds on stretches of the move, never sampled (docs/strict.md).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BodyTranslation;
 
@@ -34,21 +40,28 @@ impl MotionConstraint for BodyTranslation {
         if limb != Limb::Body {
             return Ok(());
         }
-        match body_move_failure(env, from, to) {
-            None => Ok(()),
-            Some((cause, n, d)) => {
-                // n / d lies in (0, 1): the permille fits.
-                let at_permille = u32::try_from(n * 1000 / d).unwrap_or(999);
-                Err(Violation::new(
-                    self.name(),
-                    ViolationKind::MotionBlocked {
-                        limb,
-                        at_permille,
-                        cause,
-                    },
-                ))
+        let blocked = |at_permille: u32, cause| {
+            Err(Violation::new(
+                self.name(),
+                ViolationKind::MotionBlocked {
+                    limb,
+                    at_permille,
+                    cause,
+                },
+            ))
+        };
+        if let Some((cause, n, d)) = body_move_failure(env, from, to) {
+            // n / d lies in (0, 1): the permille fits.
+            return blocked(u32::try_from(n * 1000 / d).unwrap_or(999), cause);
+        }
+        if let Some(ld) = Loading::of(env) {
+            if let Some((s, limit)) = ld.body_move_failure(from, to) {
+                // s lies in [0, 1]: the permille fits.
+                let at = ((s * 1000.0).floor() as u32).min(999);
+                return blocked(at, MotionCause::LoadNotHeld { limit });
             }
         }
+        Ok(())
     }
     /// Foot moves always pass. Two body translations in a row may go around an obstacle
     /// corner (or keep the body in tension) where the straight one does not.
