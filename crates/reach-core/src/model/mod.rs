@@ -19,5 +19,6 @@ pub(crate) use config::four_cells;
 pub use config::{Config, Stance, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use env::Env;
 pub use limb::Limb;
+pub use physical::GraspStrength;
 pub(crate) use world::RobotFieldsLenient;
-pub use world::{Rect, Robot, World};
+pub use world::{check_grasp, GraspModel, GraspSite, GraspTable, Rect, Robot, World};

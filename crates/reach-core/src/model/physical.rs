@@ -28,7 +28,7 @@ pub struct MotionModel {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub boom_min: Option<f64>,
     /// Fully extended boom length (cells; default: the longest leg a configuration within
-    /// `max_reach` can have, e.g. 4.95 for `max_reach` 5). At least that.
+    /// `max_reach` can have, e.g. 5.70 for `max_reach` 5). At least that.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub boom_max: Option<f64>,
     /// Boom extension and retraction speed limit (cells/s; default 0.5).
@@ -67,13 +67,22 @@ pub struct MotionModel {
     /// legal under `strict` do not guarantee (see `docs/motion.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tension_min_stepping: Option<f64>,
-    /// Maximum boom tension: the buckling or motor limit (N; default 30).
+    /// Maximum boom tension: the pull the boom, its motor and its gripper can carry (N;
+    /// default 30; a boom in tension does not buckle).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tension_max: Option<f64>,
-    /// External force on the body, `[fx, fy]` (N; default `[0, 0]`, neutral gravity). On a
-    /// wall with `y` up, gravity is `[0, -m g]`.
+    /// External force on the body besides its weight, `[fx, fy]` (N; default `[0, 0]`).
+    /// The total static load is [`Limits::body_load`]: `mass * gravity + load`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub load: Option<[f64; 2]>,
+    /// The robot's mass (kg; default 0: weightless and without inertia). The Stanford
+    /// group's ReachBot is 10.4 kg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Gravity in the grid's plane, `[gx, gy]` with `y` up (m/s^2, one cell being one
+    /// metre; default `[0, 0]`). On a vertical wall on Mars, `[0, -3.71]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 2]>,
 }
 
 /// The limits a trajectory obeys: a [`MotionModel`] with its defaults filled in for one
@@ -109,8 +118,45 @@ pub struct Limits {
     pub tension_min_stepping: f64,
     /// Maximum tension (N).
     pub tension_max: f64,
-    /// External force on the body (N).
+    /// External force on the body besides its weight (N).
     pub load: [f64; 2],
+    /// Mass (kg; left out of files when 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub mass: f64,
+    /// Gravity in the grid's plane (m/s^2; left out of files when zero).
+    #[serde(default, skip_serializing_if = "is_zero2")]
+    pub gravity: [f64; 2],
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn is_zero2(v: &[f64; 2]) -> bool {
+    v[0] == 0.0 && v[1] == 0.0
+}
+
+/// The pull-out strength of one grasp (N): normal with this mean and standard deviation.
+/// A grasp holds while its boom's tension stays below its strength, so it holds a
+/// tension `t` with probability `Phi((mean - t) / sd)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspStrength {
+    /// Mean pull-out strength (N).
+    pub mean: f64,
+    /// Standard deviation (N; above 0).
+    pub sd: f64,
+}
+
+impl GraspStrength {
+    /// The assumption when nothing is known of the rock (the `reachbot_manipulation`
+    /// code's): mean `tension_max`, standard deviation `tension_max / 5`.
+    pub fn default_for(tension_max: f64) -> Self {
+        Self {
+            mean: tension_max,
+            sd: tension_max / 5.0,
+        }
+    }
 }
 
 /// A physical model that does not fit the robot or is out of range.
@@ -128,6 +174,9 @@ pub struct MotionModelError {
 /// The largest force, tension or rate the model accepts: far beyond any robot, small
 /// enough that no product of two overflows or loses all precision.
 const MAX_MAGNITUDE: f64 = 1e6;
+
+/// The largest gravity component the model accepts (m/s^2): ten times the Earth's.
+const MAX_GRAVITY: f64 = 100.0;
 
 /// The longest leg (body corner to foot-cell centre) of any foot within `max_reach` of the
 /// body cell, in cells.
@@ -176,6 +225,8 @@ impl MotionModel {
             tension_min_stepping: self.tension_min_stepping.unwrap_or(0.0),
             tension_max: self.tension_max.unwrap_or(30.0),
             load: self.load.unwrap_or([0.0, 0.0]),
+            mass: self.mass.unwrap_or(0.0),
+            gravity: self.gravity.unwrap_or([0.0, 0.0]),
         };
         let err = |field, value: f64, rule: String| MotionModelError {
             field,
@@ -246,11 +297,53 @@ impl MotionModel {
                 ));
             }
         }
+        if !(0.0..=MAX_MAGNITUDE).contains(&l.mass) {
+            return Err(err(
+                "mass",
+                l.mass,
+                format!("it must be from 0 to {MAX_MAGNITUDE:e} kg"),
+            ));
+        }
+        for v in l.gravity {
+            if !(v.is_finite() && v.abs() <= MAX_GRAVITY) {
+                return Err(err(
+                    "gravity",
+                    v,
+                    format!(
+                        "each component must be finite and at most {MAX_GRAVITY} m/s^2 in size"
+                    ),
+                ));
+            }
+        }
+        let w = l.body_load();
+        if !(w[0].abs() <= MAX_MAGNITUDE && w[1].abs() <= MAX_MAGNITUDE) {
+            return Err(err(
+                "mass",
+                l.mass,
+                format!("mass x gravity + load must be at most {MAX_MAGNITUDE:e} N in size"),
+            ));
+        }
         Ok(l)
     }
 }
 
 impl Limits {
+    /// The static load on the body (N): its weight `mass * gravity` plus the external
+    /// `load`. The one number every rule, check and tension solve balances.
+    pub fn body_load(&self) -> [f64; 2] {
+        [
+            self.mass * self.gravity[0] + self.load[0],
+            self.mass * self.gravity[1] + self.load[1],
+        ]
+    }
+
+    /// The load while the body accelerates at `accel` (cells/s^2, one cell a metre): the
+    /// static load plus the inertial term `-mass * accel`.
+    pub fn load_accelerating(&self, accel: [f64; 2]) -> [f64; 2] {
+        let w = self.body_load();
+        [w[0] - self.mass * accel[0], w[1] - self.mass * accel[1]]
+    }
+
     /// The default model for `robot`.
     pub fn defaults(robot: &Robot) -> Self {
         MotionModel::default()

@@ -2,7 +2,7 @@
 //! anchor cells; the robot's parameters.
 
 use super::geometry::{centre, P2};
-use super::physical::{Limits, MotionModel, MotionModelError};
+use super::physical::{GraspStrength, Limits, MotionModel, MotionModelError};
 use super::Cell;
 use serde::{Deserialize, Serialize};
 
@@ -43,8 +43,143 @@ impl Rect {
     }
 }
 
+/// One cell's own pull-out strength, overriding the world's distribution.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSite {
+    /// The graspable cell.
+    pub cell: Cell,
+    /// Mean pull-out strength (N).
+    pub mean: f64,
+    /// Standard deviation (N; above 0).
+    pub sd: f64,
+}
+
+/// The pull-out strength of the graspable cells, as files write it:
+/// `grasp: (mean: 30.0, sd: 6.0, cells: [(cell: (3, 4), mean: 12.0, sd: 1.5)])`. Every
+/// field is optional: `mean` defaults to the robot's `tension_max`, `sd` to
+/// `tension_max / 5`, and `cells` (each listed once) override both for single cells.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspModel {
+    /// Mean pull-out strength of every graspable cell (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean: Option<f64>,
+    /// Its standard deviation (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sd: Option<f64>,
+    /// Per-cell overrides.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cells: Vec<GraspSite>,
+}
+
+/// A [`GraspModel`] resolved for one robot: the strength of any cell, by binary search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspTable {
+    default: GraspStrength,
+    /// Overrides sorted by cell.
+    cells: Vec<(Cell, GraspStrength)>,
+    /// Whether the world declared a model (not only the default assumption).
+    declared: bool,
+}
+
+impl GraspTable {
+    /// Every cell at `tension_max`'s default ([`GraspStrength::default_for`]).
+    pub fn defaults(tension_max: f64) -> Self {
+        Self {
+            default: GraspStrength::default_for(tension_max),
+            cells: Vec::new(),
+            declared: false,
+        }
+    }
+
+    /// The model `m` (or the defaults, when `None`) for booms of `tension_max`.
+    pub fn new(m: Option<&GraspModel>, tension_max: f64) -> Self {
+        let Some(m) = m else {
+            return Self::defaults(tension_max);
+        };
+        let d = GraspStrength::default_for(tension_max);
+        let mut cells: Vec<(Cell, GraspStrength)> = m
+            .cells
+            .iter()
+            .map(|s| {
+                (
+                    s.cell,
+                    GraspStrength {
+                        mean: s.mean,
+                        sd: s.sd,
+                    },
+                )
+            })
+            .collect();
+        cells.sort_by_key(|c| c.0);
+        Self {
+            default: GraspStrength {
+                mean: m.mean.unwrap_or(d.mean),
+                sd: m.sd.unwrap_or(d.sd),
+            },
+            cells,
+            declared: true,
+        }
+    }
+
+    /// The strength of the grasp at `c`.
+    pub fn at(&self, c: Cell) -> GraspStrength {
+        match self.cells.binary_search_by_key(&c, |e| e.0) {
+            Ok(i) => self.cells[i].1,
+            Err(_) => self.default,
+        }
+    }
+
+    /// Whether the world declared grasp strengths (rather than taking the default).
+    pub fn declared(&self) -> bool {
+        self.declared
+    }
+}
+
+/// Checks a grasp model: finite means from 0, standard deviations above 0, each cell
+/// overridden at most once; one sentence naming the first bad field.
+pub fn check_grasp(m: &GraspModel, max: f64) -> Result<(), String> {
+    let bad_mean = |v: f64| !(v.is_finite() && (0.0..=max).contains(&v));
+    let bad_sd = |v: f64| !(v.is_finite() && v > 0.0 && v <= max);
+    if let Some(v) = m.mean.filter(|&v| bad_mean(v)) {
+        return Err(format!(
+            "`world.grasp.mean` is {v}; it must be from 0 to {max:e} N"
+        ));
+    }
+    if let Some(v) = m.sd.filter(|&v| bad_sd(v)) {
+        return Err(format!(
+            "`world.grasp.sd` is {v}; it must be above 0 and at most {max:e} N"
+        ));
+    }
+    let mut seen: Vec<Cell> = Vec::with_capacity(m.cells.len());
+    for s in &m.cells {
+        if bad_mean(s.mean) {
+            return Err(format!(
+                "`world.grasp.cells` gives cell {} mean {}; it must be from 0 to {max:e} N",
+                s.cell, s.mean
+            ));
+        }
+        if bad_sd(s.sd) {
+            return Err(format!(
+                "`world.grasp.cells` gives cell {} sd {}; it must be above 0 and at most {max:e} N",
+                s.cell, s.sd
+            ));
+        }
+        seen.push(s.cell);
+    }
+    seen.sort();
+    if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!(
+            "`world.grasp.cells` lists cell {} twice; give each cell once",
+            w[0]
+        ));
+    }
+    Ok(())
+}
+
 /// The world as written in scenario and plan files.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct World {
     /// Number of columns.
@@ -57,6 +192,10 @@ pub struct World {
     /// Graspable cells; `None` means every free cell is graspable (the paper's assumption).
     #[serde(default)]
     pub anchors: Option<Vec<Cell>>,
+    /// Pull-out strengths of the graspable cells; `None` takes the default assumption
+    /// ([`GraspStrength::default_for`]). Left out of files when `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grasp: Option<GraspModel>,
 }
 
 impl World {
@@ -67,6 +206,7 @@ impl World {
             height,
             obstacles: Vec::new(),
             anchors: None,
+            grasp: None,
         }
     }
 
@@ -128,6 +268,10 @@ macro_rules! robot_fields {
             tension_max: Option<f64>,
             #[serde(default, skip_serializing_if = "Option::is_none")]
             load: Option<[f64; 2]>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            mass: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            gravity: Option<[f64; 2]>,
         }
 
         impl From<$name> for Robot {
@@ -149,6 +293,8 @@ macro_rules! robot_fields {
                         tension_min_stepping: r.tension_min_stepping,
                         tension_max: r.tension_max,
                         load: r.load,
+                        mass: r.mass,
+                        gravity: r.gravity,
                     },
                 }
             }
@@ -171,6 +317,8 @@ macro_rules! robot_fields {
                     tension_min_stepping,
                     tension_max,
                     load,
+                    mass,
+                    gravity,
                 } = r.motion;
                 $name {
                     max_reach: r.max_reach,
@@ -188,6 +336,8 @@ macro_rules! robot_fields {
                     tension_min_stepping,
                     tension_max,
                     load,
+                    mass,
+                    gravity,
                 }
             }
         }

@@ -22,8 +22,10 @@ mod action;
 pub mod angle;
 mod file;
 mod kinematics;
+pub mod normal;
 mod path;
 mod ramp;
+mod success;
 mod tension;
 mod trajectory;
 mod verify;
@@ -40,10 +42,14 @@ pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
 // The physical model is data of the robot (model/physical.rs); the motion layer times
 // plans with it and keeps its public paths.
 pub use crate::model::physical::{
-    longest_leg, Limits, MotionModel, MotionModelError, DEFAULT_BOOM_MIN, SHORTEST_LEG,
+    longest_leg, GraspStrength, Limits, MotionModel, MotionModelError, DEFAULT_BOOM_MIN,
+    SHORTEST_LEG,
 };
 pub use path::{body_lower_bound, BodyPath};
 pub use ramp::Ramp;
+pub use success::{
+    hold_probability, ln_hold_probability, most_likely_hold, LikelyHold, MAX_NEWTON_STEPS,
+};
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
 pub use trajectory::{MotionLimit, MotionViolation, RobotState, Trajectory};
 pub use verify::{verify_trajectory, TrajectoryReport, TrajectoryViolation};

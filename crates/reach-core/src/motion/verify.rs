@@ -101,6 +101,8 @@ pub fn verify_trajectory(file: &TrajectoryFile) -> Result<TrajectoryReport, Traj
         tension_min_stepping: Some(lim.tension_min_stepping),
         tension_max: Some(lim.tension_max),
         load: Some(lim.load),
+        mass: Some(lim.mass),
+        gravity: Some(lim.gravity),
     };
     if !(lim.max_reach.is_finite() && lim.max_reach > 0.0 && lim.max_reach <= 64.0) {
         return Err(fail(
@@ -380,7 +382,7 @@ fn check_sample(file: &TrajectoryFile, i: usize, s: &Sample) -> Result<(), Traje
     } else {
         lim.tension_min_stepping
     };
-    let mut net = [lim.load[0], lim.load[1]];
+    let mut net = lim.body_load();
     let mut total = 0.0;
     for (k, b) in s.booms.iter().enumerate().filter(|(_, b)| b.contact) {
         if b.tension < lo - Q || b.tension > lim.tension_max + Q {
@@ -404,8 +406,10 @@ fn check_sample(file: &TrajectoryFile, i: usize, s: &Sample) -> Result<(), Traje
         net[1] += b.tension * sn;
         total += b.tension;
     }
-    // Angles are rounded to 1e-6 rad: the balance holds to that times the tensions.
-    let slack = 1e-5 * (total + lim.load[0].abs() + lim.load[1].abs() + 1.0);
+    // Angles are rounded to 1e-6 rad: the balance holds to that times the tensions. The
+    // body's inertia adds at most mass x body_accel while it accelerates.
+    let w = lim.body_load();
+    let slack = 1e-5 * (total + w[0].abs() + w[1].abs() + 1.0) + lim.mass * lim.body_accel;
     if net[0].abs() > slack || net[1].abs() > slack {
         return Err(fail(
             Some(i),
