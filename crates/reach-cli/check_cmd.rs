@@ -95,20 +95,25 @@ fn check_one_plan(path: &Path, plan: &PlanFile) -> u8 {
 
 /// Reads a JSON trajectory file within the file cap.
 fn load_trajectory(path: &Path) -> Result<TrajectoryFile> {
+    let text = read_trajectory_text(path)?;
+    Ok(TrajectoryFile::parse(&text, &path.display().to_string())?)
+}
+
+/// The text of a trajectory file, read within the file cap.
+pub(crate) fn read_trajectory_text(path: &Path) -> Result<String> {
     let shown = path.display().to_string();
     let bytes =
         read_capped(path, MAX_FILE_BYTES).map_err(|e| anyhow!("{shown}: cannot read: {e}"))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         anyhow!(
             "{shown}: not UTF-8 text (byte {})",
             e.utf8_error().valid_up_to()
         )
-    })?;
-    Ok(TrajectoryFile::parse(&text, &shown)?)
+    })
 }
 
 /// Where the trajectory's plan differs from `plan`, if it does.
-fn other_plan(plan: &PlanFile, file: &TrajectoryFile) -> Option<String> {
+pub(crate) fn other_plan(plan: &PlanFile, file: &TrajectoryFile) -> Option<String> {
     if file.start != plan.start {
         return Some("another start".into());
     }

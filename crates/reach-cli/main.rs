@@ -14,6 +14,7 @@ mod plan_cmd;
 mod progress;
 mod render_cmd;
 mod trajectory_cmd;
+mod view_cmd;
 
 use clap::{Parser, Subcommand};
 use std::panic::AssertUnwindSafe;
@@ -51,6 +52,10 @@ enum Command {
     /// Draw a plan (or a scenario, planned first) as a GIF (-o), frame PNGs (--frames) and
     /// an SVG overview figure (--svg).
     Render(render_cmd::RenderArgs),
+    /// Write a plan as one self-contained HTML page (-o FILE.html): the plan animated along
+    /// its trajectory, a scrubber, the boom lengths and tensions. Exit 0 written, 1 the plan
+    /// is invalid, 2 bad input.
+    View(view_cmd::ViewArgs),
     /// Plan and render a scenario: out/NAME.gif, out/NAME/frames/, out/NAME.plan.json.
     Run(render_cmd::RunArgs),
     /// Compare two folders of frame PNGs. Exit 0 same, 1 pixels differ, 2 frames missing,
@@ -70,6 +75,7 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Check(a) => check_cmd::run(a),
         Command::Trajectory(a) => trajectory_cmd::run(a),
         Command::Render(a) => render_cmd::render(a),
+        Command::View(a) => view_cmd::run(a),
         Command::Run(a) => render_cmd::run(a),
         Command::Diff(a) => render_cmd::diff(a),
         Command::Gen(a) => gen_cmd::run(a),

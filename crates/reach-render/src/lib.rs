@@ -7,7 +7,8 @@
 //! and written atomically ([`output`]). [`diff`] compares folders of frames pixel by
 //! pixel; [`bars`] draws a bar chart of plain numbers (the benchmark suite's figure).
 //! [`smooth`] samples a plan's timed trajectory into the smooth animation, and
-//! [`timeline`] plots its boom lengths and tensions over time. Everything is
+//! [`timeline`] plots its boom lengths and tensions over time; [`view`] writes the whole
+//! plan as one self-contained HTML page to scrub through in a browser. Everything is
 //! deterministic: the same plan gives the same bytes. The only font
 //! is the bundled DejaVu Sans ([`font`]). See `docs/rendering.md`.
 #![deny(missing_docs)]
@@ -28,6 +29,7 @@ pub mod smooth;
 pub mod style;
 pub mod svg;
 pub mod timeline;
+pub mod view;
 mod viewport;
 
 pub use error::RenderError;

@@ -28,24 +28,27 @@ const RIGHT: u32 = 28;
 const INK: RGBColor = RGBColor(30, 30, 30);
 const AXIS_GRID: RGBColor = RGBColor(205, 205, 205);
 /// A body move's span.
-const BODY_SPAN: RGBColor = RGBColor(226, 226, 226);
+pub(crate) const BODY_SPAN: RGBColor = RGBColor(226, 226, 226);
 /// The strip over actions that break the physical model.
 pub const VIOLATION: RGBColor = RGBColor(214, 39, 40);
 
 /// The boom colours: the frames' foot colours, yellow darkened so a line of it reads on
 /// white.
-const BOOMS: [RGBColor; 4] = [FEET[0], FEET[1], FEET[2], RGBColor(200, 165, 0)];
+pub(crate) const BOOMS: [RGBColor; 4] = [FEET[0], FEET[1], FEET[2], RGBColor(200, 165, 0)];
 
 /// `c` blended with white (`w` of white).
-fn tint(c: RGBColor, w: f64) -> RGBColor {
+pub(crate) fn tint(c: RGBColor, w: f64) -> RGBColor {
     let m = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * w).round() as u8;
     RGBColor(m(c.0), m(c.1), m(c.2))
 }
 
+/// How much white a foot move's span colour has.
+pub(crate) const SPAN_TINT: f64 = 0.82;
+
 /// The span colour of an action: its foot's colour, light, or grey for a body move.
 fn span_colour(a: &ActionMotion) -> RGBColor {
     match a.moving_boom() {
-        Some(i) => tint(FEET[i], 0.82),
+        Some(i) => tint(FEET[i], SPAN_TINT),
         None => BODY_SPAN,
     }
 }
@@ -314,7 +317,10 @@ fn legend<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, y: i32) -> Result<(
         .enumerate()
         .map(|(i, c)| (Key::Line(*c), format!("boom {}", i + 1)))
         .collect();
-    entries.push((Key::Box(tint(FEET[0], 0.82)), "foot move (its tint)".into()));
+    entries.push((
+        Key::Box(tint(FEET[0], SPAN_TINT)),
+        "foot move (its tint)".into(),
+    ));
     entries.push((Key::Box(BODY_SPAN), "body move".into()));
     entries.push((Key::Dots, "at rest".into()));
     entries.push((Key::Box(VIOLATION), "breaks the model".into()));

@@ -1,0 +1,96 @@
+//! `reach view`: write a plan as one self-contained HTML page (the world, the plan
+//! animated along its trajectory with a scrubber, the boom lengths and tensions under it).
+
+use crate::check_cmd::{other_plan, read_trajectory_text};
+use crate::exit;
+use crate::trajectory_cmd::DEFAULT_RATE_HZ;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use reach_core::motion::TrajectoryFile;
+use reach_core::plan::{check_plan, PlanFile};
+use reach_core::scenario::files::write_atomic;
+use reach_render::view::{self, Probabilities};
+use std::path::PathBuf;
+
+/// `reach view` arguments.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// Plan file (.json or .ron).
+    pub plan: PathBuf,
+    /// The plan's trajectory file (`reach trajectory`, JSON). Default: the plan timed under
+    /// its robot's physical model, sampled as `reach trajectory` samples it.
+    #[arg(long, value_name = "FILE.json")]
+    pub trajectory: Option<PathBuf>,
+    /// Where to write the page. Default: out/NAME.html.
+    #[arg(short, long, value_name = "FILE.html")]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs `reach view`: exit 0 when the page is written, 1 when the plan is invalid, 2 on
+/// bad input (a trajectory that is not the plan's among them).
+pub fn run(args: &ViewArgs) -> Result<u8> {
+    let plan = PlanFile::load(&args.plan)?;
+    let given = match &args.trajectory {
+        Some(p) => {
+            let text = read_trajectory_text(p)?;
+            let shown = p.display().to_string();
+            let file = TrajectoryFile::parse(&text, &shown)?;
+            if let Some(why) = other_plan(&plan, &file) {
+                bail!(
+                    "{shown}: the trajectory is not of plan {}: {why}; give the plan's own \
+                     trajectory (`reach trajectory PLAN`), or none and it is computed",
+                    args.plan.display()
+                );
+            }
+            Some((file, Probabilities::from_json(&text)))
+        }
+        None => None,
+    };
+    if let Err(v) = check_plan(&plan) {
+        println!(
+            "{}: invalid: {v}; only a valid plan is viewed",
+            args.plan.display()
+        );
+        return Ok(exit::NO_PLAN);
+    }
+    let (file, probabilities) = match given {
+        Some(g) => g,
+        None => {
+            let traj = plan
+                .trajectory()
+                .with_context(|| format!("{}: no trajectory", args.plan.display()))?;
+            let file = traj.to_file(DEFAULT_RATE_HZ).context("trajectory")?;
+            (file, Probabilities::default())
+        }
+    };
+    let html = view::page(&plan, &file, &probabilities)
+        .with_context(|| format!("{}", args.plan.display()))?;
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.html", plan.scenario)));
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create folder", dir.display()))?;
+    }
+    write_atomic(&out, html.as_bytes()).with_context(|| format!("{}", out.display()))?;
+    let broken = file.violations.len();
+    println!(
+        "{}: viewer: {} actions, {:.1} s of motion, {}{}; {} ({} bytes)",
+        plan.scenario,
+        file.steps.len(),
+        file.total_s,
+        match broken {
+            0 => "within every limit of the physical model".to_string(),
+            1 => "1 violation of the physical model".to_string(),
+            n => format!("{n} violations of the physical model"),
+        },
+        probabilities.success.map_or(String::new(), |p| format!(
+            ", success probability {:.2} %",
+            100.0 * p
+        )),
+        out.display(),
+        html.len()
+    );
+    Ok(exit::SUCCESS)
+}
