@@ -1062,6 +1062,22 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "view: a trajectory of another plan",
+            [
+                plan_edit(|_| {}),
+                trajectory_edit(|v| v["start"]["body"] = serde_json::json!([0, 0])),
+            ]
+            .concat(),
+            &["view", "p.json", "--trajectory", "t.json", "-o", "v.html"],
+            2,
+        ),
+        c(
+            "view: trajectory file missing",
+            plan_edit(|_| {}),
+            &["view", "p.json", "--trajectory", "missing.json", "-o", "v.html"],
+            2,
+        ),
+        c(
             "check: neither a plan nor a trajectory",
             vec![],
             &["check"],

@@ -9,9 +9,6 @@ use reach_core::plan::{check_plan, PlanFile};
 use reach_core::scenario::files::write_atomic;
 use std::path::{Path, PathBuf};
 
-/// Samples per second of motion when none is asked for.
-pub(crate) const DEFAULT_RATE_HZ: f64 = 10.0;
-
 /// `reach trajectory` arguments.
 #[derive(Args, Debug)]
 pub struct TrajectoryArgs {
@@ -26,7 +23,7 @@ pub struct TrajectoryArgs {
     #[arg(
         long,
         value_name = "HZ",
-        default_value_t = DEFAULT_RATE_HZ,
+        default_value_t = 10.0,
         allow_negative_numbers = true
     )]
     pub rate: f64,

@@ -3,7 +3,6 @@
 
 use crate::check_cmd::{other_plan, read_trajectory_text};
 use crate::exit;
-use crate::trajectory_cmd::DEFAULT_RATE_HZ;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::motion::TrajectoryFile;
@@ -53,18 +52,15 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
         );
         return Ok(exit::NO_PLAN);
     }
+    let shown = args.plan.display();
     let (file, probabilities) = match given {
         Some(g) => g,
-        None => {
-            let traj = plan
-                .trajectory()
-                .with_context(|| format!("{}: no trajectory", args.plan.display()))?;
-            let file = traj.to_file(DEFAULT_RATE_HZ).context("trajectory")?;
-            (file, Probabilities::default())
-        }
+        None => (
+            view::trajectory_of(&plan).with_context(|| format!("{shown}"))?,
+            Probabilities::default(),
+        ),
     };
-    let html = view::page(&plan, &file, &probabilities)
-        .with_context(|| format!("{}", args.plan.display()))?;
+    let html = view::page(&plan, &file, &probabilities).with_context(|| format!("{shown}"))?;
     let out = args
         .output
         .clone()

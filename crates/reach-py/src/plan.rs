@@ -12,6 +12,7 @@ use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{Outcome, Quality, Status};
 use reach_render::output::write_file;
+use reach_render::view;
 use reach_render::smooth::{SmoothOptions, DEFAULT_FPS, DEFAULT_SPEED};
 use std::path::PathBuf;
 
@@ -262,6 +263,22 @@ impl Plan {
         let bytes = self.draw(py, style(smooth, fps, speed)?, draw::Gif::default())?;
         py.detach(|| write_file(&path, &bytes))
             .map_err(|e| from_render(py, e))
+    }
+
+    /// Writes the viewer page (the same bytes as `reach view PLAN -o FILE.html`): one
+    /// self-contained HTML file with the plan animated along its trajectory under the
+    /// plan's own physical model, a scrubber, arrow-key steps, and the boom lengths and
+    /// tensions. Raises `PlanError` for an invalid plan.
+    fn view(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        if let Err(v) = py.detach(|| check_plan(&self.file)) {
+            return Err(from_violation(py, v));
+        }
+        py.detach(|| {
+            let traj = view::trajectory_of(&self.file)?;
+            let html = view::page(&self.file, &traj, &view::Probabilities::default())?;
+            write_file(&path, html.as_bytes())
+        })
+        .map_err(|e| from_render(py, e))
     }
 
     /// The animated GIF's bytes (what `render_gif` writes).

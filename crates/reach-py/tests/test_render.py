@@ -80,3 +80,12 @@ def test_jupyter_shows_the_animation_inline(drawn) -> None:
     assert f'src="data:image/gif;base64,{b64}"' in html
     assert f"{plan.actions} actions" in html
     assert "reachbot.Plan" in repr(plan) and plan.scenario in repr(plan)
+
+
+def test_view_writes_the_cli_viewer_byte_for_byte(drawn, tmp_path: Path) -> None:
+    plan, root = drawn
+    plan.view(tmp_path / "py.html")
+    run_reach("view", root / "plan.json", "-o", tmp_path / "cli.html")
+    page = (tmp_path / "py.html").read_bytes()
+    assert page == (tmp_path / "cli.html").read_bytes()
+    assert page.startswith(b"<!DOCTYPE html>") and b"http" not in page

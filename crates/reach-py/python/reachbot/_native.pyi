@@ -127,6 +127,12 @@ class Plan:
     ) -> None:
         """Writes the animated GIF (the bytes `reach render -o FILE.gif` writes): stepwise,
         or the smooth animation with `smooth=True` (`fps`, `speed` as in `frames`)."""
+    def view(self, path: _Path) -> None:
+        """Writes the viewer: one self-contained HTML file (the bytes `reach view PLAN -o
+        FILE.html` writes) with the plan animated along its trajectory under the plan's own
+        physical model, play/pause, a scrubber, arrow-key steps, and the boom lengths and
+        tensions under it. Show it in Jupyter with `IPython.display.IFrame(path, 1040, 1120)`.
+        Raises `PlanError` for an invalid plan."""
     def gif_bytes(
         self, smooth: bool = False, *, fps: Optional[int] = None, speed: Optional[float] = None
     ) -> bytes:

@@ -19,6 +19,10 @@ use crate::{RenderError, Scene};
 use reach_core::motion::TrajectoryFile;
 use reach_core::plan::PlanFile;
 
+/// Samples per second of the trajectory computed for a plan given alone
+/// ([`trajectory_of`]): the default of `reach trajectory`.
+pub const RATE_HZ: f64 = 10.0;
+
 const PAGE: &str = include_str!("page.html");
 const CSS: &str = include_str!("view.css");
 const JS: &str = include_str!("view.js");
@@ -55,6 +59,13 @@ pub fn page(
         .replace("{{CSS}}", CSS)
         .replace("{{JS}}", JS)
         .replace("{{DATA}}", &json))
+}
+
+/// The trajectory a page of `plan` alone shows: the plan timed under its own physical
+/// model ([`PlanFile::trajectory`]) and sampled at [`RATE_HZ`], as `reach trajectory`
+/// writes it.
+pub fn trajectory_of(plan: &PlanFile) -> Result<TrajectoryFile, RenderError> {
+    Ok(plan.trajectory()?.to_file(RATE_HZ)?)
 }
 
 /// `s` with `&`, `<`, `>` and `"` escaped for HTML text and attributes.
