@@ -74,6 +74,21 @@ echo "== python: pip install ./crates/reach-py"
 timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
 timed "test tools" "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt
 
+echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel"
+# What a user building a wheel to install elsewhere runs; the build reuses the target/ of
+# the install above, so it costs the packaging only.
+timed "pip wheel ./crates/reach-py" "$py" -m pip wheel --no-deps --quiet -w "$tmp/wheel" ./crates/reach-py
+wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
+[ -f "$wheel" ] || {
+  echo "pip wheel wrote no abi3 wheel: $(ls "$tmp/wheel")"
+  exit 1
+}
+"$py" -m zipfile -l "$wheel" | grep -q "reachbot/_native" || {
+  echo "$wheel lacks the native module"
+  exit 1
+}
+echo "wheel: $(basename "$wheel")"
+
 echo "== python: the type stub matches the module"
 "$py" -m mypy.stubtest reachbot
 "$py" -m mypy --strict --no-incremental -p reachbot
