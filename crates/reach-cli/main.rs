@@ -10,9 +10,11 @@ mod exit;
 mod fault;
 mod gen_cmd;
 mod interrupt;
+mod library_cmd;
 mod plan_cmd;
 mod progress;
 mod render_cmd;
+mod simulate_cmd;
 mod trajectory_cmd;
 
 use clap::{Parser, Subcommand};
@@ -61,6 +63,12 @@ enum Command {
     /// Run planners on a suite of scenarios: CSV, summary table and plot. Exit 0, 2 bad
     /// input, 4 when a plan fails the checker (a bug).
     Bench(bench_cmd::BenchArgs),
+    /// Precompute (build) or refresh (update) a plan library of a world's stations.
+    /// Exit 0, 2 bad input.
+    Library(library_cmd::LibraryArgs),
+    /// Execute a plan many times with grasps that may slip, re-planning after each slip:
+    /// DIR/trials.csv, DIR/summary.md, DIR/success.svg. Exit 0, 2 bad input.
+    Simulate(simulate_cmd::SimulateArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<u8> {
@@ -74,6 +82,8 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Diff(a) => render_cmd::diff(a),
         Command::Gen(a) => gen_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Library(a) => library_cmd::run(a),
+        Command::Simulate(a) => simulate_cmd::run(a),
     }
 }
 

@@ -3,9 +3,10 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use reach_core::library::Library;
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
-use reach_core::planner::{planner_by_name, Outcome, Status, Termination};
+use reach_core::planner::{planner_by_name, Outcome, Status, TableCache, Termination};
 use reach_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -87,6 +88,11 @@ pub struct PlanArgs {
     /// the robot's physical model (`reach trajectory` gives the whole motion).
     #[arg(long)]
     pub timed: bool,
+    /// Answer from a plan library (`reach library build`) built for this world, robot and
+    /// profile: the stored optimum between stations, otherwise a plan through a station
+    /// with its lower bound. The goal must be a station.
+    #[arg(long, value_name = "FILE")]
+    pub library: Option<PathBuf>,
     #[command(flatten)]
     pub planner: PlannerArgs,
 }
@@ -131,6 +137,36 @@ pub fn plan_loaded(mut scenario: Scenario, origin: &str, args: &PlannerArgs) -> 
         return Err(exit::InternalError(format!(
             "planner `{}` produced a plan the checker rejects: {v}",
             planner.name()
+        ))
+        .into());
+    }
+    Ok(Planned {
+        scenario,
+        outcome,
+        plan,
+    })
+}
+
+/// Answers a scenario from a plan library, and re-checks the plan.
+pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Result<Planned> {
+    let mut scenario = Scenario::load(path)?;
+    args.apply(&mut scenario, &path.display().to_string())?;
+    let lib = Library::load(library)?;
+    lib.matches(&scenario)?;
+    let budget = scenario.planner.budget;
+    let answer = lib.answer(&scenario.problem(), budget, &TableCache::new())?;
+    let outcome = match answer {
+        Some(a) => a.outcome,
+        None => Outcome::failed(
+            Status::Infeasible { max_depth: None },
+            reach_core::planner::Stats::default(),
+        ),
+    };
+    let mut plan = PlanFile::from_outcome(&scenario, "library", &outcome);
+    plan.stats.seconds = 0.0;
+    if let Err(v) = check_plan(&plan) {
+        return Err(exit::InternalError(format!(
+            "the library answered with a plan the checker rejects: {v}"
         ))
         .into());
     }
@@ -208,7 +244,10 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
             bail!("{}: plan files end in .json or .ron", out.display());
         }
     }
-    let mut planned = plan_scenario(&args.scenario, &args.planner)?;
+    let mut planned = match &args.library {
+        Some(lib) => plan_from_library(&args.scenario, lib, &args.planner)?,
+        None => plan_scenario(&args.scenario, &args.planner)?,
+    };
     if args.timed {
         let traj = planned.plan.trajectory().context("--timed")?;
         planned.plan.set_timing(&traj);

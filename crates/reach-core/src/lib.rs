@@ -67,16 +67,19 @@
 
 pub mod exact;
 pub mod guide;
+pub mod library;
 pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod planner;
 mod problem;
+pub mod rng;
 pub mod rules;
 pub mod scenario;
 pub mod search;
+pub mod simulate;
 
-pub use model::{Cell, Config, Env, Limb, Rect, Robot, Stance, World};
+pub use model::{Cell, Config, Env, Limb, Rect, Robot, Stance, Station, World};
 pub use plan::{check_plan, CheckReport, PlanEncoding, PlanFile, PlanFileError, PlanViolation};
 pub use planner::{
     planner_by_name, planner_with_tables, Budget, Limit, Outcome, Planner, PlannerSettings,

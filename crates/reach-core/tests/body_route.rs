@@ -140,6 +140,8 @@ fn walled(width: i32, x0: i32, x1: i32) -> World {
         height: 7,
         obstacles: vec![Rect::new(Cell::new(x0, 0), Cell::new(x1, 7))],
         anchors: None,
+        stations: Vec::new(),
+        stations: Vec::new(),
     }
 }
 
@@ -210,6 +212,7 @@ fn a_goal_just_above_an_obstacle_routes_over_cells() {
         height: 12,
         obstacles: vec![Rect::new(Cell::new(5, 0), Cell::new(7, 3))],
         anchors: None,
+        stations: Vec::new(),
     };
     let mut sc = scenario(
         world,
@@ -286,6 +289,7 @@ fn the_time_budget_stops_the_body_path_search() {
         height: 300,
         obstacles: vec![Rect::new(Cell::new(150, 0), Cell::new(160, 300))],
         anchors: None,
+        stations: Vec::new(),
     };
     let sc = scenario(
         world,

@@ -167,6 +167,7 @@ fn walled() -> Problem {
             Rect::new(Cell::new(9, 6), Cell::new(11, 12)),
         ],
         anchors: None,
+        stations: Vec::new(),
     };
     let env = Env::new(world, Robot::new(3.0));
     Problem::new(

@@ -38,6 +38,21 @@ const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     ("motion", &["model"]),
+    (
+        "library",
+        &[
+            "model", "rules", "problem", "search", "guide", "exact", "planner", "scenario", "plan",
+            "motion",
+        ],
+    ),
+    ("rng", &[]),
+    (
+        "simulate",
+        &[
+            "model", "rules", "problem", "search", "guide", "exact", "planner", "scenario", "plan",
+            "motion", "library", "rng",
+        ],
+    ),
 ];
 
 fn src() -> PathBuf {

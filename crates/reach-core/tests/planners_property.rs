@@ -51,6 +51,7 @@ fn world() -> impl Strategy<Value = World> {
                 height: h,
                 obstacles,
                 anchors: None,
+                stations: Vec::new(),
             }
         })
 }

@@ -138,6 +138,8 @@ fn world() -> World {
             Rect::new(Cell::new(1, 1), Cell::new(3, 2)),
         ],
         anchors: None,
+        stations: Vec::new(),
+        stations: Vec::new(),
     }
 }
 

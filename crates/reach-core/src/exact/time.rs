@@ -378,6 +378,7 @@ mod tests {
                     height: 5,
                     obstacles: vec![Rect::new(Cell::new(3, 2), Cell::new(4, 3))],
                     anchors: None,
+                    stations: Vec::new(),
                 },
                 2.0,
                 Cell::new(1, 1),

@@ -546,6 +546,7 @@ mod tests {
             height: 20,
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 14))],
             anchors: None,
+            stations: Vec::new(),
         };
         let env = Env::new(world, Robot::new(5.0));
         let (path, cost) = body_path(&env, Cell::new(4, 4), Cell::new(15, 4), 2).expect("a path");
@@ -567,6 +568,7 @@ mod tests {
             height: 20,
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 20))],
             anchors: None,
+            stations: Vec::new(),
         };
         let env = Env::new(world, Robot::new(5.0));
         assert!(body_path(&env, Cell::new(4, 4), Cell::new(15, 4), 2).is_none());

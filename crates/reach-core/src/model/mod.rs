@@ -20,4 +20,4 @@ pub use config::{Config, Stance, CORNER_OFFSETS, STANCE_OFFSETS};
 pub use env::Env;
 pub use limb::Limb;
 pub(crate) use world::RobotFieldsLenient;
-pub use world::{Rect, Robot, World};
+pub use world::{Rect, Robot, Station, World};

@@ -57,9 +57,47 @@ pub struct World {
     /// Graspable cells; `None` means every free cell is graspable (the paper's assumption).
     #[serde(default)]
     pub anchors: Option<Vec<Cell>>,
+    /// Named stations (`docs/library.md`): the places a plan library joins; left out when
+    /// empty, so a world without them reads and writes as before.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stations: Vec<Station>,
+}
+
+/// A named place of a station map: a body cell and, optionally, its feet (without them the
+/// default stance around the body), written `(name: "airlock", body: (x, y))`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Its name, unique in the world.
+    pub name: String,
+    /// The body cell.
+    pub body: Cell,
+    /// Foot cells foot1..foot4; `None` means the default stance around the body.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "super::config::four_cells::option"
+    )]
+    pub feet: Option<[Cell; 4]>,
+}
+
+impl Station {
+    /// The configuration the robot stands in at this station.
+    pub fn config(&self) -> super::Config {
+        super::Stance {
+            body: self.body,
+            feet: self.feet,
+        }
+        .config()
+    }
 }
 
 impl World {
+    /// The station whose configuration is `c`, if one.
+    pub fn station_at(&self, c: &super::Config) -> Option<&Station> {
+        self.stations.iter().find(|s| s.config() == *c)
+    }
+
     /// An empty `width x height` world.
     pub fn empty(width: i32, height: i32) -> Self {
         Self {
@@ -67,6 +105,7 @@ impl World {
             height,
             obstacles: Vec::new(),
             anchors: None,
+            stations: Vec::new(),
         }
     }
 

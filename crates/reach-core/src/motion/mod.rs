@@ -45,5 +45,5 @@ pub use crate::model::physical::{
 pub use path::{body_lower_bound, BodyPath};
 pub use ramp::Ramp;
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
-pub use trajectory::{MotionLimit, MotionViolation, RobotState, Trajectory};
+pub use trajectory::{stance_tensions, MotionLimit, MotionViolation, RobotState, Trajectory};
 pub use verify::{verify_trajectory, TrajectoryReport, TrajectoryViolation};

@@ -151,6 +151,17 @@ fn tensions_at(
     Ok(out)
 }
 
+/// The tensions with which the booms `grip` (the others let go) hold the body of `c` still,
+/// under the bounds a trajectory uses for that many gripping booms; otherwise the limit that
+/// leaves none (the simulator's test of whether the robot holds after a grasp slips).
+pub fn stance_tensions(
+    lim: &Limits,
+    c: &Config,
+    grip: [bool; 4],
+) -> Result<[f64; 4], TensionLimit> {
+    tensions_at(lim, body_point(c.body), &c.feet, grip)
+}
+
 impl Trajectory {
     /// The trajectory of the plan that starts at `start` and passes through `states` (one
     /// configuration after each action, as plan files list them).

@@ -40,6 +40,8 @@ struct WorldDef {
     obstacles: Vec<Rect>,
     #[serde(default)]
     anchors: Option<Vec<Cell>>,
+    #[serde(default)]
+    stations: Vec<crate::model::Station>,
 }
 
 #[derive(Deserialize)]

@@ -24,3 +24,6 @@ pub const MAX_IMAGE_SIDE: u32 = 4096;
 pub const MIN_IMAGE_SIDE: u32 = 16;
 /// Most frames one animation may have (the start and one per step).
 pub const MAX_FRAMES: usize = 20_000;
+
+/// Most named stations in a world (a library stores a plan per ordered pair).
+pub const MAX_STATIONS: usize = 64;

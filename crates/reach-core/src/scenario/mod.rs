@@ -185,6 +185,7 @@ impl Scenario {
                 path: origin.to_string(),
                 violation,
             })?;
+        validate::station_stances(&env, &profile).map_err(invalid)?;
         validate::guide(self, &env, &profile).map_err(invalid)
     }
 

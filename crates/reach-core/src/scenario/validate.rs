@@ -49,6 +49,52 @@ pub(crate) fn world(w: &World) -> Result<(), String> {
             ));
         }
     }
+    stations(w)
+}
+
+/// Checks the stations' names (non-empty, unique, at most [`MAX_STATIONS`]) and that their
+/// cells lie inside the grid; [`station_stances`] checks them against the rules.
+fn stations(w: &World) -> Result<(), String> {
+    if w.stations.len() > MAX_STATIONS {
+        return Err(format!(
+            "{} stations; at most {MAX_STATIONS} are allowed",
+            w.stations.len()
+        ));
+    }
+    for (i, s) in w.stations.iter().enumerate() {
+        if s.name.trim().is_empty() {
+            return Err(format!("station #{i} has an empty `name`"));
+        }
+        if let Some(j) = w.stations[..i].iter().position(|o| o.name == s.name) {
+            return Err(format!(
+                "stations #{j} and #{i} are both named {:?}; station names are unique",
+                s.name
+            ));
+        }
+        let cfg = s.config();
+        let cells = [cfg.feet[0], cfg.feet[1], cfg.feet[2], cfg.feet[3], cfg.body];
+        if let Some(c) = cells.iter().find(|c| !w.contains(**c)) {
+            return Err(format!(
+                "station {:?} has cell {c} outside the {}x{} grid",
+                s.name, w.width, w.height
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks that the robot can stand at every station: its configuration obeys every rule of
+/// the profile (so its cells are free and its feet on anchors).
+pub(crate) fn station_stances(env: &Env, profile: &Profile) -> Result<(), String> {
+    for s in &env.world().stations {
+        if let Err(v) = profile.check(env, &s.config()) {
+            return Err(format!(
+                "the robot cannot stand at station {:?} ({}): {v}",
+                s.name,
+                s.config()
+            ));
+        }
+    }
     Ok(())
 }
 

@@ -32,6 +32,8 @@ pub fn world(w: i32, h: i32, obstacles: &[Corners]) -> World {
             .map(|&(a, b)| Rect::new(a.into(), b.into()))
             .collect(),
         anchors: None,
+        stations: Vec::new(),
+        stations: Vec::new(),
     }
 }
 
