@@ -1094,6 +1094,64 @@ fn cases() -> Vec<Case> {
             &["plan", "s.ron", "--objective", "speed"],
             2,
         ),
+        c(
+            "two stations of one name",
+            scenario(
+                "obstacles: [(min: (4, 4), max: (6, 6))]",
+                "obstacles: [(min: (4, 4), max: (6, 6))], stations: [(name: \"a\", body: (1, 1)), (name: \"a\", body: (8, 8))]",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "a station the robot cannot stand at",
+            scenario(
+                "obstacles: [(min: (4, 4), max: (6, 6))]",
+                "obstacles: [(min: (4, 4), max: (6, 6))], stations: [(name: \"rack\", body: (5, 5))]",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "library build with fewer than two stations",
+            scenario("x", "x"),
+            &["library", "build", "s.ron", "-o", "s.lib"],
+            2,
+        ),
+        c(
+            "library file truncated",
+            {
+                let mut f = scenario("x", "x");
+                f.push((
+                    "s.lib",
+                    b"reachbot-library/1 bytes=100 fnv1a64=0000000000000000\n{}".to_vec(),
+                ));
+                f
+            },
+            &["plan", "s.ron", "--library", "s.lib"],
+            2,
+        ),
+        c(
+            "library file of another format",
+            {
+                let mut f = scenario("x", "x");
+                f.push(("s.lib", b"reachbot-plan/1\n{}".to_vec()));
+                f
+            },
+            &["plan", "s.ron", "--library", "s.lib"],
+            2,
+        ),
+        c(
+            "simulate a plan that does not reach its goal",
+            vec![(
+                "p.json",
+                good_plan()
+                    .replace("\"reached_goal\": true", "\"reached_goal\": false")
+                    .into_bytes(),
+            )],
+            &["simulate", "p.json", "--trials", "5", "--out", "sim"],
+            2,
+        ),
     ]
 }
 

@@ -138,8 +138,6 @@ struct Segment {
     steps: Vec<Step>,
     /// Per action, the largest planned tension of each boom (N).
     loads: Vec<[f64; 4]>,
-    /// Per action, whether tensions hold the body throughout.
-    held: Vec<bool>,
     /// Per action, its duration (us).
     micros: Vec<u64>,
 }
@@ -172,7 +170,9 @@ impl Segment {
     fn new(lim: &Limits, start: Config, steps: Vec<Step>) -> Result<Self, String> {
         let states: Vec<Config> = steps.iter().map(|s| s.state).collect();
         let traj = Trajectory::new(*lim, start, &states).map_err(|e| e.to_string())?;
-        let (loads, held) = planned_loads(&traj).into_iter().unzip();
+        // Where no tensions hold the body the plan breaks the motion model (`reach
+        // trajectory` lists it): those instants load no grasp and are not slip tests.
+        let loads = planned_loads(&traj).into_iter().map(|(l, _)| l).collect();
         let mut cur = start;
         let micros = steps
             .iter()
@@ -185,7 +185,6 @@ impl Segment {
         Ok(Self {
             steps,
             loads,
-            held,
             micros,
         })
     }
@@ -345,11 +344,6 @@ impl<'a> Simulator<'a> {
                 break;
             }
             let step = seg.steps[idx];
-            if !seg.held[idx] {
-                t.falls = 1;
-                t.events.push(Event::Fall { action });
-                break;
-            }
             let moving = step.limb.foot_index();
             let load = seg.loads[idx];
             // The grasp most over its strength slips first.
