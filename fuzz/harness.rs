@@ -121,6 +121,7 @@ pub fn planners(data: &[u8]) {
         obstacles,
         anchors: None,
         stations: Vec::new(),
+        grasp: None,
     };
     let robot = Robot::new(reach);
     let profiles = ProfileName::ALL;

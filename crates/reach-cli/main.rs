@@ -2,7 +2,7 @@
 //!
 //! Thin by design: argument parsing and wiring; the work is in `reach-core` and
 //! `reach-render`. Every error is printed once, as one paragraph: exit code 2 for bad input,
-//! 4 for a bug (a plan the checker rejects, or a panic, caught by the hook below).
+//! 5 for a failure of the machine (disk full, no permission), 4 for a bug (a plan the checker rejects, or a panic, caught by the hook below).
 
 mod bench_cmd;
 mod check_cmd;
@@ -16,6 +16,7 @@ mod progress;
 mod render_cmd;
 mod simulate_cmd;
 mod trajectory_cmd;
+mod view_cmd;
 
 use clap::{Parser, Subcommand};
 use std::panic::AssertUnwindSafe;
@@ -31,7 +32,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
     long_about = None,
     after_help = "Exit codes: 0 plan found, plan valid, frames equal; 1 no plan, plan invalid, \
                   frames differ; 2 bad input or usage; 3 budget exhausted; 4 internal error \
-                  (a bug in reach: please report it)."
+                  (a bug in reach: please report it); 5 the machine refused (disk full, \
+                  permission denied, read-only folder, output locked by another run: the \
+                  previous outputs are left whole)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -53,6 +56,10 @@ enum Command {
     /// Draw a plan (or a scenario, planned first) as a GIF (-o), frame PNGs (--frames) and
     /// an SVG overview figure (--svg).
     Render(render_cmd::RenderArgs),
+    /// Write a plan as one self-contained HTML page (-o FILE.html): the plan animated along
+    /// its trajectory, a scrubber, the boom lengths and tensions. Exit 0 written, 1 the plan
+    /// is invalid, 2 bad input.
+    View(view_cmd::ViewArgs),
     /// Plan and render a scenario: out/NAME.gif, out/NAME/frames/, out/NAME.plan.json.
     Run(render_cmd::RunArgs),
     /// Compare two folders of frame PNGs. Exit 0 same, 1 pixels differ, 2 frames missing,
@@ -78,6 +85,7 @@ fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Check(a) => check_cmd::run(a),
         Command::Trajectory(a) => trajectory_cmd::run(a),
         Command::Render(a) => render_cmd::render(a),
+        Command::View(a) => view_cmd::run(a),
         Command::Run(a) => render_cmd::run(a),
         Command::Diff(a) => render_cmd::diff(a),
         Command::Gen(a) => gen_cmd::run(a),
@@ -168,7 +176,11 @@ fn parse_and_run() -> ExitCode {
         }
         Err(e) => {
             eprintln!("reach: error: {}", one_paragraph(&e));
-            exit::code(exit::BAD_INPUT)
+            exit::code(if exit::is_machine_failure(&e) {
+                exit::MACHINE
+            } else {
+                exit::BAD_INPUT
+            })
         }
     }
 }

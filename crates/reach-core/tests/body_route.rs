@@ -142,6 +142,7 @@ fn walled(width: i32, x0: i32, x1: i32) -> World {
         anchors: None,
         stations: Vec::new(),
         stations: Vec::new(),
+        grasp: None,
     }
 }
 
@@ -213,6 +214,7 @@ fn a_goal_just_above_an_obstacle_routes_over_cells() {
         obstacles: vec![Rect::new(Cell::new(5, 0), Cell::new(7, 3))],
         anchors: None,
         stations: Vec::new(),
+        grasp: None,
     };
     let mut sc = scenario(
         world,
@@ -290,6 +292,7 @@ fn the_time_budget_stops_the_body_path_search() {
         obstacles: vec![Rect::new(Cell::new(150, 0), Cell::new(160, 300))],
         anchors: None,
         stations: Vec::new(),
+        grasp: None,
     };
     let sc = scenario(
         world,

@@ -168,6 +168,7 @@ fn walled() -> Problem {
         ],
         anchors: None,
         stations: Vec::new(),
+        grasp: None,
     };
     let env = Env::new(world, Robot::new(3.0));
     Problem::new(

@@ -52,6 +52,7 @@ fn world() -> impl Strategy<Value = World> {
                 obstacles,
                 anchors: None,
                 stations: Vec::new(),
+                grasp: None,
             }
         })
 }

@@ -140,6 +140,7 @@ fn world() -> World {
         anchors: None,
         stations: Vec::new(),
         stations: Vec::new(),
+        grasp: None,
     }
 }
 

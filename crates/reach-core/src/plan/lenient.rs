@@ -42,6 +42,7 @@ struct WorldDef {
     anchors: Option<Vec<Cell>>,
     #[serde(default)]
     stations: Vec<crate::model::Station>,
+    grasp: Option<crate::model::GraspModel>,
 }
 
 #[derive(Deserialize)]

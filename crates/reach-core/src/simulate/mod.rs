@@ -11,7 +11,8 @@
 
 mod strength;
 
-pub use strength::{grasp_strength, normal_cdf, Strength};
+pub use crate::motion::normal::phi_cdf as normal_cdf;
+pub use strength::{grasp_strengths, Strength};
 
 use crate::exact::time::action_cost;
 use crate::library::Library;
@@ -60,7 +61,7 @@ pub struct Settings {
     pub replan: Replan,
     /// Most re-plans in one trial (then it fails).
     pub max_replans: u32,
-    /// Every grasp's strength distribution instead of [`grasp_strength`]'s.
+    /// Every grasp's strength distribution instead of the world's ([`grasp_strengths`]).
     pub strength: Option<Strength>,
 }
 
@@ -157,8 +158,8 @@ pub fn planned_loads(traj: &Trajectory) -> Vec<([f64; 4], bool)> {
             for t in times {
                 let s = traj.state_in(a, t);
                 held &= s.unheld.is_none();
-                for i in 0..4 {
-                    load[i] = load[i].max(s.tensions[i]);
+                for (l, t) in load.iter_mut().zip(s.tensions) {
+                    *l = l.max(t);
                 }
             }
             (load, held)
@@ -213,6 +214,7 @@ pub struct Simulator<'a> {
     plan: &'a PlanFile,
     lim: Limits,
     settings: &'a Settings,
+    strengths: crate::model::GraspTable,
     tables: TableCache,
     /// Segments by where they start and which anchors are lost (`None`: no plan).
     cache: HashMap<(Config, Vec<Cell>), Option<Rc<Segment>>>,
@@ -248,6 +250,7 @@ impl<'a> Simulator<'a> {
             plan,
             lim,
             settings,
+            strengths: grasp_strengths(&plan.world, &lim),
             tables: TableCache::new(),
             cache: HashMap::new(),
         };
@@ -262,7 +265,7 @@ impl<'a> Simulator<'a> {
         let d = self
             .settings
             .strength
-            .unwrap_or_else(|| grasp_strength(&self.plan.world, &self.lim, cell));
+            .unwrap_or_else(|| self.strengths.at(cell));
         d.mean + d.sd * rng.normal()
     }
 
@@ -421,7 +424,7 @@ impl<'a> Simulator<'a> {
 /// The seed of trial `k`: the SplitMix64 output of `seed` mixed with `k`, so trials are
 /// independent streams and each replays alone.
 pub fn trial_seed(seed: u64, k: u32) -> u64 {
-    SplitMix64::new(seed ^ (u64::from(k) << 32 | u64::from(k))).next_u64()
+    SplitMix64::new(seed ^ ((u64::from(k) << 32) | u64::from(k))).next_u64()
 }
 
 /// Success rate, mean and 95th-percentile execution time (s, of every trial, nearest-rank),

@@ -34,6 +34,7 @@ pub fn world(w: i32, h: i32, obstacles: &[Corners]) -> World {
         anchors: None,
         stations: Vec::new(),
         stations: Vec::new(),
+        grasp: None,
     }
 }
 
