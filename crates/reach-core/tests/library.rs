@@ -171,8 +171,8 @@ fn an_update_equals_a_rebuild() {
     // An obstacle added above the corridor: it breaks some stored plans, not all.
     let mut changed = sc.clone();
     changed.world.obstacles.push(Rect::new(
-        reach_core::Cell::new(3, 5),
-        reach_core::Cell::new(5, 7),
+        reach_core::Cell::new(7, 5),
+        reach_core::Cell::new(9, 7),
     ));
     changed.validate("changed").unwrap();
     let tables = TableCache::new();
