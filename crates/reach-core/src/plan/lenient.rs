@@ -41,6 +41,7 @@ struct WorldDef {
     #[serde(default)]
     anchors: Option<Vec<Cell>>,
     #[serde(default)]
+    stations: Vec<crate::model::Station>,
     grasp: Option<crate::model::GraspModel>,
 }
 
