@@ -208,6 +208,10 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         if PlanEncoding::from_path(out).is_none() {
             bail!("{}: plan files end in .json or .ron", out.display());
         }
+        // `-o` writes into a folder that exists (the output set would create it).
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::metadata(dir).with_context(|| out.display().to_string())?;
+        }
     }
     let mut planned = plan_scenario(&args.scenario, &args.planner)?;
     if args.timed {

@@ -135,6 +135,10 @@ pub struct OutputSet {
     stages: Vec<(PathBuf, tempfile::TempDir)>,
     /// The lock files and their paths.
     locks: Vec<(PathBuf, fs::File)>,
+    /// Folders [`begin`](Self::begin) created, outermost first: removed again (when empty)
+    /// if the set is dropped uncommitted, so a failed run leaves nothing where was nothing.
+    created: Vec<PathBuf>,
+    committed: bool,
 }
 
 impl Drop for OutputSet {
@@ -144,6 +148,11 @@ impl Drop for OutputSet {
         self.stages.clear();
         for (path, _) in &self.locks {
             let _ = fs::remove_file(path);
+        }
+        if !self.committed {
+            for d in self.created.iter().rev() {
+                let _ = fs::remove_dir(d);
+            }
         }
     }
 }
@@ -345,6 +354,7 @@ impl OutputSet {
     /// [`commit`](Self::commit). The first output names the set (its journal and staging).
     pub fn begin<P: AsRef<Path>>(finals: impl IntoIterator<Item = P>) -> Result<Self, OutputError> {
         let mut entries: Vec<Entry> = Vec::new();
+        let mut created = Vec::new();
         for given in finals {
             let given = given.as_ref().to_path_buf();
             let name = given
@@ -360,7 +370,13 @@ impl OutputSet {
                 Some(p) if !p.as_os_str().is_empty() => p,
                 _ => Path::new("."),
             };
+            let missing: Vec<PathBuf> = parent
+                .ancestors()
+                .take_while(|a| !a.as_os_str().is_empty() && !exists(a))
+                .map(Path::to_path_buf)
+                .collect();
             fs::create_dir_all(parent).map_err(|e| OutputError::io(parent, e))?;
+            created.extend(missing.into_iter().rev());
             let dir = std::path::absolute(parent).map_err(|e| OutputError::io(parent, e))?;
             utf8(&dir, &given)?;
             utf8(Path::new(&name), &given)?;
@@ -382,6 +398,8 @@ impl OutputSet {
                 journal: PathBuf::new(),
                 stages: Vec::new(),
                 locks: Vec::new(),
+                created,
+                committed: false,
             });
         };
         let journal = beside(&first.dir, &first.name, "commit");
@@ -435,6 +453,8 @@ impl OutputSet {
             journal,
             stages,
             locks,
+            created,
+            committed: false,
         })
     }
 
@@ -457,7 +477,9 @@ impl OutputSet {
     /// Moves every staged output into place as one set (see the module), durably, and
     /// removes the outputs of the set that were not staged. On error the final names hold
     /// the old set, or the journal is left for the next run to finish the commit.
-    pub fn commit(self) -> Result<(), OutputError> {
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        // Once a commit starts, the folders may hold the set or its journal: they stay.
+        self.committed = true;
         if self.entries.is_empty() {
             return Ok(());
         }
