@@ -22,7 +22,8 @@
 //! exactly what was staged: the timeline of an earlier `--smooth` run does not stay beside a
 //! stepwise GIF). [`OutputSet::commit`] then:
 //!
-//! 1. syncs every staged file and folder to disk;
+//! 1. syncs every staged folder to disk (the files were synced by their writer,
+//!    [`write_atomic`](super::files::write_atomic));
 //! 2. writes the journal `.KEY.commit` beside the first output (atomically, synced with its
 //!    folder): the list of outputs and staging folders. From here on the commit is decided;
 //! 3. moves every old version the set replaces or removes into `old/` (then syncs the
@@ -253,19 +254,19 @@ fn lock(path: &Path, shown: &Path) -> Result<fs::File, OutputError> {
     }
 }
 
-/// Syncs a staged file, or a staged folder with everything in it.
+/// Syncs a staged folder's entries, and those of every folder in it (the files themselves
+/// are synced by their writer: [`write_atomic`] does, before its rename).
 fn sync_tree(p: &Path) -> io::Result<()> {
-    let meta = fs::symlink_metadata(p)?;
-    if meta.is_dir() {
+    if fs::symlink_metadata(p)?.is_dir() {
         for e in fs::read_dir(p)? {
-            sync_tree(&e?.path())?;
+            let e = e?;
+            if e.file_type()?.is_dir() {
+                sync_tree(&e.path())?;
+            }
         }
-        sync_dir(p)
-    } else if meta.is_file() {
-        fs::File::open(p)?.sync_all()
-    } else {
-        Ok(())
+        sync_dir(p)?;
     }
+    Ok(())
 }
 
 fn remove_any(p: &Path) -> io::Result<()> {
@@ -460,7 +461,9 @@ impl OutputSet {
 
     /// Where to write the output `final_path` (as given to [`begin`](Self::begin)): a path
     /// of the same file name in the staging folder, not yet existing. Write a file there,
-    /// or make a folder and fill it; leave it absent to remove the output.
+    /// or make a folder and fill it; leave it absent to remove the output. Write files with
+    /// [`write_atomic`] (every writer of `reach` does), which syncs them to disk: the commit
+    /// syncs the folders, not the files again.
     ///
     /// # Panics
     ///
