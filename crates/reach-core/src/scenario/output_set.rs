@@ -22,7 +22,8 @@
 //! exactly what was staged: the timeline of an earlier `--smooth` run does not stay beside a
 //! stepwise GIF). [`OutputSet::commit`] then:
 //!
-//! 1. syncs every staged file and folder to disk;
+//! 1. syncs every staged folder to disk (the files were synced by their writer,
+//!    [`write_atomic`](super::files::write_atomic));
 //! 2. writes the journal `.KEY.commit` beside the first output (atomically, synced with its
 //!    folder): the list of outputs and staging folders. From here on the commit is decided;
 //! 3. moves every old version the set replaces or removes into `old/` (then syncs the
@@ -135,6 +136,10 @@ pub struct OutputSet {
     stages: Vec<(PathBuf, tempfile::TempDir)>,
     /// The lock files and their paths.
     locks: Vec<(PathBuf, fs::File)>,
+    /// Folders [`begin`](Self::begin) created, outermost first: removed again (when empty)
+    /// if the set is dropped uncommitted, so a failed run leaves nothing where was nothing.
+    created: Vec<PathBuf>,
+    committed: bool,
 }
 
 impl Drop for OutputSet {
@@ -144,6 +149,11 @@ impl Drop for OutputSet {
         self.stages.clear();
         for (path, _) in &self.locks {
             let _ = fs::remove_file(path);
+        }
+        if !self.committed {
+            for d in self.created.iter().rev() {
+                let _ = fs::remove_dir(d);
+            }
         }
     }
 }
@@ -244,19 +254,19 @@ fn lock(path: &Path, shown: &Path) -> Result<fs::File, OutputError> {
     }
 }
 
-/// Syncs a staged file, or a staged folder with everything in it.
+/// Syncs a staged folder's entries, and those of every folder in it (the files themselves
+/// are synced by their writer: [`write_atomic`] does, before its rename).
 fn sync_tree(p: &Path) -> io::Result<()> {
-    let meta = fs::symlink_metadata(p)?;
-    if meta.is_dir() {
+    if fs::symlink_metadata(p)?.is_dir() {
         for e in fs::read_dir(p)? {
-            sync_tree(&e?.path())?;
+            let e = e?;
+            if e.file_type()?.is_dir() {
+                sync_tree(&e.path())?;
+            }
         }
-        sync_dir(p)
-    } else if meta.is_file() {
-        fs::File::open(p)?.sync_all()
-    } else {
-        Ok(())
+        sync_dir(p)?;
     }
+    Ok(())
 }
 
 fn remove_any(p: &Path) -> io::Result<()> {
@@ -345,6 +355,7 @@ impl OutputSet {
     /// [`commit`](Self::commit). The first output names the set (its journal and staging).
     pub fn begin<P: AsRef<Path>>(finals: impl IntoIterator<Item = P>) -> Result<Self, OutputError> {
         let mut entries: Vec<Entry> = Vec::new();
+        let mut created = Vec::new();
         for given in finals {
             let given = given.as_ref().to_path_buf();
             let name = given
@@ -360,7 +371,13 @@ impl OutputSet {
                 Some(p) if !p.as_os_str().is_empty() => p,
                 _ => Path::new("."),
             };
+            let missing: Vec<PathBuf> = parent
+                .ancestors()
+                .take_while(|a| !a.as_os_str().is_empty() && !exists(a))
+                .map(Path::to_path_buf)
+                .collect();
             fs::create_dir_all(parent).map_err(|e| OutputError::io(parent, e))?;
+            created.extend(missing.into_iter().rev());
             let dir = std::path::absolute(parent).map_err(|e| OutputError::io(parent, e))?;
             utf8(&dir, &given)?;
             utf8(Path::new(&name), &given)?;
@@ -382,6 +399,8 @@ impl OutputSet {
                 journal: PathBuf::new(),
                 stages: Vec::new(),
                 locks: Vec::new(),
+                created,
+                committed: false,
             });
         };
         let journal = beside(&first.dir, &first.name, "commit");
@@ -435,12 +454,16 @@ impl OutputSet {
             journal,
             stages,
             locks,
+            created,
+            committed: false,
         })
     }
 
     /// Where to write the output `final_path` (as given to [`begin`](Self::begin)): a path
     /// of the same file name in the staging folder, not yet existing. Write a file there,
-    /// or make a folder and fill it; leave it absent to remove the output.
+    /// or make a folder and fill it; leave it absent to remove the output. Write files with
+    /// [`write_atomic`] (every writer of `reach` does), which syncs them to disk: the commit
+    /// syncs the folders, not the files again.
     ///
     /// # Panics
     ///
@@ -457,7 +480,9 @@ impl OutputSet {
     /// Moves every staged output into place as one set (see the module), durably, and
     /// removes the outputs of the set that were not staged. On error the final names hold
     /// the old set, or the journal is left for the next run to finish the commit.
-    pub fn commit(self) -> Result<(), OutputError> {
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        // Once a commit starts, the folders may hold the set or its journal: they stay.
+        self.committed = true;
         if self.entries.is_empty() {
             return Ok(());
         }
