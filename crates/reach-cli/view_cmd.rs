@@ -8,6 +8,7 @@ use clap::Args;
 use reach_core::motion::TrajectoryFile;
 use reach_core::plan::{check_plan, PlanFile};
 use reach_core::scenario::files::write_atomic;
+use reach_core::scenario::output_set::OutputSet;
 use reach_render::view::{self, Probabilities};
 use std::path::PathBuf;
 
@@ -55,21 +56,21 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
     let shown = args.plan.display();
     let (file, probabilities) = match given {
         Some(g) => g,
-        None => (
-            view::trajectory_of(&plan).with_context(|| format!("{shown}"))?,
-            Probabilities::default(),
-        ),
+        None => {
+            let file = view::trajectory_of(&plan).with_context(|| format!("{shown}"))?;
+            let probabilities = Probabilities::of_file(&file);
+            (file, probabilities)
+        }
     };
     let html = view::page(&plan, &file, &probabilities).with_context(|| format!("{shown}"))?;
     let out = args
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.html", plan.scenario)));
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create folder", dir.display()))?;
-    }
-    write_atomic(&out, html.as_bytes()).with_context(|| format!("{}", out.display()))?;
+    let set = OutputSet::begin([&out])?;
+    write_atomic(set.stage(&out), html.as_bytes())
+        .with_context(|| format!("{}: cannot write", out.display()))?;
+    crate::interrupt::during_commit(|| set.commit())?;
     let broken = file.violations.len();
     println!(
         "{}: viewer: {} actions, {:.1} s of motion, {}{}; {} ({} bytes)",

@@ -275,7 +275,7 @@ impl Plan {
         }
         py.detach(|| {
             let traj = view::trajectory_of(&self.file)?;
-            let html = view::page(&self.file, &traj, &view::Probabilities::default())?;
+            let html = view::page(&self.file, &traj, &view::Probabilities::of_file(&traj))?;
             write_file(&path, html.as_bytes())
         })
         .map_err(|e| from_render(py, e))

@@ -30,16 +30,22 @@ pub const SAMPLING_RULE: &str = "every k-th sample of each step, k = ceil(sample
 pub struct Probabilities {
     /// The probability that every grasp holds through the whole plan.
     pub success: Option<f64>,
-    /// For each sample of the file, the probability that the grasps hold at that instant
-    /// (absent, or one value per sample).
+    /// For each sample of the file, the probability that every gripping boom's grasp holds
+    /// at that instant (absent, or one value per sample).
     pub hold: Option<Vec<f64>>,
 }
 
 impl Probabilities {
-    /// Reads the optional keys of a trajectory file's JSON text: a top-level `success`
-    /// (a number) and, in each sample, `hold` (a number, or one number per boom, whose
-    /// product is taken). A key that is absent or not a number is ignored, so a file
-    /// written before the keys existed gives none.
+    /// The probabilities a trajectory file carries, read through its own JSON text, so that
+    /// they are found in whatever version of the file has them.
+    pub fn of_file(file: &TrajectoryFile) -> Self {
+        Self::from_json(&file.to_json())
+    }
+
+    /// Reads the optional keys of a trajectory file's JSON text: a top-level `success` and
+    /// each sample's `p_hold` (numbers). A key that is absent or not a number is ignored
+    /// (the hold column only when every sample has it), so a file written before the keys
+    /// existed gives none.
     pub fn from_json(text: &str) -> Self {
         let Ok(v) = serde_json::from_str::<serde_json::Value>(text) else {
             return Self::default();
@@ -51,13 +57,7 @@ impl Probabilities {
             .and_then(|samples| {
                 samples
                     .iter()
-                    .map(|s| match s.get("hold")? {
-                        serde_json::Value::Array(a) => a
-                            .iter()
-                            .map(serde_json::Value::as_f64)
-                            .try_fold(1.0, |p, q| Some(p * q?)),
-                        h => h.as_f64(),
-                    })
+                    .map(|s| s.get("p_hold").and_then(serde_json::Value::as_f64))
                     .collect::<Option<Vec<f64>>>()
             });
         Self { success, hold }
@@ -360,12 +360,12 @@ mod tests {
             Probabilities::default()
         );
         let p = Probabilities::from_json(
-            r#"{"success": 0.9, "samples": [{"hold": 0.5}, {"hold": [0.5, 0.5, 1, 1]}]}"#,
+            r#"{"success": 0.9, "samples": [{"p_hold": 0.5}, {"p_hold": 0.25}]}"#,
         );
         assert_eq!(p.success, Some(0.9));
         assert_eq!(p.hold, Some(vec![0.5, 0.25]));
         // One sample without it: none at all (a column must be whole).
-        let p = Probabilities::from_json(r#"{"samples": [{"hold": 0.5}, {}]}"#);
+        let p = Probabilities::from_json(r#"{"samples": [{"p_hold": 0.5}, {}]}"#);
         assert_eq!(p.hold, None);
     }
 }
