@@ -63,7 +63,7 @@ impl fmt::Debug for TableCache {
 }
 
 fn shapes_key(moves: &MoveGen<'_>) -> Option<ShapesKey> {
-    let tension = Tension::of(&moves.problem().profile)?;
+    let tension = Tension::of(&moves.problem().profile, &moves.problem().env)?;
     Some((moves.packing().reach_cells(), moves.reach_sq(), tension))
 }
 

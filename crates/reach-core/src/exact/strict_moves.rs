@@ -15,6 +15,7 @@
 //!   `sweep.rs`, which decides each condition on its own to report the earliest failure;
 //!   a planner only needs the verdict).
 
+use super::moves::MoveGen;
 use super::offset_tables::ShapeTables;
 use super::packing::{Node, Packing};
 use crate::model::geometry::{segment_enters_open_rect, Segment, P2};
@@ -133,8 +134,7 @@ impl<'a> StrictMoves<'a> {
     /// reach is above 5 cells (the per-cell masks are `u128`) or the robot is under a load
     /// (its tension rules are not force closure then).
     pub fn new(problem: &'a Problem, pk: Packing) -> Option<Self> {
-        if !strict_profile(problem) || pk.offsets() > 128 || crate::rules::under_load(&problem.env)
-        {
+        if !strict_profile(problem) || pk.offsets() > 128 || !MoveGen::fast_backend_sound(problem) {
             return None;
         }
         let env = &problem.env;
@@ -537,7 +537,7 @@ fn gcd(mut a: i64, mut b: i64) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exact::moves::{Backend, MoveGen};
+    use crate::exact::moves::Backend;
     use crate::{Config, Env, Profile, Rect, Robot, World};
     use reach_bench::rng::SplitMix64;
 

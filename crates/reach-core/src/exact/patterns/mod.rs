@@ -34,7 +34,7 @@ pub use shapes::PatternShapes;
 pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
 
 use crate::rules::Profile;
-use crate::{Cell, Config};
+use crate::{Cell, Config, Env};
 
 /// The goal the distances are measured to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,10 +57,12 @@ pub enum Tension {
 }
 
 impl Tension {
-    /// The strongest rule every configuration legal under `profile` obeys, or `None` when
-    /// the profile lacks one of the pairwise rules the completions assume (no table is
-    /// admissible for it then).
-    pub fn of(profile: &Profile) -> Option<Tension> {
+    /// The strongest rule every configuration legal under `profile` in `env` obeys, or
+    /// `None` when the profile lacks one of the pairwise rules the completions assume (no
+    /// table is admissible for it then). Under a load the strict rules hold the load with
+    /// bounded tensions instead of force closure, so positive spanning is not implied and
+    /// the tables drop the tension rule.
+    pub fn of(profile: &Profile, env: &Env) -> Option<Tension> {
         let names: Vec<&str> = profile.state_rules().map(|r| r.name()).collect();
         let has = |n: &str| names.contains(&n);
         let pairwise = [
@@ -74,7 +76,7 @@ impl Tension {
         }
         Some(if has("tension_box") {
             Tension::Box
-        } else if has("tension_equilibrium") {
+        } else if has("tension_equilibrium") && !crate::rules::under_load(env) {
             Tension::Spanning
         } else {
             Tension::Free
@@ -119,7 +121,7 @@ mod tests {
     use crate::exact::packing::Packing;
     use crate::planner::{Budget, Problem};
     use crate::search::Termination;
-    use crate::{Env, Limb, Robot, World};
+    use crate::{Limb, Robot, World};
     use std::collections::{HashMap, VecDeque};
 
     /// Exact `strict` distances to the goal (breadth-first from the goal over
@@ -138,7 +140,7 @@ mod tests {
         let term = Termination::start(Budget::default());
         let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
         let moves = MoveGen::new(&problem, pk);
-        assert_eq!(Tension::of(&strict), Some(Tension::Spanning));
+        assert_eq!(Tension::of(&strict, &env), Some(Tension::Spanning));
         let window = (Cell::new(0, 0), Cell::new(6, 6));
         let mut dist = HashMap::from([(goal, 0u32)]);
         let mut edges = Vec::new();

@@ -153,7 +153,7 @@ impl PatternShapes {
     /// no table is admissible ([`Tension::of`]) or the reach is above 5 cells (the masks
     /// are `u128` over the `(2R+1)^2` offsets).
     pub fn new(moves: &MoveGen<'_>) -> Option<Self> {
-        let tension = Tension::of(&moves.problem().profile)?;
+        let tension = Tension::of(&moves.problem().profile, &moves.problem().env)?;
         Self::with_tension(&moves.packing(), moves.reach_sq(), tension)
     }
 
