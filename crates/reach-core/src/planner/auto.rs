@@ -180,7 +180,7 @@ impl Auto {
         let Objective::Time(lim) = problem.objective else {
             return match self.fewest_actions(problem, &outer, &term, &mut any) {
                 Ok((stopped, stats)) => self.outcome(any, stopped, stats, &term),
-                Err(o) => o,
+                Err(o) => *o,
             };
         };
         // Under the time objective the action phases run first, with half the budget (the
@@ -200,7 +200,7 @@ impl Auto {
         match self.fewest_actions(&actions, &outer, &half, &mut any) {
             Ok((_, stats)) if any.lb == DEAD_END => self.outcome(any, None, stats, &term),
             Ok((_, stats)) => self.fastest(problem, lim, &term, any.best, stats),
-            Err(o) => o,
+            Err(o) => *o,
         }
     }
 
@@ -213,10 +213,10 @@ impl Auto {
         outer: &Termination,
         term: &Termination,
         any: &mut Anytime<'_>,
-    ) -> Result<(Option<Limit>, Stats), Outcome> {
+    ) -> Result<(Option<Limit>, Stats), Box<Outcome>> {
         let mut stats = Stats::default();
         if let Err(e) = problem.validate() {
-            return Err(finish(Outcome::failed(e.into(), stats), term));
+            return Err(Box::new(finish(Outcome::failed(e.into(), stats), term)));
         }
         // 1. The first plan, with the whole budget if it needs it: a fixed share lost plans
         // that greedy-recover alone finds in the budget (under `strict` its recovery
@@ -230,7 +230,7 @@ impl Auto {
                 any.offer(steps, term, "greedy-recover and action elimination");
             }
             // A proof that no plan exists.
-            Status::NoBodyPath => return Err(finish(o, term)),
+            Status::NoBodyPath => return Err(Box::new(finish(o, term))),
             _ => {}
         }
         let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
