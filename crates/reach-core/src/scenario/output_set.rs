@@ -23,7 +23,7 @@
 //! stepwise GIF). [`OutputSet::commit`] then:
 //!
 //! 1. syncs every staged folder to disk (the files were synced by their writer,
-//!    [`write_atomic`](super::files::write_atomic));
+//!    [`write_atomic`]);
 //! 2. writes the journal `.KEY.commit` beside the first output (atomically, synced with its
 //!    folder): the list of outputs and staging folders. From here on the commit is decided;
 //! 3. moves every old version the set replaces or removes into `old/` (then syncs the
