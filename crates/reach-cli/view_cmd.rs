@@ -56,10 +56,11 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
     let shown = args.plan.display();
     let (file, probabilities) = match given {
         Some(g) => g,
-        None => (
-            view::trajectory_of(&plan).with_context(|| format!("{shown}"))?,
-            Probabilities::default(),
-        ),
+        None => {
+            let file = view::trajectory_of(&plan).with_context(|| format!("{shown}"))?;
+            let probabilities = Probabilities::of_file(&file);
+            (file, probabilities)
+        }
     };
     let html = view::page(&plan, &file, &probabilities).with_context(|| format!("{shown}"))?;
     let out = args
