@@ -120,6 +120,7 @@ pub fn planners(data: &[u8]) {
         height: h,
         obstacles,
         anchors: None,
+        grasp: None,
     };
     let robot = Robot::new(reach);
     let profiles = ProfileName::ALL;

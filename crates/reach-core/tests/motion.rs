@@ -352,6 +352,30 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
+/// The JSON and CSV texts without the keys the success probability added.
+fn without_success_keys(json: &str, csv: &str) -> (String, String) {
+    let mut j = String::new();
+    for line in json.split_inclusive('\n') {
+        if line.starts_with("  \"success\": ") {
+            continue;
+        }
+        match line.find(",\"p_hold\":") {
+            Some(at) => {
+                let end = at + line[at..].find('}').expect("a sample ends");
+                j.push_str(&line[..at]);
+                j.push_str(&line[end..]);
+            }
+            None => j.push_str(line),
+        }
+    }
+    let mut c = String::new();
+    for line in csv.lines() {
+        c.push_str(line.rsplit_once(',').expect("columns").0);
+        c.push('\n');
+    }
+    (j, c)
+}
+
 #[test]
 fn trajectory_files_are_deterministic_bytes() {
     let (robot, start, states) = fixed_plan();
@@ -376,15 +400,29 @@ fn trajectory_files_are_deterministic_bytes() {
     assert_eq!(j1, j2);
     assert_eq!(c1, c2);
     // Pinned: any change to these bytes (on any machine) is a change of the model or of the
-    // format, to be made on purpose.
+    // format, to be made on purpose. Without the keys the success probability added (the
+    // top-level `success`, each sample's `p_hold`, the CSV's last column) they are the
+    // bytes of the files before it: a weightless, massless plan with default grasps keeps
+    // its least-effort tensions.
+    let (old_json, old_csv) = without_success_keys(&j1, &c1);
+    assert_eq!(
+        (old_json.len(), fnv1a(old_json.as_bytes())),
+        (428976, 3593034899111438151),
+        "json before the success keys"
+    );
+    assert_eq!(
+        (old_csv.len(), fnv1a(old_csv.as_bytes())),
+        (133179, 15627483383841569708),
+        "csv before the success keys"
+    );
     assert_eq!(
         (j1.len(), fnv1a(j1.as_bytes())),
-        (428976, 3593034899111438151),
+        (449205, 17667366285307103933),
         "json"
     );
     assert_eq!(
         (c1.len(), fnv1a(c1.as_bytes())),
-        (133179, 15627483383841569708),
+        (145808, 17021983095230401790),
         "csv"
     );
     // The JSON reads back to the same file.

@@ -17,7 +17,7 @@ pub const DEFAULT_BOOM_MIN: f64 = 0.5;
 ///
 /// Lengths are in cells, times in seconds, angles in radians, forces in newtons. The
 /// defaults take one grid cell as one metre: the body is one cell square, and the
-/// ReachBot body of Morton, Wang et al. (2024, the `reachbot_manipulation` code) is a
+/// ReachBot body of Morton, Cutkosky and Pavone (2024, the `reachbot_manipulation` code) is a
 /// 1 m cube. `docs/motion.md` gives the source of every default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

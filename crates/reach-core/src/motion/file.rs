@@ -55,6 +55,14 @@ pub struct Sample {
     pub booms: [BoomSample; 4],
     /// Whether tensions within the limits hold the body.
     pub held: bool,
+    /// The probability that every gripping boom's grasp holds its tension at this instant
+    /// (rounded to 1e-12; 0 when not held). Files before it read as 1.
+    #[serde(default = "one")]
+    pub p_hold: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// One step of the plan with its timing.
@@ -102,6 +110,10 @@ pub struct TrajectoryFile {
     pub robot: Limits,
     /// Total execution time (s).
     pub total_s: f64,
+    /// The probability that every grasp holds through the whole plan
+    /// ([`Trajectory::success`], rounded to 1e-12). Files before it read as `None`.
+    #[serde(default)]
+    pub success: Option<f64>,
     /// Sampling rate (Hz).
     pub rate_hz: f64,
     /// The start configuration.
@@ -148,6 +160,11 @@ pub enum TrajectoryFileError {
     },
 }
 
+/// A probability rounded to 1e-12: fine enough to tell one failure in a million apart.
+pub fn q12(v: f64) -> f64 {
+    (v * 1e12).round() / 1e12
+}
+
 /// `v` rounded to 1e-6, with -0 made 0.
 pub fn q6(v: f64) -> f64 {
     let r = (v * 1e6).round() / 1e6;
@@ -178,6 +195,7 @@ fn sample_of(s: &RobotState) -> Sample {
             }
         }),
         held: s.unheld.is_none(),
+        p_hold: q12(s.hold_p),
     }
 }
 
@@ -239,6 +257,7 @@ impl Trajectory {
             format: TRAJECTORY_FORMAT.into(),
             robot: self.limits,
             total_s: q6(self.total_s()),
+            success: Some(q12(self.success())),
             rate_hz,
             start: self.start,
             steps: self
@@ -300,6 +319,9 @@ impl TrajectoryFile {
         let _ = writeln!(out, "  \"format\": {},", json(&self.format));
         let _ = writeln!(out, "  \"robot\": {},", json(&self.robot));
         let _ = writeln!(out, "  \"total_s\": {},", json(&self.total_s));
+        if let Some(p) = self.success {
+            let _ = writeln!(out, "  \"success\": {},", json(&p));
+        }
         let _ = writeln!(out, "  \"rate_hz\": {},", json(&self.rate_hz));
         let _ = writeln!(out, "  \"start\": {},", json(&self.start));
         list(&mut out, "steps", &self.steps, false);
@@ -325,7 +347,7 @@ impl TrajectoryFile {
                 let _ = write!(out, ",boom{b}_{f}");
             }
         }
-        out.push('\n');
+        out.push_str(",p_hold\n");
         for s in &self.samples {
             let _ = write!(
                 out,
@@ -351,6 +373,7 @@ impl TrajectoryFile {
                     u8::from(b.contact)
                 );
             }
+            let _ = write!(out, ",{}", s.p_hold);
             out.push('\n');
         }
         out

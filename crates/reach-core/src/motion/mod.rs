@@ -35,7 +35,7 @@ pub use action::{
     Kinematics, NotOneMove, Phase, PhaseSpan,
 };
 pub use file::{
-    check_rate, q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError,
+    check_rate, q12, q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError,
     ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};

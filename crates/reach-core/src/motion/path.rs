@@ -274,6 +274,12 @@ impl BodyPath {
         &self.t
     }
 
+    /// The path acceleration on interval `k` (between nodes `k` and `k + 1`).
+    pub fn interval_accel(&self, k: usize) -> f64 {
+        let n = self.x.len() - 1;
+        (self.x[k + 1] - self.x[k]) / (2.0 * (self.length / n as f64))
+    }
+
     /// `(s, sdot, sddot)` at time `t` from the start (clamped).
     pub fn at(&self, t: f64) -> (f64, f64, f64) {
         let n = self.x.len() - 1;

@@ -3,9 +3,11 @@
 
 use super::action::{ActionMotion, Kinematics, NotOneMove, Phase};
 use super::kinematics::{body_point, boom, unit, V2};
+use super::success::{hold_probability, most_likely_hold};
 use super::tension::{hold, TensionBounds, TensionLimit};
 use crate::model::physical::Limits;
-use crate::{Config, Limb};
+use crate::model::GraspTable;
+use crate::{Cell, Config, Limb};
 use std::fmt;
 
 /// Which physical limit an action breaks.
@@ -89,6 +91,9 @@ pub struct RobotState {
     pub tensions: [f64; 4],
     /// When no tensions hold the body: the limit that leaves none.
     pub unheld: Option<TensionLimit>,
+    /// The probability that every gripping boom's grasp holds its tension now
+    /// (independent grasps; 0 when no tensions hold the body).
+    pub hold_p: f64,
 }
 
 impl RobotState {
@@ -110,6 +115,8 @@ pub struct Trajectory {
     /// Every place the plan breaks the physical model, by step and then limit, each at
     /// the first time it happens in that step.
     pub violations: Vec<MotionViolation>,
+    /// The pull-out strength of every cell.
+    pub grasp: GraspTable,
 }
 
 /// Which tension bounds apply with `gripping` booms holding.
@@ -126,24 +133,38 @@ fn bounds(lim: &Limits, gripping: usize) -> TensionBounds {
 }
 
 /// Tensions of the gripping booms (`feet[i]` for boom `i` when `grip[i]`) with the body at
-/// `body`.
+/// `body` accelerating at `accel`: the most likely to hold when `likely` (grasps from
+/// `grasp`), otherwise the least-effort ones.
+#[allow(clippy::too_many_arguments)]
 fn tensions_at(
     lim: &Limits,
+    grasp: &GraspTable,
+    likely: bool,
     body: V2,
-    feet: &[crate::Cell; 4],
+    accel: V2,
+    feet: &[Cell; 4],
     grip: [bool; 4],
 ) -> Result<[f64; 4], TensionLimit> {
     let mut dirs = [[0.0; 2]; 4];
+    let mut strengths = [grasp.at(feet[0]); 4];
     let mut idx = [0usize; 4];
     let mut k = 0;
     for i in 0..4 {
         if grip[i] {
             dirs[k] = unit(body, feet[i], i);
+            if likely {
+                strengths[k] = grasp.at(feet[i]);
+            }
             idx[k] = i;
             k += 1;
         }
     }
-    let t = hold(&dirs[..k], lim.load, bounds(lim, k))?;
+    let load = lim.load_accelerating(accel);
+    let t = if likely {
+        most_likely_hold(&dirs[..k], load, bounds(lim, k), &strengths[..k])?.tensions
+    } else {
+        hold(&dirs[..k], load, bounds(lim, k))?
+    };
     let mut out = [0.0; 4];
     for j in 0..k {
         out[idx[j]] = t[j];
@@ -155,6 +176,18 @@ impl Trajectory {
     /// The trajectory of the plan that starts at `start` and passes through `states` (one
     /// configuration after each action, as plan files list them).
     pub fn new(limits: Limits, start: Config, states: &[Config]) -> Result<Self, NotOneMove> {
+        let grasp = GraspTable::defaults(limits.tension_max);
+        Self::with_grasp(limits, grasp, start, states)
+    }
+
+    /// [`new`](Self::new) with the grasp strengths of the world (`GraspTable::new` of its
+    /// `grasp`).
+    pub fn with_grasp(
+        limits: Limits,
+        grasp: GraspTable,
+        start: Config,
+        states: &[Config],
+    ) -> Result<Self, NotOneMove> {
         let mut actions = Vec::with_capacity(states.len());
         let mut t = 0.0;
         let mut prev = start;
@@ -169,9 +202,38 @@ impl Trajectory {
             start,
             actions,
             violations: Vec::new(),
+            grasp,
         };
         traj.violations = traj.find_violations();
         Ok(traj)
+    }
+
+    /// Whether tensions are the most likely to hold (rather than the least-effort ones):
+    /// whenever there is a load to carry (weight, inertia or an external load) or the
+    /// world declares grasp strengths. Without either the tensions carry only the preload,
+    /// and the least-effort ones keep the files of earlier versions byte for byte.
+    pub fn most_likely(&self) -> bool {
+        let w = self.limits.body_load();
+        self.grasp.declared() || self.limits.mass != 0.0 || w[0] != 0.0 || w[1] != 0.0
+    }
+
+    /// The tensions of `grip` at `body` (accelerating at `accel`), by [`tensions_at`].
+    fn tensions(
+        &self,
+        body: V2,
+        accel: V2,
+        feet: &[Cell; 4],
+        grip: [bool; 4],
+    ) -> Result<[f64; 4], TensionLimit> {
+        tensions_at(
+            &self.limits,
+            &self.grasp,
+            self.most_likely(),
+            body,
+            accel,
+            feet,
+            grip,
+        )
     }
 
     fn find_violations(&self) -> Vec<MotionViolation> {
@@ -207,7 +269,7 @@ impl Trajectory {
                     });
                 }
             }
-            if let Err(e) = tensions_at(lim, body_point(c.body), &c.feet, [true; 4]) {
+            if let Err(e) = self.tensions(body_point(c.body), [0.0; 2], &c.feet, [true; 4]) {
                 add(MotionViolation {
                     step,
                     limb,
@@ -224,7 +286,9 @@ impl Trajectory {
                 Some(i) => {
                     let mut grip = [true; 4];
                     grip[i] = false;
-                    if let Err(e) = tensions_at(lim, body_point(a.from.body), &a.from.feet, grip) {
+                    if let Err(e) =
+                        self.tensions(body_point(a.from.body), [0.0; 2], &a.from.feet, grip)
+                    {
                         add(MotionViolation {
                             step: a.step,
                             limb,
@@ -251,18 +315,31 @@ impl Trajectory {
                             boom: Some(i),
                         });
                     }
-                    // The interior nodes: the ends are the stances before and after.
+                    // The nodes, with the accelerations on both sides (with mass: at the
+                    // ends the body starts and stops, so the stances are checked again
+                    // under the inertial load).
                     let nodes = p.node_times();
-                    for &t in &nodes[1..nodes.len() - 1] {
-                        let (s, _, _) = p.at(t);
-                        if let Err(e) = tensions_at(lim, p.point(s), &a.from.feet, [true; 4]) {
-                            add(MotionViolation {
-                                step: a.step,
-                                limb,
-                                t_s: a.start_s + t,
-                                limit: MotionLimit::Tension(e),
-                                boom: None,
-                            });
+                    let n = nodes.len() - 1;
+                    for (k, &t) in nodes.iter().enumerate() {
+                        // Without mass the acceleration does not matter: one side will do.
+                        let left = k.checked_sub(1).filter(|_| lim.mass != 0.0 || k == n);
+                        let sides = [left, (k < n).then_some(k)];
+                        for j in sides.into_iter().flatten() {
+                            if (k == 0 || k == n) && lim.mass == 0.0 {
+                                continue;
+                            }
+                            let u = p.interval_accel(j);
+                            let accel = [p.dir[0] * u, p.dir[1] * u];
+                            let at = p.point(p.at(t).0);
+                            if let Err(e) = self.tensions(at, accel, &a.from.feet, [true; 4]) {
+                                add(MotionViolation {
+                                    step: a.step,
+                                    limb,
+                                    t_s: a.start_s + t,
+                                    limit: MotionLimit::Tension(e),
+                                    boom: None,
+                                });
+                            }
                         }
                     }
                 }
@@ -271,6 +348,82 @@ impl Trajectory {
         }
         out.sort_by_key(|a| (a.step, a.limit));
         out
+    }
+
+    /// The largest tension each gripped cell carries over the plan, by cell, or the first
+    /// limit that leaves no tensions. Foot moves are exact (the body is still, so the
+    /// tensions are constant while the foot is in the air); body moves are evaluated at
+    /// every node of the path with the accelerations on both sides and at the middle of
+    /// every interval.
+    pub fn peak_tensions(&self) -> Result<Vec<(Cell, f64)>, TensionLimit> {
+        let mut peak: std::collections::BTreeMap<Cell, f64> = Default::default();
+        let mut note = |feet: &[Cell; 4], grip: [bool; 4], t: [f64; 4]| {
+            for i in (0..4).filter(|&i| grip[i]) {
+                let e = peak.entry(feet[i]).or_insert(0.0);
+                *e = e.max(t[i]);
+            }
+        };
+        let all = [true; 4];
+        let c = &self.start;
+        note(
+            &c.feet,
+            all,
+            self.tensions(body_point(c.body), [0.0; 2], &c.feet, all)?,
+        );
+        for a in &self.actions {
+            match a.moving_boom() {
+                Some(i) => {
+                    let mut grip = [true; 4];
+                    grip[i] = false;
+                    let body = body_point(a.from.body);
+                    note(
+                        &a.from.feet,
+                        grip,
+                        self.tensions(body, [0.0; 2], &a.from.feet, grip)?,
+                    );
+                }
+                None => {
+                    let p = a.body_path().expect("a body move has a path");
+                    let nodes = p.node_times();
+                    for j in 0..nodes.len() - 1 {
+                        let u = p.interval_accel(j);
+                        let accel = [p.dir[0] * u, p.dir[1] * u];
+                        let mid = 0.5 * (nodes[j] + nodes[j + 1]);
+                        for t in [nodes[j], mid, nodes[j + 1]] {
+                            let at = p.point(p.at(t).0);
+                            note(
+                                &a.from.feet,
+                                all,
+                                self.tensions(at, accel, &a.from.feet, all)?,
+                            );
+                        }
+                    }
+                }
+            }
+            let c = &a.to;
+            note(
+                &c.feet,
+                all,
+                self.tensions(body_point(c.body), [0.0; 2], &c.feet, all)?,
+            );
+        }
+        Ok(peak.into_iter().collect())
+    }
+
+    /// The probability that every grasp holds through the whole plan: the product over the
+    /// gripped cells of `Phi((mean - peak) / sd)`, `peak` being the largest tension the cell
+    /// carries ([`peak_tensions`](Self::peak_tensions)). It assumes that cells' strengths
+    /// are independent, that a cell's strength does not change over the plan (a cell
+    /// gripped twice holds both times exactly when it holds the larger tension), and that
+    /// a grasp fails only by pulling out. 0 when at some instant no tensions hold the body.
+    pub fn success(&self) -> f64 {
+        match self.peak_tensions() {
+            Ok(peaks) => peaks
+                .iter()
+                .map(|&(c, t)| hold_probability(self.grasp.at(c), t))
+                .product(),
+            Err(_) => 0.0,
+        }
     }
 
     /// Total execution time (s).
@@ -334,9 +487,17 @@ impl Trajectory {
         feet: &[crate::Cell; 4],
     ) -> RobotState {
         let grip = kin.booms.map(|b| b.contact);
-        let (tensions, unheld) = match tensions_at(&self.limits, kin.body, feet, grip) {
+        let (tensions, unheld) = match self.tensions(kin.body, kin.body_accel, feet, grip) {
             Ok(t) => (t, None),
             Err(e) => ([0.0; 4], Some(e)),
+        };
+        let hold_p = if unheld.is_some() {
+            0.0
+        } else {
+            (0..4)
+                .filter(|&i| grip[i])
+                .map(|i| hold_probability(self.grasp.at(feet[i]), tensions[i]))
+                .product()
         };
         RobotState {
             t,
@@ -344,6 +505,7 @@ impl Trajectory {
             kin,
             tensions,
             unheld,
+            hold_p,
         }
     }
 

@@ -49,6 +49,21 @@ pub(crate) fn world(w: &World) -> Result<(), String> {
             ));
         }
     }
+    if let Some(g) = &w.grasp {
+        if g.cells.len() > MAX_ANCHORS {
+            return Err(format!(
+                "{} grasp cells; at most {MAX_ANCHORS} are allowed",
+                g.cells.len()
+            ));
+        }
+        if let Some(s) = g.cells.iter().find(|s| !w.contains(s.cell)) {
+            return Err(format!(
+                "`world.grasp.cells` gives cell {}, which lies outside the {}x{} grid",
+                s.cell, w.width, w.height
+            ));
+        }
+        crate::model::check_grasp(g, 1e6)?;
+    }
     Ok(())
 }
 
