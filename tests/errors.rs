@@ -972,6 +972,54 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "robot: a negative mass",
+            scenario("max_reach: 5.0", "max_reach: 5.0, mass: -10.4"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: gravity that is not a number",
+            scenario("max_reach: 5.0", "max_reach: 5.0, mass: 10.4, gravity: (0.0, NaN)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "robot: gravity beyond 100 m/s^2",
+            scenario("max_reach: 5.0", "max_reach: 5.0, gravity: (0.0, -371.0)"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "world: a grasp strength with a standard deviation of 0",
+            scenario("width: 10, height: 10,", "width: 10, height: 10, grasp: (sd: 0.0),"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "world: a negative mean grasp strength",
+            scenario("width: 10, height: 10,", "width: 10, height: 10, grasp: (mean: -5.0),"),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "world: a grasp override outside the grid",
+            scenario(
+                "width: 10, height: 10,",
+                "width: 10, height: 10, grasp: (cells: [(cell: (12, 3), mean: 20.0, sd: 4.0)]),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "world: a cell's grasp given twice",
+            scenario(
+                "width: 10, height: 10,",
+                "width: 10, height: 10, grasp: (cells: [(cell: (2, 3), mean: 20.0, sd: 4.0), (cell: (2, 3), mean: 9.0, sd: 1.0)]),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
             "robot: a misspelt field",
             scenario("max_reach: 5.0", "max_reach: 5.0, extend_sped: 0.4"),
             &["plan", "s.ron"],

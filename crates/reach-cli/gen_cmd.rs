@@ -51,6 +51,10 @@ pub struct GenArgs {
     /// Skip the check that a body path joins start and goal (the reference's behaviour).
     #[arg(long)]
     pub no_route_check: bool,
+    /// Draw each graspable cell's mean pull-out strength from N(tension_max, SD) newtons
+    /// (seeded; written as `world.grasp.cells`) [default: every cell the default model].
+    #[arg(long, value_name = "SD")]
+    pub grasp_sd: Option<f64>,
 }
 
 impl GenArgs {
@@ -69,6 +73,7 @@ impl GenArgs {
                 ..PlannerSettings::default()
             },
             routable: !self.no_route_check,
+            grasp_sd: self.grasp_sd,
         })
     }
 
@@ -90,6 +95,9 @@ impl GenArgs {
         ));
         if self.no_route_check {
             c.push_str(" --no-route-check");
+        }
+        if let Some(sd) = self.grasp_sd {
+            c.push_str(&format!(" --grasp-sd {sd}"));
         }
         c
     }

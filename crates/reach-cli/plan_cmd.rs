@@ -184,8 +184,13 @@ pub fn summary(p: &Planned) -> String {
         .cost_s
         .map(|t| format!(", execution time {t:.6} s"))
         .unwrap_or_default();
+    let success = p
+        .plan
+        .success
+        .map(|s| format!(", success {s:.6}"))
+        .unwrap_or_default();
     format!(
-        "{}: {} {}: {}: {}{time}, {} subgoals, {} expanded, {:.3} ms{route}",
+        "{}: {} {}: {}: {}{time}{success}, {} subgoals, {} expanded, {:.3} ms{route}",
         p.scenario.name,
         p.plan.planner,
         p.outcome.status.code(),
@@ -212,6 +217,16 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
     if args.timed {
         let traj = planned.plan.trajectory().context("--timed")?;
         planned.plan.set_timing(&traj);
+    }
+    // Under a load or declared grasp strengths, the probability that every grasp holds.
+    let p = &planned.plan;
+    let loaded = p.world.grasp.is_some()
+        || p.robot
+            .motion_limits()
+            .is_ok_and(|l| l.mass != 0.0 || l.body_load() != [0.0, 0.0]);
+    if loaded && p.reached_goal {
+        let traj = planned.plan.trajectory().context("success")?;
+        planned.plan.set_success(&traj);
     }
     if let Some(out) = &args.output {
         planned.plan.save(out)?;

@@ -93,12 +93,13 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
     write_atomic(&out, text.as_bytes()).with_context(|| format!("{}", out.display()))?;
     let broken = traj.violations.len();
     println!(
-        "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}; {}",
+        "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, success {:.6}, {}; {}",
         plan.scenario,
         traj.actions.len(),
         traj.total_s(),
         file.samples.len(),
         args.rate,
+        traj.success(),
         match broken {
             0 => "within every limit of the physical model".to_string(),
             1 => "1 violation of the physical model".to_string(),

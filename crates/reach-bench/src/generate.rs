@@ -63,6 +63,11 @@ pub struct GenSettings {
     pub planner: PlannerSettings,
     /// Require a body path from start to goal in the world inflated by `planner.inflate`.
     pub routable: bool,
+    /// Draw every graspable cell's mean pull-out strength from a normal of mean
+    /// `tension_max` and this standard deviation (N), written as `world.grasp.cells`;
+    /// `None` leaves the default grasp model. Drawn from a stream of its own after the map,
+    /// so the map of a seed does not change.
+    pub grasp_sd: Option<f64>,
 }
 
 impl Default for GenSettings {
@@ -77,6 +82,7 @@ impl Default for GenSettings {
             max_reach: 5.0,
             planner: PlannerSettings::default(),
             routable: true,
+            grasp_sd: None,
         }
     }
 }
@@ -126,6 +132,15 @@ impl GenSettings {
         }
         if self.obstacles.is_some_and(|k| k > MAX_OBSTACLES) {
             return bad(format!("at most {MAX_OBSTACLES} obstacles"));
+        }
+        if let Some(sd) = self.grasp_sd {
+            if !(sd.is_finite() && sd > 0.0 && sd <= 1e6) {
+                return Err(GenError::OutOfRange {
+                    setting: "grasp_sd",
+                    value: sd.to_string(),
+                    range: "above 0 and at most 1e6".into(),
+                });
+            }
         }
         if let Some(d) = self.anchor_density {
             if !(d > 0.0 && d <= 1.0) {
@@ -186,6 +201,39 @@ fn stance(cfg: Config) -> Stance {
     }
 }
 
+/// Every graspable cell's strength: mean from `N(tension_max, sd)` (clamped at 0, rounded
+/// to 1e-3 N), the default standard deviation `tension_max / 5`; seeded by `seed` through
+/// a stream of its own (Box-Muller with the motion layer's deterministic functions).
+fn draw_grasps(env: &Env, sd: f64, seed: u64) -> reach_core::model::GraspModel {
+    use reach_core::motion::{angle::sin_cos, normal::ln};
+    let lim = env.robot().motion_limits().expect("a validated robot");
+    let base = reach_core::model::GraspStrength::default_for(lim.tension_max);
+    let mut rng = SplitMix64::new(seed ^ 0x6772_6173_705f_7364);
+    let mut cells = Vec::new();
+    let w = env.world();
+    for y in 0..w.height {
+        for x in 0..w.width {
+            let c = Cell::new(x, y);
+            if !env.graspable(c) {
+                continue;
+            }
+            let (u, v) = (1.0 - rng.unit(), rng.unit());
+            let z = (-2.0 * ln(u)).sqrt() * sin_cos(std::f64::consts::TAU * v).1;
+            let mean = ((base.mean + sd * z).max(0.0) * 1e3).round() / 1e3;
+            cells.push(reach_core::model::GraspSite {
+                cell: c,
+                mean,
+                sd: base.sd,
+            });
+        }
+    }
+    reach_core::model::GraspModel {
+        mean: None,
+        sd: None,
+        cells,
+    }
+}
+
 /// The scenario of `seed` (named `rand-SEED`).
 pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError> {
     settings.validate()?;
@@ -215,9 +263,13 @@ pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError>
         let Some(goal) = draw_body(&mut rng, &env, &profile, |b| far(b, start.body), routed) else {
             continue;
         };
+        let mut world = env.world().clone();
+        if let Some(sd) = settings.grasp_sd {
+            world.grasp = Some(draw_grasps(&env, sd, seed));
+        }
         let scenario = Scenario {
             name: format!("rand-{seed}"),
-            world: env.world().clone(),
+            world,
             robot,
             start: stance(start),
             goal: stance(goal),
@@ -417,5 +469,30 @@ mod tests {
             generate(&tiny, 5).unwrap_err(),
             GenError::NoLegalStances { seed: 5 }
         );
+    }
+
+    #[test]
+    fn drawn_grasp_strengths_are_seeded_and_leave_the_map_alone() {
+        let plain = GenSettings::default();
+        let drawn = GenSettings {
+            grasp_sd: Some(5.0),
+            ..GenSettings::default()
+        };
+        let a = generate(&drawn, 3).expect("generates");
+        let b = generate(&drawn, 3).expect("generates");
+        let c = generate(&plain, 3).expect("generates");
+        assert_eq!(a, b);
+        assert_eq!(a.world.obstacles, c.world.obstacles);
+        assert_eq!((a.start, a.goal), (c.start, c.goal));
+        let g = a.world.grasp.as_ref().expect("drawn");
+        let means: Vec<f64> = g.cells.iter().map(|s| s.mean).collect();
+        let avg = means.iter().sum::<f64>() / means.len() as f64;
+        assert!(means.len() > 1000 && (avg - 30.0).abs() < 1.0, "{avg}");
+        assert!(g.cells.iter().all(|s| s.sd == 6.0));
+        let bad = GenSettings {
+            grasp_sd: Some(0.0),
+            ..GenSettings::default()
+        };
+        assert!(bad.validate().is_err());
     }
 }

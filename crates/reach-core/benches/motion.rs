@@ -21,6 +21,34 @@ fn plan(name: &str, planner: &str) -> (reach_core::Robot, Config, Vec<Config>) {
     (sc.robot, sc.start.config(), states)
 }
 
+/// One solve of the tensions most likely to hold (four booms, the Stanford group's robot on
+/// a Mars wall, one weak grasp), and the least-effort solve it starts from.
+fn tension_solve(c: &mut Criterion) {
+    use reach_core::motion::{hold, most_likely_hold, GraspStrength, TensionBounds};
+    let n = |x: f64, y: f64| {
+        let l = (x * x + y * y).sqrt();
+        [x / l, y / l]
+    };
+    let dirs = [n(-1.5, 3.5), n(2.5, 3.5), n(-2.5, -1.5), n(3.5, -0.5)];
+    let load = [0.0, -10.4 * 3.71];
+    let b = TensionBounds {
+        lo: 0.4,
+        hi: 30.0,
+        total: 0.4,
+    };
+    let mut g = [GraspStrength::default_for(30.0); 4];
+    g[1] = GraspStrength {
+        mean: 22.0,
+        sd: 3.0,
+    };
+    c.bench_function("tension/most_likely_hold", |bch| {
+        bch.iter(|| most_likely_hold(black_box(&dirs), black_box(load), b, &g).unwrap())
+    });
+    c.bench_function("tension/hold", |bch| {
+        bch.iter(|| hold(black_box(&dirs), black_box(load), b).unwrap())
+    });
+}
+
 fn motion(c: &mut Criterion) {
     for (name, planner) in [
         ("cluttered.ron", "greedy"),
@@ -58,5 +86,5 @@ fn motion(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, motion);
+criterion_group!(benches, tension_solve, motion);
 criterion_main!(benches);

@@ -88,6 +88,7 @@ fn plan(
         render: None,
         objective: None,
         cost_s: None,
+        success: None,
     }
 }
 

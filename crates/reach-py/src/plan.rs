@@ -282,7 +282,9 @@ impl Plan {
     /// rounded to 1e-6 as trajectory files are). A dict: `t` (s), `action` (1-based),
     /// `phase`, `held` of shape (samples,); `body`, `body_rate` (samples, 2); `length`,
     /// `angle`, `rate`, `swivel_rate`, `tension`, `contact` (samples, 4), one column per
-    /// boom; `total_s`, and `violations` (where the plan breaks the model, in words).
+    /// boom; `p_hold` (samples,), the probability the gripping grasps hold; `total_s`,
+    /// `success` (the probability every grasp holds through the plan), and `violations`
+    /// (where the plan breaks the model, in words).
     #[pyo3(signature = (rate_hz = 10.0))]
     fn trajectory<'py>(&self, py: Python<'py>, rate_hz: f64) -> PyResult<Bound<'py, PyDict>> {
         let sampled = py.detach(|| draw::trajectory(&self.file).map(|t| t.to_file(rate_hz)));
@@ -304,6 +306,7 @@ impl Plan {
         )?;
         let held: Vec<bool> = s.iter().map(|x| x.held).collect();
         d.set_item("held", PyArray1::from_vec(py, held))?;
+        d.set_item("p_hold", PyArray1::from_vec(py, col(|x| x.p_hold)))?;
         let pairs = |f: fn(&reach_core::motion::Sample) -> [f64; 2]| {
             let v: Vec<f64> = s.iter().flat_map(f).collect();
             PyArray1::from_vec(py, v).reshape([n, 2])
@@ -322,6 +325,7 @@ impl Plan {
         let contact: Vec<bool> = s.iter().flat_map(|x| x.booms.map(|b| b.contact)).collect();
         d.set_item("contact", PyArray1::from_vec(py, contact).reshape([n, 4])?)?;
         d.set_item("total_s", file.total_s)?;
+        d.set_item("success", file.success.unwrap_or(0.0))?;
         let violations: Vec<&str> = file.violations.iter().map(|v| v.message.as_str()).collect();
         d.set_item("violations", violations)?;
         Ok(d)

@@ -131,6 +131,8 @@ pub(super) struct PlanFileIn {
     objective: Option<ObjectiveName>,
     #[serde(default)]
     cost_s: Option<f64>,
+    #[serde(default)]
+    success: Option<f64>,
 }
 
 impl From<PlanFileIn> for PlanFile {
@@ -180,6 +182,7 @@ impl From<PlanFileIn> for PlanFile {
             render: p.render.map(|r| r.0),
             objective: p.objective,
             cost_s: p.cost_s,
+            success: p.success,
         }
     }
 }

@@ -110,6 +110,11 @@ pub struct PlanFile {
     /// key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost_s: Option<f64>,
+    /// The probability that every grasp holds through the whole plan
+    /// ([`Trajectory::success`](crate::motion::Trajectory::success), rounded to 1e-12),
+    /// recorded when the plan carries a load or declared grasp strengths: an added key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success: Option<f64>,
 }
 
 /// Why a plan file could not be read or written.
@@ -255,6 +260,7 @@ impl PlanFile {
             render: None,
             objective: None,
             cost_s: None,
+            success: None,
         }
     }
 

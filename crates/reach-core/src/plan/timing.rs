@@ -2,7 +2,8 @@
 //! optional per-step `start` and `duration` keys it may record.
 
 use super::PlanFile;
-use crate::motion::{q6, MotionModelError, NotOneMove, Trajectory};
+use crate::model::GraspTable;
+use crate::motion::{q12, q6, MotionModelError, NotOneMove, Trajectory};
 use thiserror::Error;
 
 /// Why a plan file has no trajectory.
@@ -26,7 +27,15 @@ impl PlanFile {
     pub fn trajectory(&self) -> Result<Trajectory, PlanTimingError> {
         let limits = self.robot.motion_limits()?;
         let states: Vec<_> = self.steps.iter().map(|s| s.state).collect();
-        Ok(Trajectory::new(limits, self.start, &states)?)
+        let grasp = GraspTable::new(self.world.grasp.as_ref(), limits.tension_max);
+        Ok(Trajectory::with_grasp(limits, grasp, self.start, &states)?)
+    }
+
+    /// Records the success probability of `traj` (this plan's, [`Self::trajectory`]) when
+    /// it carries a load or declared grasp strengths ([`Trajectory::most_likely`]); plans
+    /// without either keep their bytes.
+    pub fn set_success(&mut self, traj: &Trajectory) {
+        self.success = traj.most_likely().then(|| q12(traj.success()));
     }
 
     /// Records each step's `start` and `duration` (s, rounded to 1e-6 as trajectory files

@@ -21,6 +21,9 @@ class Trajectory(TypedDict):
     """(samples,): `release`, `retract`, `swivel`, `extend`, `grasp` or `translate`."""
     held: npt.NDArray[np.bool_]
     """(samples,): whether tensions within the limits hold the body."""
+    p_hold: npt.NDArray[np.float64]
+    """(samples,): the probability that the gripping booms' grasps hold their tensions at
+    that instant (0 when not held; docs/motion.md)."""
     body: npt.NDArray[np.float64]
     """(samples, 2): the body cell's lower-left corner (x, y); the cell itself at rest."""
     body_rate: npt.NDArray[np.float64]
@@ -40,6 +43,10 @@ class Trajectory(TypedDict):
     """(samples, 4): whether each boom grips its anchor."""
     total_s: float
     """The plan's execution time (s)."""
+    success: float
+    """The probability that every grasp holds through the whole plan (independent
+    normal pull-out strengths per cell, each against the largest tension it carries;
+    docs/motion.md)."""
     violations: List[str]
     """Where the plan breaks the physical model (step, time, limit), in words; empty when
     it breaks none."""
