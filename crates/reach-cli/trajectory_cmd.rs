@@ -93,13 +93,18 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
     crate::interrupt::during_commit(|| set.commit())?;
     let broken = traj.violations.len();
     println!(
-        "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, success {:.6}, {}; {}",
+        "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}{}; {}",
         plan.scenario,
         traj.actions.len(),
         traj.total_s(),
         file.samples.len(),
         args.rate,
-        traj.success(),
+        // Under a load or declared grasp strengths, how likely every grasp is to hold.
+        if traj.most_likely() {
+            format!("success {:.6}, ", traj.success())
+        } else {
+            String::new()
+        },
         match broken {
             0 => "within every limit of the physical model".to_string(),
             1 => "1 violation of the physical model".to_string(),
