@@ -89,6 +89,7 @@ fn plan(
         objective: None,
         cost_s: None,
         lower_bound_s: None,
+        success: None,
     }
 }
 

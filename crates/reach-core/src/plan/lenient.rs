@@ -134,6 +134,7 @@ pub(super) struct PlanFileIn {
     cost_s: Option<f64>,
     #[serde(default)]
     lower_bound_s: Option<f64>,
+    success: Option<f64>,
 }
 
 impl From<PlanFileIn> for PlanFile {
@@ -184,6 +185,7 @@ impl From<PlanFileIn> for PlanFile {
             objective: p.objective,
             cost_s: p.cost_s,
             lower_bound_s: p.lower_bound_s,
+            success: p.success,
         }
     }
 }

@@ -104,6 +104,11 @@ pub struct PlanFile {
     /// `time`, `lower_bound` (which counts actions) is left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lower_bound_s: Option<f64>,
+    /// The probability that every grasp holds through the whole plan
+    /// ([`Trajectory::success`](crate::motion::Trajectory::success), rounded to 1e-12),
+    /// recorded when the plan carries a load or declared grasp strengths: an added key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success: Option<f64>,
 }
 
 /// Why a plan file could not be read or written.
@@ -250,6 +255,7 @@ impl PlanFile {
             objective: None,
             cost_s: None,
             lower_bound_s: outcome.lower_bound_us.map(|us| us as f64 / 1e6),
+            success: None,
         }
     }
 
