@@ -8,7 +8,7 @@
 //!   translation, so it is a property of the four foot offsets from the body alone. Tables
 //!   over offsets ([`super::offset_tables`]) answer "leg i clear of the body" and "legs i and j cross" by lookup, and a
 //!   foot move re-checks only the moved foot's pairs;
-//! - the strict back end ([`super::strict_moves`]) for the `strict` profile as built by
+//! - the strict back end (`strict_moves.rs`) for the `strict` profile as built by
 //!   `Profile::strict()`, where [`MoveGen::fast_backend_sound`] holds;
 //! - the generic path for any other profile: candidate cells within reach, then
 //!   `Profile::check_move`.
