@@ -546,6 +546,7 @@ mod tests {
             height: 20,
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 14))],
             anchors: None,
+            stations: Vec::new(),
             grasp: None,
         };
         let env = Env::new(world, Robot::new(5.0));
@@ -568,6 +569,7 @@ mod tests {
             height: 20,
             obstacles: vec![Rect::new(Cell::new(9, 0), Cell::new(10, 20))],
             anchors: None,
+            stations: Vec::new(),
             grasp: None,
         };
         let env = Env::new(world, Robot::new(5.0));

@@ -51,5 +51,5 @@ pub use success::{
     hold_probability, ln_hold_probability, most_likely_hold, LikelyHold, MAX_NEWTON_STEPS,
 };
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
-pub use trajectory::{MotionLimit, MotionViolation, RobotState, Trajectory};
+pub use trajectory::{stance_tensions, MotionLimit, MotionViolation, RobotState, Trajectory};
 pub use verify::{verify_trajectory, TrajectoryReport, TrajectoryViolation};
