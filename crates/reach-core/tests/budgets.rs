@@ -173,7 +173,7 @@ fn every_planner_stops_where_the_clock_fires() {
 }
 
 /// `hybrid` stopped in a later segment keeps the segments it finished; `greedy-recover`
-/// stopped while a recovery search runs (under `strict` it recovers 10 times on empty10)
+/// stopped while a recovery search runs (under `strict` it recovers 11 times on empty10)
 /// stops in that search.
 #[test]
 fn segments_and_recoveries_stop_where_the_clock_fires() {
@@ -197,7 +197,9 @@ fn segments_and_recoveries_stop_where_the_clock_fires() {
     let recover = planner("greedy-recover", &sc);
     let (a, term) = alarm(u64::MAX);
     let full = recover.solve_with(&sc.problem(), &term);
-    assert_eq!(full.stats.recoveries, 10);
+    // 11 since the recoveries use the strict back end (its successor order breaks ties
+    // differently from the generic path's, which gave 10).
+    assert_eq!(full.stats.recoveries, 11);
     let total = a.reads();
     let mut in_recovery = 0;
     for fire_at in 1..total {
