@@ -8,12 +8,17 @@
 
 use std::f64::consts::{FRAC_1_SQRT_2, LOG2_E};
 
+// The constants keep the digits of their published tables (more than an f64 holds; the
+// parsed values are the nearest doubles either way).
 /// `ln 2` split so that `k * LN2_HI` is exact for `|k| < 2^11` (Cody and Waite).
+#[allow(clippy::excessive_precision)]
 const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// `1 / sqrt(pi)`.
+#[allow(clippy::excessive_precision)]
 const FRAC_1_SQRT_PI: f64 = 0.564_189_583_547_756_286_9;
 /// `1 / sqrt(2 pi)`.
+#[allow(clippy::excessive_precision)]
 const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_677_9;
 
 /// `2^k` for `-1022 <= k <= 1023`, exactly.

@@ -26,6 +26,10 @@
 //! every hold probability is 1 to machine precision; it moves the optimum by far less than
 //! the files' rounding.
 
+// The solver works on small fixed arrays indexed by boom and axis together; index loops
+// read as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
 use super::normal::{ln_phi_cdf, mills, phi_cdf};
 use super::tension::{hold, TensionBounds, TensionLimit};
 use crate::model::physical::GraspStrength;
