@@ -747,4 +747,38 @@ mod tests {
             Some((0.5, HoldLimit::Equilibrium))
         );
     }
+
+    #[test]
+    fn without_a_load_the_rules_are_force_closure() {
+        // No load and no mass (the default, or a load of zero written out): nothing here
+        // runs, and the tension rules give exactly the force-closure verdicts.
+        use super::super::{Constraint, MotionConstraint, SupportWhileLifted, TensionEquilibrium};
+        use crate::model::statics::{admit_equilibrium, leg_directions, positively_span};
+        let free = Env::new(World::empty(20, 20), Robot::new(5.0));
+        let zero = {
+            let mut robot = Robot::new(5.0);
+            robot.motion.load = Some([0.0, 0.0]);
+            Env::new(World::empty(20, 20), robot)
+        };
+        assert!(Loading::of(&free).is_none() && Loading::of(&zero).is_none());
+        let mut g = Lcg(3);
+        for _ in 0..2000 {
+            let c = random_stance(&mut g);
+            let dirs = leg_directions(&c);
+            for e in [&free, &zero] {
+                assert_eq!(
+                    TensionEquilibrium.check(e, &c).is_ok(),
+                    positively_span(&dirs)
+                );
+                for (k, foot) in Limb::FEET.into_iter().enumerate() {
+                    let three: Vec<Dir> = (0..4).filter(|&i| i != k).map(|i| dirs[i]).collect();
+                    let to = c.get(foot).offset(0, 1);
+                    assert_eq!(
+                        SupportWhileLifted.check_motion(e, &c, foot, to).is_ok(),
+                        admit_equilibrium(&three)
+                    );
+                }
+            }
+        }
+    }
 }
