@@ -137,6 +137,7 @@ impl<'a> MoveGen<'a> {
     /// implement must turn it off here.
     pub fn fast_backend_sound(problem: &Problem) -> bool {
         problem.profile.name() == crate::ProfileName::Strict
+            && !crate::rules::under_load(&problem.env)
     }
 
     /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).

@@ -129,12 +129,10 @@ fn strict_profile(problem: &Problem) -> bool {
 }
 
 impl<'a> StrictMoves<'a> {
-    /// The generator, or `None` when the problem's profile is not exactly `strict`, the
-    /// reach is above 5 cells (the per-cell masks are `u128`) or the robot is under a load
-    /// (its tension rules are not force closure then).
+    /// The generator, or `None` when the problem's profile is not exactly `strict` or the
+    /// reach is above 5 cells (the per-cell masks are `u128`).
     pub fn new(problem: &'a Problem, pk: Packing) -> Option<Self> {
-        if !strict_profile(problem) || pk.offsets() > 128 || crate::rules::under_load(&problem.env)
-        {
+        if !strict_profile(problem) || pk.offsets() > 128 {
             return None;
         }
         let env = &problem.env;

@@ -175,8 +175,8 @@ impl Loading {
     /// strict rules are the force-closure rules of today.
     pub(crate) fn of(env: &Env) -> Option<Self> {
         let l = env.limits()?;
-        let load = l.load;
-        let inertia = 0.0;
+        let load = l.body_load();
+        let inertia = l.mass * l.body_accel;
         if load == [0.0, 0.0] && inertia == 0.0 {
             return None;
         }
