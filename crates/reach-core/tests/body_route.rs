@@ -141,7 +141,6 @@ fn walled(width: i32, x0: i32, x1: i32) -> World {
         obstacles: vec![Rect::new(Cell::new(x0, 0), Cell::new(x1, 7))],
         anchors: None,
         stations: Vec::new(),
-        stations: Vec::new(),
         grasp: None,
     }
 }

@@ -139,7 +139,6 @@ fn world() -> World {
         ],
         anchors: None,
         stations: Vec::new(),
-        stations: Vec::new(),
         grasp: None,
     }
 }

@@ -180,7 +180,18 @@ pub fn stance_tensions(
     c: &Config,
     grip: [bool; 4],
 ) -> Result<[f64; 4], TensionLimit> {
-    tensions_at(lim, body_point(c.body), &c.feet, grip)
+    // At rest, with the least-squares tensions and the default grasps (after merging
+    // physics' signature: the simulator judges holding, not likelihood).
+    let grasp = GraspTable::defaults(lim.tension_max);
+    tensions_at(
+        lim,
+        &grasp,
+        false,
+        body_point(c.body),
+        [0.0, 0.0],
+        &c.feet,
+        grip,
+    )
 }
 
 impl Trajectory {

@@ -33,7 +33,6 @@ pub fn world(w: i32, h: i32, obstacles: &[Corners]) -> World {
             .collect(),
         anchors: None,
         stations: Vec::new(),
-        stations: Vec::new(),
         grasp: None,
     }
 }
