@@ -51,6 +51,28 @@ fn scenario(from: &str, to: &str) -> Vec<(&'static str, Vec<u8>)> {
     vec![("s.ron", GOOD.replacen(from, to, 1).into_bytes())]
 }
 
+/// The map's YAML of [`map_world`]'s cases: a 1 m pixel per 1 m cell.
+const MAP_YAML: &str = "image: m.pgm\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n\
+    occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+/// A binary PGM, all free (white), `w x h`.
+fn pgm(w: usize, h: usize) -> Vec<u8> {
+    let mut b = format!("P5\n{w} {h}\n255\n").into_bytes();
+    b.resize(b.len() + w * h, 254);
+    b
+}
+
+/// [`GOOD`] with its world read from a map: `world` in place of the rectangles, then the
+/// map's files.
+fn map_world(world: &str, files: Vec<(&'static str, Vec<u8>)>) -> Vec<(&'static str, Vec<u8>)> {
+    let mut out = scenario(
+        "(width: 10, height: 10, obstacles: [(min: (4, 4), max: (6, 6))])",
+        world,
+    );
+    out.extend(files);
+    out
+}
+
 fn good_plan() -> String {
     let d = tempfile::tempdir().unwrap();
     std::fs::write(
@@ -1020,6 +1042,122 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "map: the map's YAML missing",
+            map_world("(map: \"m.yaml\")", vec![]),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: the map's image missing",
+            map_world("(map: \"m.yaml\")", vec![("m.yaml", MAP_YAML.into())]),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: image data shorter than its header says",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![("m.yaml", MAP_YAML.into()), ("m.pgm", {
+                    let mut p = pgm(10, 10);
+                    p.truncate(p.len() - 7);
+                    p
+                })],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: a 100,000 x 100,000 image header",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![
+                    ("m.yaml", MAP_YAML.into()),
+                    ("m.pgm", b"P5\n100000 100000\n255\n".to_vec()),
+                ],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: thresholds out of order",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![
+                    ("m.yaml", MAP_YAML.replace("0.196", "0.7").into()),
+                    ("m.pgm", pgm(10, 10)),
+                ],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: a resolution that is not a number",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![
+                    ("m.yaml", MAP_YAML.replace("1.0\n", "fine\n").into()),
+                    ("m.pgm", pgm(10, 10)),
+                ],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: an unknown key in the map's YAML",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![
+                    ("m.yaml", format!("{MAP_YAML}colour: red\n").into()),
+                    ("m.pgm", pgm(10, 10)),
+                ],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: a cell that is not a whole number of pixels",
+            map_world(
+                "(map: \"m.yaml\", cell_m: 1.5)",
+                vec![("m.yaml", MAP_YAML.into()), ("m.pgm", pgm(10, 10))],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: more cells a side than the grid cap",
+            map_world(
+                "(map: \"m.yaml\")",
+                vec![
+                    ("m.yaml", MAP_YAML.replace("1.0\n", "0.5\n").into()),
+                    ("m.pgm", pgm(2100, 10)),
+                ],
+            ),
+            &["plan", "s.ron", "--planner", "greedy"],
+            2,
+        ),
+        c(
+            "map: a map and rectangles in one world",
+            map_world(
+                "(map: \"m.yaml\", width: 10)",
+                vec![("m.yaml", MAP_YAML.into()), ("m.pgm", pgm(10, 10))],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
+            "map: an anchor image of another size than the map's",
+            map_world(
+                "(map: \"m.yaml\", anchor_image: \"a.pgm\")",
+                vec![
+                    ("m.yaml", MAP_YAML.into()),
+                    ("m.pgm", pgm(10, 10)),
+                    ("a.pgm", pgm(10, 9)),
+                ],
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
             "trajectory: output neither .json nor .csv",
             plan_edit(|_| {}),
             &["trajectory", "p.json", "-o", "t.txt"],
@@ -1036,6 +1174,16 @@ fn cases() -> Vec<Case> {
             plan_edit(|_| {}),
             &["trajectory", "p.json", "--rate", "-10"],
             2,
+        ),
+        c(
+            "trajectory: a plan with no actions (a planner out of budget before its first move)",
+            plan_edit(|v| {
+                v["steps"] = serde_json::json!([]);
+                v["reached_goal"] = false.into();
+                v["status"] = "budget_exhausted".into();
+            }),
+            &["trajectory", "p.json"],
+            1,
         ),
         c(
             "trajectory: plan file missing",

@@ -6,7 +6,7 @@ use clap::Args;
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
 use reach_core::planner::{planner_by_name, Outcome, Status, Termination};
-use reach_core::scenario::Scenario;
+use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario};
 use std::path::{Path, PathBuf};
 
 /// Options that choose and limit the planner, shared by every command that plans.
@@ -51,27 +51,26 @@ pub struct PlannerArgs {
 impl PlannerArgs {
     /// Applies the flags to a loaded scenario and validates the result again.
     pub fn apply(&self, scenario: &mut Scenario, origin: &str) -> Result<()> {
-        if let Some(p) = &self.planner {
-            scenario.planner.name = p.clone();
-            planner_by_name(&scenario.planner).context("--planner")?;
+        let overrides = PlannerOverrides {
+            planner: self.planner.clone(),
+            constraints: self.constraints.clone(),
+            inflate: self.inflate,
+            max_expansions: self.max_expansions,
+            max_seconds: self.max_seconds,
+            max_memory_mb: self.max_memory_mb,
+            weight: self.weight,
+            max_depth: self.max_depth,
+            objective: self.objective.clone(),
+        };
+        match overrides.apply(scenario, origin) {
+            Ok(()) => Ok(()),
+            Err(OverrideError::Unknown { option, message }) => {
+                Err(anyhow::Error::msg(message).context(format!("--{option}")))
+            }
+            // The scenario's own error, as the exit codes and messages expect it.
+            Err(OverrideError::Scenario(e)) => Err(e.into()),
+            Err(e) => Err(anyhow::Error::new(e)),
         }
-        if let Some(c) = &self.constraints {
-            scenario.constraints = c.parse().context("--constraints")?;
-        }
-        if let Some(i) = self.inflate {
-            scenario.planner.inflate = i;
-        }
-        if let Some(o) = &self.objective {
-            scenario.planner.objective = Some(o.parse().context("--objective")?);
-        }
-        scenario.planner.weight = self.weight.or(scenario.planner.weight);
-        scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
-        let b = &mut scenario.planner.budget;
-        b.max_expansions = self.max_expansions.or(b.max_expansions);
-        b.max_seconds = self.max_seconds.or(b.max_seconds);
-        b.max_memory_mb = self.max_memory_mb.or(b.max_memory_mb);
-        scenario.validate(origin)?;
-        Ok(())
     }
 }
 

@@ -5,7 +5,7 @@ use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::motion::{check_rate, Trajectory, TrajectoryFile};
-use reach_core::plan::{check_plan, PlanFile};
+use reach_core::plan::{check_plan, PlanFile, PlanTimingError};
 use reach_core::scenario::files::write_atomic;
 use std::path::{Path, PathBuf};
 
@@ -61,7 +61,8 @@ fn encode(traj: &Trajectory, rate_hz: f64, format: Format) -> Result<(String, Tr
 
 /// Runs `reach trajectory`: exit 0 when the plan runs within every limit of the model, 1
 /// when it breaks the model somewhere (the file is written all the same, with the
-/// violations in it) or the plan itself is invalid, 2 on bad input.
+/// violations in it), the plan itself is invalid or it has no actions to time (nothing is
+/// written), 2 on bad input.
 pub fn run(args: &TrajectoryArgs) -> Result<u8> {
     if let Some(out) = &args.output {
         if format_of(out).is_none() {
@@ -77,9 +78,13 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         );
         return Ok(exit::NO_PLAN);
     }
-    let traj = plan
-        .trajectory()
-        .with_context(|| format!("{}: no trajectory", args.plan.display()))?;
+    let traj = match plan.motion_trajectory() {
+        Err(e @ PlanTimingError::NoActions { .. }) => {
+            println!("{}: {e}", args.plan.display());
+            return Ok(exit::NO_PLAN);
+        }
+        traj => traj.with_context(|| format!("{}: no trajectory", args.plan.display()))?,
+    };
     let out = args
         .output
         .clone()

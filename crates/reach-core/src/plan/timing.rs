@@ -16,6 +16,25 @@ pub enum PlanTimingError {
     /// A step moves no part, or more than one.
     #[error(transparent)]
     NotOneMove(#[from] NotOneMove),
+    /// The plan has no actions (a planner that ran out of budget before its first move
+    /// writes such a plan): a trajectory of it would claim a motion that never happens.
+    #[error(
+        "nothing to time: the plan has no actions{}; a trajectory is made only of a plan that moves",
+        status_note(.status)
+    )]
+    NoActions {
+        /// The plan's status code.
+        status: String,
+    },
+}
+
+/// ` (status CODE)`, or nothing for a file that records no status.
+fn status_note(status: &str) -> String {
+    if status.is_empty() {
+        String::new()
+    } else {
+        format!(" (status {status})")
+    }
 }
 
 impl PlanFile {
@@ -27,6 +46,17 @@ impl PlanFile {
         let limits = self.robot.motion_limits()?;
         let states: Vec<_> = self.steps.iter().map(|s| s.state).collect();
         Ok(Trajectory::new(limits, self.start, &states)?)
+    }
+
+    /// [`Self::trajectory`] of a plan that moves: [`PlanTimingError::NoActions`] for a plan
+    /// without actions. What `reach trajectory` and Python's `Plan.trajectory()` time.
+    pub fn motion_trajectory(&self) -> Result<Trajectory, PlanTimingError> {
+        if self.steps.is_empty() {
+            return Err(PlanTimingError::NoActions {
+                status: self.status.clone(),
+            });
+        }
+        self.trajectory()
     }
 
     /// Records each step's `start` and `duration` (s, rounded to 1e-6 as trajectory files

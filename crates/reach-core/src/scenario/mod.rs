@@ -16,18 +16,30 @@
 //! the default stance around the body is used. `planner.subgoals` lists stances the same
 //! way and `planner.body_path` cells (see [`PlannerSettings`]); both are checked here. Unknown
 //! fields are errors, so a typo never silently falls back to a default.
+//!
+//! The world may instead come from a ROS map_server occupancy grid,
+//! `world: (map: "lab.yaml", cell_m: 1.0, unknown: obstacle, anchor_image: "holds.pgm")`
+//! ([`MapSource`], `docs/maps.md`): the scenario then holds the world the map describes,
+//! so plan files carry its obstacles, never the map's path.
 
 pub mod files;
 pub mod limits;
+mod map;
+mod overrides;
 mod render;
 pub(crate) mod validate;
 
+pub use map::{MapSource, UnknownCells, DEFAULT_CELL_M};
+pub use overrides::{OverrideError, PlannerOverrides};
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
 use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
-use crate::{Env, Objective, ObjectiveName, Profile, ProfileName, Robot, Stance, Violation, World};
+use crate::{
+    Cell, Env, Objective, ObjectiveName, Profile, ProfileName, Rect, Robot, Stance, Violation,
+    World,
+};
 use limits::{MAX_FILE_BYTES, MAX_INFLATE};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -56,6 +68,95 @@ pub struct Scenario {
     /// How plans are drawn.
     #[serde(default)]
     pub render: RenderSettings,
+}
+
+/// A scenario as its file writes it: the world as rectangles or as a map to read.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "Scenario")]
+struct ScenarioFile {
+    name: String,
+    world: WorldFile,
+    robot: Robot,
+    start: Stance,
+    goal: Stance,
+    #[serde(default)]
+    constraints: ProfileName,
+    #[serde(default)]
+    planner: PlannerSettings,
+    #[serde(default)]
+    render: RenderSettings,
+}
+
+/// A scenario's `world:`, either written out (`width`, `height`, `obstacles`, `anchors`)
+/// or read from a map (`map`, `cell_m`, `unknown`, `anchor_image`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "World")]
+struct WorldFile {
+    #[serde(default)]
+    width: Option<i32>,
+    #[serde(default)]
+    height: Option<i32>,
+    #[serde(default)]
+    obstacles: Option<Vec<Rect>>,
+    #[serde(default)]
+    anchors: Option<Vec<Cell>>,
+    #[serde(default)]
+    map: Option<String>,
+    #[serde(default)]
+    cell_m: Option<f64>,
+    #[serde(default)]
+    unknown: Option<UnknownCells>,
+    #[serde(default)]
+    anchor_image: Option<String>,
+}
+
+impl WorldFile {
+    /// The world, reading its map (paths relative to `base`) if it names one.
+    fn resolve(self, base: &Path) -> Result<World, String> {
+        let Some(map) = self.map else {
+            if let Some(k) = [
+                ("cell_m", self.cell_m.is_some()),
+                ("unknown", self.unknown.is_some()),
+                ("anchor_image", self.anchor_image.is_some()),
+            ]
+            .iter()
+            .find_map(|(k, set)| set.then_some(k))
+            {
+                return Err(format!(
+                    "`world.{k}` is for a world read from a map; this world names no `map`"
+                ));
+            }
+            let (Some(width), Some(height)) = (self.width, self.height) else {
+                return Err("`world` needs `width` and `height` (or a `map` to read)".into());
+            };
+            return Ok(World {
+                width,
+                height,
+                obstacles: self.obstacles.unwrap_or_default(),
+                anchors: self.anchors,
+            });
+        };
+        if let Some(k) = [
+            ("width", self.width.is_some()),
+            ("height", self.height.is_some()),
+            ("obstacles", self.obstacles.is_some()),
+            ("anchors", self.anchors.is_some()),
+        ]
+        .iter()
+        .find_map(|(k, set)| set.then_some(k))
+        {
+            return Err(format!(
+                "`world.{k}` and `world.map` together: a map gives the world's size, obstacles and anchors (`anchor_image`)"
+            ));
+        }
+        MapSource {
+            map,
+            cell_m: self.cell_m,
+            unknown: self.unknown.unwrap_or_default(),
+            anchor_image: self.anchor_image,
+        }
+        .world(base)
+    }
 }
 
 /// Why a scenario (or the world of a plan file) was refused.
@@ -126,12 +227,20 @@ impl Scenario {
             path: shown.clone(),
             message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         })?;
-        Self::from_ron(&text, &shown)
+        let base = path.parent().unwrap_or(Path::new(""));
+        Self::from_ron_in(&text, &shown, base)
     }
 
-    /// Parses and validates scenario text; `origin` names it in errors.
+    /// Parses and validates scenario text; `origin` names it in errors. A map the world
+    /// names is read relative to the current folder ([`Self::from_ron_in`]).
     pub fn from_ron(text: &str, origin: &str) -> Result<Self, ScenarioError> {
-        let scenario: Scenario =
+        Self::from_ron_in(text, origin, Path::new(""))
+    }
+
+    /// Parses and validates scenario text whose relative paths (a `world.map`, its
+    /// `anchor_image`) are relative to the folder `base`; `origin` names it in errors.
+    pub fn from_ron_in(text: &str, origin: &str, base: &Path) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile =
             ron_options()
                 .from_str(text)
                 .map_err(|e| ScenarioError::Syntax {
@@ -140,6 +249,23 @@ impl Scenario {
                     col: e.position.col,
                     message: e.code.to_string(),
                 })?;
+        let world = file
+            .world
+            .resolve(base)
+            .map_err(|message| ScenarioError::Invalid {
+                path: origin.to_string(),
+                message,
+            })?;
+        let scenario = Scenario {
+            name: file.name,
+            world,
+            robot: file.robot,
+            start: file.start,
+            goal: file.goal,
+            constraints: file.constraints,
+            planner: file.planner,
+            render: file.render,
+        };
         scenario.validate(origin)?;
         Ok(scenario)
     }
