@@ -4,8 +4,8 @@
 //! in time from the plan's trajectory, `reach_render::smooth`).
 
 use crate::interrupt::Cancel;
-use reach_core::motion::{Limits, NotOneMove, Trajectory};
-use reach_core::plan::PlanFile;
+use reach_core::motion::Trajectory;
+use reach_core::plan::{PlanFile, PlanTimingError};
 use reach_render::gif_anim::{GifWriter, Timing};
 use reach_render::smooth::{self, SmoothOptions, SmoothScene};
 use reach_render::{frame, output, Frame, RenderError, Scene};
@@ -31,8 +31,8 @@ pub enum Style {
 pub enum DrawError {
     /// The renderer refused (frame size or count, options, encoder).
     Render(RenderError),
-    /// The plan file's steps are not one move each, so it has no trajectory.
-    Motion(NotOneMove),
+    /// The plan has no trajectory (a step moves other than one part).
+    Motion(PlanTimingError),
 }
 
 impl From<RenderError> for DrawError {
@@ -41,17 +41,10 @@ impl From<RenderError> for DrawError {
     }
 }
 
-/// The limits a plan's trajectory obeys. Plan files carry no physical model yet, so this is
-/// the default model for the plan's robot (as the smooth animation of `reach-render`'s
-/// example uses); the one place to change when plans carry one.
-pub fn limits(plan: &PlanFile) -> Limits {
-    Limits::defaults(&plan.robot)
-}
-
-/// The plan's timed trajectory under [`limits`].
-pub fn trajectory(plan: &PlanFile) -> Result<Trajectory, NotOneMove> {
-    let states: Vec<_> = plan.steps.iter().map(|s| s.state).collect();
-    Trajectory::new(limits(plan), plan.start, &states)
+/// The plan's timed trajectory under its robot's own physical model, as `reach` times it
+/// ([`PlanFile::trajectory`]; plan files carry the scenario's motion model).
+pub fn trajectory(plan: &PlanFile) -> Result<Trajectory, PlanTimingError> {
+    plan.trajectory()
 }
 
 /// How one animation's frames are drawn: their number, size and GIF timing, and frame `i`

@@ -98,3 +98,23 @@ pub fn not_one_move(py: Python<'_>, e: reach_core::motion::NotOneMove) -> PyErr 
         (e.to_string(), e.step, none, "plan"),
     )
 }
+
+/// A plan without a trajectory: `reachbot.PlanError(message, step, None, "plan")` for a step
+/// moving other than one part, or `step` 0 for a plan with no actions (`reach trajectory`'s
+/// message); `ValueError` for a physical model that does not fit the robot.
+pub fn from_timing(py: Python<'_>, e: reach_core::plan::PlanTimingError) -> PyErr {
+    use reach_core::plan::PlanTimingError as E;
+    match e {
+        E::NotOneMove(m) => not_one_move(py, m),
+        e @ E::NoActions { .. } => {
+            let none: Option<&str> = None;
+            raise(
+                py,
+                &PLAN_ERROR,
+                "PlanError",
+                (e.to_string(), 0usize, none, "plan"),
+            )
+        }
+        e => pyo3::exceptions::PyValueError::new_err(e.to_string()),
+    }
+}

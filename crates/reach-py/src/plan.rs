@@ -82,7 +82,7 @@ impl Plan {
             // `interrupt::run` raises before a cancelled drawing gets here.
             Ok(Drawn::Cancelled) => Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(())),
             Err(DrawError::Render(e)) => Err(from_render(py, e)),
-            Err(DrawError::Motion(e)) => Err(errors::not_one_move(py, e)),
+            Err(DrawError::Motion(e)) => Err(errors::from_timing(py, e)),
         }
     }
 }
@@ -277,7 +277,9 @@ impl Plan {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// The plan's timed trajectory under the default physical model, sampled at `rate_hz`
+    /// The plan's timed trajectory under its robot's physical model (the scenario's
+    /// `robot:` fields, which plan files carry), exactly as `reach trajectory` times it; a
+    /// plan with no actions has none (`PlanError`). Sampled at `rate_hz`
     /// (each action's start, the multiples of 1 / rate_hz inside it, and its end; values
     /// rounded to 1e-6 as trajectory files are). A dict: `t` (s), `action` (1-based),
     /// `phase`, `held` of shape (samples,); `body`, `body_rate` (samples, 2); `length`,
@@ -285,9 +287,9 @@ impl Plan {
     /// boom; `total_s`, and `violations` (where the plan breaks the model, in words).
     #[pyo3(signature = (rate_hz = 10.0))]
     fn trajectory<'py>(&self, py: Python<'py>, rate_hz: f64) -> PyResult<Bound<'py, PyDict>> {
-        let sampled = py.detach(|| draw::trajectory(&self.file).map(|t| t.to_file(rate_hz)));
+        let sampled = py.detach(|| self.file.motion_trajectory().map(|t| t.to_file(rate_hz)));
         let file = sampled
-            .map_err(|e| errors::not_one_move(py, e))?
+            .map_err(|e| errors::from_timing(py, e))?
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let s = &file.samples;
         let n = s.len();

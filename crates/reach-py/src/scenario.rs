@@ -8,8 +8,8 @@ use pyo3::types::PyDict;
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario as CoreScenario;
-use reach_core::{ProfileName, Termination};
+use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario as CoreScenario};
+use reach_core::Termination;
 use std::path::PathBuf;
 
 /// What a dict given to `from_dict` is called in error messages.
@@ -23,45 +23,14 @@ pub struct Scenario {
     origin: String,
 }
 
-/// Overrides of the scenario's planner settings, as `reach plan`'s flags.
-struct Overrides {
-    planner: Option<String>,
-    constraints: Option<String>,
-    inflate: Option<u32>,
-    max_expansions: Option<u64>,
-    max_seconds: Option<f64>,
-    max_memory_mb: Option<u64>,
-    weight: Option<f64>,
-    max_depth: Option<u32>,
-}
-
-impl Overrides {
-    /// The scenario with the overrides applied and validated again (as the CLI's
-    /// `PlannerArgs::apply`, with the reach-core messages without the flag names).
-    fn apply(&self, py: Python<'_>, s: &Scenario) -> PyResult<CoreScenario> {
-        let mut scenario = s.inner.clone();
-        if let Some(p) = &self.planner {
-            scenario.planner.name = p.clone();
-            planner_by_name(&scenario.planner).map_err(|e| scenario_error(py, e.to_string()))?;
-        }
-        if let Some(c) = &self.constraints {
-            scenario.constraints = c
-                .parse::<ProfileName>()
-                .map_err(|e| scenario_error(py, e.to_string()))?;
-        }
-        if let Some(i) = self.inflate {
-            scenario.planner.inflate = i;
-        }
-        scenario.planner.weight = self.weight.or(scenario.planner.weight);
-        scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
-        let b = &mut scenario.planner.budget;
-        b.max_expansions = self.max_expansions.or(b.max_expansions);
-        b.max_seconds = self.max_seconds.or(b.max_seconds);
-        b.max_memory_mb = self.max_memory_mb.or(b.max_memory_mb);
-        scenario
-            .validate(&s.origin)
-            .map_err(|e| from_scenario(py, e))?;
-        Ok(scenario)
+/// The scenario with `overrides` applied and validated again, by the function `reach
+/// plan`'s flags go through (reach-core's messages, without the flag names).
+fn apply(py: Python<'_>, s: &Scenario, overrides: &PlannerOverrides) -> PyResult<CoreScenario> {
+    let mut scenario = s.inner.clone();
+    match overrides.apply(&mut scenario, &s.origin) {
+        Ok(()) => Ok(scenario),
+        Err(OverrideError::Scenario(e)) => Err(from_scenario(py, e)),
+        Err(e) => Err(scenario_error(py, e.to_string())),
     }
 }
 
@@ -160,11 +129,14 @@ impl Scenario {
     ///
     /// `planner` None is `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` takes the
     /// scenario's own); every other option left `None` keeps the scenario's value. The
+    /// options are `reach plan`'s flags (`objective` is `actions` or `time`), applied by the
+    /// same reach-core function. The
     /// search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
     /// `KeyboardInterrupt` (the plan found so far is dropped).
     #[pyo3(signature = (
-        planner = None, constraints = None, max_seconds = None, *, max_expansions = None,
-        max_memory_mb = None, inflate = None, weight = None, max_depth = None
+        planner = None, constraints = None, max_seconds = None, *, objective = None,
+        max_expansions = None, max_memory_mb = None, inflate = None, weight = None,
+        max_depth = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -173,6 +145,7 @@ impl Scenario {
         planner: Option<String>,
         constraints: Option<String>,
         max_seconds: Option<f64>,
+        objective: Option<String>,
         max_expansions: Option<u64>,
         max_memory_mb: Option<u64>,
         inflate: Option<u32>,
@@ -183,7 +156,7 @@ impl Scenario {
             Some(p) => p,
             None => default_planner(py)?,
         };
-        let scenario = Overrides {
+        let overrides = PlannerOverrides {
             planner: Some(planner),
             constraints,
             inflate,
@@ -192,8 +165,9 @@ impl Scenario {
             max_memory_mb,
             weight,
             max_depth,
-        }
-        .apply(py, self)?;
+            objective,
+        };
+        let scenario = apply(py, self, &overrides)?;
         let solved = interrupt::run(py, move |cancel| solve(&scenario, cancel))?;
         solved.map_err(|m| errors::reach_error(py, m))
     }

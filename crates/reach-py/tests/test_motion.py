@@ -113,6 +113,43 @@ def test_trajectory_is_the_cli_trajectory_file(tmp_path: Path, greedy) -> None:
     assert tr["tension"].tolist() == [[b["tension"] for b in s["booms"]] for s in cli["samples"]]
 
 
+SLOW_ROBOT = "robot: (max_reach: 5.0, extend_speed: 0.2, grasp_s: 5.0)"
+
+
+def test_trajectory_times_the_plan_under_the_scenarios_own_motion_model(tmp_path: Path) -> None:
+    # empty10 with a slow robot: the CLI times its greedy plan at 551.5 s; under the
+    # default model (what Python once used) it takes 316.0 s.
+    text = Path("scenarios/empty10.ron").read_text()
+    assert "robot: (max_reach: 5.0)" in text
+    (tmp_path / "slow.ron").write_text(text.replace("robot: (max_reach: 5.0)", SLOW_ROBOT))
+    plan = reachbot.Scenario.load(tmp_path / "slow.ron").plan(planner="greedy")
+    default = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="greedy")
+    assert plan.actions == default.actions
+    plan.save(tmp_path / "plan.json")
+    run_reach(
+        "trajectory", tmp_path / "plan.json", "-o", tmp_path / "t.json", check_code=(0, 1)
+    )
+    cli = json.loads((tmp_path / "t.json").read_text())
+    tr = plan.trajectory()
+    assert tr["total_s"] == cli["total_s"] == pytest.approx(551.5, abs=0.05)
+    assert default.trajectory()["total_s"] == pytest.approx(316.0, abs=0.05)
+    assert tr["t"].tolist() == [s["t"] for s in cli["samples"]]
+    # Read back from the plan file, the model comes with it.
+    assert reachbot.Plan.load(tmp_path / "plan.json").trajectory()["total_s"] == tr["total_s"]
+
+
+def test_a_plan_with_no_actions_has_nothing_to_time(tmp_path: Path, greedy) -> None:
+    greedy.save(tmp_path / "plan.json")
+    v = json.loads((tmp_path / "plan.json").read_text())
+    v.update(steps=[], reached_goal=False, status="budget_exhausted")
+    (tmp_path / "empty.json").write_text(json.dumps(v))
+    done = run_reach("trajectory", tmp_path / "empty.json", check_code=(1,))
+    with pytest.raises(reachbot.PlanError) as e:
+        reachbot.Plan.load(tmp_path / "empty.json").trajectory()
+    assert str(e.value) in done.stdout
+    assert "nothing to time" in str(e.value) and e.value.step == 0
+
+
 def gif_frames(data: bytes) -> tuple[int, list[int]]:
     """Frame count and per-frame durations (ms) of a GIF."""
     with Image.open(io.BytesIO(data)) as im:

@@ -64,6 +64,17 @@ def test_budget_overrides_match_the_cli(tmp_path: Path) -> None:
     assert plan.stats["expanded"] == cli["stats"]["expanded"]
 
 
+def test_objective_time_is_the_cli_plan_byte_for_byte(tmp_path: Path) -> None:
+    # `objective` goes through the same reach-core function as `reach plan --objective`.
+    _, cli_text, code = cli_plan(tmp_path, "empty10", "--planner", "astar", "--objective", "time")
+    assert code == 0
+    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar", objective="time")
+    actions = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar")
+    plan.save(tmp_path / "py.json")
+    assert untimed((tmp_path / "py.json").read_text()) == cli_text
+    assert plan.trajectory()["total_s"] <= actions.trajectory()["total_s"]
+
+
 def test_optimal_plan_is_its_own_lower_bound() -> None:
     plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar")
     assert plan.status == "optimal"

@@ -96,7 +96,11 @@ def test_from_dict_refuses_unknown_keys() -> None:
 
 @pytest.mark.parametrize(
     "flag,value,keyword",
-    [("--planner", "fast", "planner"), ("--constraints", "loose", "constraints")],
+    [
+        ("--planner", "fast", "planner"),
+        ("--constraints", "loose", "constraints"),
+        ("--objective", "speed", "objective"),
+    ],
 )
 def test_bad_planner_options_raise_the_cli_message(flag: str, value: str, keyword: str) -> None:
     # The CLI names its flag before the message; the message itself is the same.

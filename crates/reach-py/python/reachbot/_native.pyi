@@ -48,6 +48,7 @@ class Scenario:
         constraints: Optional[str] = None,
         max_seconds: Optional[float] = None,
         *,
+        objective: Optional[str] = None,
         max_expansions: Optional[int] = None,
         max_memory_mb: Optional[int] = None,
         inflate: Optional[int] = None,
@@ -57,8 +58,9 @@ class Scenario:
         """Plans the scenario and re-checks the plan with the checker.
 
         `planner` None runs `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` runs the
-        scenario's own); the other options left None keep the scenario's values (as `reach
-        plan`'s flags). The search runs on a worker thread with the GIL released; Ctrl-C
+        scenario's own); the other options left None keep the scenario's values. They are
+        `reach plan`'s flags, applied by the same function: `objective` is `actions` or
+        `time` (minimise execution time under the scenario's motion model). The search runs on a worker thread with the GIL released; Ctrl-C
         stops it and raises `KeyboardInterrupt`. A search that ends without a plan returns
         a `Plan` whose `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
     def __eq__(self, other: object, /) -> bool: ...
@@ -132,8 +134,9 @@ class Plan:
     ) -> bytes:
         """The animated GIF's bytes (what `render_gif` writes)."""
     def trajectory(self, rate_hz: float = 10.0) -> Trajectory:
-        """The plan's timed trajectory under the default physical model (docs/motion.md),
-        sampled at `rate_hz` (above 0, at most 1000): numpy arrays per sample, see
-        `Trajectory`. Raises `PlanError` for a plan file whose step moves other than one
-        part, `ValueError` for a bad rate."""
+        """The plan's timed trajectory under its robot's physical model (the scenario's
+        `robot:` fields, which plan files carry; docs/motion.md), exactly as `reach
+        trajectory` times it, sampled at `rate_hz` (above 0, at most 1000): numpy arrays per
+        sample, see `Trajectory`. Raises `PlanError` for a plan file whose step moves other
+        than one part or a plan with no actions (step 0), `ValueError` for a bad rate."""
     def _repr_html_(self) -> str: ...
