@@ -1210,6 +1210,22 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "view: a trajectory of another plan",
+            [
+                plan_edit(|_| {}),
+                trajectory_edit(|v| v["start"]["body"] = serde_json::json!([0, 0])),
+            ]
+            .concat(),
+            &["view", "p.json", "--trajectory", "t.json", "-o", "v.html"],
+            2,
+        ),
+        c(
+            "view: trajectory file missing",
+            plan_edit(|_| {}),
+            &["view", "p.json", "--trajectory", "missing.json", "-o", "v.html"],
+            2,
+        ),
+        c(
             "check: neither a plan nor a trajectory",
             vec![],
             &["check"],
@@ -1291,7 +1307,9 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
          the test fails when any message or exit code here changes. Each command runs in a folder\n\
          holding only the files the case lays out. Exit codes: 0 success, 1 no plan or invalid plan,\n\
          2 bad input or usage, 3 budget exhausted, 4 internal error (a bug in `reach`: a plan the\n\
-         checker rejects, or a panic). The internal errors below are injected on purpose with\n\
+         checker rejects, or a panic), 5 the machine refused (disk or quota full, permission\n\
+         denied, a read-only folder, the output set locked by another run: the outputs under their\n\
+         final names are left as they were; `tests/faults.rs`). The internal errors below are injected on purpose with\n\
          `REACH_DEBUG_FAULT`, which only debug builds obey. Ctrl-C (SIGINT) while planning is not\n\
          an error: the search stops and the best plan so far is written; the exit code is the one\n\
          a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`); a second\n\

@@ -25,6 +25,7 @@
 pub mod files;
 pub mod limits;
 mod map;
+pub mod output_set;
 mod overrides;
 mod render;
 pub(crate) mod validate;
@@ -34,6 +35,7 @@ pub use overrides::{OverrideError, PlannerOverrides};
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
+use crate::model::GraspModel;
 use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
 use crate::{
@@ -108,6 +110,8 @@ struct WorldFile {
     unknown: Option<UnknownCells>,
     #[serde(default)]
     anchor_image: Option<String>,
+    #[serde(default)]
+    grasp: Option<GraspModel>,
 }
 
 impl WorldFile {
@@ -134,6 +138,7 @@ impl WorldFile {
                 height,
                 obstacles: self.obstacles.unwrap_or_default(),
                 anchors: self.anchors,
+                grasp: self.grasp,
             });
         };
         if let Some(k) = [
@@ -149,13 +154,18 @@ impl WorldFile {
                 "`world.{k}` and `world.map` together: a map gives the world's size, obstacles and anchors (`anchor_image`)"
             ));
         }
-        MapSource {
+        let world = MapSource {
             map,
             cell_m: self.cell_m,
             unknown: self.unknown.unwrap_or_default(),
             anchor_image: self.anchor_image,
         }
-        .world(base)
+        .world(base)?;
+        // The grasp model's strengths are a property of the rock, not of the map's image.
+        Ok(World {
+            grasp: self.grasp,
+            ..world
+        })
     }
 }
 
