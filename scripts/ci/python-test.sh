@@ -34,7 +34,9 @@ def versions(path):
         out.setdefault(p["name"], set()).add(p["version"])
     return out
 main, py = versions("Cargo.lock"), versions("crates/reach-py/Cargo.lock")
-drift = sorted(n for n in py if n in main and py[n] != main[n])
+# Each version the module locks must be one the workspace locks (the workspace may lock more
+# versions of a crate for dependencies the module lacks, e.g. windows-sys).
+drift = sorted(n for n in py if n in main and not py[n] <= main[n])
 for n in drift:
     print(f"crates/reach-py/Cargo.lock: {n} {sorted(py[n])} but Cargo.lock has {sorted(main[n])}",
           file=sys.stderr)
