@@ -8,8 +8,11 @@ mod support;
 use std::path::Path;
 use support::{reach_in, text};
 
+/// A rectangle of cells as its corners: `((min.x, min.y), (max.x, max.y))`.
+type Corners = ((i32, i32), (i32, i32));
+
 /// The paper's cluttered obstacles, listed as a map's rectangles come back: by lowest row.
-const CLUTTERED: [((i32, i32), (i32, i32)); 4] = [
+const CLUTTERED: [Corners; 4] = [
     ((8, 8), (16, 12)),
     ((24, 12), (32, 20)),
     ((8, 20), (16, 28)),
@@ -24,7 +27,7 @@ fn scenario(world: &str) -> String {
     )
 }
 
-fn rect_world(w: i32, h: i32, rects: &[((i32, i32), (i32, i32))], anchors: &str) -> String {
+fn rect_world(w: i32, h: i32, rects: &[Corners], anchors: &str) -> String {
     let obstacles: Vec<String> = rects
         .iter()
         .map(|((a, b), (c, d))| format!("(min: ({a}, {b}), max: ({c}, {d}))"))
@@ -48,7 +51,7 @@ fn pixels(w: u32, h: u32, k: u32, value: impl Fn(i32, i32) -> u8) -> Vec<u8> {
     px
 }
 
-fn blocked(rects: &[((i32, i32), (i32, i32))], x: i32, y: i32) -> bool {
+fn blocked(rects: &[Corners], x: i32, y: i32) -> bool {
     rects
         .iter()
         .any(|&((a, b), (c, d))| x >= a && x < c && y >= b && y < d)

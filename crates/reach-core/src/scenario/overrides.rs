@@ -97,16 +97,25 @@ mod tests {
             max_seconds: Some(2.5),
             max_memory_mb: Some(64),
             weight: Some(1.5),
-            max_depth: Some(9),
+            max_depth: None,
             objective: Some("time".into()),
         };
         o.apply(&mut sc, "t").unwrap();
+        // A depth limit bounds actions, so it goes with the actions objective.
+        let depth = PlannerOverrides {
+            max_depth: Some(9),
+            objective: Some("actions".into()),
+            ..o.clone()
+        };
+        let mut deep = sc.clone();
+        depth.apply(&mut deep, "t").unwrap();
+        assert_eq!(deep.planner.max_depth, Some(9));
         let p = &sc.planner;
         assert_eq!(
             (p.name.as_str(), p.inflate, sc.constraints.as_str()),
             ("astar", 3, "strict")
         );
-        assert_eq!((p.weight, p.max_depth), (Some(1.5), Some(9)));
+        assert_eq!((p.weight, p.max_depth), (Some(1.5), None));
         assert_eq!(p.objective, Some(crate::ObjectiveName::Time));
         assert_eq!(
             (
