@@ -3,9 +3,10 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use reach_core::library::Library;
 use reach_core::plan::check_plan;
 use reach_core::plan::{PlanEncoding, PlanFile};
-use reach_core::planner::{planner_by_name, Outcome, Status, Termination};
+use reach_core::planner::{planner_by_name, Outcome, Status, TableCache, Termination};
 use reach_core::scenario::output_set::OutputSet;
 use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario};
 use std::path::{Path, PathBuf};
@@ -87,6 +88,11 @@ pub struct PlanArgs {
     /// the robot's physical model (`reach trajectory` gives the whole motion).
     #[arg(long)]
     pub timed: bool,
+    /// Answer from a plan library (`reach library build`) built for this world, robot and
+    /// profile: the stored optimum between stations, otherwise a plan through a station
+    /// with its lower bound. The goal must be a station.
+    #[arg(long, value_name = "FILE")]
+    pub library: Option<PathBuf>,
     #[command(flatten)]
     pub planner: PlannerArgs,
 }
@@ -141,6 +147,36 @@ pub fn plan_loaded(mut scenario: Scenario, origin: &str, args: &PlannerArgs) -> 
     })
 }
 
+/// Answers a scenario from a plan library, and re-checks the plan.
+pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Result<Planned> {
+    let mut scenario = Scenario::load(path)?;
+    args.apply(&mut scenario, &path.display().to_string())?;
+    let lib = Library::load(library)?;
+    lib.matches(&scenario)?;
+    let budget = scenario.planner.budget;
+    let answer = lib.answer(&scenario.problem(), budget, &TableCache::new())?;
+    let outcome = match answer {
+        Some(a) => a.outcome,
+        None => Outcome::failed(
+            Status::Infeasible { max_depth: None },
+            reach_core::planner::Stats::default(),
+        ),
+    };
+    let mut plan = PlanFile::from_outcome(&scenario, "library", &outcome);
+    plan.stats.seconds = 0.0;
+    if let Err(v) = check_plan(&plan) {
+        return Err(exit::InternalError(format!(
+            "the library answered with a plan the checker rejects: {v}"
+        ))
+        .into());
+    }
+    Ok(Planned {
+        scenario,
+        outcome,
+        plan,
+    })
+}
+
 /// The exit code for a planner outcome.
 pub fn exit_code(status: &Status) -> u8 {
     match status {
@@ -178,11 +214,19 @@ pub fn summary(p: &Planned) -> String {
         .and_then(|r| r.fallback_note(p.scenario.planner.inflate))
         .map(|n| format!("; {n}"))
         .unwrap_or_default();
-    // With the objective time, the execution time the planner minimised.
+    // With the objective time, the execution time the planner minimised and the bound on
+    // it the planner proved.
     let time = p
         .plan
         .cost_s
-        .map(|t| format!(", execution time {t:.6} s"))
+        .map(|t| match p.plan.lower_bound_s.filter(|&b| b > 0.0) {
+            Some(b) if b >= t => format!(", execution time {t:.6} s, optimal"),
+            Some(b) => format!(
+                ", execution time {t:.6} s, fastest >= {b:.6} s (gap {:.1}%)",
+                100.0 * (t - b) / b
+            ),
+            None => format!(", execution time {t:.6} s"),
+        })
         .unwrap_or_default();
     format!(
         "{}: {} {}: {}: {}{time}, {} subgoals, {} expanded, {:.3} ms{route}",
@@ -207,8 +251,15 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         if PlanEncoding::from_path(out).is_none() {
             bail!("{}: plan files end in .json or .ron", out.display());
         }
+        // `-o` writes into a folder that exists (the output set would create it).
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::metadata(dir).with_context(|| out.display().to_string())?;
+        }
     }
-    let mut planned = plan_scenario(&args.scenario, &args.planner)?;
+    let mut planned = match &args.library {
+        Some(lib) => plan_from_library(&args.scenario, lib, &args.planner)?,
+        None => plan_scenario(&args.scenario, &args.planner)?,
+    };
     if args.timed {
         let traj = planned.plan.trajectory().context("--timed")?;
         planned.plan.set_timing(&traj);

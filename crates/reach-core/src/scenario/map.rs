@@ -222,6 +222,7 @@ impl MapSource {
             height: h as i32,
             obstacles,
             anchors,
+            stations: Vec::new(),
             grasp: None,
         })
     }

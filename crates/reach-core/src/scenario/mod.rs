@@ -35,7 +35,7 @@ pub use overrides::{OverrideError, PlannerOverrides};
 pub use render::RenderSettings;
 pub use validate::robot as validate_robot;
 
-use crate::model::GraspModel;
+use crate::model::{GraspModel, Station};
 use crate::motion::{Limits, MotionModelError};
 use crate::planner::{planner_by_name, PlannerSettings, Problem};
 use crate::{
@@ -111,6 +111,8 @@ struct WorldFile {
     #[serde(default)]
     anchor_image: Option<String>,
     #[serde(default)]
+    stations: Vec<Station>,
+    #[serde(default)]
     grasp: Option<GraspModel>,
 }
 
@@ -138,6 +140,7 @@ impl WorldFile {
                 height,
                 obstacles: self.obstacles.unwrap_or_default(),
                 anchors: self.anchors,
+                stations: self.stations,
                 grasp: self.grasp,
             });
         };
@@ -163,6 +166,7 @@ impl WorldFile {
         .world(base)?;
         // The grasp model's strengths are a property of the rock, not of the map's image.
         Ok(World {
+            stations: self.stations,
             grasp: self.grasp,
             ..world
         })
@@ -321,6 +325,7 @@ impl Scenario {
                 path: origin.to_string(),
                 violation,
             })?;
+        validate::station_stances(&env, &profile).map_err(invalid)?;
         validate::guide(self, &env, &profile).map_err(invalid)
     }
 
