@@ -8,7 +8,7 @@
 //!
 //! Nothing is fetched: the script, the styles and the data are inline, and the text uses
 //! the reader's local sans-serif fonts. The page is built from `page.html`, `view.css` and
-//! `view.js` (included at compile time) and a JSON data block ([`data`]); the same plan and
+//! `view.js` (included at compile time) and a JSON data block (`view/data.rs`); the same plan and
 //! trajectory give the same bytes.
 
 mod data;
