@@ -379,6 +379,7 @@ mod tests {
                     height: 5,
                     obstacles: vec![Rect::new(Cell::new(3, 2), Cell::new(4, 3))],
                     anchors: None,
+                    stations: Vec::new(),
                     grasp: None,
                 },
                 2.0,

@@ -21,4 +21,4 @@ pub use env::Env;
 pub use limb::Limb;
 pub use physical::GraspStrength;
 pub(crate) use world::RobotFieldsLenient;
-pub use world::{check_grasp, GraspModel, GraspSite, GraspTable, Rect, Robot, World};
+pub use world::{check_grasp, GraspModel, GraspSite, GraspTable, Rect, Robot, Station, World};

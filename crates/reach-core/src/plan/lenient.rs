@@ -41,6 +41,7 @@ struct WorldDef {
     #[serde(default)]
     anchors: Option<Vec<Cell>>,
     #[serde(default)]
+    stations: Vec<crate::model::Station>,
     grasp: Option<crate::model::GraspModel>,
 }
 
@@ -131,6 +132,8 @@ pub(super) struct PlanFileIn {
     objective: Option<ObjectiveName>,
     #[serde(default)]
     cost_s: Option<f64>,
+    #[serde(default)]
+    lower_bound_s: Option<f64>,
 }
 
 impl From<PlanFileIn> for PlanFile {
@@ -180,6 +183,7 @@ impl From<PlanFileIn> for PlanFile {
             render: p.render.map(|r| r.0),
             objective: p.objective,
             cost_s: p.cost_s,
+            lower_bound_s: p.lower_bound_s,
         }
     }
 }
