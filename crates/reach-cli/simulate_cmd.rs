@@ -9,7 +9,6 @@ use reach_core::scenario::files::write_atomic;
 use reach_core::simulate::{
     trials_csv, Event, Replan, Settings, Simulator, Strength, Summary, Trial,
 };
-use reach_core::RenderSettings;
 use reach_render::bars::{write_plot, BarChart, BarRow};
 use reach_render::output::{render_animation, Targets};
 use reach_render::Scene;
@@ -243,7 +242,7 @@ fn animate(plan: &PlanFile, t: &Trial, out: &Path) -> Result<()> {
     shown.reached_goal = last == plan.goal;
     shown.subgoals.clear();
     shown.subgoal_kinds.clear();
-    let mut render = plan.render.clone().unwrap_or_else(RenderSettings::default);
+    let mut render = plan.render.clone().unwrap_or_default();
     render.title = Some(format!("trial {}: {}", t.trial, events_text(t)));
     shown.render = Some(render);
     let scene = Scene::from_plan(&shown);

@@ -40,6 +40,8 @@ pub enum SourceError {
 }
 
 /// A suite's scenarios, not yet loaded.
+// One value per suite, never in a collection: the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub enum SuiteSource {
     /// Scenario `k` is `generate(settings, first_seed + k)`, for `k < count`.
