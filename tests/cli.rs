@@ -267,7 +267,7 @@ fn no_timing_makes_plan_files_byte_identical() {
 }
 
 #[test]
-fn disk_full_keeps_the_previous_file_and_exits_2() {
+fn disk_full_keeps_the_previous_file_and_exits_5() {
     // A 16 KiB tmpfs, where mounting is allowed (root on Linux); else a path under a file.
     let d = tmp();
     let mnt = d.path().join("tiny");
@@ -311,7 +311,9 @@ fn disk_full_keeps_the_previous_file_and_exits_2() {
     } else {
         assert!(err.contains("Not a directory"), "{err}");
     }
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    // A full disk is the machine's failure (exit 5); a path under a file is bad input (2).
+    let code = if mounted { 5 } else { 2 };
+    assert_eq!(o.status.code(), Some(code), "{err}");
     assert!(
         o.stdout.is_empty(),
         "no summary for a plan that was not written"

@@ -8,7 +8,7 @@ use serde_json::Value;
 use std::path::Path;
 use support::{reach_in, scenario, text};
 
-/// Plans `empty10-strict` with `greedy-recover` (46 actions, legal under strict, so within
+/// Plans `empty10-strict` with `greedy-recover` (50 actions, legal under strict, so within
 /// every limit of the default model) into `dir/p.json`.
 fn strict_plan(dir: &Path) {
     let o = reach_in(
@@ -38,7 +38,7 @@ fn trajectory_files_have_the_documented_shape_and_the_same_bytes_every_time() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     assert_eq!(
         text(&o.stdout),
-        "empty10-strict: trajectory: 46 actions, 775.1 s of motion, 7843 samples at 10 Hz, \
+        "empty10-strict: trajectory: 50 actions, 900.4 s of motion, 9103 samples at 10 Hz, \
          within every limit of the physical model; a.json\n"
     );
     let o = reach_in(d.path(), &["trajectory", "p.json", "-o", "b.json"]);
@@ -72,9 +72,9 @@ fn trajectory_files_have_the_documented_shape_and_the_same_bytes_every_time() {
     }
     assert_eq!(v["robot"]["tension_max"], 30.0);
     let total = v["total_s"].as_f64().unwrap();
-    assert!((total - 775.1).abs() < 0.05, "{total}");
+    assert!((total - 900.4).abs() < 0.05, "{total}");
     let samples = v["samples"].as_array().unwrap();
-    assert_eq!(samples.len(), 7843);
+    assert_eq!(samples.len(), 9103);
     assert_eq!(v["violations"].as_array().unwrap().len(), 0);
     let mut last_t = 0.0;
     for s in samples {
@@ -82,7 +82,7 @@ fn trajectory_files_have_the_documented_shape_and_the_same_bytes_every_time() {
         assert!(t >= last_t && t <= total, "{t}");
         last_t = t;
         let action = s["action"].as_u64().unwrap();
-        assert!((1..=46).contains(&action));
+        assert!((1..=50).contains(&action));
         let phase = s["phase"].as_str().unwrap();
         assert!(
             [
@@ -115,7 +115,7 @@ fn trajectory_files_have_the_documented_shape_and_the_same_bytes_every_time() {
     let csv = std::fs::read_to_string(d.path().join("a.csv")).unwrap();
     assert!(csv == std::fs::read_to_string(d.path().join("b.csv")).unwrap());
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 7843 + 1);
+    assert_eq!(lines.len(), 9103 + 1);
     assert!(
         lines[0].starts_with("t,action,phase,body_x,body_y,"),
         "{}",
@@ -139,7 +139,7 @@ fn trajectory_files_have_the_documented_shape_and_the_same_bytes_every_time() {
         .as_array()
         .unwrap()
         .len();
-    assert!(n < 7843 / 3 && n > 2 * 46, "{n}");
+    assert!(n < 9103 / 3 && n > 2 * 50, "{n}");
 }
 
 #[test]
@@ -218,7 +218,7 @@ fn check_accepts_a_fresh_trajectory_and_rejects_one_replayed_faster() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
     assert_eq!(
         text(&o.stdout),
-        "t.json: valid: 7843 samples of 46 actions (775.1 s) within every limit of its \
+        "t.json: valid: 9103 samples of 50 actions (900.4 s) within every limit of its \
          robot, each action ending where it should\n"
     );
     // With its plan: both checked, and the trajectory must be the plan's.
@@ -310,7 +310,7 @@ fn timed_plans_record_each_steps_start_and_duration() {
         .iter()
         .all(|s| s.get("start").is_none() && s.get("duration").is_none()));
     let steps = timed["steps"].as_array().unwrap();
-    assert_eq!(steps.len(), 46);
+    assert_eq!(steps.len(), 50);
     for (s, t) in steps.iter().zip(traj["steps"].as_array().unwrap()) {
         assert_eq!(s["start"], t["start_s"]);
         assert_eq!(s["duration"], t["duration_s"]);
@@ -378,8 +378,8 @@ fn gif_delays(bytes: &[u8]) -> Vec<u16> {
 fn smooth_animation_has_a_frame_every_speed_over_fps_seconds_and_a_timeline() {
     let d = tempfile::tempdir().unwrap();
     strict_plan(d.path());
-    // 775.1 s of motion at 40 s a second, 10 fps: a frame every 4 s of motion, so
-    // ceil(775.1 / 4) = 194 intervals and 195 frames (the last shows the end exactly).
+    // 900.4 s of motion at 40 s a second, 10 fps: a frame every 4 s of motion, so
+    // ceil(900.4 / 4) = 226 intervals and 227 frames (the last shows the end exactly).
     let o = reach_in(
         d.path(),
         &[
@@ -388,13 +388,13 @@ fn smooth_animation_has_a_frame_every_speed_over_fps_seconds_and_a_timeline() {
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    let total: f64 = 775.1;
+    let total: f64 = 900.4;
     let expected = (total / (40.0 / 10.0)).ceil() as usize + 1;
-    assert_eq!(expected, 195);
+    assert_eq!(expected, 227);
     let out = text(&o.stdout);
     assert!(
         out.starts_with(
-            "empty10-strict: 195 frames (smooth: 775.1 s of motion at speed 40 and 10 fps), a.gif "
+            "empty10-strict: 227 frames (smooth: 900.4 s of motion at speed 40 and 10 fps), a.gif "
         ) && out.contains(", frames in f, timeline a.timeline.png, "),
         "{out}"
     );

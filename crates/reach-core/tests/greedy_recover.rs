@@ -27,10 +27,11 @@ fn recovery_fires_where_greedy_is_stuck_and_reaches_the_goal() {
     let (r, plan) = solve(&sc, "greedy-recover", Budget::default());
     assert!(r.status.is_solved(), "{}", r.status);
     assert!(plan.reached_goal);
-    // Pinned (deterministic): 10 recoveries, 46 actions, 175 expansions.
+    // Pinned (deterministic): 11 recoveries, 50 actions, 320 expansions (10, 46 and 175
+    // before the strict back end of the one move generator changed the order of moves).
     assert_eq!(
         (r.stats.recoveries, r.steps.len(), r.stats.expanded),
-        (10, 46, 175)
+        (11, 50, 320)
     );
     // The plan starts with the greedy's moves up to where it got stuck.
     assert_eq!(r.steps[..g.steps.len()], g.steps[..]);

@@ -40,7 +40,7 @@ fn syntax_error_names_line_and_column() {
         "s.ron:5:10: Unexpected field named `start`in `Robot`, expected one of `max_reach`, \
          `boom_min`, `boom_max`, `extend_speed`, `extend_accel`, `swivel_rate`, \
          `swivel_accel`, `body_speed`, `body_accel`, `grasp_s`, `release_s`, `tension_min`, \
-         `tension_min_stepping`, `tension_max`, `load` instead"
+         `tension_min_stepping`, `tension_max`, `load`, `mass`, `gravity` instead"
     );
 }
 

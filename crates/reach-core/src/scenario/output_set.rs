@@ -550,7 +550,7 @@ mod tests {
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
-        assert_eq!(left.len(), 2, "{left:?}"); // a.txt and sub, no lock or staging
+        assert_eq!(left, ["a.txt"]); // no lock, no staging, and not the `sub` it created
     }
 
     #[test]
