@@ -89,9 +89,12 @@ fn assert_within(run: &Run, budget_mib: u64, what: &str) {
     assert_eq!(run.code, Some(3), "{what}: {}{}", run.stdout, run.stderr);
 }
 
-/// Weighted A* on a 133x133 world: its two pattern tables take most of a 256 MiB budget,
+/// Weighted A* on a 133x133 world: its two pattern tables take most of a 512 MiB budget,
 /// and the Dijkstra that fills them queued about twice as much again without counting it
-/// (435 MiB peak before the scratch space was counted).
+/// (435 MiB peak at 256 MiB before the scratch space was counted). The one table engine
+/// keeps a byte per window cell and projected pair (391 MiB peak here, against 173 MiB for
+/// the old sparse u16 tables): at 256 MiB its tables no longer fit, and wastar falls back
+/// to the per-part bound and runs out of memory before improving on its seed.
 #[test]
 fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
     let dir = tempfile::tempdir().unwrap();
@@ -109,9 +112,9 @@ fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
             "20",
         ],
     );
-    let run = reach_measured(&["plan", &sc, "--planner", "wastar", "--max-memory-mb", "256"]);
+    let run = reach_measured(&["plan", &sc, "--planner", "wastar", "--max-memory-mb", "512"]);
     assert!(
-        run.peak_kib <= (256 + MEMORY_SLACK_MIB) * 1024,
+        run.peak_kib <= (512 + MEMORY_SLACK_MIB) * 1024,
         "peak {} KiB",
         run.peak_kib
     );
