@@ -166,8 +166,9 @@ fn tensions_balance_the_load_within_their_limits_where_the_plan_is_legal() {
                     // The instant that ends one action starts the next: a violation
                     // reported there for the action that ends covers the sample too.
                     assert!(
-                        tr.violations.iter().any(|v| v.step == s.step
-                            || (v.step + 1 == s.step && v.t_s == s.t)),
+                        tr.violations
+                            .iter()
+                            .any(|v| v.step == s.step || (v.step + 1 == s.step && v.t_s == s.t)),
                         "{} t={}: unheld but not reported (step {})",
                         p.scenario,
                         s.t,
