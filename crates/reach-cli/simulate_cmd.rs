@@ -6,6 +6,7 @@ use reach_core::library::Library;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{Budget, PlannerSettings};
 use reach_core::scenario::files::write_atomic;
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::simulate::{
     trials_csv, Event, Replan, Settings, Simulator, Strength, Summary, Trial,
 };
@@ -185,11 +186,15 @@ pub fn run(args: &SimulateArgs) -> Result<u8> {
     let mut sim = Simulator::new(&plan, &settings)?;
     let trials = sim.run();
     let summary = Summary::of(&trials);
-    std::fs::create_dir_all(&args.out)
+    // The folder is one output set: staged whole and moved into place when every file
+    // is written, so a killed run leaves the previous folder (or none).
+    let set = OutputSet::begin([&args.out])?;
+    let out = set.stage(&args.out).to_path_buf();
+    std::fs::create_dir_all(&out)
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-    write_output(&args.out.join("trials.csv"), trials_csv(&trials).as_bytes())?;
+    write_output(&out.join("trials.csv"), trials_csv(&trials).as_bytes())?;
     write_output(
-        &args.out.join("summary.md"),
+        &out.join("summary.md"),
         summary_md(&plan, args, &summary, &about).as_bytes(),
     )?;
     let row = BarRow {
@@ -199,7 +204,7 @@ pub fn run(args: &SimulateArgs) -> Result<u8> {
         p95_seconds: summary.p95_s,
     };
     write_plot(
-        &args.out.join("success.png"),
+        &out.join("success.png"),
         &BarChart {
             title: "Execution with slipping grasps",
             share_caption: "success rate",
@@ -211,8 +216,9 @@ pub fn run(args: &SimulateArgs) -> Result<u8> {
         let t = trials
             .get(k as usize)
             .with_context(|| format!("--animate {k}: there are {} trials", trials.len()))?;
-        animate(&plan, t, &args.out)?;
+        animate(&plan, t, &out)?;
     }
+    crate::interrupt::during_commit(|| set.commit())?;
     println!(
         "{}: {} trials: success {:.1}%, mean {:.3} s, p95 {:.3} s, {} slips, {} re-plans, {} falls; {}",
         plan.scenario,
