@@ -49,7 +49,8 @@ pub struct SimulateArgs {
     /// Standard deviation of grasp strength (N) instead of tension_max / 5.
     #[arg(long, value_name = "N")]
     pub grasp_sd: Option<f64>,
-    /// Output folder: DIR/trials.csv, DIR/summary.md, DIR/success.png.
+    /// Output folder: DIR/trials.csv, DIR/summary.md, DIR/success.png; written as a whole and
+    /// moved into place when complete, replacing the folder of an earlier run.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Also draw trial K as DIR/trial-K.gif, its slips and re-plans named in the title.
