@@ -12,8 +12,8 @@ use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{Outcome, Quality, Status};
 use reach_render::output::write_file;
-use reach_render::view;
 use reach_render::smooth::{SmoothOptions, DEFAULT_FPS, DEFAULT_SPEED};
+use reach_render::view;
 use std::path::PathBuf;
 
 /// The fewest actions any plan needs, as far as the planner proved it: the one place the
