@@ -66,9 +66,16 @@ def test_budget_overrides_match_the_cli(tmp_path: Path) -> None:
 
 def test_objective_time_is_the_cli_plan_byte_for_byte(tmp_path: Path) -> None:
     # `objective` goes through the same reach-core function as `reach plan --objective`.
-    _, cli_text, code = cli_plan(tmp_path, "empty10", "--planner", "astar", "--objective", "time")
+    # auto under an expansion budget (and a clock that never fires) is deterministic and
+    # fast; a time-optimal astar on empty10 takes minutes.
+    budget = ("--max-expansions", "20000", "--max-seconds", "600")
+    _, cli_text, code = cli_plan(
+        tmp_path, "empty10", "--planner", "auto", "--objective", "time", *budget
+    )
     assert code == 0
-    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar", objective="time")
+    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(
+        planner="auto", objective="time", max_expansions=20000, max_seconds=600
+    )
     actions = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar")
     plan.save(tmp_path / "py.json")
     assert untimed((tmp_path / "py.json").read_text()) == cli_text
