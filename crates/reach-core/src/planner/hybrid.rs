@@ -1,17 +1,15 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
+use super::best_first::BestFirstSearch;
 use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
-use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
-use crate::search::astar::{BestFirst, Lazy};
-use crate::search::BestFirstOptions;
-use crate::search::{drive, SearchEnd};
-use crate::{Cell, Objective};
+use crate::search::{BestFirstOptions, SearchEnd};
+use crate::Cell;
 
 /// The greedy planner's A* body path and line-of-sight subgoals, with each segment solved
 /// by exact search (A*, pattern tables toward the segment's goal) instead of the fixed
@@ -82,10 +80,6 @@ impl Planner for Hybrid {
             Ok(g) => g,
             Err(e) => return finish(Outcome::failed(e.into(), stats), &term),
         };
-        let costs = match problem.objective {
-            Objective::Time(lim) => Some(TimeCosts::new(lim, setup.pk)),
-            Objective::Actions => None,
-        };
         let mut steps: Vec<Step> = Vec::new();
         let mut cur = setup.start;
         let mut status = Status::Solved {
@@ -126,7 +120,6 @@ impl Planner for Hybrid {
                     goal,
                     window,
                     pairings,
-                    costs: costs.as_ref(),
                 };
                 end = match self.segment(&setup, seg, &term, &mut stats) {
                     Ok(end) => end,
@@ -165,13 +158,11 @@ impl Planner for Hybrid {
 }
 
 /// One segment's search: from `cur` toward `goal`, bodies kept in `window`.
-struct Segment<'c, 'p> {
+struct Segment<'p> {
     cur: u64,
     goal: PatternGoal,
     window: (Cell, Cell),
     pairings: &'p [usize],
-    /// Execution-time costs, when time is the objective.
-    costs: Option<&'c TimeCosts>,
 }
 
 impl Hybrid {
@@ -179,7 +170,7 @@ impl Hybrid {
     fn segment(
         &self,
         setup: &SearchSetup<'_>,
-        seg: Segment<'_, '_>,
+        seg: Segment<'_>,
         term: &Termination,
         stats: &mut Stats,
     ) -> Result<SearchEnd<Node>, super::Limit> {
@@ -188,7 +179,6 @@ impl Hybrid {
             goal,
             window,
             pairings,
-            costs,
         } = seg;
         let h = setup.heuristic(self.heuristic, &self.tables, goal, window, pairings, term)?;
         // A configuration that cannot be packed is never reached.
@@ -202,31 +192,16 @@ impl Hybrid {
         };
         // Every segment's search counts in the solve's statistics directly, so the expansion
         // budget counts over all segments.
-        if let Some(costs) = costs {
-            let env = &setup.problem.env;
-            let th = TimeHeuristic::new(h, goal, *costs.limits(), env);
-            let mut search = BestFirst::with_costs(
-                Node::new(cur, None),
-                |n: &Node| setup.successors(n),
-                Lazy {
-                    estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                    exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-                },
-                |n: &Node| th.h(env, &setup.pk, n.key()),
-                success,
-                1.0,
-                None,
-            );
-            return Ok(drive(&mut search, term, stats));
-        }
-        let mut search = BestFirst::new(
-            Node::new(cur, None),
-            |n: &Node| setup.successors(n),
-            |n: &Node| setup.h(&h, n.key()),
+        let run = BestFirstSearch {
+            moves: None,
+            from: cur,
             success,
-            BestFirstOptions::default(),
-        );
-        Ok(drive(&mut search, term, stats))
+            opts: BestFirstOptions::default(),
+            time_upper_bound: None,
+        };
+        Ok(setup
+            .best_first(&setup.estimate(h, goal), run, term, stats)
+            .end)
     }
 
     fn window(&self, problem: &Problem, a: Cell, b: Cell) -> (Cell, Cell) {

@@ -3,6 +3,7 @@
 mod action_elimination;
 mod astar;
 mod auto;
+mod best_first;
 mod bfs;
 mod bfs_tree;
 mod gait;

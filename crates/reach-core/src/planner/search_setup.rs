@@ -9,7 +9,9 @@ use crate::exact::heuristic::{Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::{Node, Packing};
 use crate::exact::patterns::{PatternGoal, PatternShapes, TableSpec};
+use crate::exact::time::TimeCosts;
 use crate::exact::{HeldTables, TableCache};
+use crate::motion::Limits;
 use crate::search::SearchEnd;
 use crate::{Cell, Limb, Objective};
 use std::cell::OnceCell;
@@ -49,6 +51,9 @@ pub(crate) struct SearchSetup<'a> {
     /// `docs/search.md`).
     skip_repeat: [bool; 5],
     shapes: OnceCell<Option<(Arc<PatternShapes>, Reservation)>>,
+    /// Execution-time costs, built at the first search on time and kept for the next
+    /// (hybrid's segments, auto's phases).
+    time_costs: OnceCell<TimeCosts>,
 }
 
 impl<'a> SearchSetup<'a> {
@@ -85,6 +90,7 @@ impl<'a> SearchSetup<'a> {
                 problem.profile.merges_repeated_moves(l) && !(timed && l == Limb::Body)
             }),
             shapes: OnceCell::new(),
+            time_costs: OnceCell::new(),
         })
     }
 
@@ -189,6 +195,12 @@ impl<'a> SearchSetup<'a> {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
         let tables = || self.pattern_tables(cache, &spec, threads, None, term);
         Heuristic::build(kind, tables, goal)
+    }
+
+    /// The execution-time costs of actions under `lim` (the problem's time objective),
+    /// built at the first call.
+    pub fn time_costs(&self, lim: Limits) -> &TimeCosts {
+        self.time_costs.get_or_init(|| TimeCosts::new(lim, self.pk))
     }
 
     /// `h` of a key under a heuristic built for this setup.

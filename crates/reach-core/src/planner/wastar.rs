@@ -1,6 +1,6 @@
 //! `wastar`: weighted A*, seeded by the greedy plan.
 
-use super::astar::{solve_best_first, BestFirstRun};
+use super::best_first::{solve_best_first, BestFirstRun};
 use super::outcome::{finish, round_up};
 use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};

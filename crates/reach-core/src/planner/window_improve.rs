@@ -10,6 +10,7 @@
 //! every move comes from the successor generator, so the new plan is legal; it is never
 //! longer than the last.
 
+use super::best_first::{BestFirstSearch, Estimate};
 use super::search_setup::SearchSetup;
 use super::{Budget, Problem, Stats, Step, Termination};
 use crate::exact::heuristic::Heuristic;
@@ -17,8 +18,7 @@ use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, TableSpec};
 use crate::exact::TableCache;
-use crate::search::astar::BestFirst;
-use crate::search::{drive, BestFirstOptions, SearchEnd};
+use crate::search::{BestFirstOptions, SearchEnd};
 use crate::{Cell, Config};
 
 /// Settings of one improvement sweep.
@@ -33,14 +33,14 @@ pub struct WindowSettings {
 }
 
 /// Counters of a sweep.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct SweepStats {
     /// Windows searched.
     pub windows: usize,
     /// Windows that found a shorter path.
     pub improved: usize,
-    /// Expansions over all windows.
-    pub expanded: u64,
+    /// What the windows' searches did, over all windows.
+    pub stats: Stats,
 }
 
 /// One sweep over the plan; returns the (possibly) shorter plan.
@@ -90,32 +90,30 @@ pub(crate) fn improve_sweep(
         if let Ok(Some(t)) = setup.pattern_tables(cache, &spec, 1, None, term) {
             tables.add(t);
         }
-        let hf = |k: u64| -> u32 { tables.h(&problem.env, &pk, k) };
         moves.set_window(Some((lo, hi)));
         // The solve's clock, cancel flag and ledger; its own expansion cap.
         let inner = term.narrowed(Budget {
             max_expansions: Some(ws.max_expansions),
             ..*term.budget()
         });
-        let mv = &*moves;
-        let mut search = BestFirst::new(
-            Node::new(ka, None),
-            |n: &Node| {
-                let mut out = Vec::with_capacity(256);
-                mv.successors(n.key(), setup.skip(n), &mut out);
-                out
-            },
-            |n: &Node| hf(n.key()),
-            |n: &Node| n.key() == kb,
-            BestFirstOptions {
+        // A window is shorter by its count of actions: the estimate is the action
+        // heuristic whatever the problem's objective.
+        let run = BestFirstSearch {
+            moves: Some(&*moves),
+            from: ka,
+            success: |n: &Node| n.key() == kb,
+            opts: BestFirstOptions {
                 weight: 1.0,
                 upper_bound: Some((b - a) as u32),
             },
-        );
+            time_upper_bound: None,
+        };
         let mut s = Stats::default();
-        let end = drive(&mut search, &inner, &mut s);
+        let end = setup
+            .best_first(&Estimate::Actions(tables), run, &inner, &mut s)
+            .end;
         st.windows += 1;
-        st.expanded += s.expanded;
+        st.stats.absorb(&s);
         if let SearchEnd::Found(path) = end {
             let steps = setup.steps(&path);
             if steps.len() < b - a {

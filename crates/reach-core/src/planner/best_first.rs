@@ -1,0 +1,226 @@
+//! The one best-first search of the informed planners: astar, wastar, hybrid's segments,
+//! auto's restarts and time phase, and the windows. The objective branch (fewest actions,
+//! or least execution time with its edge costs and time heuristic) is taken here and
+//! nowhere else.
+
+use super::outcome::finish;
+use super::search_setup::{outcome, whole_grid, SearchSetup};
+use super::{Outcome, Problem, Quality, Stats, Status, Termination};
+use crate::exact::heuristic::{self, Heuristic, HeuristicKind};
+use crate::exact::moves::MoveGen;
+use crate::exact::packing::Node;
+use crate::exact::patterns::PatternGoal;
+use crate::exact::time::TimeHeuristic;
+use crate::exact::TableCache;
+use crate::motion::Limits;
+use crate::search::astar::{BestFirst, Lazy};
+use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
+use crate::Objective;
+use std::borrow::Borrow;
+
+/// What a best-first search orders its nodes by: an action heuristic (owned, or borrowed
+/// by a caller that adds tables between searches), or under the time objective the time
+/// heuristic built on one.
+pub(crate) enum Estimate<H: Borrow<Heuristic> = Heuristic> {
+    /// Fewest actions: every edge costs 1.
+    Actions(H),
+    /// Least execution time: edges cost their durations in microseconds under the limits.
+    Time(TimeHeuristic, Limits),
+}
+
+/// One best-first search of a set-up problem.
+pub(crate) struct BestFirstSearch<'m, 'p, G> {
+    /// The successor generator (`None`: the setup's own).
+    pub moves: Option<&'m MoveGen<'p>>,
+    /// The key searched from.
+    pub from: u64,
+    /// Whether a node ends the search.
+    pub success: G,
+    /// Weight, and upper bound on actions (under the time objective only the weight).
+    pub opts: BestFirstOptions,
+    /// Under the time objective: nodes with `g + h` at least this many microseconds are
+    /// dropped (an incumbent's execution time).
+    pub time_upper_bound: Option<u64>,
+}
+
+/// How a [`BestFirstSearch`] ended.
+pub(crate) struct Searched {
+    /// The search's end.
+    pub end: SearchEnd<Node>,
+    /// Under the time objective, a search that stopped: a lower bound on the execution
+    /// time of any plan (us), from the largest `f` expanded.
+    pub time_bound: Option<u64>,
+}
+
+impl SearchSetup<'_> {
+    /// The estimate of the problem's objective toward `goal`, from the action heuristic `h`
+    /// built toward it.
+    pub fn estimate(&self, h: Heuristic, goal: PatternGoal) -> Estimate {
+        match self.problem.objective {
+            Objective::Time(lim) => {
+                Estimate::Time(TimeHeuristic::new(h, goal, lim, &self.problem.env), lim)
+            }
+            Objective::Actions => Estimate::Actions(h),
+        }
+    }
+
+    /// Runs one best-first search ordered by `est`, its counts added to `stats` (which the
+    /// budget's expansion cap reads: a caller that wants a count of its own passes fresh
+    /// statistics).
+    pub fn best_first<H: Borrow<Heuristic>, G: Fn(&Node) -> bool>(
+        &self,
+        est: &Estimate<H>,
+        run: BestFirstSearch<'_, '_, G>,
+        term: &Termination,
+        stats: &mut Stats,
+    ) -> Searched {
+        let BestFirstSearch {
+            moves,
+            from,
+            success,
+            opts,
+            time_upper_bound,
+        } = run;
+        let moves = moves.unwrap_or(&self.moves);
+        let successors = |n: &Node| {
+            let mut out = Vec::with_capacity(128);
+            moves.successors(n.key(), self.skip(n), &mut out);
+            out
+        };
+        let env = &self.problem.env;
+        match est {
+            Estimate::Actions(h) => {
+                let h = h.borrow();
+                let mut search = BestFirst::new(
+                    Node::new(from, None),
+                    successors,
+                    |n: &Node| h.h(env, &self.pk, n.key()),
+                    success,
+                    opts,
+                );
+                let end = drive(&mut search, term, stats);
+                Searched {
+                    end,
+                    time_bound: None,
+                }
+            }
+            // The same kernel with costs; the bound is on time, so the upper bound on
+            // actions does not apply.
+            Estimate::Time(th, lim) => {
+                let costs = self.time_costs(*lim);
+                let mut search = BestFirst::with_costs(
+                    Node::new(from, None),
+                    successors,
+                    Lazy {
+                        estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
+                        exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
+                    },
+                    |n: &Node| th.h(env, &self.pk, n.key()),
+                    success,
+                    opts.weight,
+                    time_upper_bound,
+                );
+                let end = drive(&mut search, term, stats);
+                let time_bound = match end {
+                    SearchEnd::Stopped { .. } => search.cost_lower_bound(),
+                    _ => None,
+                };
+                Searched { end, time_bound }
+            }
+        }
+    }
+}
+
+/// What one best-first search over the whole problem is run with.
+pub(crate) struct BestFirstRun<'a> {
+    /// The heuristic.
+    pub kind: HeuristicKind,
+    /// Where the pattern shapes come from.
+    pub tables: &'a TableCache,
+    /// Which foot pairings the pattern tables use.
+    pub pairings: &'a [usize],
+    /// Weight and upper bound of the search.
+    pub opts: BestFirstOptions,
+    /// What a plan found may claim.
+    pub quality: Quality,
+    /// Deepest plan looked for.
+    pub max_depth: Option<u32>,
+    /// Under the time objective: nodes with `g + h` at least this many microseconds are
+    /// dropped (an incumbent's execution time).
+    pub time_upper_bound: Option<u64>,
+}
+
+/// How [`solve_best_first`] ended.
+pub(crate) struct BestFirstEnd {
+    /// The outcome.
+    pub outcome: Outcome,
+    /// `h(start)`, a lower bound on the plan length, when the problem could be set up (from
+    /// the heuristic searched with, or the per-part bound when the budget stopped the
+    /// heuristic's build) and finite; `None` under the time objective.
+    pub h_start: Option<u32>,
+    /// Under the time objective, a search that stopped: a lower bound on the execution
+    /// time of any plan (us), from the largest `f` expanded.
+    pub time_bound: Option<u64>,
+}
+
+/// One best-first search over the whole problem (astar, wastar, auto's time phase): builds
+/// the heuristic, searches, reports (with the bounds of [`BestFirstEnd`]).
+pub(crate) fn solve_best_first(
+    problem: &Problem,
+    term: &Termination,
+    run: BestFirstRun<'_>,
+) -> BestFirstEnd {
+    let BestFirstRun {
+        kind,
+        tables,
+        pairings,
+        opts,
+        quality,
+        max_depth,
+        time_upper_bound,
+    } = run;
+    let ended = |outcome, h_start| BestFirstEnd {
+        outcome,
+        h_start,
+        time_bound: None,
+    };
+    let mut stats = Stats::default();
+    let setup = match SearchSetup::new(problem, term) {
+        Ok(s) => s,
+        Err(status) => return ended(finish(Outcome::failed(status, stats), term), None),
+    };
+    let goal = PatternGoal::Config(problem.goal);
+    let h = match setup.heuristic(kind, tables, goal, whole_grid(problem), pairings, term) {
+        Ok(h) => h,
+        Err(limit) => {
+            let parts = heuristic::parts(&problem.env, &problem.start, &problem.goal);
+            let status = Status::BudgetExhausted {
+                limit,
+                lower_bound: Some(parts).filter(|&b| b > 0),
+            };
+            return ended(finish(Outcome::failed(status, stats), term), Some(parts));
+        }
+    };
+    let est = setup.estimate(h, goal);
+    let (h_start, max_depth) = match &est {
+        Estimate::Actions(h) => (
+            Some(setup.h(h, setup.start)).filter(|&v| v != DEAD_END),
+            max_depth,
+        ),
+        // A depth limit bounds actions, not time.
+        Estimate::Time(..) => (None, None),
+    };
+    let run = BestFirstSearch {
+        moves: None,
+        from: setup.start,
+        success: |n: &Node| setup.is_goal(n),
+        opts,
+        time_upper_bound,
+    };
+    let s = setup.best_first(&est, run, term, &mut stats);
+    BestFirstEnd {
+        outcome: finish(outcome(&setup, s.end, quality, max_depth, stats), term),
+        h_start,
+        time_bound: s.time_bound,
+    }
+}
