@@ -274,3 +274,29 @@ fn auto_keeps_greedy_recovers_plan_at_a_tiny_budget() {
         assert!(check_plan(&file).is_ok() && file.reached_goal, "{name}");
     }
 }
+
+/// Every search `auto` runs counts in every statistic it reports (merged by
+/// `Stats::absorb`): sent straight to the windows (no weighted searches), the successors
+/// its window searches generate add to greedy-recover's, not only their expansions.
+#[test]
+fn auto_counts_its_window_searches_in_every_statistic() {
+    let p = scenario("empty10.ron").problem();
+    let budget = Budget {
+        max_seconds: Some(60.0),
+        ..Budget::default()
+    };
+    let alone = GreedyRecover::default().solve(&p, &budget);
+    let auto = Auto {
+        weights: Vec::new(),
+        ..Auto::default()
+    };
+    let o = auto.solve(&p, &budget);
+    assert!(o.stats.expanded > alone.stats.expanded, "{:?}", o.stats);
+    let window_expansions = o.stats.expanded - alone.stats.expanded;
+    assert!(
+        o.stats.generated > alone.stats.generated + window_expansions,
+        "auto {:?}, greedy-recover {:?}",
+        o.stats,
+        alone.stats
+    );
+}

@@ -168,6 +168,15 @@ fn auto_time_claims(p: &Problem, a: &Problem, best: Option<u64>) -> Option<Strin
         if timed.lower_bound.is_some() {
             return Some("an action bound under the time objective".into());
         }
+        // A claim beyond `feasible` needs a stated (proven) time bound: a stopped time
+        // search that proved nothing claims nothing.
+        if let Status::Solved { quality } = &timed.status {
+            if timed.lower_bound_us.is_none() && *quality != Quality::Feasible {
+                return Some(format!(
+                    "{quality:?} without a time bound ({max_expansions:?})"
+                ));
+            }
+        }
         let fewest = auto.solve(a, &budget);
         match (fewest.status.reaches_goal(), timed.status.reaches_goal()) {
             (true, false) => return Some(format!("no time plan: {}", timed.status)),

@@ -8,9 +8,10 @@
 //! subgoal demands of the feet; a [`GivenGuide`] replaces the planned body path or
 //! subgoals.
 
+use super::follow_guide::follow_guide;
 use super::gait::{prepare, run_gait, Cycles, GaitEnd, GaitTarget, HindDistance};
 use super::outcome::finish;
-use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
+use super::{Outcome, Planner, Problem, Stats, Status, Termination};
 use crate::guide::{GivenGuide, SubgoalStance};
 
 /// The fixed-gait greedy planner.
@@ -43,49 +44,36 @@ impl Planner for Greedy {
     }
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
-        let mut stats = Stats::default();
         let guide = match prepare(problem, self.inflate, &self.guide, self.stance, term) {
             Ok(g) => g,
-            Err(status) => return finish(Outcome::failed(status, stats), term),
+            Err(status) => return finish(Outcome::failed(status, Stats::default()), term),
         };
-        let mut cur = problem.start;
-        let mut steps = Vec::new();
-        let mut status = Status::Solved {
-            quality: Quality::Feasible,
-        };
-        for (k, (goal, kind)) in guide.subgoals.iter().zip(&guide.kinds).enumerate() {
+        follow_guide(guide, problem.start, term, |leg, cur, steps, stats| {
             let target = GaitTarget {
-                goal: *goal,
-                kind: *kind,
+                goal: *leg.goal,
+                kind: leg.kind,
             };
             let end = run_gait(
                 problem,
-                &mut cur,
+                cur,
                 &target,
                 self.hind,
                 Cycles::Unchanged,
-                &mut steps,
-                &mut stats,
+                steps,
+                stats,
                 term,
             );
             match end {
-                GaitEnd::Reached => {}
-                GaitEnd::Stuck => {
-                    status = Status::Stuck {
-                        subproblem: k,
-                        state: cur,
-                    };
-                    break;
-                }
-                GaitEnd::OutOfBudget(limit) => {
-                    status = Status::BudgetExhausted {
-                        limit,
-                        lower_bound: None,
-                    };
-                    break;
-                }
+                GaitEnd::Reached => None,
+                GaitEnd::Stuck => Some(Status::Stuck {
+                    subproblem: leg.k,
+                    state: *cur,
+                }),
+                GaitEnd::OutOfBudget(limit) => Some(Status::BudgetExhausted {
+                    limit,
+                    lower_bound: None,
+                }),
             }
-        }
-        finish(Outcome::with_guide(status, steps, guide, stats), term)
+        })
     }
 }

@@ -26,10 +26,11 @@
 //!
 //! [`Greedy`]: super::Greedy
 
+use super::follow_guide::follow_guide;
 use super::gait::{prepare, run_gait, Cycles, GaitEnd, GaitTarget, HindDistance};
 use super::outcome::finish;
 use super::search_setup::SearchSetup;
-use super::{Budget, Limit, Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
+use super::{Budget, Limit, Outcome, Planner, Problem, Stats, Status, Step, Termination};
 use crate::exact::packing::Node;
 use crate::guide::{GivenGuide, SubgoalKind, SubgoalStance};
 use crate::search::bfs::Bfs;
@@ -241,10 +242,9 @@ impl Planner for GreedyRecover {
     }
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
-        let mut stats = Stats::default();
         let guide = match prepare(problem, self.inflate, &self.guide, self.stance, term) {
             Ok(g) => g,
-            Err(status) => return finish(Outcome::failed(status, stats), term),
+            Err(status) => return finish(Outcome::failed(status, Stats::default()), term),
         };
         // Without a packing (a world too large for 61 bits), or when the budget has no room
         // for the move tables, there is no recovery.
@@ -255,34 +255,25 @@ impl Planner for GreedyRecover {
             _ => None,
         };
         let setup = setup.ok();
-        let mut cur = problem.start;
-        let mut steps = Vec::new();
-        let mut status = Status::Solved {
-            quality: Quality::Feasible,
-        };
-        for (k, (goal, kind)) in guide.subgoals.iter().zip(&guide.kinds).enumerate() {
+        follow_guide(guide, problem.start, term, |leg, cur, steps, stats| {
             let target = GaitTarget {
-                goal: *goal,
-                kind: *kind,
+                goal: *leg.goal,
+                kind: leg.kind,
             };
             let end = self.subproblem(
                 problem,
                 setup.as_ref(),
-                k,
+                leg.k,
                 &target,
-                &mut cur,
-                &mut steps,
-                &mut stats,
+                cur,
+                steps,
+                stats,
                 term,
             );
-            if let Some(s) = end {
-                status = match (s, &no_room) {
-                    (Status::Stuck { .. }, Some(budget)) => budget.clone(),
-                    (s, _) => s,
-                };
-                break;
-            }
-        }
-        finish(Outcome::with_guide(status, steps, guide, stats), term)
+            end.map(|s| match (s, &no_room) {
+                (Status::Stuck { .. }, Some(budget)) => budget.clone(),
+                (s, _) => s,
+            })
+        })
     }
 }

@@ -1,9 +1,10 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
 use super::best_first::BestFirstSearch;
+use super::follow_guide::follow_guide;
 use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
-use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
+use super::{Outcome, Planner, Problem, Stats, Status, Termination};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
 use crate::exact::{HeuristicKind, TableCache};
@@ -64,7 +65,7 @@ impl Planner for Hybrid {
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
         let term = defaults(term);
-        let mut stats = Stats::default();
+        let stats = Stats::default();
         let mut setup = match SearchSetup::new(problem, &term) {
             Ok(s) => s,
             Err(status) => return finish(Outcome::failed(status, stats), &term),
@@ -80,15 +81,12 @@ impl Planner for Hybrid {
             Ok(g) => g,
             Err(e) => return finish(Outcome::failed(e.into(), stats), &term),
         };
-        let mut steps: Vec<Step> = Vec::new();
-        let mut cur = setup.start;
-        let mut status = Status::Solved {
-            quality: Quality::Feasible,
-        };
-        for (k, (sg, kind)) in guide.subgoals.iter().zip(&guide.kinds).enumerate() {
-            let here = setup.body(cur);
-            if kind.reached(&setup.pk.decode(cur), sg) {
-                continue;
+        let start = setup.start;
+        follow_guide(guide, start, &term, |leg, cur, steps, stats| {
+            let (sg, kind) = (leg.goal, leg.kind);
+            let here = setup.body(*cur);
+            if kind.reached(&setup.pk.decode(*cur), sg) {
+                return None;
             }
             let goal = match kind {
                 SubgoalKind::Configuration => PatternGoal::Config(*sg),
@@ -116,12 +114,12 @@ impl Planner for Hybrid {
             for window in windows {
                 setup.moves.set_window(Some(window));
                 let seg = Segment {
-                    cur,
+                    cur: *cur,
                     goal,
                     window,
                     pairings,
                 };
-                end = match self.segment(&setup, seg, &term, &mut stats) {
+                end = match self.segment(&setup, seg, &term, stats) {
                     Ok(end) => end,
                     Err(limit) => SearchEnd::Stopped {
                         limit,
@@ -135,25 +133,19 @@ impl Planner for Hybrid {
             match end {
                 SearchEnd::Found(path) => {
                     steps.extend(setup.steps(&path));
-                    cur = path.last().map_or(cur, |n| n.key());
+                    *cur = path.last().map_or(*cur, |n| n.key());
+                    None
                 }
-                SearchEnd::Exhausted { .. } => {
-                    status = Status::Stuck {
-                        subproblem: k,
-                        state: setup.pk.decode(cur),
-                    };
-                    break;
-                }
-                SearchEnd::Stopped { limit, .. } => {
-                    status = Status::BudgetExhausted {
-                        limit,
-                        lower_bound: None,
-                    };
-                    break;
-                }
+                SearchEnd::Exhausted { .. } => Some(Status::Stuck {
+                    subproblem: leg.k,
+                    state: setup.pk.decode(*cur),
+                }),
+                SearchEnd::Stopped { limit, .. } => Some(Status::BudgetExhausted {
+                    limit,
+                    lower_bound: None,
+                }),
             }
-        }
-        finish(Outcome::with_guide(status, steps, guide, stats), &term)
+        })
     }
 }
 

@@ -6,6 +6,7 @@ mod auto;
 mod best_first;
 mod bfs;
 mod bfs_tree;
+mod follow_guide;
 mod gait;
 mod greedy;
 mod greedy_recover;
