@@ -24,7 +24,6 @@
 pub(crate) mod astar;
 pub(crate) mod bfs;
 mod bfs_tree;
-mod hash;
 mod iddfs;
 mod open_list;
 mod stats;
@@ -33,7 +32,12 @@ mod termination;
 pub use astar::{astar, best_first, best_first_costed, BestFirstOptions, Cost, DEAD_END};
 pub use bfs::bfs;
 pub use bfs_tree::bfs_tree;
-pub(crate) use hash::{KeyMap, KeySet};
+/// The search's hash map: `rustc-hash`'s multiply-and-rotate hasher, for keys that are
+/// already well spread integers (SipHash is several times slower here and its DoS
+/// resistance buys nothing for keys the planner makes itself); no random seed.
+pub(crate) type KeyMap<K, V> = rustc_hash::FxHashMap<K, V>;
+/// The search's hash set (see [`KeyMap`]).
+pub(crate) type KeySet<K> = rustc_hash::FxHashSet<K>;
 pub use iddfs::iddfs;
 pub use stats::Stats;
 pub use termination::{Budget, Clock, Limit, Reservation, Termination};
