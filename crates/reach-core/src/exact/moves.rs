@@ -131,13 +131,12 @@ impl<'a> MoveGen<'a> {
     }
 
     /// Whether the strict back end may generate this problem's moves: it implements the
-    /// `strict` rules for a robot under no load, so a problem whose rules depend on a load
-    /// on the body must keep the generic path (every move through `Profile::check_move`).
-    /// The one gate between the back end and the rules: a rule the back end does not
+    /// `strict` rules, with force closure when nothing loads the body and the load rules
+    /// of `rules::load` (stance, foot move, body move with its inertia) when something
+    /// does. The one gate between the back end and the rules: a rule the back end does not
     /// implement must turn it off here.
     pub fn fast_backend_sound(problem: &Problem) -> bool {
         problem.profile.name() == crate::ProfileName::Strict
-            && !crate::rules::under_load(&problem.env)
     }
 
     /// Feet may stand only on the world's anchor cells (the `on_anchors` rule).

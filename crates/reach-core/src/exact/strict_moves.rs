@@ -8,7 +8,8 @@
 //! - decides the translation-invariant rules (distinct cells, reach, legs clear of the
 //!   body, legs uncrossed) from the paper fast path's offset tables ([`ShapeTables`]);
 //! - tests `support` once per foot (it depends only on the three other legs, not on where
-//!   the lifted foot goes) and positive spanning with small integer cross products;
+//!   the lifted foot goes) and positive spanning with small integer cross products; under
+//!   a load, the load rules of `rules::load` instead (the same calls the rules make);
 //! - tabulates "leg i at offset o clears every obstacle" per body cell, lazily;
 //! - decides a body move's sweep with one pass over the union of the critical parameters
 //!   of every condition, in `i64` body-relative coordinates (the same exact method as
@@ -21,6 +22,7 @@ use super::packing::{Node, Packing};
 use crate::model::geometry::{segment_enters_open_rect, Segment, P2};
 use crate::model::CORNER_OFFSETS;
 use crate::problem::Problem;
+use crate::rules::Loading;
 use crate::{Cell, Limb};
 use std::cell::OnceCell;
 
@@ -111,6 +113,9 @@ pub struct StrictMoves<'a> {
     /// Per body cell and foot, the offsets whose leg clears every obstacle (lazy).
     leg_clear: Vec<OnceCell<[u128; 4]>>,
     window: Option<(Cell, Cell)>,
+    /// The load on the body, when there is one: then the tension rules are the load's
+    /// (`rules::load`), decided on the configuration itself, not force closure.
+    load: Option<Loading>,
 }
 
 fn strict_profile(problem: &Problem) -> bool {
@@ -130,9 +135,8 @@ fn strict_profile(problem: &Problem) -> bool {
 }
 
 impl<'a> StrictMoves<'a> {
-    /// The generator, or `None` when the problem's profile is not exactly `strict`, the
-    /// reach is above 5 cells (the per-cell masks are `u128`) or the robot is under a load
-    /// (its tension rules are not force closure then).
+    /// The generator, or `None` when the problem's profile is not exactly `strict` or the
+    /// reach is above 5 cells (the per-cell masks are `u128`).
     pub fn new(problem: &'a Problem, pk: Packing) -> Option<Self> {
         if !strict_profile(problem) || pk.offsets() > 128 || !MoveGen::fast_backend_sound(problem) {
             return None;
@@ -191,7 +195,17 @@ impl<'a> StrictMoves<'a> {
             obstacles,
             leg_clear: (0..w * h).map(|_| OnceCell::new()).collect(),
             window: None,
+            load: Loading::of(env),
         })
+    }
+
+    /// The `tension_equilibrium` rule on the stance `key` whose doubled leg directions are
+    /// `v`: positive spanning without a load, the load held with one.
+    fn stance_holds(&self, v: &[V; 4], key: u64) -> bool {
+        match &self.load {
+            None => span4(v),
+            Some(ld) => ld.hold_stance(&self.pk.decode(key)).is_ok(),
+        }
     }
 
     /// Keeps the body inside the closed rectangle `lo..=hi`.
@@ -247,7 +261,11 @@ impl<'a> StrictMoves<'a> {
             for (slot, j) in (0..4).filter(|&j| j != i).enumerate() {
                 three[slot] = u[j];
             }
-            if !admit3(&three) {
+            let holds = match &self.load {
+                None => admit3(&three),
+                Some(ld) => ld.hold_lifted(&pk.decode(key), i).is_ok(),
+            };
+            if !holds {
                 continue;
             }
             for &o in &self.cands[i] {
@@ -262,13 +280,13 @@ impl<'a> StrictMoves<'a> {
                 if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
                     continue;
                 }
-                let mut v = u;
-                v[i] = self.dir[i][o as usize];
-                if !span4(&v) {
-                    continue;
-                }
                 let mut next = offs;
                 next[i] = o;
+                let mut v = u;
+                v[i] = self.dir[i][o as usize];
+                if !self.stance_holds(&v, pk.pack(body, next)) {
+                    continue;
+                }
                 out.push(Node::new(pk.pack(body, next), Some(limb)));
             }
         }
@@ -312,8 +330,9 @@ impl<'a> StrictMoves<'a> {
             {
                 continue;
             }
+            let to = pk.pack(pk.cell_index(nb), next);
             let v: [V; 4] = std::array::from_fn(|f| self.dir[f][next[f] as usize]);
-            if !span4(&v) {
+            if !self.stance_holds(&v, to) {
                 continue;
             }
             let lc = self.leg_clear(nb);
@@ -323,10 +342,13 @@ impl<'a> StrictMoves<'a> {
             if !self.sweep_ok(b, &offs, ddx, ddy) {
                 continue;
             }
-            out.push(Node::new(
-                pk.pack(pk.cell_index(nb), next),
-                Some(Limb::Body),
-            ));
+            // Under a load the legs must also hold it (and the body's inertia) all along.
+            if let Some(ld) = &self.load {
+                if ld.body_move_failure(&pk.decode(key), nb).is_some() {
+                    continue;
+                }
+            }
+            out.push(Node::new(to, Some(Limb::Body)));
         }
     }
 
@@ -559,9 +581,17 @@ mod tests {
         // The default boom_min, and the longest the legal stances allow (sqrt(2)/2 cells),
         // which refuses many more body moves whose legs shorten half-way.
         let booms = [None, Some(0.7)];
-        for ((size, reach, rects), boom_min) in booms
+        // No load; 10.4 kg at 1 m/s^2 downwards with the body's inertia; and a sideways
+        // external load the booms hold only at some stances.
+        let loads: [(f64, [f64; 2], Option<[f64; 2]>); 3] = [
+            (0.0, [0.0, 0.0], None),
+            (10.4, [0.0, -1.0], None),
+            (0.0, [0.0, 0.0], Some([6.0, -2.0])),
+        ];
+        for (((size, reach, rects), boom_min), (mass, gravity, load)) in booms
             .iter()
             .flat_map(|&m| worlds.iter().map(move |&w| (w, m)))
+            .flat_map(|wm| loads.iter().map(move |&l| (wm, l)))
         {
             let mut w = World::empty(size, size);
             w.obstacles = rects
@@ -570,6 +600,9 @@ mod tests {
                 .collect();
             let mut robot = Robot::new(reach);
             robot.motion.boom_min = boom_min;
+            robot.motion.mass = Some(mass).filter(|&m| m > 0.0);
+            robot.motion.gravity = Some(gravity).filter(|g| *g != [0.0, 0.0]);
+            robot.motion.load = load;
             let env = Env::new(w, robot);
             let start = (1..size - 1)
                 .flat_map(|x| (1..size - 1).map(move |y| Cell::new(x, y)))
@@ -601,6 +634,6 @@ mod tests {
                 key = kb[rng.below(kb.len() as u64) as usize];
             }
         }
-        assert!(moves_seen > 10_000, "{moves_seen} moves compared");
+        assert!(moves_seen > 30_000, "{moves_seen} moves compared");
     }
 }
