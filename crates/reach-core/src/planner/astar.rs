@@ -11,7 +11,7 @@ use crate::search::BestFirstOptions;
 /// A* with duplicate detection and a consistent admissible heuristic (by default the
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a
 /// plan with the fewest actions, or, when the problem's objective is
-/// [`Objective::Time`], the least execution time (each action costing its duration in
+/// [`Objective::Time`](crate::Objective::Time), the least execution time (each action costing its duration in
 /// whole microseconds, with the time heuristic of [`crate::exact::time`]; `max_depth`
 /// is then ignored, as it bounds actions, not time).
 #[derive(Clone, Debug, Default)]

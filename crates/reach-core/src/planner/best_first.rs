@@ -24,8 +24,9 @@ use std::borrow::Borrow;
 pub(crate) enum Estimate<H: Borrow<Heuristic> = Heuristic> {
     /// Fewest actions: every edge costs 1.
     Actions(H),
-    /// Least execution time: edges cost their durations in microseconds under the limits.
-    Time(TimeHeuristic, Limits),
+    /// Least execution time: edges cost their durations in microseconds under the limits
+    /// (boxed: far larger than a borrowed action heuristic).
+    Time(Box<(TimeHeuristic, Limits)>),
 }
 
 /// One best-first search of a set-up problem.
@@ -58,7 +59,8 @@ impl SearchSetup<'_> {
     pub fn estimate(&self, h: Heuristic, goal: PatternGoal) -> Estimate {
         match self.problem.objective {
             Objective::Time(lim) => {
-                Estimate::Time(TimeHeuristic::new(h, goal, lim, &self.problem.env), lim)
+                let th = TimeHeuristic::new(h, goal, lim, &self.problem.env);
+                Estimate::Time(Box::new((th, lim)))
             }
             Objective::Actions => Estimate::Actions(h),
         }
@@ -106,7 +108,8 @@ impl SearchSetup<'_> {
             }
             // The same kernel with costs; the bound is on time, so the upper bound on
             // actions does not apply.
-            Estimate::Time(th, lim) => {
+            Estimate::Time(time) => {
+                let (th, lim) = &**time;
                 let costs = self.time_costs(*lim);
                 let mut search = BestFirst::with_costs(
                     Node::new(from, None),
@@ -208,7 +211,7 @@ pub(crate) fn solve_best_first(
             max_depth,
         ),
         // A depth limit bounds actions, not time.
-        Estimate::Time(..) => (None, None),
+        Estimate::Time(_) => (None, None),
     };
     let run = BestFirstSearch {
         moves: None,

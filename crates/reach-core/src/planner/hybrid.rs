@@ -25,7 +25,7 @@ use crate::Cell;
 /// keeps the body in the window, the segment is searched again over the whole grid; only
 /// when that fails too is the plan `Stuck` there.
 ///
-/// With the objective [`Objective::Time`] each segment's A* minimises execution time
+/// With the objective [`Objective::Time`](crate::Objective::Time) each segment's A* minimises execution time
 /// instead (costs and heuristic of [`crate::exact::time`]); the whole plan is feasible, as
 /// with actions.
 #[derive(Clone, Debug)]
