@@ -8,7 +8,7 @@ pub fn scenario(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    if let Ok(s) = reach_core::scenario::Scenario::from_ron(text, "fuzz.ron") {
+    if let Ok(s) = reach_core::Scenario::from_ron(text, "fuzz.ron") {
         let p = s.problem();
         assert!(
             p.profile.is_legal(&p.env, &p.start),
@@ -23,7 +23,7 @@ pub fn scenario(data: &[u8]) {
 
 /// The plan reader and checker on arbitrary JSON and RON: the first byte picks the encoding.
 pub fn plan_check(data: &[u8]) {
-    use reach_core::plan::{PlanEncoding, PlanFile};
+    use reach_core::{PlanEncoding, PlanFile};
     let Some((&sel, rest)) = data.split_first() else {
         return;
     };
@@ -36,7 +36,7 @@ pub fn plan_check(data: &[u8]) {
         PlanEncoding::Ron
     };
     if let Ok(plan) = PlanFile::parse(text, enc, "fuzz") {
-        let _ = reach_core::plan::check_plan(&plan);
+        let _ = reach_core::check_plan(&plan);
         // A plan that parsed must survive a round trip through both encodings.
         for e in [PlanEncoding::Json, PlanEncoding::Ron] {
             let again = PlanFile::parse(&plan.to_string(e), e, "again").expect("round trip parses");
@@ -48,10 +48,10 @@ pub fn plan_check(data: &[u8]) {
 /// Pattern shapes (the reach-only part of the pattern tables) shared by every input of the
 /// `planners` target, as a long-lived caller would share them: built once per reach, not
 /// once per input.
-fn fuzz_tables() -> &'static reach_core::planner::TableCache {
-    static TABLES: std::sync::OnceLock<reach_core::planner::TableCache> =
+fn fuzz_tables() -> &'static reach_core::TableCache {
+    static TABLES: std::sync::OnceLock<reach_core::TableCache> =
         std::sync::OnceLock::new();
-    TABLES.get_or_init(reach_core::planner::TableCache::new)
+    TABLES.get_or_init(reach_core::TableCache::new)
 }
 
 /// Search budget of the fuzzed planner: expansions and memory only, so that a solve is
@@ -81,10 +81,7 @@ fn exact_family(name: &str) -> bool {
 ///   `no_body_path`) only where `bfs` proves it, "none within d actions" only where the
 ///   fewest is more than d, a budget's lower bound at most the fewest.
 pub fn planners(data: &[u8]) {
-    use reach_core::planner::{
-        planner_with_tables, Budget, Outcome, PlannerSettings, Problem, Quality, Status,
-        PLANNER_NAMES,
-    };
+    use reach_core::{planner_with_tables, Budget, Outcome, PlannerSettings, Problem, Quality, Status, PLANNER_NAMES};
     use reach_core::{Cell, Config, Env, Profile, ProfileName, Rect, Robot, World};
     if data.len() < 9 {
         return;
@@ -172,9 +169,9 @@ pub fn planners(data: &[u8]) {
         start_ok && !goal_ok,
         "{name}: {status}"
     );
-    let file = reach_core::plan::PlanFile::new("fuzz", &problem, planner.name(), &outcome);
+    let file = reach_core::PlanFile::new("fuzz", &problem, planner.name(), &outcome);
     if status.reaches_goal() || !outcome.steps.is_empty() {
-        if let Err(v) = reach_core::plan::check_plan(&file) {
+        if let Err(v) = reach_core::check_plan(&file) {
             panic!("{name} made an invalid plan ({status}): {v}");
         }
     }

@@ -15,9 +15,9 @@ use reach_bench::slurm::{shard_of_task, ArrayTask};
 use reach_bench::source::{SourceError, SuiteSource};
 use reach_bench::suite::{run_suite, Row, SuiteSpec};
 use reach_bench::BenchError;
-use reach_core::planner::{Budget, TableCache};
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::OutputSet;
 use reach_core::ProfileName;
+use reach_core::{Budget, TableCache};
 use std::path::{Path, PathBuf};
 
 /// Most scenarios one suite runs.

@@ -2,13 +2,10 @@
 //! a trajectory file against the limits it declares.
 
 use crate::exit;
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use clap::Args;
-use reach_core::motion::{verify_trajectory, TrajectoryFile};
-use reach_core::plan::check_plan;
-use reach_core::plan::PlanFile;
-use reach_core::scenario::files::read_capped;
-use reach_core::scenario::limits::MAX_FILE_BYTES;
+use reach_core::verify_trajectory;
+use reach_core::{check_plan, read_trajectory, trajectory_mismatch, PlanFile};
 use std::path::{Path, PathBuf};
 
 /// `reach check` arguments.
@@ -33,7 +30,7 @@ pub fn run(args: &CheckArgs) -> Result<u8> {
         None => None,
     };
     let traj = match &args.trajectory {
-        Some(p) => Some((p, load_trajectory(p)?)),
+        Some(p) => Some((p, read_trajectory(p).map_err(exit::input_error)?.file)),
         None => None,
     };
     if let Some((path, plan)) = &plan {
@@ -43,7 +40,7 @@ pub fn run(args: &CheckArgs) -> Result<u8> {
     }
     if let Some((path, file)) = &traj {
         if let Some((_, plan)) = &plan {
-            if let Some(why) = other_plan(plan, file) {
+            if let Some(why) = trajectory_mismatch(plan, file) {
                 println!(
                     "{}: invalid: the trajectory is not of plan {}: {why}",
                     path.display(),
@@ -91,46 +88,4 @@ fn check_one_plan(path: &Path, plan: &PlanFile) -> u8 {
             exit::NO_PLAN
         }
     }
-}
-
-/// Reads a JSON trajectory file within the file cap.
-fn load_trajectory(path: &Path) -> Result<TrajectoryFile> {
-    let text = read_trajectory_text(path)?;
-    Ok(TrajectoryFile::parse(&text, &path.display().to_string())?)
-}
-
-/// The text of a trajectory file, read within the file cap.
-pub(crate) fn read_trajectory_text(path: &Path) -> Result<String> {
-    let shown = path.display().to_string();
-    let bytes =
-        read_capped(path, MAX_FILE_BYTES).map_err(|e| anyhow!("{shown}: cannot read: {e}"))?;
-    String::from_utf8(bytes).map_err(|e| {
-        anyhow!(
-            "{shown}: not UTF-8 text (byte {})",
-            e.utf8_error().valid_up_to()
-        )
-    })
-}
-
-/// Where the trajectory's plan differs from `plan`, if it does.
-pub(crate) fn other_plan(plan: &PlanFile, file: &TrajectoryFile) -> Option<String> {
-    if file.start != plan.start {
-        return Some("another start".into());
-    }
-    if plan.robot.motion_limits().ok() != Some(file.robot) {
-        return Some("other limits than the plan's robot".into());
-    }
-    if file.steps.len() != plan.steps.len() {
-        return Some(format!(
-            "{} steps, the plan has {}",
-            file.steps.len(),
-            plan.steps.len()
-        ));
-    }
-    let k = file
-        .steps
-        .iter()
-        .zip(&plan.steps)
-        .position(|(t, p)| t.state != p.state)?;
-    Some(format!("step {} differs", k + 1))
 }

@@ -57,7 +57,7 @@ fn machine_io(e: &std::io::Error) -> bool {
 /// chain is an operating system error of that kind (the libraries' I/O errors hold it as a
 /// field, not a source), or an output set locked by another run.
 pub fn is_machine_failure(e: &anyhow::Error) -> bool {
-    use reach_core::scenario::output_set::OutputError;
+    use reach_core::OutputError;
     e.chain().any(|c| {
         if let Some(o) = c.downcast_ref::<OutputError>() {
             return matches!(o, OutputError::Busy { .. }) || o.io_error().is_some_and(machine_io);
@@ -74,12 +74,28 @@ pub fn is_machine_failure(e: &anyhow::Error) -> bool {
                     });
             match render {
                 Some(RenderError::Io { cause, .. }) => Some(cause),
-                _ => match c.downcast_ref::<reach_core::plan::PlanFileError>() {
-                    Some(reach_core::plan::PlanFileError::Io { cause, .. }) => Some(cause),
+                _ => match (
+                    c.downcast_ref::<reach_core::PlanFileError>(),
+                    c.downcast_ref::<reach_core::InputError>(),
+                ) {
+                    (Some(reach_core::PlanFileError::Io { cause, .. }), _)
+                    | (_, Some(reach_core::InputError::Read { cause, .. })) => Some(cause),
                     _ => None,
                 },
             }
         });
         io.is_some_and(machine_io)
     })
+}
+
+/// An input's error as the binary reports it: the plan, scenario or trajectory file's own
+/// error (so that [`is_machine_failure`] sees an I/O cause), else the reading error.
+pub fn input_error(e: reach_core::InputError) -> anyhow::Error {
+    use reach_core::InputError as E;
+    match e {
+        E::Plan(e) => e.into(),
+        E::Scenario(e) => e.into(),
+        E::Trajectory(e) => e.into(),
+        e => e.into(),
+    }
 }

@@ -4,8 +4,8 @@ use crate::exit;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use reach_bench::generate::{generate, scenario_ron, GenError, GenSettings};
-use reach_core::planner::PlannerSettings;
-use reach_core::scenario::files::write_atomic;
+use reach_core::write_atomic;
+use reach_core::PlannerSettings;
 use reach_core::ProfileName;
 use std::path::PathBuf;
 

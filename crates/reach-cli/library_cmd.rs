@@ -3,9 +3,9 @@
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use reach_core::library::{Library, Work};
-use reach_core::planner::TableCache;
-use reach_core::scenario::Scenario;
+use reach_core::Scenario;
+use reach_core::TableCache;
+use reach_core::{Library, Work};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

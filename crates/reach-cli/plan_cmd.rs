@@ -3,12 +3,10 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::library::Library;
-use reach_core::plan::check_plan;
-use reach_core::plan::{PlanEncoding, PlanFile};
-use reach_core::planner::{planner_by_name, Outcome, Status, TableCache, Termination};
-use reach_core::scenario::output_set::OutputSet;
-use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario};
+use reach_core::Library;
+use reach_core::OutputSet;
+use reach_core::{OverrideError, PlannerOverrides};
+use reach_core::{PlanEncoding, Scenario, SolveError, Solved, Status, Termination};
 use std::path::{Path, PathBuf};
 
 /// Options that choose and limit the planner, shared by every command that plans.
@@ -97,54 +95,45 @@ pub struct PlanArgs {
     pub planner: PlannerArgs,
 }
 
-/// A planned scenario: the scenario as used, the outcome and its plan file.
-pub struct Planned {
-    /// The scenario with command-line overrides applied.
-    pub scenario: Scenario,
-    /// What the planner returned.
-    pub outcome: Outcome,
-    /// The plan file for it, already re-checked by the independent checker.
-    pub plan: PlanFile,
-}
+/// A planned scenario: the scenario as used, the outcome and its re-checked plan file.
+pub type Planned = Solved;
 
 /// Loads a scenario, applies overrides, plans, and re-checks the plan with the checker.
 pub fn plan_scenario(path: &Path, args: &PlannerArgs) -> Result<Planned> {
     plan_loaded(Scenario::load(path)?, &path.display().to_string(), args)
 }
 
-/// Applies overrides to a scenario read from `origin`, plans, and re-checks the plan.
+/// Applies overrides to a scenario read from `origin`, plans (Ctrl-C cancels the search),
+/// and re-checks the plan.
 pub fn plan_loaded(mut scenario: Scenario, origin: &str, args: &PlannerArgs) -> Result<Planned> {
     args.apply(&mut scenario, origin)?;
-    let planner = planner_by_name(&scenario.planner)?;
-    let problem = scenario.problem();
     let budget = scenario.planner.budget;
-    let outcome = crate::interrupt::during_solve(|cancel| {
+    let solved = crate::interrupt::during_solve(|cancel| {
         let term = Termination::start(budget);
         let term = match cancel {
             Some(flag) => term.with_cancel(flag),
             None => term,
         };
-        planner.solve_with(&problem, &term)
+        reach_core::solve_edited(scenario, &term, |plan| {
+            if args.no_timing {
+                plan.stats.seconds = 0.0;
+            }
+            if crate::fault::injected("reject-plan") {
+                plan.reached_goal = !plan.reached_goal;
+            }
+        })
     });
-    let mut plan = PlanFile::from_outcome(&scenario, planner.name(), &outcome);
-    if args.no_timing {
-        plan.stats.seconds = 0.0;
+    solved.map_err(solve_error)
+}
+
+/// A solve's error as the binary reports it: a plan the checker rejects is a bug (exit 4).
+pub fn solve_error(e: SolveError) -> anyhow::Error {
+    match e {
+        e if e.is_bug() => exit::InternalError(e.to_string()).into(),
+        SolveError::Planner(e) => e.into(),
+        SolveError::Library(e) => e.into(),
+        e => anyhow::Error::new(e),
     }
-    if crate::fault::injected("reject-plan") {
-        plan.reached_goal = !plan.reached_goal;
-    }
-    if let Err(v) = check_plan(&plan) {
-        return Err(exit::InternalError(format!(
-            "planner `{}` produced a plan the checker rejects: {v}",
-            planner.name()
-        ))
-        .into());
-    }
-    Ok(Planned {
-        scenario,
-        outcome,
-        plan,
-    })
 }
 
 /// Answers a scenario from a plan library, and re-checks the plan.
@@ -152,29 +141,7 @@ pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Res
     let mut scenario = Scenario::load(path)?;
     args.apply(&mut scenario, &path.display().to_string())?;
     let lib = Library::load(library)?;
-    lib.matches(&scenario)?;
-    let budget = scenario.planner.budget;
-    let answer = lib.answer(&scenario.problem(), budget, &TableCache::new())?;
-    let outcome = match answer {
-        Some(a) => a.outcome,
-        None => Outcome::failed(
-            Status::Infeasible { max_depth: None },
-            reach_core::planner::Stats::default(),
-        ),
-    };
-    let mut plan = PlanFile::from_outcome(&scenario, "library", &outcome);
-    plan.stats.seconds = 0.0;
-    if let Err(v) = check_plan(&plan) {
-        return Err(exit::InternalError(format!(
-            "the library answered with a plan the checker rejects: {v}"
-        ))
-        .into());
-    }
-    Ok(Planned {
-        scenario,
-        outcome,
-        plan,
-    })
+    reach_core::solve_from_library(scenario, &lib).map_err(solve_error)
 }
 
 /// The exit code for a planner outcome.
@@ -188,66 +155,6 @@ pub fn exit_code(status: &Status) -> u8 {
         }
         _ => exit::NO_PLAN,
     }
-}
-
-/// `48 actions`, with a proved lower bound `48 actions, optimum >= 45 (gap 6.7%)`, or
-/// `45 actions, optimal` when the bound meets the plan (the gap is the plan's excess over
-/// the bound, relative to the bound).
-pub fn actions_and_bound(actions: usize, lower_bound: Option<u32>, reached: bool) -> String {
-    match lower_bound.filter(|_| reached) {
-        Some(lb) if lb as usize >= actions => format!("{actions} actions, optimal"),
-        Some(lb) if lb > 0 => {
-            let gap = 100.0 * (actions as f64 - f64::from(lb)) / f64::from(lb);
-            format!("{actions} actions, optimum >= {lb} (gap {gap:.1}%)")
-        }
-        _ => format!("{actions} actions"),
-    }
-}
-
-/// The one-line summary printed after planning: scenario, planner, the status code (the
-/// plan file's `status`, the bench CSV's `status` column), the status in words, figures.
-pub fn summary(p: &Planned) -> String {
-    let s = &p.outcome.stats;
-    let route = p
-        .outcome
-        .body_route
-        .and_then(|r| r.fallback_note(p.scenario.planner.inflate))
-        .map(|n| format!("; {n}"))
-        .unwrap_or_default();
-    // With the objective time, the execution time the planner minimised and the bound on
-    // it the planner proved.
-    let time = p
-        .plan
-        .cost_s
-        .map(|t| match p.plan.lower_bound_s.filter(|&b| b > 0.0) {
-            Some(b) if b >= t => format!(", execution time {t:.6} s, optimal"),
-            Some(b) => format!(
-                ", execution time {t:.6} s, fastest >= {b:.6} s (gap {:.1}%)",
-                100.0 * (t - b) / b
-            ),
-            None => format!(", execution time {t:.6} s"),
-        })
-        .unwrap_or_default();
-    let success = p
-        .plan
-        .success
-        .map(|s| format!(", success {s:.6}"))
-        .unwrap_or_default();
-    format!(
-        "{}: {} {}: {}: {}{time}{success}, {} subgoals, {} expanded, {:.3} ms{route}",
-        p.scenario.name,
-        p.plan.planner,
-        p.outcome.status.code(),
-        p.outcome.message(),
-        actions_and_bound(
-            s.actions,
-            p.outcome.lower_bound,
-            p.outcome.status.reaches_goal()
-        ),
-        s.subgoals,
-        s.expanded,
-        s.seconds * 1e3
-    )
 }
 
 /// Runs `reach plan`.
@@ -266,24 +173,15 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         None => plan_scenario(&args.scenario, &args.planner)?,
     };
     if args.timed {
-        let traj = planned.plan.trajectory().context("--timed")?;
-        planned.plan.set_timing(&traj);
+        planned.record_timing().context("--timed")?;
     }
     // Under a load or declared grasp strengths, the probability that every grasp holds.
-    let p = &planned.plan;
-    let loaded = p.world.grasp.is_some()
-        || p.robot
-            .motion_limits()
-            .is_ok_and(|l| l.mass != 0.0 || l.body_load() != [0.0, 0.0]);
-    if loaded && p.reached_goal {
-        let traj = planned.plan.trajectory().context("success")?;
-        planned.plan.set_success(&traj);
-    }
+    planned.record_success().context("success")?;
     if let Some(out) = &args.output {
         let set = OutputSet::begin([out])?;
         planned.plan.save(set.stage(out))?;
         crate::interrupt::during_commit(|| set.commit())?;
     }
-    println!("{}", summary(&planned));
+    println!("{}", planned.summary());
     Ok(exit_code(&planned.outcome.status))
 }

@@ -2,13 +2,10 @@
 
 use crate::exit;
 use crate::plan_cmd::{exit_code, plan_loaded, plan_scenario, PlannerArgs};
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
-use reach_core::plan::{PlanEncoding, PlanFile, PLAN_FORMAT};
-use reach_core::scenario::files::read_capped;
-use reach_core::scenario::limits::MAX_FILE_BYTES;
-use reach_core::scenario::output_set::OutputSet;
-use reach_core::scenario::Scenario;
+use reach_core::OutputSet;
+use reach_core::{Input, PlanFile};
 use reach_render::diff::compare_dirs;
 use reach_render::output::{self, render_animation, Targets};
 use reach_render::smooth::{self, SmoothOptions};
@@ -114,38 +111,19 @@ struct Loaded {
     code: u8,
 }
 
-/// Reads a plan file, or plans a scenario. A `.ron` file is a plan when it says so; it is
-/// read once (it may be a pipe) and within the file cap.
+/// Reads a plan file, or plans a scenario (a `.ron` file is read once, within the file cap,
+/// and told from a scenario by parsing).
 fn load(path: &Path, planner: &PlannerArgs) -> Result<Loaded> {
-    let shown = path.display().to_string();
-    let scenario = match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("json") => None,
-        Some(e) if e.eq_ignore_ascii_case("ron") => {
-            let bytes = read_capped(path, MAX_FILE_BYTES)
-                .with_context(|| format!("{shown}: cannot read"))?;
-            let text = String::from_utf8(bytes).map_err(|e| {
-                anyhow!(
-                    "{shown}: not UTF-8 text (byte {})",
-                    e.utf8_error().valid_up_to()
-                )
-            })?;
-            if text.contains(PLAN_FORMAT) {
-                return Ok(Loaded {
-                    plan: PlanFile::parse(&text, PlanEncoding::Ron, &shown)?,
-                    code: exit::SUCCESS,
-                });
-            }
-            Some(Scenario::from_ron(&text, &shown)?)
+    let scenario = match reach_core::read_input(path).map_err(exit::input_error)? {
+        Input::Plan(plan) => {
+            return Ok(Loaded {
+                plan: *plan,
+                code: exit::SUCCESS,
+            })
         }
-        _ => bail!("{shown}: expected a plan (.json, .ron) or a scenario (.ron)"),
+        Input::Scenario(s) => *s,
     };
-    let Some(scenario) = scenario else {
-        return Ok(Loaded {
-            plan: PlanFile::load(path)?,
-            code: exit::SUCCESS,
-        });
-    };
-    let planned = plan_loaded(scenario, &shown, planner)?;
+    let planned = plan_loaded(scenario, &path.display().to_string(), planner)?;
     if !planned.outcome.status.is_solved() {
         eprintln!(
             "reach: warning: {}: {}; drawing the plan as far as it goes",

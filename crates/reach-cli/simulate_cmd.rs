@@ -2,14 +2,15 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::library::Library;
-use reach_core::plan::PlanFile;
-use reach_core::planner::{Budget, PlannerSettings};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::output_set::OutputSet;
-use reach_core::simulate::{
-    trials_csv, Event, Replan, Settings, Simulator, Strength, Summary, Trial,
+use reach_core::write_atomic;
+use reach_core::Library;
+use reach_core::OutputSet;
+use reach_core::PlanFile;
+use reach_core::{
+    trials_csv, Replan, SimulationEvent as Event, SimulationSettings as Settings,
+    SimulationSummary as Summary, Simulator, Strength, Trial,
 };
+use reach_core::{Budget, PlannerSettings};
 use reach_render::bars::{write_plot, BarChart, BarRow};
 use reach_render::output::{render_animation, Targets};
 use reach_render::Scene;
@@ -166,7 +167,7 @@ pub fn run(args: &SimulateArgs) -> Result<u8> {
             name: args.replan_planner.clone(),
             ..PlannerSettings::default()
         };
-        reach_core::planner::planner_by_name(&settings).context("--replan-planner")?;
+        reach_core::planner_by_name(&settings).context("--replan-planner")?;
         let budget = Budget {
             max_seconds: Some(args.replan_seconds),
             ..Budget::default()

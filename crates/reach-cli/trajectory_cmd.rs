@@ -4,10 +4,10 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::motion::{check_rate, Trajectory, TrajectoryFile};
-use reach_core::plan::{check_plan, PlanFile, PlanTimingError};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::write_atomic;
+use reach_core::OutputSet;
+use reach_core::{check_plan, time_plan, PlanFile, PlanTimingError};
+use reach_core::{check_rate, Trajectory, TrajectoryFile};
 use std::path::{Path, PathBuf};
 
 /// `reach trajectory` arguments.
@@ -79,7 +79,7 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         );
         return Ok(exit::NO_PLAN);
     }
-    let traj = match plan.motion_trajectory() {
+    let traj = match time_plan(&plan) {
         Err(e @ PlanTimingError::NoActions { .. }) => {
             println!("{}: {e}", args.plan.display());
             return Ok(exit::NO_PLAN);

@@ -1,14 +1,12 @@
 //! `reach view`: write a plan as one self-contained HTML page (the world, the plan
 //! animated along its trajectory with a scrubber, the boom lengths and tensions under it).
 
-use crate::check_cmd::{other_plan, read_trajectory_text};
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::motion::TrajectoryFile;
-use reach_core::plan::{check_plan, PlanFile};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::write_atomic;
+use reach_core::OutputSet;
+use reach_core::{check_plan, read_trajectory, trajectory_mismatch, PlanFile};
 use reach_render::view::{self, Probabilities};
 use std::path::PathBuf;
 
@@ -32,17 +30,16 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
     let plan = PlanFile::load(&args.plan)?;
     let given = match &args.trajectory {
         Some(p) => {
-            let text = read_trajectory_text(p)?;
+            let given = read_trajectory(p).map_err(exit::input_error)?;
             let shown = p.display().to_string();
-            let file = TrajectoryFile::parse(&text, &shown)?;
-            if let Some(why) = other_plan(&plan, &file) {
+            if let Some(why) = trajectory_mismatch(&plan, &given.file) {
                 bail!(
                     "{shown}: the trajectory is not of plan {}: {why}; give the plan's own \
                      trajectory (`reach trajectory PLAN`), or none and it is computed",
                     args.plan.display()
                 );
             }
-            Some((file, Probabilities::from_json(&text)))
+            Some((given.file, Probabilities::from_json(&given.text)))
         }
         None => None,
     };

@@ -1,8 +1,8 @@
 //! Sparse anchor points (the paper's future work): generating them.
 //!
 //! A world may list its graspable cells (`world.anchors`); feet may then stand only there
-//! (the [`OnAnchors`](reach_core::rules::OnAnchors) rule, in every profile, and
-//! [`stance_around`](reach_core::guide::stance_around) finds a stance on them).
+//! (the [`OnAnchors`](reach_core::OnAnchors) rule, in every profile, and
+//! [`stance_around`](reach_core::stance_around) finds a stance on them).
 
 use crate::rng::SplitMix64;
 use reach_core::{Cell, World};

@@ -26,14 +26,14 @@
 
 use crate::anchors::generate_anchors;
 use crate::rng::SplitMix64;
-use reach_core::guide::body_path;
-use reach_core::guide::stance_around;
-use reach_core::planner::{planner_by_name, PlannerSettings};
-use reach_core::scenario::limits::{MAX_GRID_SIDE, MAX_OBSTACLES};
-use reach_core::scenario::{validate_robot, Scenario};
+use reach_core::body_path;
+use reach_core::stance_around;
+use reach_core::{planner_by_name, PlannerSettings};
+use reach_core::{validate_robot, Scenario};
 use reach_core::{
     Cell, Config, Env, Profile, ProfileName, Rect, RenderSettings, Robot, Stance, World,
 };
+use reach_core::{MAX_GRID_SIDE, MAX_OBSTACLES};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -204,10 +204,10 @@ fn stance(cfg: Config) -> Stance {
 /// Every graspable cell's strength: mean from `N(tension_max, sd)` (clamped at 0, rounded
 /// to 1e-3 N), the default standard deviation `tension_max / 5`; seeded by `seed` through
 /// a stream of its own (Box-Muller with the motion layer's deterministic functions).
-fn draw_grasps(env: &Env, sd: f64, seed: u64) -> reach_core::model::GraspModel {
-    use reach_core::motion::{angle::sin_cos, normal::ln};
+fn draw_grasps(env: &Env, sd: f64, seed: u64) -> reach_core::GraspModel {
+    use reach_core::{ln, sin_cos};
     let lim = env.robot().motion_limits().expect("a validated robot");
-    let base = reach_core::model::GraspStrength::default_for(lim.tension_max);
+    let base = reach_core::GraspStrength::default_for(lim.tension_max);
     let mut rng = SplitMix64::new(seed ^ 0x6772_6173_705f_7364);
     let mut cells = Vec::new();
     let w = env.world();
@@ -220,14 +220,14 @@ fn draw_grasps(env: &Env, sd: f64, seed: u64) -> reach_core::model::GraspModel {
             let (u, v) = (1.0 - rng.unit(), rng.unit());
             let z = (-2.0 * ln(u)).sqrt() * sin_cos(std::f64::consts::TAU * v).1;
             let mean = ((base.mean + sd * z).max(0.0) * 1e3).round() / 1e3;
-            cells.push(reach_core::model::GraspSite {
+            cells.push(reach_core::GraspSite {
                 cell: c,
                 mean,
                 sd: base.sd,
             });
         }
     }
-    reach_core::model::GraspModel {
+    reach_core::GraspModel {
         mean: None,
         sd: None,
         cells,

@@ -9,8 +9,8 @@
 use crate::report::ReportError;
 use crate::slurm::ArrayTask;
 use crate::suite::Row;
-use reach_core::planner::Budget;
-use reach_core::scenario::files::write_atomic;
+use reach_core::write_atomic;
+use reach_core::Budget;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};

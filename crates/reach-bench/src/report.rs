@@ -8,7 +8,7 @@ use crate::manifest::{Source, SuiteSettings};
 use crate::suite::Row;
 use crate::summary::summarize;
 use crate::table::csv;
-use reach_core::scenario::files::write_atomic;
+use reach_core::write_atomic;
 use reach_render::RenderError;
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -3,7 +3,7 @@
 
 use crate::generate::{generate, GenError, GenSettings};
 use crate::manifest::{names_digest, Source};
-use reach_core::scenario::Scenario;
+use reach_core::Scenario;
 use reach_core::ScenarioError;
 use std::ops::Range;
 use std::path::{Path, PathBuf};

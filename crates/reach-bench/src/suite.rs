@@ -8,12 +8,12 @@
 //! pattern-table cache ([`SuiteSpec::tables`]).
 
 use crate::BenchError;
-use reach_core::plan::{check_plan, PlanFile};
-use reach_core::planner::{
+use reach_core::ProfileName;
+use reach_core::Scenario;
+use reach_core::{check_plan, PlanFile};
+use reach_core::{
     planner_by_name, planner_with_tables, Budget, PlannerSettings, SubgoalStance, TableCache,
 };
-use reach_core::scenario::Scenario;
-use reach_core::ProfileName;
 use serde::{Deserialize, Serialize};
 
 /// A planner column: `NAME` or `NAME:STANCE` (`default`, `body_only`, `tailored`), which

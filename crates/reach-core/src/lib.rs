@@ -66,6 +66,7 @@
 #![deny(missing_docs)]
 
 pub mod exact;
+pub mod front;
 pub mod guide;
 pub mod library;
 pub mod model;
@@ -79,15 +80,50 @@ pub mod scenario;
 pub mod search;
 pub mod simulate;
 
-pub use model::{Cell, Config, Env, Limb, Rect, Robot, Stance, Station, World};
-pub use plan::{check_plan, CheckReport, PlanEncoding, PlanFile, PlanFileError, PlanViolation};
+pub use front::input::{
+    is_plan_ron, read_input, read_text, read_trajectory, Input, InputError, TrajectoryInput,
+};
+pub use front::solve::{
+    actions_and_bound, proved_lower_bound, solve, solve_edited, solve_from_library, SolveError,
+    Solved,
+};
+pub use front::timing::{time_plan, trajectory_mismatch};
+pub use guide::{body_path, stance_around, SubgoalKind, SubgoalStance};
+pub use library::{Answer, Entry, Library, LibraryError, Work, LIBRARY_FORMAT};
+pub use model::{
+    Cell, Config, Env, GraspModel, GraspSite, GraspStrength, Limb, Rect, Robot, Stance, Station,
+    World, CORNER_OFFSETS,
+};
+pub use motion::angle::sin_cos;
+pub use motion::normal::ln;
+pub use motion::{
+    check_rate, verify_trajectory, ActionMotion, BoomSample, Limits, NotOneMove, Phase, RobotState,
+    Sample, Trajectory, TrajectoryFile, TrajectoryFileError,
+};
+pub use plan::{
+    check_plan, CheckReport, PlanEncoding, PlanFile, PlanFileError, PlanTimingError, PlanViolation,
+    PLAN_FORMAT,
+};
 pub use planner::{
-    planner_by_name, planner_with_tables, Budget, Limit, Outcome, Planner, PlannerSettings,
-    Quality, Stats, Status, Step, TableCache, Termination, UnknownPlanner, PLANNER_NAMES,
+    planner_by_name, planner_with_tables, Auto, AutoEvent, Budget, Limit, Outcome, Planner,
+    PlannerSettings, Quality, Stats, Status, Step, TableCache, Termination, UnknownPlanner,
+    PLANNER_NAMES,
 };
 pub use problem::{IllegalEnd, Objective, ObjectiveName, Problem, UnknownObjective};
+pub use rng::SplitMix64;
 pub use rules::{
-    Constraint, MotionCause, MotionConstraint, Profile, ProfileName, UnknownProfile, Violation,
-    ViolationKind,
+    Constraint, MotionCause, MotionConstraint, OnAnchors, Profile, ProfileName, UnknownProfile,
+    Violation, ViolationKind,
 };
-pub use scenario::{RenderSettings, Scenario, ScenarioError};
+pub use scenario::files::{read_capped, write_atomic};
+pub use scenario::limits::{
+    MAX_FILE_BYTES, MAX_FRAMES, MAX_GRID_SIDE, MAX_IMAGE_SIDE, MAX_OBSTACLES,
+};
+pub use scenario::output_set::{OutputError, OutputSet};
+pub use scenario::{
+    validate_robot, OverrideError, PlannerOverrides, RenderSettings, Scenario, ScenarioError,
+};
+pub use simulate::{
+    trials_csv, Event as SimulationEvent, Replan, Settings as SimulationSettings, Simulator,
+    Strength, Summary as SimulationSummary, Trial,
+};

@@ -47,6 +47,13 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     ("rng", &[]),
     (
+        "front",
+        &[
+            "model", "rules", "problem", "search", "guide", "exact", "planner", "scenario", "plan",
+            "motion", "library",
+        ],
+    ),
+    (
         "simulate",
         &[
             "model", "rules", "problem", "search", "guide", "exact", "planner", "scenario", "plan",

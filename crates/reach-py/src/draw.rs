@@ -4,8 +4,8 @@
 //! in time from the plan's trajectory, `reach_render::smooth`).
 
 use crate::interrupt::Cancel;
-use reach_core::motion::Trajectory;
-use reach_core::plan::{PlanFile, PlanTimingError};
+use reach_core::Trajectory;
+use reach_core::{PlanFile, PlanTimingError};
 use reach_render::gif_anim::{GifWriter, Timing};
 use reach_render::smooth::{self, SmoothOptions, SmoothScene};
 use reach_render::{frame, output, Frame, RenderError, Scene};
@@ -106,7 +106,7 @@ fn run<S: Sink>(
     cancel: &Cancel,
 ) -> Result<Drawn<S::Out>, RenderError> {
     let total = frames.count();
-    let max = reach_core::scenario::limits::MAX_FRAMES;
+    let max = reach_core::MAX_FRAMES;
     if total > max {
         return Err(RenderError::TooManyFrames { count: total, max });
     }

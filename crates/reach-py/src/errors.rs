@@ -8,9 +8,10 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 use pyo3::PyErrArguments;
-use reach_core::plan::PlanFileError;
-use reach_core::plan::PlanViolation;
-use reach_core::scenario::ScenarioError;
+use reach_core::LibraryError;
+use reach_core::PlanFileError;
+use reach_core::PlanViolation;
+use reach_core::ScenarioError;
 use reach_render::RenderError;
 
 const ERRORS_MODULE: &str = "reachbot._errors";
@@ -31,6 +32,7 @@ static PLAN_FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static PLAN_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static RENDER_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static REACH_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static LIBRARY_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// `reachbot.ScenarioError(message)`.
 pub fn scenario_error(py: Python<'_>, message: String) -> PyErr {
@@ -68,6 +70,26 @@ pub fn from_plan_file(py: Python<'_>, e: PlanFileError) -> PyErr {
     }
 }
 
+/// A library that could not be read or written (`OSError`), is damaged, or does not fit
+/// the scenario (`LibraryError`).
+pub fn from_library(py: Python<'_>, e: LibraryError) -> PyErr {
+    match &e {
+        LibraryError::Io { cause, .. } => os_error(cause.kind(), e.to_string()),
+        _ => raise(py, &LIBRARY_ERROR, "LibraryError", (e.to_string(),)),
+    }
+}
+
+/// A solve that gave no plan file: a scenario naming no planner (`ScenarioError`), a
+/// library that cannot answer it (`LibraryError`), a plan the checker rejects (a bug,
+/// `ReachError`).
+pub fn from_solve(py: Python<'_>, e: reach_core::SolveError) -> PyErr {
+    match e {
+        reach_core::SolveError::Library(e) => from_library(py, e),
+        e if e.is_bug() => reach_error(py, format!("internal error: {e}")),
+        e => scenario_error(py, e.to_string()),
+    }
+}
+
 /// A drawing that failed (`RenderError`) or a file that could not be written (`OSError`).
 pub fn from_render(py: Python<'_>, e: RenderError) -> PyErr {
     match &e {
@@ -89,7 +111,7 @@ pub fn from_violation(py: Python<'_>, v: PlanViolation) -> PyErr {
 
 /// `reachbot.PlanError(message, step, None, "plan")`: a plan file whose step moves other
 /// than one part, so it has no trajectory (the checker says the same under rule `plan`).
-pub fn not_one_move(py: Python<'_>, e: reach_core::motion::NotOneMove) -> PyErr {
+pub fn not_one_move(py: Python<'_>, e: reach_core::NotOneMove) -> PyErr {
     let none: Option<&str> = None;
     raise(
         py,
@@ -102,8 +124,8 @@ pub fn not_one_move(py: Python<'_>, e: reach_core::motion::NotOneMove) -> PyErr 
 /// A plan without a trajectory: `reachbot.PlanError(message, step, None, "plan")` for a step
 /// moving other than one part, or `step` 0 for a plan with no actions (`reach trajectory`'s
 /// message); `ValueError` for a physical model that does not fit the robot.
-pub fn from_timing(py: Python<'_>, e: reach_core::plan::PlanTimingError) -> PyErr {
-    use reach_core::plan::PlanTimingError as E;
+pub fn from_timing(py: Python<'_>, e: reach_core::PlanTimingError) -> PyErr {
+    use reach_core::PlanTimingError as E;
     match e {
         E::NotOneMove(m) => not_one_move(py, m),
         e @ E::NoActions { .. } => {

@@ -5,6 +5,7 @@
 mod draw;
 mod errors;
 mod interrupt;
+mod library;
 mod plan;
 mod scenario;
 
@@ -14,7 +15,8 @@ use pyo3::prelude::*;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<plan::Plan>()?;
-    m.add("PLANNERS", reach_core::planner::PLANNER_NAMES.to_vec())?;
+    m.add_class::<library::Library>()?;
+    m.add("PLANNERS", reach_core::PLANNER_NAMES.to_vec())?;
     let profiles: Vec<&str> = reach_core::ProfileName::ALL
         .iter()
         .map(|p| p.as_str())

@@ -8,53 +8,12 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use reach_core::plan::check_plan;
-use reach_core::plan::PlanFile;
-use reach_core::planner::{Outcome, Quality, Status};
+use reach_core::check_plan;
+use reach_core::PlanFile;
 use reach_render::output::write_file;
 use reach_render::smooth::{SmoothOptions, DEFAULT_FPS, DEFAULT_SPEED};
 use reach_render::view;
 use std::path::PathBuf;
-
-/// The fewest actions any plan needs, as far as the planner proved it: the one place the
-/// module learns it, from the solve's outcome when it has one, else from the plan file.
-///
-/// From an outcome: an optimal plan's own length; `bounded` and a kept seed, the plan's
-/// length over the stated factor, rounded up; a search that ran out, its bound. A plan file
-/// records only its status, so a loaded file gives its length when `optimal` and nothing
-/// else (when plan files carry the bound, read it here).
-pub fn lower_bound(file: &PlanFile, outcome: Option<&Outcome>) -> Option<u32> {
-    // A bound the planner proved and the plan file carries comes first.
-    if let Some(b) = file
-        .lower_bound
-        .or_else(|| outcome.and_then(|o| o.lower_bound))
-    {
-        return Some(b);
-    }
-    let actions = file.steps.len();
-    let over = |factor: f64| -> Option<u32> {
-        // Fewest = actions / factor at the least; an integer, so rounded up (less a hair,
-        // so that 12 / 1.5 stays 8).
-        let b = (actions as f64 / factor - 1e-9).ceil();
-        (factor >= 1.0 && b.is_finite()).then_some(b.max(0.0) as u32)
-    };
-    match outcome.map(|o| &o.status) {
-        None => (file.status == "optimal")
-            .then(|| u32::try_from(actions).ok())
-            .flatten(),
-        Some(Status::Solved {
-            quality: Quality::Optimal,
-        }) => u32::try_from(actions).ok(),
-        Some(Status::Solved {
-            quality: Quality::Bounded { factor },
-        }) => over(*factor),
-        Some(Status::SeedKept {
-            factor: Some(f), ..
-        }) => over(*f),
-        Some(Status::BudgetExhausted { lower_bound, .. }) => *lower_bound,
-        Some(_) => None,
-    }
-}
 
 /// A plan: the actions and configurations a planner found, with everything needed to
 /// check or draw it without the scenario (the `reachbot-plan/1` file).
@@ -65,9 +24,9 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// A plan file, with the outcome of the solve that made it when there was one.
-    pub fn new(file: PlanFile, outcome: Option<&Outcome>) -> Self {
-        let lower_bound = lower_bound(&file, outcome);
+    /// A plan file, with the lower bound the solve that made it proved
+    /// ([`reach_core::Solved::lower_bound`]).
+    pub fn new(file: PlanFile, lower_bound: Option<u32>) -> Self {
         Self { file, lower_bound }
     }
 
@@ -112,7 +71,8 @@ impl Plan {
         let file = py
             .detach(|| PlanFile::load(&path))
             .map_err(|e| from_plan_file(py, e))?;
-        Ok(Self::new(file, None))
+        let lower_bound = reach_core::proved_lower_bound(&file, None);
+        Ok(Self::new(file, lower_bound))
     }
 
     /// Writes the plan file atomically, `.json` or `.ron` by extension (the same bytes as
@@ -306,15 +266,14 @@ impl Plan {
     /// (where the plan breaks the model, in words).
     #[pyo3(signature = (rate_hz = 10.0))]
     fn trajectory<'py>(&self, py: Python<'py>, rate_hz: f64) -> PyResult<Bound<'py, PyDict>> {
-        let sampled = py.detach(|| self.file.motion_trajectory().map(|t| t.to_file(rate_hz)));
+        let sampled = py.detach(|| reach_core::time_plan(&self.file).map(|t| t.to_file(rate_hz)));
         let file = sampled
             .map_err(|e| errors::from_timing(py, e))?
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let s = &file.samples;
         let n = s.len();
         let d = PyDict::new(py);
-        let col =
-            |f: fn(&reach_core::motion::Sample) -> f64| -> Vec<f64> { s.iter().map(f).collect() };
+        let col = |f: fn(&reach_core::Sample) -> f64| -> Vec<f64> { s.iter().map(f).collect() };
         d.set_item("t", PyArray1::from_vec(py, col(|x| x.t)))?;
         let action: Vec<i64> = s.iter().map(|x| x.action as i64).collect();
         d.set_item("action", PyArray1::from_vec(py, action))?;
@@ -326,13 +285,13 @@ impl Plan {
         let held: Vec<bool> = s.iter().map(|x| x.held).collect();
         d.set_item("held", PyArray1::from_vec(py, held))?;
         d.set_item("p_hold", PyArray1::from_vec(py, col(|x| x.p_hold)))?;
-        let pairs = |f: fn(&reach_core::motion::Sample) -> [f64; 2]| {
+        let pairs = |f: fn(&reach_core::Sample) -> [f64; 2]| {
             let v: Vec<f64> = s.iter().flat_map(f).collect();
             PyArray1::from_vec(py, v).reshape([n, 2])
         };
         d.set_item("body", pairs(|x| x.body)?)?;
         d.set_item("body_rate", pairs(|x| x.body_rate)?)?;
-        let booms = |f: fn(&reach_core::motion::BoomSample) -> f64| {
+        let booms = |f: fn(&reach_core::BoomSample) -> f64| {
             let v: Vec<f64> = s.iter().flat_map(|x| x.booms.iter().map(f)).collect();
             PyArray1::from_vec(py, v).reshape([n, 4])
         };

@@ -2,14 +2,14 @@
 
 use crate::errors::{self, from_scenario, scenario_error};
 use crate::interrupt::{self, Cancel};
+use crate::library::Library;
 use crate::plan::Plan;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use reach_core::plan::check_plan;
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario as CoreScenario};
 use reach_core::Termination;
+use reach_core::{
+    Library as CoreLibrary, OverrideError, PlannerOverrides, Scenario as CoreScenario,
+};
 use std::path::PathBuf;
 
 /// What a dict given to `from_dict` is called in error messages.
@@ -34,27 +34,60 @@ fn apply(py: Python<'_>, s: &Scenario, overrides: &PlannerOverrides) -> PyResult
     }
 }
 
-/// Plans a validated scenario and re-checks the plan, as `reach plan` does; the search stops
-/// early when `cancel` is raised. `Err` is the message of a planner bug the checker caught.
-fn solve(scenario: &CoreScenario, cancel: &Cancel) -> Result<Plan, String> {
-    let planner = planner_by_name(&scenario.planner).map_err(|e| e.to_string())?;
-    let problem = scenario.problem();
-    let term = Termination::start(scenario.planner.budget).with_cancel(cancel.flag());
-    let outcome = planner.solve_with(&problem, &term);
-    let plan = PlanFile::from_outcome(scenario, planner.name(), &outcome);
-    if let Err(v) = check_plan(&plan) {
-        return Err(format!(
-            "internal error: planner `{}` produced a plan the checker rejects: {v}",
-            planner.name()
-        ));
+/// Plans a validated scenario (from `library` when given) and re-checks the plan, as
+/// `reach plan` does (reach-core's front door); the search stops early when `cancel` is
+/// raised.
+fn solve(
+    scenario: CoreScenario,
+    library: Option<&CoreLibrary>,
+    no_timing: bool,
+    timed: bool,
+    cancel: &Cancel,
+) -> Result<Plan, Failed> {
+    let mut solved = match library {
+        Some(lib) => reach_core::solve_from_library(scenario, lib)?,
+        None => {
+            let term = Termination::start(scenario.planner.budget).with_cancel(cancel.flag());
+            reach_core::solve(scenario, &term, no_timing)?
+        }
+    };
+    if timed {
+        solved.record_timing()?;
     }
-    Ok(Plan::new(plan, Some(&outcome)))
+    solved.record_success()?;
+    let lower_bound = solved.lower_bound();
+    Ok(Plan::new(solved.plan, lower_bound))
+}
+
+/// Why a solve gave no plan.
+enum Failed {
+    Solve(reach_core::SolveError),
+    Timing(reach_core::PlanTimingError),
+}
+
+impl From<reach_core::SolveError> for Failed {
+    fn from(e: reach_core::SolveError) -> Self {
+        Self::Solve(e)
+    }
+}
+
+impl From<reach_core::PlanTimingError> for Failed {
+    fn from(e: reach_core::PlanTimingError) -> Self {
+        Self::Timing(e)
+    }
 }
 
 /// `reachbot.DEFAULT_PLANNER`, read when a plan is asked for: the package sets it in one
 /// place (python/reachbot/__init__.py), and a user may change it.
 fn default_planner(py: Python<'_>) -> PyResult<String> {
     py.import("reachbot")?.getattr("DEFAULT_PLANNER")?.extract()
+}
+
+impl Scenario {
+    /// The validated scenario.
+    pub fn core(&self) -> &CoreScenario {
+        &self.inner
+    }
 }
 
 #[pymethods]
@@ -130,13 +163,14 @@ impl Scenario {
     /// `planner` None is `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` takes the
     /// scenario's own); every other option left `None` keeps the scenario's value. The
     /// options are `reach plan`'s flags (`objective` is `actions` or `time`), applied by the
-    /// same reach-core function. The
-    /// search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
+    /// same reach-core function; `no_timing` writes 0 for the wall-clock figure (as
+    /// `--no-timing`), `timed` records each step's start and duration (as `--timed`), and
+    /// `library` answers from a plan library (as `--library`). The search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
     /// `KeyboardInterrupt` (the plan found so far is dropped).
     #[pyo3(signature = (
         planner = None, constraints = None, max_seconds = None, *, objective = None,
         max_expansions = None, max_memory_mb = None, inflate = None, weight = None,
-        max_depth = None
+        max_depth = None, no_timing = false, timed = false, library = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -151,6 +185,9 @@ impl Scenario {
         inflate: Option<u32>,
         weight: Option<f64>,
         max_depth: Option<u32>,
+        no_timing: bool,
+        timed: bool,
+        library: Option<PyRef<'_, Library>>,
     ) -> PyResult<Plan> {
         let planner = match planner {
             Some(p) => p,
@@ -168,8 +205,14 @@ impl Scenario {
             objective,
         };
         let scenario = apply(py, self, &overrides)?;
-        let solved = interrupt::run(py, move |cancel| solve(&scenario, cancel))?;
-        solved.map_err(|m| errors::reach_error(py, m))
+        let library = library.map(|l| l.inner.clone());
+        let solved = interrupt::run(py, move |cancel| {
+            solve(scenario, library.as_ref(), no_timing, timed, cancel)
+        })?;
+        solved.map_err(|e| match e {
+            Failed::Solve(e) => errors::from_solve(py, e),
+            Failed::Timing(e) => errors::from_timing(py, e),
+        })
     }
 
     fn __repr__(&self) -> String {

@@ -69,10 +69,10 @@ pub enum RenderError {
     },
     /// The plan has no trajectory (a step moves no part, or its robot's model is invalid).
     #[error("the plan has no trajectory: {0}")]
-    Timing(#[from] reach_core::plan::PlanTimingError),
+    Timing(#[from] reach_core::PlanTimingError),
     /// The trajectory could not be sampled (too many samples for a trajectory file).
     #[error("the trajectory cannot be sampled: {0}")]
-    Sampling(#[from] reach_core::motion::TrajectoryFileError),
+    Sampling(#[from] reach_core::TrajectoryFileError),
     /// A frame index past the plan's last configuration.
     #[error("frame {index} does not exist (the plan has {count} frames)")]
     NoSuchFrame {

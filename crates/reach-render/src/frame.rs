@@ -5,7 +5,7 @@ use crate::{draw, RenderError, Scene};
 use plotters::prelude::*;
 
 /// Largest frame side the renderer accepts.
-pub const MAX_SIDE: u32 = reach_core::scenario::limits::MAX_IMAGE_SIDE;
+pub const MAX_SIDE: u32 = reach_core::MAX_IMAGE_SIDE;
 
 /// An RGB image, 3 bytes a pixel, rows top to bottom.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,10 +1,10 @@
 //! Writing frames, GIFs and figures to disk, each file atomically
-//! ([`reach_core::scenario::files::write_atomic`]): an interrupted run never leaves a truncated
+//! ([`reach_core::write_atomic`]): an interrupted run never leaves a truncated
 //! file where a good one was.
 
 use crate::gif_anim::{GifWriter, Timing};
 use crate::{frame, png, svg, Frame, RenderError, Scene};
-use reach_core::scenario::files::write_atomic;
+use reach_core::write_atomic;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -76,7 +76,7 @@ pub fn render_animation(
     progress: impl FnMut(usize, usize),
 ) -> Result<Rendered, RenderError> {
     let total = scene.frame_count();
-    let max = reach_core::scenario::limits::MAX_FRAMES;
+    let max = reach_core::MAX_FRAMES;
     if total > max {
         return Err(RenderError::TooManyFrames { count: total, max });
     }

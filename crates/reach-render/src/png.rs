@@ -30,8 +30,8 @@ pub const MAX_PNG_BYTES: u64 = 64 << 20;
 /// [`MAX_PNG_BYTES`] and images over [`crate::frame::MAX_SIDE`] pixels a side are refused
 /// before decoding, so a file that claims a huge image cannot exhaust memory.
 pub fn read(path: &Path) -> Result<Frame, RenderError> {
-    let bytes = reach_core::scenario::files::read_capped(path, MAX_PNG_BYTES)
-        .map_err(|e| RenderError::io(path, e))?;
+    let bytes =
+        reach_core::read_capped(path, MAX_PNG_BYTES).map_err(|e| RenderError::io(path, e))?;
     decode(&bytes, &path.display().to_string())
 }
 

@@ -3,10 +3,10 @@
 //! of a body on a cell and every foot gripping its cell; the smooth animation
 //! ([`crate::smooth`]) draws the states in between.
 
-use reach_core::model::CORNER_OFFSETS;
-use reach_core::motion::angle::sin_cos;
-use reach_core::motion::{ActionMotion, Phase};
+use reach_core::sin_cos;
 use reach_core::Config;
+use reach_core::CORNER_OFFSETS;
+use reach_core::{ActionMotion, Phase};
 
 /// Side (in cells) of a foot in the air: drawn smaller than its cell, outlined, on top of
 /// the robot, so it reads as lifted off the wall.
@@ -104,8 +104,8 @@ impl Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use reach_core::motion::{Limits, Trajectory};
     use reach_core::{Cell, Limb, Robot};
+    use reach_core::{Limits, Trajectory};
 
     fn limits() -> Limits {
         Limits::defaults(&Robot::new(5.0))

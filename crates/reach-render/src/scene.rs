@@ -1,7 +1,7 @@
 //! What is drawn: a plan's world, body path and subgoals, and for each frame the robot's
 //! configuration and the subgoals it has still to reach.
 
-use reach_core::plan::PlanFile;
+use reach_core::PlanFile;
 use reach_core::{Config, RenderSettings, World};
 
 /// Title used when the render settings name none.

@@ -1,5 +1,5 @@
 //! The smooth animation: frames sampled in time from a plan's trajectory
-//! ([`reach_core::motion::Trajectory`]), so booms retract, swivel and extend and the body
+//! ([`reach_core::Trajectory`]), so booms retract, swivel and extend and the body
 //! glides, instead of one frame per action.
 //!
 //! Frame `j` shows the robot at `t = j * speed / fps` seconds of motion, and the last frame
@@ -13,10 +13,10 @@ use crate::output::{self, Rendered, Targets};
 use crate::pose::Pose;
 use crate::{draw, Frame, RenderError, Scene};
 use plotters::prelude::*;
-use reach_core::motion::Trajectory;
-use reach_core::plan::PlanFile;
-use reach_core::scenario::limits::MAX_FRAMES;
 use reach_core::Config;
+use reach_core::PlanFile;
+use reach_core::Trajectory;
+use reach_core::MAX_FRAMES;
 
 /// Default frame rate (frames per second of animation).
 pub const DEFAULT_FPS: u32 = 15;

@@ -10,7 +10,7 @@ use crate::{output, png, Frame, RenderError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use reach_core::motion::{ActionMotion, RobotState, Trajectory};
+use reach_core::{ActionMotion, RobotState, Trajectory};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 

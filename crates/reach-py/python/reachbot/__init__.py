@@ -20,8 +20,15 @@ Planning and drawing run on a worker thread with the GIL released; Ctrl-C (a not
 messages, as `reachbot.ReachError` subclasses.
 """
 
-from ._errors import PlanError, PlanFileError, ReachError, RenderError, ScenarioError
-from ._native import PLANNERS, PROFILES, Plan, Scenario, __version__
+from ._errors import (
+    LibraryError,
+    PlanError,
+    PlanFileError,
+    ReachError,
+    RenderError,
+    ScenarioError,
+)
+from ._native import PLANNERS, PROFILES, Library, Plan, Scenario, __version__
 from ._types import Trajectory
 
 #: The planner `Scenario.plan()` runs when given none (read at each call, so a session may
@@ -32,6 +39,8 @@ __all__ = [
     "DEFAULT_PLANNER",
     "PLANNERS",
     "PROFILES",
+    "Library",
+    "LibraryError",
     "Plan",
     "PlanError",
     "PlanFileError",

@@ -19,6 +19,12 @@ class PlanFileError(ReachError, ValueError):
     """A plan file that cannot be parsed or is out of range."""
 
 
+class LibraryError(ReachError, ValueError):
+    """A plan library that cannot be parsed or is damaged, or that was built for another
+    world, robot or profile than the scenario asked of it (the message names what
+    differs)."""
+
+
 class PlanError(ReachError):
     """A plan the checker rejects: the first broken rule.
 

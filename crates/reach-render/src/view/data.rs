@@ -11,10 +11,10 @@ use crate::style::{self, FEET};
 use crate::timeline::{tint, BODY_SPAN, BOOMS, SPAN_TINT, VIOLATION};
 use crate::Scene;
 use plotters::style::RGBColor;
-use reach_core::model::CORNER_OFFSETS;
-use reach_core::motion::{Phase, TrajectoryFile};
-use reach_core::plan::PlanFile;
+use reach_core::PlanFile;
+use reach_core::CORNER_OFFSETS;
 use reach_core::{Config, Limb};
+use reach_core::{Phase, TrajectoryFile};
 use std::fmt::Write as _;
 
 /// The most trajectory samples the page keeps: longer trajectories are thinned.

@@ -16,8 +16,8 @@ mod data;
 pub use data::{Probabilities, MAX_SAMPLES, SAMPLING_RULE};
 
 use crate::{RenderError, Scene};
-use reach_core::motion::TrajectoryFile;
-use reach_core::plan::PlanFile;
+use reach_core::PlanFile;
+use reach_core::TrajectoryFile;
 
 /// Samples per second of the trajectory computed for a plan given alone
 /// ([`trajectory_of`]): the default of `reach trajectory`.
