@@ -4,11 +4,11 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::write_atomic;
-use reach_core::OutputSet;
-use reach_core::{check_plan, time_plan, PlanFile, PlanTimingError};
-use reach_core::{check_rate, Trajectory, TrajectoryFile};
-use std::path::{Path, PathBuf};
+use reach_core::{
+    check_plan, check_rate, encode_trajectory, time_plan, write_atomic, OutputSet, PlanFile,
+    PlanTimingError, TrajectoryFormat,
+};
+use std::path::PathBuf;
 
 /// `reach trajectory` arguments.
 #[derive(Args, Debug)]
@@ -30,43 +30,13 @@ pub struct TrajectoryArgs {
     pub rate: f64,
 }
 
-/// How the trajectory is written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Format {
-    Json,
-    Csv,
-}
-
-fn format_of(path: &Path) -> Option<Format> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("json") => Some(Format::Json),
-        Some("csv") => Some(Format::Csv),
-        _ => None,
-    }
-}
-
-/// The text of `traj` sampled at `rate_hz` in `format`, and the file it came from.
-fn encode(traj: &Trajectory, rate_hz: f64, format: Format) -> Result<(String, TrajectoryFile)> {
-    let file = traj.to_file(rate_hz).context("--rate")?;
-    let text = match format {
-        Format::Json => file.to_json(),
-        Format::Csv => file.to_csv(),
-    };
-    Ok((text, file))
-}
-
 /// Runs `reach trajectory`: exit 0 when the plan runs within every limit of the model, 1
 /// when it breaks the model somewhere (the file is written all the same, with the
 /// violations in it), the plan itself is invalid or it has no actions to time (nothing is
 /// written), 2 on bad input.
 pub fn run(args: &TrajectoryArgs) -> Result<u8> {
     if let Some(out) = &args.output {
-        if format_of(out).is_none() {
+        if TrajectoryFormat::from_path(out).is_none() {
             bail!("{}: trajectory files end in .json or .csv", out.display());
         }
     }
@@ -90,8 +60,8 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.trajectory.json", plan.scenario)));
-    let format = format_of(&out).unwrap_or(Format::Json);
-    let (text, file) = encode(&traj, args.rate, format)?;
+    let format = TrajectoryFormat::from_path(&out).unwrap_or(TrajectoryFormat::Json);
+    let (text, file) = encode_trajectory(&traj, args.rate, format).context("--rate")?;
     let set = OutputSet::begin([&out])?;
     write_atomic(set.stage(&out), text.as_bytes())
         .with_context(|| format!("{}: cannot write", out.display()))?;

@@ -89,6 +89,13 @@ wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
   echo "$wheel lacks the native module"
   exit 1
 }
+# The licence texts the manifests declare ("MIT OR Apache-2.0"), in the wheel's .dist-info.
+for licence in LICENSE-MIT LICENSE-APACHE; do
+  "$py" -m zipfile -l "$wheel" | grep -q "\.dist-info/licenses/$licence " || {
+    echo "$wheel lacks $licence"
+    exit 1
+  }
+done
 echo "wheel: $(basename "$wheel")"
 
 echo "== python: the type stub matches the module"

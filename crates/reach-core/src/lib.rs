@@ -87,7 +87,7 @@ pub use front::solve::{
     actions_and_bound, proved_lower_bound, solve, solve_edited, solve_from_library, SolveError,
     Solved,
 };
-pub use front::timing::{time_plan, trajectory_mismatch};
+pub use front::timing::{encode_trajectory, time_plan, trajectory_mismatch, TrajectoryFormat};
 pub use guide::{body_path, stance_around, SubgoalKind, SubgoalStance};
 pub use library::{Answer, Entry, Library, LibraryError, Work, LIBRARY_FORMAT};
 pub use model::{

@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use reach_core::check_plan;
-use reach_core::PlanFile;
+use reach_core::{PlanFile, TrajectoryFormat};
 use reach_render::output::write_file;
 use reach_render::smooth::{SmoothOptions, DEFAULT_FPS, DEFAULT_SPEED};
 use reach_render::view;
@@ -307,6 +307,28 @@ impl Plan {
         let violations: Vec<&str> = file.violations.iter().map(|v| v.message.as_str()).collect();
         d.set_item("violations", violations)?;
         Ok(d)
+    }
+
+    /// Writes the trajectory file `reach trajectory PLAN -o FILE` writes (the same bytes):
+    /// `.json` (`reachbot-trajectory/1`) or `.csv` by extension, sampled at `rate_hz`, the
+    /// plan timed under its robot's own motion model. A plan with no actions has none
+    /// (`PlanError`).
+    #[pyo3(signature = (path, rate_hz = 10.0))]
+    fn write_trajectory(&self, py: Python<'_>, path: PathBuf, rate_hz: f64) -> PyResult<()> {
+        let format = TrajectoryFormat::from_path(&path).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "{}: trajectory files end in .json or .csv",
+                path.display()
+            ))
+        })?;
+        let traj = py
+            .detach(|| reach_core::time_plan(&self.file))
+            .map_err(|e| errors::from_timing(py, e))?;
+        let (text, _) = py
+            .detach(|| reach_core::encode_trajectory(&traj, rate_hz, format))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.detach(|| write_file(&path, text.as_bytes()))
+            .map_err(|e| from_render(py, e))
     }
 
     /// Jupyter's rich display: the animation inline, with a one-line caption.

@@ -1,8 +1,49 @@
 //! A plan's time under its robot's own motion model, and whether a trajectory file is a
 //! plan's.
 
-use crate::motion::{Trajectory, TrajectoryFile};
+use crate::motion::{Trajectory, TrajectoryFile, TrajectoryFileError};
 use crate::plan::{PlanFile, PlanTimingError};
+use std::path::Path;
+
+/// How a trajectory is written, by the file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrajectoryFormat {
+    /// `.json`: the `reachbot-trajectory/1` file.
+    Json,
+    /// `.csv`: one row per sample.
+    Csv,
+}
+
+impl TrajectoryFormat {
+    /// The format a path's extension names (any case), if any.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("json") => Some(Self::Json),
+            Some("csv") => Some(Self::Csv),
+            _ => None,
+        }
+    }
+}
+
+/// The text of `traj` sampled at `rate_hz` in `format`, and the file it came from: what
+/// `reach trajectory -o` writes.
+pub fn encode_trajectory(
+    traj: &Trajectory,
+    rate_hz: f64,
+    format: TrajectoryFormat,
+) -> Result<(String, TrajectoryFile), TrajectoryFileError> {
+    let file = traj.to_file(rate_hz)?;
+    let text = match format {
+        TrajectoryFormat::Json => file.to_json(),
+        TrajectoryFormat::Csv => file.to_csv(),
+    };
+    Ok((text, file))
+}
 
 /// The timed trajectory of a plan that moves, under the motion model its robot carries
 /// ([`PlanFile::motion_trajectory`]): what `reach trajectory` and Python's

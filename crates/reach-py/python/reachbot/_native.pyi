@@ -16,7 +16,7 @@ PLANNERS: List[str]
 PROFILES: List[str]
 """Names of the constraint profiles (`Scenario.plan(constraints=...)`)."""
 __version__: str
-__all__ = ["PLANNERS", "PROFILES", "Plan", "Scenario", "__version__"]
+__all__ = ["PLANNERS", "PROFILES", "Library", "Plan", "Scenario", "__version__"]
 
 @final
 class Scenario:
@@ -54,16 +54,48 @@ class Scenario:
         inflate: Optional[int] = None,
         weight: Optional[float] = None,
         max_depth: Optional[int] = None,
+        no_timing: bool = False,
+        timed: bool = False,
+        library: Optional["Library"] = None,
     ) -> "Plan":
         """Plans the scenario and re-checks the plan with the checker.
 
         `planner` None runs `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` runs the
         scenario's own); the other options left None keep the scenario's values. They are
         `reach plan`'s flags, applied by the same function: `objective` is `actions` or
-        `time` (minimise execution time under the scenario's motion model). The search runs on a worker thread with the GIL released; Ctrl-C
+        `time` (minimise execution time under the scenario's motion model); `no_timing`
+        writes 0 for the wall-clock figure (`--no-timing`), `timed` records each step's
+        start and duration (`--timed`), `library` answers from a plan library
+        (`--library`; `LibraryError` when it was built for another world, robot or
+        profile). The search runs on a worker thread with the GIL released; Ctrl-C
         stops it and raises `KeyboardInterrupt`. A search that ends without a plan returns
         a `Plan` whose `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
     def __eq__(self, other: object, /) -> bool: ...
+
+@final
+class Library:
+    """The proven-optimal plan between every ordered pair of a world's stations, for one
+    world, robot and profile (a `reachbot-library/1` file, as `reach library build`
+    writes it)."""
+
+    @staticmethod
+    def build(scenario: Scenario) -> "Library":
+        """Plans every ordered pair of the scenario's stations (astar, each plan re-checked),
+        as `reach library build` does. Raises `LibraryError`."""
+    @staticmethod
+    def load(path: _Path) -> "Library":
+        """Reads a library file. Raises `LibraryError` (damaged, truncated), or `OSError`."""
+    def save(self, path: _Path) -> None:
+        """Writes the library file atomically (the bytes `reach library build -o` writes)."""
+    def to_bytes(self) -> bytes:
+        """The library file's bytes."""
+    @property
+    def scenario(self) -> str:
+        """Name of the scenario it was built from."""
+    @property
+    def stations(self) -> List[str]:
+        """The stations' names, in the world's order."""
+    def __len__(self) -> int: ...
 
 @final
 class Plan:
@@ -139,6 +171,10 @@ class Plan:
         self, smooth: bool = False, *, fps: Optional[int] = None, speed: Optional[float] = None
     ) -> bytes:
         """The animated GIF's bytes (what `render_gif` writes)."""
+    def write_trajectory(self, path: _Path, rate_hz: float = 10.0) -> None:
+        """Writes the trajectory file `reach trajectory PLAN -o FILE` writes (the same
+        bytes), `.json` or `.csv` by extension. Raises `PlanError` for a plan with no
+        actions, `ValueError` for a bad rate or extension."""
     def trajectory(self, rate_hz: float = 10.0) -> Trajectory:
         """The plan's timed trajectory under its robot's physical model (the scenario's
         `robot:` fields, which plan files carry; docs/motion.md), exactly as `reach
