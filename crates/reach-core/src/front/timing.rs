@@ -3,6 +3,7 @@
 
 use crate::motion::{Trajectory, TrajectoryFile, TrajectoryFileError};
 use crate::plan::{PlanFile, PlanTimingError};
+use crate::scenario::files::extension_of;
 use std::path::Path;
 
 /// How a trajectory is written, by the file's extension.
@@ -17,12 +18,7 @@ pub enum TrajectoryFormat {
 impl TrajectoryFormat {
     /// The format a path's extension names (any case), if any.
     pub fn from_path(path: &Path) -> Option<Self> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
+        match extension_of(path).as_deref() {
             Some("json") => Some(Self::Json),
             Some("csv") => Some(Self::Csv),
             _ => None,

@@ -163,12 +163,7 @@ pub enum PlanEncoding {
 impl PlanEncoding {
     /// The encoding a path's extension names.
     pub fn from_path(path: &Path) -> Option<Self> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
+        match crate::scenario::files::extension_of(path).as_deref() {
             Some("json") => Some(Self::Json),
             Some("ron") => Some(Self::Ron),
             _ => None,

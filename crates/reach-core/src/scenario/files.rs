@@ -4,6 +4,14 @@
 use std::io::{self, Read, Write};
 use std::path::Path;
 
+/// A path's extension in lower case (`None` without one, or when it is not UTF-8): what
+/// an input's or output's format is told by.
+pub(crate) fn extension_of(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+}
+
 /// Writes `bytes` to `path` atomically: into a temporary file of a unique name in the same
 /// folder (made by `tempfile`, so two writers of one path never share it), flushed to disk,
 /// then renamed over `path`. A reader sees the old file or the new one, never half. The
