@@ -142,3 +142,43 @@ fn a_run_killed_mid_render_leaves_the_previous_outputs_whole() {
         );
     }
 }
+
+/// `reach render` reads a `.ron` input once and tells a plan from a scenario by parsing it:
+/// a RON plan file is drawn as a plan, and a scenario naming a map finds it beside itself
+/// (not in the current folder), as `reach plan` does.
+#[test]
+fn render_tells_a_ron_plan_from_a_scenario_and_finds_a_scenarios_map() {
+    let d = tempfile::tempdir().unwrap();
+    let plan = d.path().join("p.ron");
+    let o = reach(
+        d.path(),
+        &[
+            "plan",
+            &scenario("empty10"),
+            "--planner",
+            "greedy",
+            "-o",
+            plan.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let o = reach(d.path(), &["render", "p.ron", "--svg", "p.svg"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(text(&o.stdout), "empty10: overview figure p.svg\n");
+    // Run from the temporary folder: the map lab.yaml lies beside the scenario only.
+    let o = reach(
+        d.path(),
+        &[
+            "render",
+            &scenario("lab"),
+            "--svg",
+            "lab.svg",
+            "--planner",
+            "greedy",
+            "--max-expansions",
+            "2000",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(d.path().join("lab.svg").is_file());
+}
