@@ -89,12 +89,10 @@ fn assert_within(run: &Run, budget_mib: u64, what: &str) {
     assert_eq!(run.code, Some(3), "{what}: {}{}", run.stdout, run.stderr);
 }
 
-/// Weighted A* on a 133x133 world: its two pattern tables take most of a 512 MiB budget,
-/// and the Dijkstra that fills them queued about twice as much again without counting it
-/// (435 MiB peak at 256 MiB before the scratch space was counted). The one table engine
-/// keeps a byte per window cell and projected pair (391 MiB peak here, against 173 MiB for
-/// the old sparse u16 tables): at 256 MiB its tables no longer fit, and wastar falls back
-/// to the per-part bound and runs out of memory before improving on its seed.
+/// Weighted A* on a 133x133 world: its two pattern tables and the Dijkstra that fills them
+/// fit a 256 MiB budget. The Dijkstra's queues once went uncounted (435 MiB peak at 256 MiB
+/// before the scratch space was counted), and later kept every settled level's queue (391
+/// MiB peak, at 512 MiB); with each level's queue freed once settled the peak is 118 MiB.
 #[test]
 fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
     let dir = tempfile::tempdir().unwrap();
@@ -112,9 +110,9 @@ fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
             "20",
         ],
     );
-    let run = reach_measured(&["plan", &sc, "--planner", "wastar", "--max-memory-mb", "512"]);
+    let run = reach_measured(&["plan", &sc, "--planner", "wastar", "--max-memory-mb", "256"]);
     assert!(
-        run.peak_kib <= (512 + MEMORY_SLACK_MIB) * 1024,
+        run.peak_kib <= (256 + MEMORY_SLACK_MIB) * 1024,
         "peak {} KiB",
         run.peak_kib
     );

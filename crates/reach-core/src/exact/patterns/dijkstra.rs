@@ -103,6 +103,9 @@ pub(super) fn build_table(
             break;
         }
         let Some(s) = buckets[g].pop() else {
+            // A settled level is never pushed to again: free its queue (the levels' queues
+            // together hold every push of the build, several times the kept table).
+            buckets[g] = Vec::new();
             g += 1;
             continue;
         };
