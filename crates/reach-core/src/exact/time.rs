@@ -24,6 +24,7 @@
 //! Every constant is a lower bound scaled down by [`MARGIN`] before it is rounded down, so
 //! the last bits of floating point can never make it exceed a true duration.
 
+use super::cache::HeldTables;
 use super::heuristic::{actions_for, Heuristic};
 use super::packing::Packing;
 use super::patterns::PatternGoal;
@@ -43,7 +44,7 @@ pub fn micros_up(seconds: f64) -> u64 {
 }
 
 /// A lower bound in whole microseconds, scaled by `1 - MARGIN` and rounded down.
-fn micros_down(seconds: f64) -> u64 {
+pub(crate) fn micros_down(seconds: f64) -> u64 {
     (seconds * 1e6 * (1.0 - MARGIN)).floor().max(0.0) as u64
 }
 
@@ -64,6 +65,19 @@ pub struct TimeCosts {
     body: RefCell<KeyMap<(u64, u32), u64>>,
 }
 
+/// The duration (s) of foot `i`'s move from offset `a` to offset `b` of the body: it
+/// depends on that foot alone (its own boom's release, retract, swivel, extend, grasp).
+pub(crate) fn foot_duration(lim: &Limits, pk: &Packing, i: usize, a: u32, b: u32) -> f64 {
+    let at = |o: u32| {
+        let (x, y) = pk.offset(o);
+        Cell::new(x, y)
+    };
+    let mut feet = Config::default_stance(Cell::new(0, 0)).feet;
+    feet[i] = at(a);
+    let from = Config::new(feet, Cell::new(0, 0));
+    action_duration(lim, &from, Limb::FEET[i], at(b))
+}
+
 /// The configuration of `key` in the body's own frame: the body on the origin.
 fn local(pk: &Packing, key: u64) -> Config {
     let (_, offs) = pk.unpack(key);
@@ -81,16 +95,10 @@ impl TimeCosts {
         let mut foot = Vec::new();
         if n <= MAX_TABLE_OFFSETS {
             foot.reserve(4 * n * n);
-            for (i, limb) in Limb::FEET.iter().enumerate() {
-                for a in 0..n {
-                    let (ax, ay) = pk.offset(a as u32);
-                    let mut feet = Config::default_stance(Cell::new(0, 0)).feet;
-                    feet[i] = Cell::new(ax, ay);
-                    let from = Config::new(feet, Cell::new(0, 0));
-                    for b in 0..n {
-                        let (bx, by) = pk.offset(b as u32);
-                        let d = action_duration(&lim, &from, *limb, Cell::new(bx, by));
-                        foot.push(micros_up(d));
+            for i in 0..4 {
+                for a in 0..n as u32 {
+                    for b in 0..n as u32 {
+                        foot.push(micros_up(foot_duration(&lim, &pk, i, a, b)));
                     }
                 }
             }
@@ -208,6 +216,8 @@ pub fn action_cost(lim: &Limits, from: &Config, limb: Limb, to: Cell) -> u64 {
 /// The execution-time heuristic in whole microseconds (see the module notes).
 pub(crate) struct TimeHeuristic {
     actions: Heuristic,
+    /// Pattern tables weighted by action durations toward the same goal, when built.
+    timed: Option<HeldTables>,
     goal: PatternGoal,
     /// The least cost of any action.
     min_action: u64,
@@ -234,6 +244,7 @@ impl TimeHeuristic {
         let fixed = lim.release_s + lim.grasp_s + ramp(s0);
         Self {
             actions,
+            timed: None,
             goal,
             min_action: foot.min(body_step),
             foot,
@@ -242,6 +253,13 @@ impl TimeHeuristic {
             lim,
             reach_sq: env.reach_sq(),
         }
+    }
+
+    /// Adds time-weighted pattern tables toward the same goal: the bound becomes the larger
+    /// of theirs and the rest (`docs/search.md`, "Time-weighted tables").
+    pub(crate) fn with_tables(mut self, timed: Option<HeldTables>) -> Self {
+        self.timed = timed;
+        self
     }
 
     /// The least time (s) of one foot move that carries a foot by `dist` cells. With `S`
@@ -269,7 +287,14 @@ impl TimeHeuristic {
             return u64::MAX;
         }
         let by_actions = u64::from(a) * self.min_action;
-        by_actions.max(self.parts(&pk.decode(key)))
+        let timed = match &self.timed {
+            Some(t) => match t.tables.time_us(pk, key) {
+                Some(v) => v,
+                None => return u64::MAX,
+            },
+            None => 0,
+        };
+        by_actions.max(timed).max(self.parts(&pk.decode(key)))
     }
 
     /// The per-part time bound of a configuration.
@@ -302,7 +327,7 @@ mod tests {
     use super::*;
     use crate::exact::heuristic::HeuristicKind;
     use crate::exact::moves::MoveGen;
-    use crate::exact::patterns::{TableSpec, ALL_PAIRINGS};
+    use crate::exact::patterns::{TableCost, TableSpec, TimeWeights, ALL_PAIRINGS};
     use crate::exact::TableCache;
     use crate::planner::Problem;
     use crate::search::{Budget, Termination};
@@ -388,6 +413,9 @@ mod tests {
         ];
         let mut checked = 0usize;
         let mut tight = 0usize;
+        // Per world and profile: whether the time tables were built, and how many
+        // configurations they bring within 10% of their time-to-go.
+        let mut timed_tight = Vec::new();
         for (world, reach, body) in worlds {
             let env = Env::new(world, Robot::new(reach));
             let lim = Limits::defaults(env.robot());
@@ -417,10 +445,30 @@ mod tests {
                     };
                     let a = Heuristic::build(kind, tables, g).unwrap();
                     let th = TimeHeuristic::new(a, g, lim, &env);
+                    // Under the pattern kind, with the time-weighted tables too (every
+                    // pairing, so each is checked).
+                    let th = match kind {
+                        HeuristicKind::Parts => th,
+                        HeuristicKind::Patterns => {
+                            let spec = TableSpec {
+                                cost: TableCost::Time(TimeWeights::new(lim, &pk)),
+                                ..spec.clone()
+                            };
+                            let (shapes, _) = cache.shapes(&moves, &term).unwrap().unwrap();
+                            let t = cache.tables(&moves, &shapes, &spec, 1, None, &term);
+                            timed_tight.push((t.as_ref().unwrap().is_some(), 0));
+                            th.with_tables(t.unwrap())
+                        }
+                    };
                     for (c, &dc) in &d {
                         let h = th.h(&env, &pk, pk.encode(c).unwrap());
                         assert!(h <= dc, "{c}: h {h} > time-to-go {dc}");
                         tight += usize::from(h * 2 >= dc);
+                        if let (HeuristicKind::Patterns, Some(last)) =
+                            (kind, timed_tight.last_mut())
+                        {
+                            last.1 += usize::from(h * 10 >= dc * 9);
+                        }
                         for (q, cost) in into(&env, &rules, &lim, c) {
                             if d.contains_key(&q) {
                                 let hq = th.h(&env, &pk, pk.encode(&q).unwrap());
@@ -434,6 +482,10 @@ mod tests {
         }
         // The check covers many configurations, and the bound is not vacuous.
         assert!(checked > 1000 && tight > checked / 10, "{checked} {tight}");
+        assert!(
+            timed_tight.len() == 4 && timed_tight.iter().all(|&(built, t)| built && t > 0),
+            "{timed_tight:?}"
+        );
     }
 
     #[test]

@@ -5,9 +5,11 @@ use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
-use crate::exact::patterns::{PatternGoal, ASTAR_PAIRINGS};
+use crate::exact::patterns::{
+    PatternGoal, TableCost, TableSpec, TimeWeights, ASTAR_PAIRINGS, TIME_PAIRINGS,
+};
 use crate::exact::time::{TimeCosts, TimeHeuristic};
-use crate::exact::TableCache;
+use crate::exact::{HeldTables, TableCache};
 use crate::search::astar::{BestFirst, Lazy};
 use crate::search::{drive, SearchEnd};
 use crate::search::{BestFirstOptions, DEAD_END};
@@ -127,7 +129,11 @@ pub(crate) fn solve_best_first(
         // Execution time: the same kernel with costs; the bound is on time, so neither the
         // upper bound on actions nor a depth limit applies.
         let costs = TimeCosts::new(lim, setup.pk);
-        let th = TimeHeuristic::new(h, goal, lim, &problem.env);
+        let th = TimeHeuristic::new(h, goal, lim, &problem.env).with_tables(
+            (kind == HeuristicKind::Patterns)
+                .then(|| time_tables(&setup, tables, goal, lim, term))
+                .flatten(),
+        );
         let env = &problem.env;
         let mut search = BestFirst::with_costs(
             setup.start_node(),
@@ -165,4 +171,24 @@ pub(crate) fn solve_best_first(
         finish(outcome(&setup, end, quality, max_depth, stats), term),
         h_start,
     )
+}
+
+/// Pattern tables weighted by action durations under `lim` for the whole grid, where they
+/// apply and fit; `None` otherwise (the time heuristic keeps its other terms).
+fn time_tables(
+    setup: &SearchSetup<'_>,
+    cache: &TableCache,
+    goal: PatternGoal,
+    lim: crate::motion::Limits,
+    term: &Termination,
+) -> Option<HeldTables> {
+    let spec = TableSpec {
+        cost: TableCost::Time(TimeWeights::new(lim, &setup.pk)),
+        ..TableSpec::new(goal, whole_grid(setup.problem), TIME_PAIRINGS)
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+    setup
+        .pattern_tables(cache, &spec, threads, None, term)
+        .ok()
+        .flatten()
 }

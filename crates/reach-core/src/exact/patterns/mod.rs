@@ -29,9 +29,11 @@
 mod dijkstra;
 mod shapes;
 mod tables;
+mod weights;
 
 pub use shapes::PatternShapes;
 pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
+pub use weights::{TableCost, TimeWeights, TIME_UNIT_US};
 
 use crate::rules::Profile;
 use crate::{Cell, Config, Env};
@@ -85,10 +87,6 @@ impl Tension {
 }
 
 pub(super) const NONE: u32 = u32::MAX;
-/// Not (yet) reached.
-pub(super) const FAR: u8 = u8::MAX;
-/// Largest stored distance; larger ones saturate here (a lower bound).
-pub(super) const TOP: u8 = FAR - 1;
 
 /// The three ways to split four feet into two pairs, as indices into `PAIRS`: top and
 /// bottom feet, left and right feet, the diagonals.
@@ -102,6 +100,11 @@ pub const ALL_PAIRINGS: &[usize] = &[0, 1, 2];
 /// measured maps (cluttered 698,282 against 698,221 with all three) for 60% of the table
 /// work.
 pub const ASTAR_PAIRINGS: &[usize] = &[0, 1];
+
+/// The pairing of the time-weighted tables: top/bottom feet. Adding left/right left the
+/// bound at empty10's start unchanged (193.7 s) and its A* expansions within 13% (840
+/// against 958) for twice the build, the larger part of a time search's cost on 40x40.
+pub const TIME_PAIRINGS: &[usize] = &[0];
 
 /// The set bits of a mask, lowest first.
 pub(super) fn bits(mut m: u128) -> impl Iterator<Item = u32> {

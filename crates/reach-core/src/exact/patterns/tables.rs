@@ -1,9 +1,10 @@
 //! The pattern tables for one goal and one window of the world: the exact distance of
 //! every projected state to the goal's projection, and the bound they give a configuration.
 
-use super::dijkstra::build_table;
+use super::dijkstra::{build_table, Level};
 use super::shapes::PatternShapes;
-use super::{PatternGoal, FAR, NONE, PAIRINGS};
+use super::weights::TableCost;
+use super::{PatternGoal, NONE, PAIRINGS};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Packing;
 use crate::search::{Limit, Reservation, Termination};
@@ -91,6 +92,8 @@ pub struct TableSpec {
     /// Stop the Dijkstra after this distance level (doubled units); `None`: the whole
     /// projection.
     pub cap: Option<u8>,
+    /// What a projected move costs.
+    pub cost: TableCost,
 }
 
 impl TableSpec {
@@ -101,6 +104,7 @@ impl TableSpec {
             window,
             pairings: pairings.to_vec(),
             cap: None,
+            cost: TableCost::Actions,
         }
     }
 
@@ -119,10 +123,15 @@ impl TableSpec {
     }
 
     /// Bytes the tables of this spec keep (the distances, one byte per window cell and
-    /// projected pair, and the pair ids), known before anything is built.
+    /// projected pair under action levels, two under time, and the pair ids), known before
+    /// anything is built.
     pub fn bytes(&self, shapes: &PatternShapes) -> u64 {
         let (ww, wh) = self.dims();
-        let cells = (ww * wh) as u64;
+        let per = match self.cost {
+            TableCost::Actions => 1,
+            TableCost::Time(_) => 2,
+        };
+        let cells = (ww * wh) as u64 * per;
         self.projections()
             .iter()
             .map(|&p| {
@@ -149,9 +158,31 @@ pub(super) struct Table {
     pub(super) j: usize,
     pub(super) pid: Vec<u32>,
     pub(super) npairs: usize,
-    /// Distance (doubled units) per window cell and pair id; 0 for invalid states (never
-    /// asked for: legal configurations project to valid states).
-    pub(super) dist: Vec<u8>,
+    /// Distance per window cell and pair id; 0 for invalid states (never asked for: legal
+    /// configurations project to valid states).
+    pub(super) dist: Dist,
+}
+
+/// A table's distances.
+#[derive(Debug)]
+pub(super) enum Dist {
+    /// Action levels (doubled units).
+    Levels(Vec<u8>),
+    /// Time units.
+    Time(Vec<u16>),
+}
+
+impl Dist {
+    /// The distance at `k`, `None` where the goal cannot be reached.
+    fn get(&self, k: usize) -> Option<u32> {
+        fn of<D: Level>(v: D) -> Option<u32> {
+            (v != D::FAR).then(|| v.into())
+        }
+        match self {
+            Dist::Levels(d) => of(d[k]),
+            Dist::Time(d) => of(d[k]),
+        }
+    }
 }
 
 /// The tables of some pairings toward one goal, for bodies in a window.
@@ -167,6 +198,8 @@ pub struct Patterns {
     /// Counters of the build.
     pub counts: BuildCounts,
     bytes: u64,
+    /// Microseconds per distance unit of a time table (`None`: action levels).
+    unit_us: Option<u64>,
 }
 
 /// The world, window and goal of one build.
@@ -261,7 +294,7 @@ impl Patterns {
                             // their next check of the same limit.
                             let mut out = Vec::new();
                             for k in (t..which.len()).step_by(threads) {
-                                let r = build_table(frame, which[k], term);
+                                let r = table(frame, which[k], &spec.cost, term);
                                 let failed = r.is_err();
                                 out.push((k, r));
                                 if failed {
@@ -280,7 +313,7 @@ impl Patterns {
             });
         } else {
             for (k, &p) in which.iter().enumerate() {
-                let r = build_table(&frame, p, term);
+                let r = table(&frame, p, &spec.cost, term);
                 let failed = r.is_err();
                 results[k] = Some(r);
                 if failed {
@@ -297,6 +330,10 @@ impl Patterns {
             pairings: (0..which.len() / 2).map(|k| (2 * k, 2 * k + 1)).collect(),
             counts: BuildCounts::default(),
             bytes: held.bytes(),
+            unit_us: match &spec.cost {
+                TableCost::Actions => None,
+                TableCost::Time(w) => Some(w.unit_us),
+            },
         };
         for r in results {
             let (t, c) = r.unwrap_or(Err(Limit::Memory))?;
@@ -314,33 +351,76 @@ impl Patterns {
     }
 
     /// The bound for a packed configuration (0 for a body outside the window), or `None`
-    /// when some projection cannot reach the goal (no plan from there).
+    /// when some projection cannot reach the goal (no plan from there): in actions for
+    /// action-level tables, in whole microseconds of execution time for time tables.
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
+        let d = self.distances(pk, key)?;
+        let best = |sum: fn(u32, u32) -> u32| {
+            self.pairings
+                .iter()
+                .map(|&(a, b)| sum(d[a], d[b]))
+                .max()
+                .unwrap_or(0)
+        };
+        Some(match self.unit_us {
+            None => best(|a, b| (a + b).div_ceil(2)),
+            Some(_) => best(|a, b| a + b),
+        })
+    }
+
+    /// The execution-time bound of a time table in microseconds (see [`Self::h`]); `Some(0)`
+    /// for action-level tables.
+    pub fn time_us(&self, pk: &Packing, key: u64) -> Option<u64> {
+        let units = self.h(pk, key)?;
+        Some(self.unit_us.map_or(0, |u| u64::from(units) * u))
+    }
+
+    /// Each table's distance for a packed configuration (zeros for a body outside the
+    /// window); `None` when one is unreachable.
+    fn distances(&self, pk: &Packing, key: u64) -> Option<[u32; 6]> {
         let (body, offs) = pk.unpack(key);
         let b = pk.cell(body);
         let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
+        let mut d = [0u32; 6];
         if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-            return Some(0);
+            return Some(d);
         }
         let l = (y * self.ww + x) as usize;
-        let mut d = [0u32; 6];
         for (k, t) in self.tables.iter().enumerate() {
             let pid = t.pid[offs[t.i] as usize * self.n + offs[t.j] as usize];
             if pid == NONE {
                 return None;
             }
-            let v = t.dist[l * t.npairs + pid as usize];
-            if v == FAR {
-                return None;
-            }
-            d[k] = u32::from(v);
+            d[k] = t.dist.get(l * t.npairs + pid as usize)?;
         }
-        Some(
-            self.pairings
-                .iter()
-                .map(|&(a, b)| (d[a] + d[b]).div_ceil(2))
-                .max()
-                .unwrap_or(0),
-        )
+        Some(d)
     }
+}
+
+/// One projection's table under `cost`.
+fn table(
+    f: &Frame<'_>,
+    which: usize,
+    cost: &TableCost,
+    term: &Termination,
+) -> Result<(Table, BuildCounts), Limit> {
+    let sp = &f.shapes.pats[which];
+    let dist = match cost {
+        TableCost::Actions => {
+            build_table::<u8>(f, which, cost, term).map(|(d, c)| (Dist::Levels(d), c))?
+        }
+        TableCost::Time(_) => {
+            build_table::<u16>(f, which, cost, term).map(|(d, c)| (Dist::Time(d), c))?
+        }
+    };
+    Ok((
+        Table {
+            i: sp.i,
+            j: sp.j,
+            pid: sp.pid.clone(),
+            npairs: sp.pairs.len(),
+            dist: dist.0,
+        },
+        dist.1,
+    ))
 }
