@@ -327,7 +327,7 @@ mod tests {
     use super::*;
     use crate::exact::heuristic::HeuristicKind;
     use crate::exact::moves::MoveGen;
-    use crate::exact::patterns::{TableCost, TableSpec, TimeWeights, ALL_PAIRINGS};
+    use crate::exact::patterns::{TableCost, TableSpec, ALL_PAIRINGS};
     use crate::exact::TableCache;
     use crate::planner::Problem;
     use crate::search::{Budget, Termination};
@@ -451,7 +451,7 @@ mod tests {
                         HeuristicKind::Parts => th,
                         HeuristicKind::Patterns => {
                             let spec = TableSpec {
-                                cost: TableCost::Time(TimeWeights::new(lim, &pk)),
+                                cost: TableCost::time(lim, &pk),
                                 ..spec.clone()
                             };
                             let (shapes, _) = cache.shapes(&moves, &term).unwrap().unwrap();

@@ -5,9 +5,7 @@ use super::search_setup::{defaults, outcome, whole_grid, SearchSetup};
 use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
-use crate::exact::patterns::{
-    PatternGoal, TableCost, TableSpec, TimeWeights, ASTAR_PAIRINGS, TIME_PAIRINGS,
-};
+use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, ASTAR_PAIRINGS, TIME_PAIRINGS};
 use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeldTables, TableCache};
 use crate::search::astar::{BestFirst, Lazy};
@@ -183,7 +181,7 @@ fn time_tables(
     term: &Termination,
 ) -> Option<HeldTables> {
     let spec = TableSpec {
-        cost: TableCost::Time(TimeWeights::new(lim, &setup.pk)),
+        cost: TableCost::time(lim, &setup.pk),
         ..TableSpec::new(goal, whole_grid(setup.problem), TIME_PAIRINGS)
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));

@@ -17,6 +17,7 @@ use crate::exact::time::{foot_duration, micros_down};
 use crate::motion::{body_lower_bound, boom, Limits, Ramp};
 use crate::{Cell, Config, Limb};
 use std::hash::{Hash, Hasher};
+use std::sync::Arc;
 
 /// The cost of the projected moves.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -24,7 +25,14 @@ pub enum TableCost {
     /// Action levels: the exact action bound (`u8` distances).
     Actions,
     /// Execution time (`u16` distances in units of `unit_us`).
-    Time(TimeWeights),
+    Time(Arc<TimeWeights>),
+}
+
+impl TableCost {
+    /// Execution time under `lim`, for offsets packed by `pk`.
+    pub fn time(lim: Limits, pk: &Packing) -> Self {
+        TableCost::Time(Arc::new(TimeWeights::new(lim, pk)))
+    }
 }
 
 /// Time weights for one reach and motion model.
