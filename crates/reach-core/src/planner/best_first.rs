@@ -9,9 +9,9 @@ use super::{Outcome, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
-use crate::exact::patterns::PatternGoal;
+use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, TIME_PAIRINGS};
 use crate::exact::time::TimeHeuristic;
-use crate::exact::TableCache;
+use crate::exact::{HeldTables, TableCache};
 use crate::motion::Limits;
 use crate::search::astar::{BestFirst, Lazy};
 use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
@@ -204,7 +204,15 @@ pub(crate) fn solve_best_first(
             return ended(finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
-    let est = setup.estimate(h, goal);
+    // Under time, the whole-grid problem also gets pattern tables weighted by durations.
+    let est = match setup.estimate(h, goal) {
+        Estimate::Time(t) if kind == HeuristicKind::Patterns => {
+            let (th, lim) = *t;
+            let timed = time_tables(&setup, tables, goal, lim, term);
+            Estimate::Time(Box::new((th.with_tables(timed), lim)))
+        }
+        est => est,
+    };
     let (h_start, max_depth) = match &est {
         Estimate::Actions(h) => (
             Some(setup.h(h, setup.start)).filter(|&v| v != DEAD_END),
@@ -226,4 +234,24 @@ pub(crate) fn solve_best_first(
         h_start,
         time_bound: s.time_bound,
     }
+}
+
+/// Pattern tables weighted by action durations under `lim` for the whole grid, where they
+/// apply and fit; `None` otherwise (the time heuristic keeps its other terms).
+fn time_tables(
+    setup: &SearchSetup<'_>,
+    cache: &TableCache,
+    goal: PatternGoal,
+    lim: Limits,
+    term: &Termination,
+) -> Option<HeldTables> {
+    let spec = TableSpec {
+        cost: TableCost::time(lim, &setup.pk),
+        ..TableSpec::new(goal, whole_grid(setup.problem), TIME_PAIRINGS)
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+    setup
+        .pattern_tables(cache, &spec, threads, None, term)
+        .ok()
+        .flatten()
 }
