@@ -3,8 +3,10 @@
 //! writers of one set at once, a full disk, a read-only folder. After each, the outputs
 //! under their final names must be one run's whole set (byte for byte the set of a complete
 //! run), or nothing when there was none, and the exit code the documented one
-//! (`docs/errors.md`, `reach --help`). Staging and lock files (names starting with `.`) are
-//! not outputs; stale staging must be gone after the next run.
+//! (`docs/errors.md`, `reach --help`): no kill may leave a mixed or partial set. Staging,
+//! lock files and a set's folder (names starting with `.`) are not outputs, and a link
+//! that leads nowhere is an absent output (what a reader opening it finds); stale staging
+//! must be gone after the next run.
 //!
 //! Cost: about 70 runs of `reach` on a 10x10 world (each well under a second), a few
 //! seconds in all; the full-disk and read-only cases need root (to mount a tmpfs) and are
@@ -39,11 +41,11 @@ fn visible_as(dir: &Path, read: fn(Vec<u8>) -> Vec<u8>) -> BTreeMap<String, Vec<
         };
         let mut any = false;
         for e in rd.flatten() {
-            if e.file_name().to_string_lossy().starts_with('.') {
+            let p = e.path();
+            if e.file_name().to_string_lossy().starts_with('.') || !p.exists() {
                 continue;
             }
             any = true;
-            let p = e.path();
             if p.is_dir() {
                 walk(base, &p, out, read);
             } else {
@@ -83,28 +85,44 @@ fn without_wall_time(bytes: Vec<u8>) -> Vec<u8> {
         .into_bytes()
 }
 
-/// Hidden entries (staging, journals, lock files) under `dir`.
+/// Hidden entries (staging, journals, lock files) under `dir`, but for each set's one link
+/// `.KEY.set` and the set folder it names: those stay, they hold the outputs.
 fn leftovers(dir: &Path) -> Vec<String> {
     let mut found = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
+        let mut kept = Vec::new();
         for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.ends_with(".set") {
+                if let Ok(t) = std::fs::read_link(e.path()) {
+                    kept.push(name);
+                    kept.push(t.display().to_string());
+                    continue;
+                }
+            }
             if name.starts_with('.') {
-                found.push(e.path().display().to_string());
-            } else if e.path().is_dir() {
+                found.push(e.path());
+            } else if e.path().is_dir() && !e.path().is_symlink() {
                 stack.push(e.path());
             }
         }
+        found.retain(|p| {
+            p.parent() != Some(d.as_path())
+                || !kept.contains(&p.file_name().unwrap().to_string_lossy().into_owned())
+        });
     }
-    found
+    found.iter().map(|p| p.display().to_string()).collect()
 }
 
 fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap().flatten() {
         let (src, dst) = (e.path(), to.join(e.file_name()));
-        if src.is_dir() {
+        // A copy keeps the links of an output set as links (as `cp -R` does).
+        if let Ok(t) = std::fs::read_link(&src) {
+            std::os::unix::fs::symlink(t, &dst).unwrap();
+        } else if src.is_dir() {
             copy_tree(&src, &dst);
         } else {
             std::fs::copy(&src, &dst).unwrap();
@@ -240,26 +258,12 @@ fn which(dir: &Path, job: &Job, refs: &Refs) -> Result<&'static str, String> {
     ))
 }
 
-/// Whether the folder is in the middle of a commit that a SIGKILL cut: the journal is there
-/// (`.NAME.commit`) and the outputs under their final names are part of one run's set (the
-/// old versions moved aside, the new ones not all in yet), never a mix of two.
-fn cut_commit(dir: &Path, job: &Job, refs: &Refs) -> bool {
-    let now = outputs_only(visible(dir), &job.inputs);
-    // An output folder emptied by the moves is no output.
-    let part_of = |r: &BTreeMap<String, Vec<u8>>| {
-        now.iter()
-            .all(|(k, v)| k.ends_with('/') || r.get(k) == Some(v))
-    };
-    leftovers(dir).iter().any(|l| l.ends_with(".commit")) && (part_of(&refs.a) || part_of(&refs.b))
-}
-
 /// Counts of a series of interrupted runs.
 #[derive(Debug, Default)]
 struct Tally {
     old: usize,
     new: usize,
-    /// Killed between the first and the last rename of its commit (see [`cut_commit`]).
-    cut: usize,
+    /// Mixed or partial sets, and wrong exit codes.
     broken: Vec<String>,
 }
 
@@ -285,21 +289,17 @@ fn interrupt(job: &Job, work: &Path, signal: i32, kills: usize, seed: u64) -> Ta
             Some(c) => signal == libc::SIGINT && (c == 130 || c == 3),
             None => status.signal() == Some(signal),
         };
-        let mut recover = k + 1 == kills;
+        let recover = k + 1 == kills;
         match which(&dir, job, &refs) {
             Ok("a") => tally.old += 1,
             Ok("b") => tally.new += 1,
-            _ if signal == libc::SIGKILL && cut_commit(&dir, job, &refs) => {
-                tally.cut += 1;
-                recover = true;
-            }
             Ok(w) => tally.broken.push(format!("trial {k}: set {w}")),
             Err(e) => tally.broken.push(format!("trial {k}: {e}")),
         }
         if !code_ok {
             tally.broken.push(format!("trial {k}: exit {status:?}"));
         }
-        // The next run finishes a cut commit and removes stale staging and locks.
+        // The next run removes stale staging and locks.
         if recover {
             let (s, e, _) = run_to_end(&dir, &job.b);
             assert!(s.code().is_some_and(|c| job.ok.contains(&c)), "{e}");
@@ -434,7 +434,65 @@ fn jobs() -> Vec<Job> {
             ok: &[0],
             inputs: suite,
         },
+        Job {
+            name: "gen",
+            a: gen("20"),
+            b: gen("24"),
+            ok: &[0],
+            inputs: Vec::new(),
+        },
+        Job {
+            name: "library",
+            a: strings(&["library", "build", "a.ron", "-o", "s.lib"]),
+            b: strings(&["library", "build", "b.ron", "-o", "s.lib"]),
+            ok: &[0],
+            inputs: stations(),
+        },
+        Job {
+            name: "diff",
+            a: strings(&["diff", "fa", "fb", "--out", "d"]),
+            b: strings(&["diff", "fb", "fa", "--out", "d"]),
+            ok: &[1],
+            inputs: frames_of(&plans),
+        },
     ]
+}
+
+fn gen(size: &str) -> Vec<String> {
+    strings(&[
+        "gen", "--seed", "3", "--count", "3", "--size", size, "--out", "g",
+    ])
+}
+
+/// Two worlds of two stations each (from the station scenario): two libraries.
+fn stations() -> Vec<(String, Vec<u8>)> {
+    let t = std::fs::read_to_string(root().join("scenarios/station.ron")).unwrap();
+    let keep = |drop: [&str; 2]| {
+        let kept: Vec<&str> = t
+            .lines()
+            .filter(|l| !drop.iter().any(|d| l.contains(&format!("(name: \"{d}\""))))
+            .collect();
+        kept.join("\n").into_bytes()
+    };
+    vec![
+        ("a.ron".into(), keep(["galley", "node"])),
+        ("b.ron".into(), keep(["airlock", "node"])),
+    ]
+}
+
+/// The frames of the two plans, in `fa/` and `fb/`.
+fn frames_of(plans: &[(String, Vec<u8>)]) -> Vec<(String, Vec<u8>)> {
+    let d = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for ((name, bytes), dir) in plans.iter().zip(["fa", "fb"]) {
+        std::fs::write(d.path().join(name), bytes).unwrap();
+        let (s, e, _) = run_to_end(d.path(), &strings(&["render", name, "--frames", dir]));
+        assert_eq!(s.code(), Some(0), "{e}");
+        for (rel, bytes) in visible_as(&d.path().join(dir), |b| b) {
+            files.push((format!("{dir}/{rel}"), bytes));
+        }
+    }
+    files
 }
 
 fn scratch(name: &str) -> tempfile::TempDir {
@@ -458,8 +516,8 @@ fn killed_or_interrupted_writers_leave_one_whole_set() {
                 0x9e37_79b9 + i as u64 * 7 + signal as u64,
             );
             println!(
-                "{} signal {signal}: {} old, {} new, {} cut commits, broken {:?}",
-                job.name, t.old, t.new, t.cut, t.broken
+                "{} signal {signal}: {} old, {} new, broken {:?}",
+                job.name, t.old, t.new, t.broken
             );
             report.extend(
                 t.broken
@@ -609,6 +667,8 @@ fn a_full_disk_exits_5_and_leaves_the_old_set() {
         umount(&dir);
         assert_eq!(s.code(), Some(5), "{}: {e}", job.name);
         assert!(e.contains("No space left on device"), "{e}");
+        // The message names the output asked for, not where it was staged.
+        assert!(!e.contains(".set-") && !e.contains(".stage-"), "{e}");
         assert_eq!(set, Ok("a"), "{}", job.name);
         assert_eq!(
             left,
@@ -684,11 +744,9 @@ fn hundred_kills() {
     };
     let t = interrupt(&job, work.path(), libc::SIGKILL, kills, 2026);
     println!(
-        "{kills} SIGKILLs: {} left the old set, {} the new, {} a cut commit (journal there, \
-         part of one set, finished by the next run), {} mixed or partial otherwise: {:#?}",
+        "{kills} SIGKILLs: {} left the old set, {} the new, {} mixed or partial: {:#?}",
         t.old,
         t.new,
-        t.cut,
         t.broken.len(),
         t.broken
     );

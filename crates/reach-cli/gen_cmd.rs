@@ -6,6 +6,7 @@ use clap::Args;
 use reach_bench::generate::{generate, scenario_ron, GenError, GenSettings};
 use reach_core::planner::PlannerSettings;
 use reach_core::scenario::files::write_atomic;
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::ProfileName;
 use std::path::PathBuf;
 
@@ -116,7 +117,7 @@ pub fn flag_error(e: GenError) -> anyhow::Error {
     }
 }
 
-/// Runs `reach gen`: writes `count` scenarios, each file atomically.
+/// Runs `reach gen`: writes `count` scenarios as one output set.
 pub fn run(args: &GenArgs) -> Result<u8> {
     let settings = args.settings()?;
     settings.validate().map_err(flag_error)?;
@@ -130,15 +131,19 @@ pub fn run(args: &GenArgs) -> Result<u8> {
             args.count
         );
     };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+    // The scenarios are one output set: drawn first, then written all or nothing.
+    let mut files = Vec::new();
     for seed in args.seed..=last {
         let scenario = generate(&settings, seed).map_err(flag_error)?;
         let path = args.out.join(format!("{}.ron", scenario.name));
-        let text = scenario_ron(&scenario, &args.command_for(seed));
-        write_atomic(&path, text.as_bytes())
+        files.push((path, scenario_ron(&scenario, &args.command_for(seed))));
+    }
+    let set = OutputSet::begin(files.iter().map(|(p, _)| p))?;
+    for (path, text) in &files {
+        write_atomic(set.stage(path), text.as_bytes())
             .with_context(|| format!("{}: cannot write", path.display()))?;
     }
+    crate::interrupt::during_commit(|| set.commit())?;
     println!(
         "wrote {} scenario{} (seeds {}..={last}) to {}",
         args.count,

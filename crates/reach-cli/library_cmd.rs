@@ -5,6 +5,8 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use reach_core::library::{Library, Work};
 use reach_core::planner::TableCache;
+use reach_core::scenario::files::write_atomic;
+use reach_core::scenario::output_set::OutputSet;
 use reach_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -40,9 +42,12 @@ enum LibraryCommand {
     },
 }
 
-/// Writes a library: one function, so the output path can move to a staged output set.
-fn write_library(lib: &Library, path: &Path) -> Result<()> {
-    lib.save(path)?;
+/// Writes a library as an output set of one, whose lock `set` took before the library was
+/// read or planned: a second build or update of one file is refused, never interleaved.
+fn write_library(set: OutputSet, lib: &Library, path: &Path) -> Result<()> {
+    write_atomic(set.stage(path), &lib.to_bytes())
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+    crate::interrupt::during_commit(|| set.commit())?;
     Ok(())
 }
 
@@ -68,9 +73,10 @@ pub fn run(args: &LibraryArgs) -> Result<u8> {
     let clock = Instant::now();
     match &args.command {
         LibraryCommand::Build { scenario, output } => {
+            let set = OutputSet::begin([output])?;
             let sc = Scenario::load(scenario)?;
             let (lib, work) = Library::build(&sc, sc.planner.budget, &tables)?;
-            write_library(&lib, output)?;
+            write_library(set, &lib, output)?;
             println!(
                 "{}",
                 report(&lib, &work, clock.elapsed().as_secs_f64(), output)
@@ -81,11 +87,12 @@ pub fn run(args: &LibraryArgs) -> Result<u8> {
             scenario,
             output,
         } => {
+            let out = output.as_ref().unwrap_or(library);
+            let set = OutputSet::begin([out])?;
             let old = Library::load(library)?;
             let sc = Scenario::load(scenario)?;
             let (lib, work) = old.update(&sc, sc.planner.budget, &tables)?;
-            let out = output.as_ref().unwrap_or(library);
-            write_library(&lib, out)?;
+            write_library(set, &lib, out)?;
             if let Some(why) = &work.full_reason {
                 println!("every entry planned again: {why}");
             }

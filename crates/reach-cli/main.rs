@@ -109,7 +109,8 @@ fn one_paragraph(e: &anyhow::Error) -> String {
         }
         text.push_str(&part);
     }
-    text
+    // A writer names the staged path it wrote; the user asked for the final one.
+    reach_core::scenario::output_set::final_names(&text)
 }
 
 /// Set when the panic was `println!` finding stdout closed (`reach bench | head -1`).

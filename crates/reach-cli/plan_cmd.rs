@@ -5,9 +5,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::library::Library;
 use reach_core::plan::check_plan;
-use reach_core::plan::{PlanEncoding, PlanFile};
+use reach_core::plan::{PlanEncoding, PlanFile, PlanFileError};
 use reach_core::planner::{planner_by_name, Outcome, Status, TableCache, Termination};
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::scenario::output_set::write_file;
 use reach_core::scenario::{OverrideError, PlannerOverrides, Scenario};
 use std::path::{Path, PathBuf};
 
@@ -280,9 +280,11 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         planned.plan.set_success(&traj);
     }
     if let Some(out) = &args.output {
-        let set = OutputSet::begin([out])?;
-        planned.plan.save(set.stage(out))?;
-        crate::interrupt::during_commit(|| set.commit())?;
+        let enc = PlanEncoding::from_path(out).ok_or_else(|| PlanFileError::Extension {
+            path: out.display().to_string(),
+        })?;
+        let text = planned.plan.to_string(enc);
+        crate::interrupt::during_commit(|| write_file(out, text.as_bytes()))?;
     }
     println!("{}", summary(&planned));
     Ok(exit_code(&planned.outcome.status))

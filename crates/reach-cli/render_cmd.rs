@@ -9,7 +9,7 @@ use reach_core::scenario::files::read_capped;
 use reach_core::scenario::limits::MAX_FILE_BYTES;
 use reach_core::scenario::output_set::OutputSet;
 use reach_core::scenario::Scenario;
-use reach_render::diff::compare_dirs;
+use reach_render::diff::{compare_dirs, compared_names};
 use reach_render::output::{self, render_animation, Targets};
 use reach_render::smooth::{self, SmoothOptions};
 use reach_render::timeline::path_beside;
@@ -350,12 +350,32 @@ pub fn run(args: &RunArgs) -> Result<u8> {
 /// Runs `reach diff`: exit 0 equal, 1 some frame differs, 2 frames missing, extra, of
 /// another size or unreadable (or a folder unreadable).
 pub fn diff(args: &DiffArgs) -> Result<u8> {
-    let report = compare_dirs(
+    let Some(out) = &args.out else {
+        let report = compare_dirs(&args.expected, &args.actual, args.tolerance, None)?;
+        print!("{}", report.table());
+        return Ok(report.exit_code());
+    };
+    // The diff images are one output set: one per frame name, present for the frames that
+    // differ (an image of a frame that matches now is removed); other files stay.
+    let names = compared_names(&args.expected, &args.actual)?;
+    let finals: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
+    let set = OutputSet::begin(&finals)?;
+    let staged = finals
+        .first()
+        .and_then(|f| set.stage(f).parent())
+        .map(Path::to_path_buf);
+    let mut report = compare_dirs(
         &args.expected,
         &args.actual,
         args.tolerance,
-        args.out.as_deref(),
+        staged.as_deref(),
     )?;
+    crate::interrupt::during_commit(|| set.commit())?;
+    for f in &mut report.frames {
+        if f.diff_image.is_some() {
+            f.diff_image = Some(out.join(&f.name));
+        }
+    }
     print!("{}", report.table());
     Ok(report.exit_code())
 }

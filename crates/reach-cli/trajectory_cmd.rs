@@ -6,8 +6,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::motion::{check_rate, Trajectory, TrajectoryFile};
 use reach_core::plan::{check_plan, PlanFile, PlanTimingError};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::scenario::output_set::write_file;
 use std::path::{Path, PathBuf};
 
 /// `reach trajectory` arguments.
@@ -92,10 +91,7 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.trajectory.json", plan.scenario)));
     let format = format_of(&out).unwrap_or(Format::Json);
     let (text, file) = encode(&traj, args.rate, format)?;
-    let set = OutputSet::begin([&out])?;
-    write_atomic(set.stage(&out), text.as_bytes())
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    crate::interrupt::during_commit(|| set.commit())?;
+    crate::interrupt::during_commit(|| write_file(&out, text.as_bytes()))?;
     let broken = traj.violations.len();
     println!(
         "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}{}; {}",

@@ -7,8 +7,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::motion::TrajectoryFile;
 use reach_core::plan::{check_plan, PlanFile};
-use reach_core::scenario::files::write_atomic;
-use reach_core::scenario::output_set::OutputSet;
+use reach_core::scenario::output_set::write_file;
 use reach_render::view::{self, Probabilities};
 use std::path::PathBuf;
 
@@ -67,10 +66,7 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.html", plan.scenario)));
-    let set = OutputSet::begin([&out])?;
-    write_atomic(set.stage(&out), html.as_bytes())
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    crate::interrupt::during_commit(|| set.commit())?;
+    crate::interrupt::during_commit(|| write_file(&out, html.as_bytes()))?;
     let broken = file.violations.len();
     println!(
         "{}: viewer: {} actions, {:.1} s of motion, {}{}; {} ({} bytes)",

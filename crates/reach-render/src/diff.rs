@@ -190,6 +190,16 @@ fn png_names(dir: &Path) -> Result<Vec<String>, RenderError> {
     Ok(names)
 }
 
+/// The frame names two folders' comparison has a row for (the union of their `.png`
+/// names, sorted): the names a diff image may be written under.
+pub fn compared_names(expected: &Path, actual: &Path) -> Result<Vec<String>, RenderError> {
+    let mut names = png_names(expected)?;
+    names.extend(png_names(actual)?);
+    names.sort();
+    names.dedup();
+    Ok(names)
+}
+
 /// Compares the frame PNGs of two folders by name. With `out`, writes a diff image
 /// `NAME` (expected | actual | changed) there for each frame that differs. Errors only
 /// when a folder cannot be listed or a diff image cannot be written; unreadable frames

@@ -245,11 +245,11 @@ fn beside(dir: &Path, name: &std::ffi::OsStr, suffix: &str) -> PathBuf {
     dir.join(format!(".{}.{suffix}", name.to_string_lossy()))
 }
 
-/// FNV-1a of a path, 8 hex digits: tells apart the staging of two sets whose first outputs
-/// share a file name.
-fn short_hash(p: &Path) -> String {
+/// FNV-1a of a set's output paths, 8 hex digits: tells apart the staging of two sets whose
+/// first outputs share a file name.
+fn short_hash(p: &str) -> String {
     let mut h: u32 = 0x811c_9dc5;
-    for b in p.to_string_lossy().bytes() {
+    for b in p.bytes() {
         h ^= u32::from(b);
         h = h.wrapping_mul(0x0100_0193);
     }
@@ -456,10 +456,16 @@ impl OutputSet {
             });
         };
         let journal = beside(&first.dir, &first.name, "commit");
+        // A set is its list of outputs: a command writing fewer or other outputs than an
+        // earlier one is another set, whose links leave the earlier set's alone.
+        let all: Vec<String> = entries
+            .iter()
+            .map(|e| e.dir.join(&e.name).display().to_string())
+            .collect();
         let key = format!(
             ".{}.{}",
             first.name.to_string_lossy(),
-            short_hash(&first.dir.join(&first.name))
+            short_hash(&all.join("\n"))
         );
         let stage_prefix = format!("{key}.stage-");
         let set_prefix = format!("{key}.set-");
@@ -484,16 +490,28 @@ impl OutputSet {
             .into_iter()
             .collect();
         let current = root.join(format!("{key}.set"));
-        let in_use = fs::read_link(&current).ok();
+        // Stale staging and set folders of any set one of these outputs belongs to (its lock
+        // is held here, so no run of that set is under way); a set folder a set's link
+        // names stays.
         for d in &dirs {
             let listing = fs::read_dir(d).map_err(|e| OutputError::io(d, e))?;
             for stale in listing.flatten() {
                 let name = stale.file_name();
                 let name = name.to_string_lossy();
-                let set_folder = *d == root
-                    && name.starts_with(&set_prefix)
-                    && in_use.as_deref() != Some(Path::new(name.as_ref()));
-                if name.starts_with(&stage_prefix) || set_folder {
+                let is_stale = entries.iter().filter(|e| e.dir == *d).any(|e| {
+                    let Some(rest) = name.strip_prefix(&format!(".{}.", e.name.to_string_lossy()))
+                    else {
+                        return false;
+                    };
+                    let (hash, kind) = rest.split_at(rest.len().min(8));
+                    if kind.starts_with(".stage-") {
+                        return true;
+                    }
+                    let link = d.join(format!(".{}.{hash}.set", e.name.to_string_lossy()));
+                    kind.starts_with(".set-")
+                        && fs::read_link(link).ok().as_deref() != Some(Path::new(name.as_ref()))
+                });
+                if is_stale {
                     let p = stale.path();
                     remove_any(&p).map_err(|e| OutputError::io(&p, e))?;
                 }
@@ -513,7 +531,9 @@ impl OutputSet {
             for (i, d) in dirs.iter().enumerate() {
                 let sub = dir.path().join(format!("d{i}"));
                 fs::create_dir(&sub).map_err(|e| OutputError::io(&sub, e))?;
-                let up = relative(&canon(d)?, &root_canon).join(&set_name).join(format!("d{i}"));
+                let up = relative(&canon(d)?, &root_canon)
+                    .join(&set_name)
+                    .join(format!("d{i}"));
                 for e in entries.iter_mut().filter(|e| e.dir == *d) {
                     e.staged = sub.join(&e.name);
                     e.link = up.join(&e.name);
@@ -538,6 +558,18 @@ impl OutputSet {
                     e.staged = stage.path().join("new").join(&e.name);
                 }
                 stages.push((d, stage));
+            }
+        }
+        {
+            let mut staged = STAGED
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            for e in &entries {
+                let (from, to) = (
+                    e.staged.display().to_string(),
+                    e.given.display().to_string(),
+                );
+                staged.push((from, to));
             }
         }
         Ok(Self {
@@ -743,7 +775,12 @@ impl OutputSet {
                 }
                 entries.push(JournalEntry {
                     dir: utf8(&e.dir, &e.given)?.to_string(),
-                    stage: stage.path().file_name().unwrap_or_default().to_string_lossy().into(),
+                    stage: stage
+                        .path()
+                        .file_name()
+                        .unwrap_or_default()
+                        .to_string_lossy()
+                        .into(),
                     name: e.name.to_string_lossy().into_owned(),
                     present,
                 });
@@ -820,6 +857,44 @@ fn relative(from: &Path, to: &Path) -> PathBuf {
         p.push(c);
     }
     p
+}
+
+/// Staging paths and the final paths they stand for, of every set this process began:
+/// what [`final_names`] puts back into error text.
+static STAGED: std::sync::Mutex<Vec<(String, String)>> = std::sync::Mutex::new(Vec::new());
+
+/// `text` (an error message) with every staging path of this process's output sets
+/// replaced by the final path it stands for: a writer writes its staged path and names it
+/// in its errors, and a user should read the path they asked for.
+pub fn final_names(text: &str) -> String {
+    let staged = STAGED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut text = text.to_string();
+    for (from, to) in staged.iter().rev() {
+        if text.contains(from.as_str()) {
+            text = text.replace(from.as_str(), to);
+        }
+    }
+    text
+}
+
+/// Writes one output file, all or nothing, as a set of one (locked, staged, committed in
+/// one rename): `write` fills the staged path it is given. Errors name `path`, not the
+/// staging path.
+pub fn write_one(
+    path: impl AsRef<Path>,
+    write: impl FnOnce(&Path) -> io::Result<()>,
+) -> Result<(), OutputError> {
+    let path = path.as_ref();
+    let set = OutputSet::begin([path])?;
+    write(set.stage(path)).map_err(|e| OutputError::io(path, e))?;
+    set.commit()
+}
+
+/// [`write_one`] of `bytes` ([`write_atomic`] into the staging).
+pub fn write_file(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), OutputError> {
+    write_one(path, |staged| write_atomic(staged, bytes))
 }
 
 #[cfg(test)]
@@ -935,11 +1010,38 @@ mod tests {
             .collect();
         assert_eq!(names, ["2"]);
         assert_eq!(
-            hidden(d.path()).iter().filter(|n| !n.starts_with(".a.")).count(),
+            hidden(d.path())
+                .iter()
+                .filter(|n| !n.starts_with(".a."))
+                .count(),
             0,
             "{:?}",
             hidden(d.path())
         );
+    }
+
+    #[test]
+    fn error_text_names_the_final_path_not_the_staged_one() {
+        let d = tempfile::tempdir().unwrap();
+        let (a, f) = (d.path().join("a.json"), d.path().join("x/frames"));
+        let set = OutputSet::begin([&a, &f]).unwrap();
+        let text = format!(
+            "{}: cannot write: no space",
+            set.stage(&f).join("0001.png").display()
+        );
+        assert_eq!(
+            final_names(&text),
+            format!("{}: cannot write: no space", f.join("0001.png").display())
+        );
+        drop(set);
+        // One file through the helper: its error names the file.
+        let p = d.path().join("p.json");
+        let e = write_one(&p, |_| Err(io::Error::other("no space"))).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("{}: cannot write: no space", p.display())
+        );
+        assert!(!p.exists());
     }
 
     #[test]
@@ -967,7 +1069,7 @@ mod tests {
         fs::write(&b, "1").unwrap();
         // A journaled commit killed after step 3 moved `a` aside: the journal is there, `a`
         // is not, both new versions are staged.
-        let key = format!(".a.{}", short_hash(&a));
+        let key = format!(".a.{}", short_hash("another set"));
         let stage = dir.join(format!("{key}.stage-killed"));
         for sub in ["new", "old"] {
             fs::create_dir_all(stage.join(sub)).unwrap();
