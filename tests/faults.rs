@@ -452,7 +452,8 @@ fn jobs() -> Vec<Job> {
             name: "diff",
             a: strings(&["diff", "fa", "fb", "--out", "d"]),
             b: strings(&["diff", "fb", "fa", "--out", "d"]),
-            ok: &[1],
+            // Frames missing from one folder: exit 2.
+            ok: &[2],
             inputs: frames_of(&plans),
         },
     ]

@@ -457,11 +457,15 @@ impl OutputSet {
         };
         let journal = beside(&first.dir, &first.name, "commit");
         // A set is its list of outputs: a command writing fewer or other outputs than an
-        // earlier one is another set, whose links leave the earlier set's alone.
-        let all: Vec<String> = entries
-            .iter()
-            .map(|e| e.dir.join(&e.name).display().to_string())
-            .collect();
+        // earlier one is another set, whose links leave the earlier set's alone. The list is
+        // relative to the first output's folder, so a copied or moved folder is the same set.
+        let canon = |d: &Path| fs::canonicalize(d).map_err(|e| OutputError::io(d, e));
+        let root_canon = canon(&first.dir)?;
+        let mut rel = Vec::new();
+        for e in &entries {
+            rel.push(relative(&canon(&e.dir)?, &root_canon).join(&e.name));
+        }
+        let all: Vec<String> = rel.iter().map(|p| p.display().to_string()).collect();
         let key = format!(
             ".{}.{}",
             first.name.to_string_lossy(),
@@ -521,8 +525,6 @@ impl OutputSet {
         let mut linked = None;
         if cfg!(unix) && entries.len() > 1 {
             // The links are relative to the folders as the kernel resolves them.
-            let canon = |d: &Path| fs::canonicalize(d).map_err(|e| OutputError::io(d, e));
-            let root_canon = canon(&root)?;
             let dir = tempfile::Builder::new()
                 .prefix(&set_prefix)
                 .tempdir_in(&root)
@@ -564,6 +566,18 @@ impl OutputSet {
             let mut staged = STAGED
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner);
+            // Folders first, so that an output's own path is replaced before its folder's
+            // (a writer's temporary file in the staging maps to the final folder).
+            for e in &entries {
+                if let (Some(from), Some(to)) = (e.staged.parent(), e.given.parent()) {
+                    let to = if to.as_os_str().is_empty() {
+                        Path::new(".")
+                    } else {
+                        to
+                    };
+                    staged.push((from.display().to_string(), to.display().to_string()));
+                }
+            }
             for e in &entries {
                 let (from, to) = (
                     e.staged.display().to_string(),
@@ -1018,6 +1032,24 @@ mod tests {
             "{:?}",
             hidden(d.path())
         );
+    }
+
+    #[test]
+    fn a_moved_folder_holds_the_same_set() {
+        let d = tempfile::tempdir().unwrap();
+        let write = |dir: &Path, t: &str| {
+            let (a, f) = (dir.join("a"), dir.join("x/frames"));
+            let set = OutputSet::begin([&a, &f]).unwrap();
+            fs::write(set.stage(&a), t).unwrap();
+            fs::create_dir(set.stage(&f)).unwrap();
+            set.commit().unwrap();
+        };
+        write(&d.path().join("one"), "1");
+        fs::rename(d.path().join("one"), d.path().join("two")).unwrap();
+        write(&d.path().join("two"), "2");
+        assert_eq!(read(&d.path().join("two/a")), "2");
+        // Still one link and one set folder: the second commit was the one rename.
+        assert_eq!(hidden(&d.path().join("two")).len(), 2);
     }
 
     #[test]
