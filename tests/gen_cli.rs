@@ -7,10 +7,12 @@ use support::{reach, text};
 
 mod support;
 
+/// The visible files of `dir` (the output set's link and folder are hidden: `.NAME...set`).
 fn files(dir: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .expect("dir")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
         .collect();
     names.sort();
     names

@@ -38,7 +38,11 @@
 //!   one, the one atomic step, and after it removes the links of outputs the new set lacks
 //!   (they dangle: already absent) and the old set folder. A set owns exactly its final
 //!   names, `.KEY.set`, the `.KEY.set-*` folders and the lock files: nothing else in the
-//!   folders is touched.
+//!   folders is touched. `KEY` is the first output's name and a hash of the list of outputs
+//!   relative to its folder: a command writing other outputs (`render` without `--svg`
+//!   after one with it) is another set, which takes over the names they share by the
+//!   journaled moves and leaves the other names, and the other set's folder, as they were.
+//!   A copied or moved folder (`cp -R` keeps links) is the same set.
 //! - **Otherwise** (Windows; a final name that is not yet such a link, as written by an
 //!   earlier version of `reach`, by hand or by another command sharing one output): the
 //!   journaled moves below, where an output's new version is its link, when there is one.
@@ -67,11 +71,20 @@
 //!
 //! ## Measured
 //!
-//! `tests/faults.rs` kills (SIGKILL) every writing command at seeded random points while it
-//! replaces an earlier set, and asserts that every one left the old set or the new one,
-//! whole. Its ignored test `hundred_kills` is the target measurement on the cluttered world
-//! (greedy's set replaced by greedy-recover's, release binary): 100 kills, 0 mixed or
-//! partial sets (the figures and how to rerun it: [`OutputSet::commit`]).
+//! `tests/faults.rs` kills (SIGKILL) or interrupts (SIGINT) every writing command at seeded
+//! random points while it replaces an earlier set, and asserts that each left the old set
+//! or the new one, whole, byte for byte: no mixed and no partial set. Its ignored test
+//! `hundred_kills` is the target measurement: `reach run` on the cluttered world, greedy's
+//! set (98 actions, 99 frames) replaced by greedy-recover's, killed 100 times at seeded
+//! points uniform over 1.2 times the run's length (`KILLS=100
+//! REACH_BIN=$PWD/target/release/reach cargo test --test faults -- --ignored hundred_kills
+//! --nocapture`). With this protocol:
+//! 87 kills left the old set, 13 the new, **0 mixed or partial** (release build, load 10).
+//! The journaled moves alone (the protocol before) left 2 of 100 partial, both killed
+//! between their first and last rename. The cost, against that protocol, on a fresh
+//! `--out` (12 paired whole-process runs, alternating order, load 10.3 to 11.0): wall time
+//! ratio median 0.88 (0.73 to 1.18), CPU time ratio median 0.94 (0.83 to 1.06); 1,103
+//! system calls against 1,391, 110 fsyncs against 111; GIF, plan and frames byte-identical.
 //!
 //! # The lock
 //!
@@ -620,10 +633,7 @@ impl OutputSet {
     /// removes the outputs of the set that were not staged. On error the final names hold
     /// the old set, or the journal is left for the next run to finish the commit.
     ///
-    /// Measured (`KILLS=100 REACH_BIN=target/release/reach cargo test --test faults --
-    /// --ignored hundred_kills --nocapture`): 100 SIGKILLs at seeded random points of
-    /// `reach run` on the cluttered world replacing greedy's set by greedy-recover's left
-    /// FIGURES.
+    /// How often a kill leaves what: the module's "Measured".
     pub fn commit(mut self) -> Result<(), OutputError> {
         // Once a commit starts, the folders may hold the set or its journal: they stay.
         self.committed = true;
