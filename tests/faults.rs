@@ -130,6 +130,32 @@ fn copy_tree(from: &Path, to: &Path) {
     }
 }
 
+/// Whether `rel` (`out/d0/cluttered.gif`: folder, set subfolder, name) is staged in a set
+/// folder (`out/.KEY.set-RANDOM/d0/cluttered.gif`) that is not the set's current one.
+fn staged_in_new_set(dir: &Path, rel: &str) -> bool {
+    let mut parts = rel.splitn(2, '/');
+    let (Some(folder), Some(inner)) = (parts.next(), parts.next()) else {
+        return false;
+    };
+    let out = dir.join(folder);
+    let current: Vec<PathBuf> = std::fs::read_dir(&out)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| std::fs::read_link(e.path()).ok())
+        .collect();
+    std::fs::read_dir(&out)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .any(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            name.contains(".set-")
+                && !current.iter().any(|c| c.as_os_str() == e.file_name())
+                && e.path().join(inner).exists()
+        })
+}
+
 /// A small seeded generator (xorshift), so that the kill points repeat from run to run.
 struct Rng(u64);
 
@@ -158,6 +184,9 @@ struct Job {
     ok: &'static [i32],
     /// Files the command reads, copied into each folder it runs in.
     inputs: Vec<(String, Vec<u8>)>,
+    /// Kill at the commit rather than anywhere: soon after this output (folder, set
+    /// subfolder, name) is staged.
+    aim: Option<&'static str>,
 }
 
 /// The binary under test: the built one, or `REACH_BIN` (a release build, for the target).
@@ -278,7 +307,16 @@ fn interrupt(job: &Job, work: &Path, signal: i32, kills: usize, seed: u64) -> Ta
         let dir = work.join(format!("{}-{signal}-{k}", job.name));
         copy_tree(&refs.with_a, &dir);
         let mut child = reach_cmd(&dir, &job.b).spawn().unwrap();
-        std::thread::sleep(rng.upto(refs.b_time.mul_f64(1.2)));
+        match job.aim {
+            // Aimed at the commit: once the last output is staged, within 20 ms.
+            Some(last) => {
+                while child.try_wait().unwrap().is_none() && !staged_in_new_set(&dir, last) {
+                    std::thread::sleep(Duration::from_micros(500));
+                }
+                std::thread::sleep(rng.upto(Duration::from_millis(20)));
+            }
+            None => std::thread::sleep(rng.upto(refs.b_time.mul_f64(1.2))),
+        }
         // SAFETY: kill(2) on our own child's pid; no memory is touched.
         unsafe { libc::kill(child.id() as libc::pid_t, signal) };
         let status = child.wait().unwrap();
@@ -390,6 +428,7 @@ fn jobs() -> Vec<Job> {
             b: run("b.ron", false),
             ok: &[0],
             inputs: scenarios.clone(),
+            aim: None,
         },
         // A smooth run replacing a stepwise one: the timeline joins the set.
         Job {
@@ -398,6 +437,7 @@ fn jobs() -> Vec<Job> {
             b: run("b.ron", true),
             ok: &[0],
             inputs: scenarios.clone(),
+            aim: None,
         },
         Job {
             name: "render",
@@ -405,6 +445,7 @@ fn jobs() -> Vec<Job> {
             b: render("b.json"),
             ok: &[0],
             inputs: plans.clone(),
+            aim: None,
         },
         Job {
             name: "trajectory-json",
@@ -412,6 +453,7 @@ fn jobs() -> Vec<Job> {
             b: traj("b.json", "t.json"),
             ok: &[0, 1],
             inputs: plans.clone(),
+            aim: None,
         },
         Job {
             name: "trajectory-csv",
@@ -419,6 +461,7 @@ fn jobs() -> Vec<Job> {
             b: traj("b.json", "t.csv"),
             ok: &[0, 1],
             inputs: plans.clone(),
+            aim: None,
         },
         Job {
             name: "plan",
@@ -426,6 +469,7 @@ fn jobs() -> Vec<Job> {
             b: strings(&["plan", "b.ron", "-o", "p.json", "--no-timing"]),
             ok: &[0],
             inputs: scenarios.clone(),
+            aim: None,
         },
         Job {
             name: "bench",
@@ -433,6 +477,7 @@ fn jobs() -> Vec<Job> {
             b: bench("greedy,greedy-recover"),
             ok: &[0],
             inputs: suite,
+            aim: None,
         },
         Job {
             name: "gen",
@@ -440,6 +485,7 @@ fn jobs() -> Vec<Job> {
             b: gen("24"),
             ok: &[0],
             inputs: Vec::new(),
+            aim: None,
         },
         Job {
             name: "library",
@@ -447,6 +493,7 @@ fn jobs() -> Vec<Job> {
             b: strings(&["library", "build", "b.ron", "-o", "s.lib"]),
             ok: &[0],
             inputs: stations(),
+            aim: None,
         },
         Job {
             name: "diff",
@@ -455,6 +502,7 @@ fn jobs() -> Vec<Job> {
             // Frames missing from one folder: exit 2.
             ok: &[2],
             inputs: frames_of(&plans),
+            aim: None,
         },
     ]
 }
@@ -570,6 +618,7 @@ fn bench_merge_killed_leaves_one_whole_set() {
         b: strings(&["bench", "merge", "sb", "--out", "m"]),
         ok: &[0],
         inputs: inputs.clone(),
+        aim: None,
     };
     let t = interrupt(&job, work.path(), libc::SIGKILL, 5, 77);
     println!("merge: {} old, {} new", t.old, t.new);
@@ -742,8 +791,24 @@ fn hundred_kills() {
         b: args("greedy-recover"),
         ok: &[0],
         inputs: vec![("s.ron".into(), s)],
+        aim: None,
     };
-    let t = interrupt(&job, work.path(), libc::SIGKILL, kills, 2026);
+    let mut t = interrupt(&job, work.path(), libc::SIGKILL, kills, 2026);
+    // The commit is a few milliseconds of the run: as many kills again, aimed at it.
+    let aimed = Job {
+        name: "cluttered-aimed",
+        aim: Some("out/d0/cluttered.gif"),
+        ..job
+    };
+    let a = interrupt(&aimed, work.path(), libc::SIGKILL, kills, 2027);
+    println!(
+        "{kills} SIGKILLs within 20 ms of the last output staged: {} left the old set, {} the \
+         new, {} mixed or partial",
+        a.old,
+        a.new,
+        a.broken.len()
+    );
+    t.broken.extend(a.broken);
     println!(
         "{kills} SIGKILLs: {} left the old set, {} the new, {} mixed or partial: {:#?}",
         t.old,

@@ -75,16 +75,18 @@
 //! random points while it replaces an earlier set, and asserts that each left the old set
 //! or the new one, whole, byte for byte: no mixed and no partial set. Its ignored test
 //! `hundred_kills` is the target measurement: `reach run` on the cluttered world, greedy's
-//! set (98 actions, 99 frames) replaced by greedy-recover's, killed 100 times at seeded
-//! points uniform over 1.2 times the run's length (`KILLS=100
+//! set (99 frames) replaced by greedy-recover's, killed 100 times at seeded points uniform
+//! over 1.2 times the run's length, then 100 times aimed at the commit (within 20 ms after
+//! the last output, the GIF, is staged in the new set folder): `KILLS=100
 //! REACH_BIN=$PWD/target/release/reach cargo test --test faults -- --ignored hundred_kills
-//! --nocapture`). With this protocol:
-//! 87 kills left the old set, 13 the new, **0 mixed or partial** (release build, load 10).
-//! The journaled moves alone (the protocol before) left 2 of 100 partial, both killed
-//! between their first and last rename. The cost, against that protocol, on a fresh
-//! `--out` (12 paired whole-process runs, alternating order, load 10.3 to 11.0): wall time
-//! ratio median 0.88 (0.73 to 1.18), CPU time ratio median 0.94 (0.83 to 1.06); 1,103
-//! system calls against 1,391, 110 fsyncs against 111; GIF, plan and frames byte-identical.
+//! --nocapture`. With this protocol (release build, load 8 to 11): uniform kills left the
+//! old set 82 times and the new 18, aimed kills 87 and 13, and **0 of the 200 a mixed or
+//! partial set**. The journaled moves alone (the protocol before, as the fallback is now)
+//! left 2 of 100 uniform kills partial, and 8 of 100 kills aimed the same way (main's binary,
+//! aimed by a script: every output moved aside, none in yet). The cost, against that protocol, on a fresh `--out` (12
+//! paired whole-process runs, alternating order, load 10.3 to 11.0): wall time ratio median
+//! 0.88 (0.73 to 1.18), CPU time ratio median 0.94 (0.83 to 1.06); 1,103 system calls
+//! against 1,391, 110 fsyncs against 111; GIF, plan and frames byte-identical.
 //!
 //! # The lock
 //!
