@@ -4,7 +4,7 @@ use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::Library;
-use reach_core::OutputSet;
+use reach_core::{write_file, PlanFileError};
 use reach_core::{OverrideError, PlannerOverrides};
 use reach_core::{PlanEncoding, Scenario, SolveError, Solved, Status, Termination};
 use std::path::{Path, PathBuf};
@@ -178,9 +178,11 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
     // Under a load or declared grasp strengths, the probability that every grasp holds.
     planned.record_success().context("success")?;
     if let Some(out) = &args.output {
-        let set = OutputSet::begin([out])?;
-        planned.plan.save(set.stage(out))?;
-        crate::interrupt::during_commit(|| set.commit())?;
+        let enc = PlanEncoding::from_path(out).ok_or_else(|| PlanFileError::Extension {
+            path: out.display().to_string(),
+        })?;
+        let text = planned.plan.to_string(enc);
+        crate::interrupt::during_commit(|| write_file(out, text.as_bytes()))?;
     }
     println!("{}", planned.summary());
     Ok(exit_code(&planned.outcome.status))

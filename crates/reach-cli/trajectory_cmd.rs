@@ -5,8 +5,8 @@ use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::{
-    check_plan, check_rate, encode_trajectory, time_plan, write_atomic, OutputSet, PlanFile,
-    PlanTimingError, TrajectoryFormat,
+    check_plan, check_rate, encode_trajectory, time_plan, write_file, PlanFile, PlanTimingError,
+    TrajectoryFormat,
 };
 use std::path::PathBuf;
 
@@ -62,10 +62,7 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.trajectory.json", plan.scenario)));
     let format = TrajectoryFormat::from_path(&out).unwrap_or(TrajectoryFormat::Json);
     let (text, file) = encode_trajectory(&traj, args.rate, format).context("--rate")?;
-    let set = OutputSet::begin([&out])?;
-    write_atomic(set.stage(&out), text.as_bytes())
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    crate::interrupt::during_commit(|| set.commit())?;
+    crate::interrupt::during_commit(|| write_file(&out, text.as_bytes()))?;
     let broken = traj.violations.len();
     println!(
         "{}: trajectory: {} actions, {:.1} s of motion, {} samples at {} Hz, {}{}; {}",

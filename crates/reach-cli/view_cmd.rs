@@ -4,8 +4,7 @@
 use crate::exit;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use reach_core::write_atomic;
-use reach_core::OutputSet;
+use reach_core::write_file;
 use reach_core::{check_plan, read_trajectory, trajectory_mismatch, PlanFile};
 use reach_render::view::{self, Probabilities};
 use std::path::PathBuf;
@@ -64,10 +63,7 @@ pub fn run(args: &ViewArgs) -> Result<u8> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.html", plan.scenario)));
-    let set = OutputSet::begin([&out])?;
-    write_atomic(set.stage(&out), html.as_bytes())
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    crate::interrupt::during_commit(|| set.commit())?;
+    crate::interrupt::during_commit(|| write_file(&out, html.as_bytes()))?;
     let broken = file.violations.len();
     println!(
         "{}: viewer: {} actions, {:.1} s of motion, {}{}; {} ({} bytes)",

@@ -119,7 +119,7 @@ pub use scenario::files::{read_capped, write_atomic};
 pub use scenario::limits::{
     MAX_FILE_BYTES, MAX_FRAMES, MAX_GRID_SIDE, MAX_IMAGE_SIDE, MAX_OBSTACLES,
 };
-pub use scenario::output_set::{OutputError, OutputSet};
+pub use scenario::output_set::{final_names, write_file, write_one, OutputError, OutputSet};
 pub use scenario::{
     validate_robot, OverrideError, PlannerOverrides, RenderSettings, Scenario, ScenarioError,
 };
