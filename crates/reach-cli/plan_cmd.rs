@@ -40,10 +40,14 @@ pub struct PlannerArgs {
     /// Deepest plan `bfs-tree`, `iddfs` and `astar` look for, in actions.
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
-    /// What to minimise instead of the scenario's: `actions` (default) or `time`, the
-    /// plan's execution time under the motion model (auto, astar, wastar, hybrid only).
-    #[arg(long, value_name = "actions|time")]
+    /// What to minimise instead of the scenario's: `actions` (default), `time`, the
+    /// plan's execution time under the motion model (auto, astar, wastar, hybrid only), or
+    /// `risk`, the plan's probability of failing (auto, astar, wastar only).
+    #[arg(long, value_name = "actions|time|risk")]
     pub objective: Option<String>,
+    /// Refuse plans whose success probability (every grasp holds) is below P (0 to 1).
+    #[arg(long, value_name = "P")]
+    pub min_success: Option<f64>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
     /// byte-identical from run to run and machine to machine.
     #[arg(long)]
@@ -63,6 +67,7 @@ impl PlannerArgs {
             weight: self.weight,
             max_depth: self.max_depth,
             objective: self.objective.clone(),
+            min_success: self.min_success,
         };
         match overrides.apply(scenario, origin) {
             Ok(()) => Ok(()),

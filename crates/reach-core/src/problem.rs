@@ -19,6 +19,11 @@ pub enum Objective {
     /// under these motion limits, in whole microseconds rounded up (see
     /// [`crate::exact::time`]).
     Time(Limits),
+    /// Risk: the most likely plan to succeed under these motion limits and the world's
+    /// grasp strengths (the largest [`Trajectory::success`](crate::motion::Trajectory::success)),
+    /// ties broken by fewer actions; each action costs `-ln` of the probability that the
+    /// grasps it loads hold, in whole nano-nats rounded down (see [`crate::exact::risk`]).
+    Risk(Limits),
 }
 
 impl Objective {
@@ -27,11 +32,12 @@ impl Objective {
         match self {
             Objective::Actions => ObjectiveName::Actions,
             Objective::Time(_) => ObjectiveName::Time,
+            Objective::Risk(_) => ObjectiveName::Risk,
         }
     }
 }
 
-/// An objective's name: `actions` or `time`, as a scenario's `planner.objective` and the
+/// An objective's name: `actions`, `time` or `risk`, as a scenario's `planner.objective` and the
 /// command line's `--objective` write it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -41,6 +47,9 @@ pub enum ObjectiveName {
     Actions,
     /// Execution time under the scenario's motion model.
     Time,
+    /// The probability that every grasp holds, under the motion model and the world's
+    /// grasp strengths.
+    Risk,
 }
 
 impl ObjectiveName {
@@ -49,6 +58,7 @@ impl ObjectiveName {
         match self {
             ObjectiveName::Actions => "actions",
             ObjectiveName::Time => "time",
+            ObjectiveName::Risk => "risk",
         }
     }
 }
@@ -59,9 +69,9 @@ impl fmt::Display for ObjectiveName {
     }
 }
 
-/// An objective name that is neither `actions` nor `time`.
+/// An objective name that is not `actions`, `time` or `risk`.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown objective `{0}` (known: actions, time)")]
+#[error("unknown objective `{0}` (known: actions, time, risk)")]
 pub struct UnknownObjective(pub String);
 
 impl FromStr for ObjectiveName {
@@ -70,6 +80,7 @@ impl FromStr for ObjectiveName {
         match s {
             "actions" => Ok(ObjectiveName::Actions),
             "time" => Ok(ObjectiveName::Time),
+            "risk" => Ok(ObjectiveName::Risk),
             other => Err(UnknownObjective(other.to_string())),
         }
     }
@@ -88,6 +99,9 @@ pub struct Problem {
     pub goal: Config,
     /// What a plan costs (default: actions).
     pub objective: Objective,
+    /// Plans whose success probability ([`Trajectory::success`](crate::motion::Trajectory::success))
+    /// is below this are refused (`--min-success`); `None`: any plan.
+    pub min_success: Option<f64>,
 }
 
 /// The start or the goal of a problem breaks a rule of its profile, or a quick bound
@@ -124,7 +138,14 @@ impl Problem {
             start,
             goal,
             objective: Objective::Actions,
+            min_success: None,
         }
+    }
+
+    /// The same problem refusing plans less likely to succeed than `p`.
+    pub fn with_min_success(mut self, p: Option<f64>) -> Self {
+        self.min_success = p;
+        self
     }
 
     /// The same problem with another objective.

@@ -63,18 +63,26 @@ fn success_agrees_with_monte_carlo_draws_of_the_strengths() {
     let tr = Trajectory::with_grasp(lim, grasp.clone(), start, &states).unwrap();
     assert!(tr.violations.is_empty(), "{:?}", tr.violations);
     assert!(tr.most_likely());
-    let peaks = tr.peak_tensions().unwrap();
     let p = tr.success();
-    assert!(p > 0.05 && p < 0.95, "{p} {peaks:?}");
-    // Draw one strength per gripped cell; the plan succeeds when every cell's strength is
-    // above the largest tension it carries.
+    // Each action (and the start stance) tests the grasps it loads: its peak tension per
+    // boom, from the actions alone.
+    let mut groups = vec![start_peaks(&lim, &grasp, &start).unwrap()];
+    let mut cur = start;
+    for s in &states {
+        groups.push(local_action_peaks(&lim, &grasp, &cur, s).unwrap());
+        cur = *s;
+    }
+    assert!(p > 0.01 && p < 0.95, "{p} {groups:?}");
+    // Draw a strength per boom per action; the plan succeeds when every strength is above
+    // the tension it carries in that action.
     let n = 200_000;
     let mut rng = Normal(7);
     let mut ok = 0u32;
     for _ in 0..n {
-        let all = peaks.iter().all(|&(c, t)| {
+        let all = groups.iter().flatten().fold(true, |all, &(c, t)| {
             let g = grasp.at(c);
-            g.mean + g.sd * rng.draw() > t
+            let held = g.mean + g.sd * rng.draw() > t;
+            all && held
         });
         ok += u32::from(all);
     }

@@ -129,14 +129,15 @@ impl Scenario {
     ///
     /// `planner` None is `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` takes the
     /// scenario's own); every other option left `None` keeps the scenario's value. The
-    /// options are `reach plan`'s flags (`objective` is `actions` or `time`), applied by the
+    /// options are `reach plan`'s flags (`objective` is `actions`, `time` or `risk`;
+    /// `min_success` is `--min-success`), applied by the
     /// same reach-core function. The
     /// search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
     /// `KeyboardInterrupt` (the plan found so far is dropped).
     #[pyo3(signature = (
         planner = None, constraints = None, max_seconds = None, *, objective = None,
         max_expansions = None, max_memory_mb = None, inflate = None, weight = None,
-        max_depth = None
+        max_depth = None, min_success = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -151,6 +152,7 @@ impl Scenario {
         inflate: Option<u32>,
         weight: Option<f64>,
         max_depth: Option<u32>,
+        min_success: Option<f64>,
     ) -> PyResult<Plan> {
         let planner = match planner {
             Some(p) => p,
@@ -166,6 +168,7 @@ impl Scenario {
             weight,
             max_depth,
             objective,
+            min_success,
         };
         let scenario = apply(py, self, &overrides)?;
         let solved = interrupt::run(py, move |cancel| solve(&scenario, cancel))?;

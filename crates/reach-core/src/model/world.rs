@@ -135,6 +135,35 @@ impl GraspTable {
     pub fn declared(&self) -> bool {
         self.declared
     }
+
+    /// The same model with `pairs[i].0`'s strength that of `pairs[i].1` (the default
+    /// elsewhere): the strengths of cells moved to another frame.
+    pub fn moved(&self, pairs: [(Cell, Cell); 4]) -> Self {
+        if self.cells.is_empty() {
+            return self.clone();
+        }
+        let mut cells: Vec<(Cell, GraspStrength)> = pairs
+            .iter()
+            .map(|&(to, from)| (to, self.at(from)))
+            .collect();
+        cells.sort_by_key(|c| c.0);
+        cells.dedup_by_key(|c| c.0);
+        Self {
+            default: self.default,
+            cells,
+            declared: self.declared,
+        }
+    }
+
+    /// Whether some cells have strengths of their own.
+    pub fn has_overrides(&self) -> bool {
+        !self.cells.is_empty()
+    }
+
+    /// Every strength a cell can have: the default, then each cell's own.
+    pub fn strengths(&self) -> impl Iterator<Item = GraspStrength> + '_ {
+        std::iter::once(self.default).chain(self.cells.iter().map(|c| c.1))
+    }
 }
 
 /// Checks a grasp model: finite means from 0, standard deviations above 0, each cell

@@ -51,5 +51,8 @@ pub use success::{
     hold_probability, ln_hold_probability, most_likely_hold, LikelyHold, MAX_NEWTON_STEPS,
 };
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
-pub use trajectory::{stance_tensions, MotionLimit, MotionViolation, RobotState, Trajectory};
+pub use trajectory::{
+    action_ln_hold, action_peaks, local_action_peaks, most_likely_tensions, stance_ln_hold,
+    stance_tensions, start_peaks, MotionLimit, MotionViolation, RobotState, Trajectory,
+};
 pub use verify::{verify_trajectory, TrajectoryReport, TrajectoryViolation};

@@ -3,7 +3,7 @@
 
 use super::action::{ActionMotion, Kinematics, NotOneMove, Phase};
 use super::kinematics::{body_point, boom, unit, V2};
-use super::success::{hold_probability, most_likely_hold};
+use super::success::{hold_probability, ln_hold_probability, most_likely_hold};
 use super::tension::{hold, TensionBounds, TensionLimit};
 use crate::model::physical::Limits;
 use crate::model::GraspTable;
@@ -194,6 +194,142 @@ pub fn stance_tensions(
     )
 }
 
+/// Whether tensions are the most likely to hold (rather than the least-effort ones) under
+/// `lim` and `grasp`: [`Trajectory::most_likely`].
+pub fn most_likely_tensions(lim: &Limits, grasp: &GraspTable) -> bool {
+    let w = lim.body_load();
+    grasp.declared() || lim.mass != 0.0 || w[0] != 0.0 || w[1] != 0.0
+}
+
+/// Each boom's cell and the tension its grasp carries in the stance `c`, all four gripping
+/// (the start of a plan).
+pub fn start_peaks(
+    lim: &Limits,
+    grasp: &GraspTable,
+    c: &Config,
+) -> Result<[(Cell, f64); 4], TensionLimit> {
+    let all = [true; 4];
+    let likely = most_likely_tensions(lim, grasp);
+    let t = tensions_at(
+        lim,
+        grasp,
+        likely,
+        body_point(c.body),
+        [0.0; 2],
+        &c.feet,
+        all,
+    )?;
+    Ok([0, 1, 2, 3].map(|i| (c.feet[i], t[i])))
+}
+
+/// The largest tension each boom's grasp carries during action `a` (a foot move: the three
+/// gripping booms from release to grasp, then the end stance; a body move: the nodes and
+/// midpoints of its path parametrisation, with the inertial term, then the end stance),
+/// with the cell it grips (`a.to`'s feet); the limit that leaves no tensions at the first
+/// instant where none hold the body. Depends on the action alone, not on its place in a
+/// plan, so the `risk` objective can cost it as the trajectory does.
+pub fn action_peaks(
+    lim: &Limits,
+    grasp: &GraspTable,
+    a: &ActionMotion,
+) -> Result<[(Cell, f64); 4], TensionLimit> {
+    let likely = most_likely_tensions(lim, grasp);
+    let mut peak = [0.0f64; 4];
+    let mut note = |t: [f64; 4]| {
+        for (p, t) in peak.iter_mut().zip(t) {
+            *p = p.max(t);
+        }
+    };
+    let all = [true; 4];
+    let feet = &a.from.feet;
+    match a.moving_boom() {
+        Some(i) => {
+            let mut grip = [true; 4];
+            grip[i] = false;
+            let body = body_point(a.from.body);
+            note(tensions_at(lim, grasp, likely, body, [0.0; 2], feet, grip)?);
+        }
+        None => {
+            let p = a.body_path().expect("a body move has a path");
+            let nodes = p.node_times();
+            for j in 0..nodes.len() - 1 {
+                let u = p.interval_accel(j);
+                let accel = [p.dir[0] * u, p.dir[1] * u];
+                let mid = 0.5 * (nodes[j] + nodes[j + 1]);
+                for t in [nodes[j], mid, nodes[j + 1]] {
+                    let at = p.point(p.at(t).0);
+                    note(tensions_at(lim, grasp, likely, at, accel, feet, all)?);
+                }
+            }
+        }
+    }
+    let c = &a.to;
+    note(tensions_at(
+        lim,
+        grasp,
+        likely,
+        body_point(c.body),
+        [0.0; 2],
+        &c.feet,
+        all,
+    )?);
+    Ok([0, 1, 2, 3].map(|i| (c.feet[i], peak[i])))
+}
+
+/// `c` moved by `-o`.
+fn shifted(c: &Config, o: Cell) -> Config {
+    let f = |x: Cell| Cell::new(x.x - o.x, x.y - o.y);
+    Config::new(c.feet.map(f), f(c.body))
+}
+
+/// [`action_peaks`] of the action `from` to `to` computed in the body's own frame (`from`'s
+/// body cell at the origin, each boom keeping its cell's strength), so that its value
+/// depends on the action's shape and the grasps alone, not on the floating point of where it
+/// happens: what [`Trajectory::ln_success`] and the `risk` objective both cost. `Err(None)`
+/// when `from` to `to` is not one action.
+pub fn local_action_peaks(
+    lim: &Limits,
+    grasp: &GraspTable,
+    from: &Config,
+    to: &Config,
+) -> Result<[(Cell, f64); 4], Option<TensionLimit>> {
+    let o = from.body;
+    let (lf, lt) = (shifted(from, o), shifted(to, o));
+    let g = grasp.moved([0, 1, 2, 3].map(|i| (lt.feet[i], to.feet[i])));
+    let a = ActionMotion::new(lim, 1, lf, lt, 0.0).map_err(|_| None)?;
+    let p = action_peaks(lim, &g, &a).map_err(Some)?;
+    Ok([0, 1, 2, 3].map(|i| (to.feet[i], p[i].1)))
+}
+
+/// `ln` of the probability that every grasp of the action `from` to `to` holds its peak
+/// tension ([`local_action_peaks`]); `-inf` when it is not one action or at some instant
+/// no tensions hold the body. A plan's [`Trajectory::ln_success`] is the start stance's
+/// [`stance_ln_hold`] plus the sum of these.
+pub fn action_ln_hold(lim: &Limits, grasp: &GraspTable, from: &Config, to: &Config) -> f64 {
+    match local_action_peaks(lim, grasp, from, to) {
+        Ok(held) => ln_hold_all(grasp, held),
+        Err(_) => f64::NEG_INFINITY,
+    }
+}
+
+/// `sum ln Phi((mean - t) / sd)` over `held` (cells and tensions; every boom grips).
+fn ln_hold_all(grasp: &GraspTable, held: [(Cell, f64); 4]) -> f64 {
+    held.iter()
+        .map(|&(c, t)| ln_hold_probability(grasp.at(c), t))
+        .sum()
+}
+
+/// `ln` of the probability that every grasp of the stance `c` holds (the start's term of
+/// [`Trajectory::ln_success`]); `-inf` when no tensions hold it.
+pub fn stance_ln_hold(lim: &Limits, grasp: &GraspTable, c: &Config) -> f64 {
+    let l = shifted(c, c.body);
+    let g = grasp.moved([0, 1, 2, 3].map(|i| (l.feet[i], c.feet[i])));
+    match start_peaks(lim, &g, &l) {
+        Ok(held) => ln_hold_all(&g, held),
+        Err(_) => f64::NEG_INFINITY,
+    }
+}
+
 impl Trajectory {
     /// The trajectory of the plan that starts at `start` and passes through `states` (one
     /// configuration after each action, as plan files list them).
@@ -235,8 +371,7 @@ impl Trajectory {
     /// world declares grasp strengths. Without either the tensions carry only the preload,
     /// and the least-effort ones keep the files of earlier versions byte for byte.
     pub fn most_likely(&self) -> bool {
-        let w = self.limits.body_load();
-        self.grasp.declared() || self.limits.mass != 0.0 || w[0] != 0.0 || w[1] != 0.0
+        most_likely_tensions(&self.limits, &self.grasp)
     }
 
     /// The tensions of `grip` at `body` (accelerating at `accel`), by [`tensions_at`].
@@ -372,80 +507,47 @@ impl Trajectory {
         out
     }
 
-    /// The largest tension each gripped cell carries over the plan, by cell, or the first
-    /// limit that leaves no tensions. Foot moves are exact (the body is still, so the
-    /// tensions are constant while the foot is in the air); body moves are evaluated at
-    /// every node of the path with the accelerations on both sides and at the middle of
-    /// every interval.
+    /// The largest tension each gripped cell carries over the whole plan (the start
+    /// stance and every action's [`local_action_peaks`]), by cell; the limit that leaves no
+    /// tensions at the first instant where none hold the body.
     pub fn peak_tensions(&self) -> Result<Vec<(Cell, f64)>, TensionLimit> {
         let mut peak: std::collections::BTreeMap<Cell, f64> = Default::default();
-        let mut note = |feet: &[Cell; 4], grip: [bool; 4], t: [f64; 4]| {
-            for i in (0..4).filter(|&i| grip[i]) {
-                let e = peak.entry(feet[i]).or_insert(0.0);
-                *e = e.max(t[i]);
+        let mut note = |held: [(Cell, f64); 4]| {
+            for (c, t) in held {
+                let e = peak.entry(c).or_insert(0.0);
+                *e = e.max(t);
             }
         };
-        let all = [true; 4];
-        let c = &self.start;
-        note(
-            &c.feet,
-            all,
-            self.tensions(body_point(c.body), [0.0; 2], &c.feet, all)?,
-        );
+        note(start_peaks(&self.limits, &self.grasp, &self.start)?);
         for a in &self.actions {
-            match a.moving_boom() {
-                Some(i) => {
-                    let mut grip = [true; 4];
-                    grip[i] = false;
-                    let body = body_point(a.from.body);
-                    note(
-                        &a.from.feet,
-                        grip,
-                        self.tensions(body, [0.0; 2], &a.from.feet, grip)?,
-                    );
-                }
-                None => {
-                    let p = a.body_path().expect("a body move has a path");
-                    let nodes = p.node_times();
-                    for j in 0..nodes.len() - 1 {
-                        let u = p.interval_accel(j);
-                        let accel = [p.dir[0] * u, p.dir[1] * u];
-                        let mid = 0.5 * (nodes[j] + nodes[j + 1]);
-                        for t in [nodes[j], mid, nodes[j + 1]] {
-                            let at = p.point(p.at(t).0);
-                            note(
-                                &a.from.feet,
-                                all,
-                                self.tensions(at, accel, &a.from.feet, all)?,
-                            );
-                        }
-                    }
-                }
-            }
-            let c = &a.to;
             note(
-                &c.feet,
-                all,
-                self.tensions(body_point(c.body), [0.0; 2], &c.feet, all)?,
+                local_action_peaks(&self.limits, &self.grasp, &a.from, &a.to)
+                    .map_err(|e| e.expect("a trajectory's actions are one move each"))?,
             );
         }
         Ok(peak.into_iter().collect())
     }
 
-    /// The probability that every grasp holds through the whole plan: the product over the
-    /// gripped cells of `Phi((mean - peak) / sd)`, `peak` being the largest tension the cell
-    /// carries ([`peak_tensions`](Self::peak_tensions)). It assumes that cells' strengths
-    /// are independent, that a cell's strength does not change over the plan (a cell
-    /// gripped twice holds both times exactly when it holds the larger tension), and that
-    /// a grasp fails only by pulling out. 0 when at some instant no tensions hold the body.
+    /// `ln` of [`success`](Self::success): the start stance's [`stance_ln_hold`] plus every action's [`action_ln_hold`]; `-inf` when at some instant no tensions
+    /// hold the body.
+    pub fn ln_success(&self) -> f64 {
+        let start = stance_ln_hold(&self.limits, &self.grasp, &self.start);
+        self.actions.iter().fold(start, |s, a| {
+            s + action_ln_hold(&self.limits, &self.grasp, &a.from, &a.to)
+        })
+    }
+
+    /// The probability that every grasp holds through the whole plan, each action taken as
+    /// its own test of the grasps it loads (docs/motion.md, "Success probability"): the
+    /// product over the start stance and the actions of `Phi((mean - peak) / sd)` for each
+    /// boom gripping during it, `peak` being the largest tension the boom carries in it
+    /// ([`action_peaks`]). Grasps and actions are taken as independent and a grasp fails
+    /// only by pulling out; a cell loaded in several actions is tested in each, so this
+    /// is at most the probability with one strength per cell for the whole plan, and it
+    /// is a product over actions, the cost the `risk` objective adds up
+    /// ([`crate::exact::risk`]). 0 when at some instant no tensions hold the body.
     pub fn success(&self) -> f64 {
-        match self.peak_tensions() {
-            Ok(peaks) => peaks
-                .iter()
-                .map(|&(c, t)| hold_probability(self.grasp.at(c), t))
-                .product(),
-            Err(_) => 0.0,
-        }
+        super::normal::exp(self.ln_success())
     }
 
     /// Total execution time (s).

@@ -195,9 +195,13 @@ impl PlanFile {
         .with_objective(&problem.objective)
     }
 
-    /// Records a time objective and, for a plan that reaches the goal, its execution time
-    /// (`objective`, `cost_s`); nothing for actions, so those files stay as they were.
+    /// Records a time or risk objective and, for a plan that reaches the goal under time,
+    /// its execution time (`objective`, `cost_s`); nothing for actions, so those files stay
+    /// as they were.
     pub fn with_objective(mut self, objective: &Objective) -> Self {
+        if let Objective::Risk(_) = objective {
+            self.objective = Some(objective.name());
+        }
         if let Objective::Time(lim) = objective {
             self.objective = Some(objective.name());
             if self.reached_goal {

@@ -51,10 +51,11 @@ impl PlanFile {
     }
 
     /// Records the success probability of `traj` (this plan's, [`Self::trajectory`]) when
-    /// it carries a load or declared grasp strengths ([`Trajectory::most_likely`]); plans
-    /// without either keep their bytes.
+    /// it carries a load or declared grasp strengths ([`Trajectory::most_likely`]) or was
+    /// planned under the risk objective; other plans keep their bytes.
     pub fn set_success(&mut self, traj: &Trajectory) {
-        self.success = traj.most_likely().then(|| q12(traj.success()));
+        let risk = self.objective == Some(crate::ObjectiveName::Risk);
+        self.success = (risk || traj.most_likely()).then(|| q12(traj.success()));
     }
 
     /// [`Self::trajectory`] of a plan that moves: [`PlanTimingError::NoActions`] for a plan

@@ -6,6 +6,7 @@ use super::{Outcome, Planner, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, HeuristicKind};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ASTAR_PAIRINGS};
+use crate::exact::risk::RiskCosts;
 use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::TableCache;
 use crate::search::astar::{BestFirst, Lazy};
@@ -51,6 +52,34 @@ impl Planner for AStar {
         };
         solve_best_first(problem, &term, run).outcome
     }
+}
+
+/// A best-first search on action costs (`estimate` a lower bound or the cost, `exact` the
+/// cost) with heuristic `h`, weight and upper bound `bounds`: how it ended and, when it
+/// stopped, the lower bound on any plan's cost from the largest `f` expanded.
+fn run_costed(
+    setup: &SearchSetup<'_>,
+    term: &Termination,
+    stats: &mut Stats,
+    bounds: (f64, Option<u64>),
+    estimate: impl Fn(u64, u64) -> (u64, bool),
+    exact: impl Fn(u64, u64) -> u64,
+    h: impl Fn(u64) -> u64,
+) -> (SearchEnd<Node>, Option<u64>) {
+    let mut search = BestFirst::with_costs(
+        setup.start_node(),
+        |n: &Node| setup.successors(n),
+        Lazy {
+            estimate: |a: &Node, b: &Node| estimate(a.key(), b.key()),
+            exact: |a: &Node, b: &Node| exact(a.key(), b.key()),
+        },
+        |n: &Node| h(n.key()),
+        |n: &Node| setup.is_goal(n),
+        bounds.0,
+        bounds.1,
+    );
+    let end = drive(&mut search, term, stats);
+    (end, search.cost_lower_bound())
 }
 
 /// What one best-first search over the whole problem is run with.
@@ -123,34 +152,74 @@ pub(crate) fn solve_best_first(
             return ended(finish(Outcome::failed(status, stats), term), Some(parts));
         }
     };
-    if let Objective::Time(lim) = problem.objective {
-        // Execution time: the same kernel with costs; the bound is on time, so neither the
-        // upper bound on actions nor a depth limit applies.
-        let costs = TimeCosts::new(lim, setup.pk);
-        let th = TimeHeuristic::new(h, goal, lim, &problem.env);
-        let env = &problem.env;
-        let mut search = BestFirst::with_costs(
-            setup.start_node(),
-            |n: &Node| setup.successors(n),
-            Lazy {
-                estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-            },
-            |n: &Node| th.h(env, &setup.pk, n.key()),
-            |n: &Node| setup.is_goal(n),
-            opts.weight,
-            time_upper_bound,
-        );
-        let end = drive(&mut search, term, &mut stats);
+    // Execution time and risk: the same kernel with costs; the bound is on the cost, so
+    // neither the upper bound on actions nor a depth limit applies.
+    let env = &problem.env;
+    let costed = |search_end: (SearchEnd<Node>, Option<u64>), stats: Stats| {
+        let (end, cost_bound) = search_end;
         let time_bound = match end {
-            SearchEnd::Stopped { .. } => search.cost_lower_bound(),
+            SearchEnd::Stopped { .. } => cost_bound,
             _ => None,
         };
-        return BestFirstEnd {
+        BestFirstEnd {
             outcome: finish(outcome(&setup, end, quality, None, stats), term),
             h_start: None,
             time_bound,
-        };
+        }
+    };
+    match problem.objective {
+        Objective::Time(lim) => {
+            let costs = TimeCosts::new(lim, setup.pk);
+            let th = TimeHeuristic::new(h, goal, lim, env);
+            let end = run_costed(
+                &setup,
+                term,
+                &mut stats,
+                (opts.weight, time_upper_bound),
+                |a, b| costs.estimate(a, b),
+                |a, b| costs.cost(a, b),
+                |k| th.h(env, &setup.pk, k),
+            );
+            return costed(end, stats);
+        }
+        Objective::Risk(lim) => {
+            let costs = RiskCosts::new(lim, env, setup.pk);
+            let floor = problem
+                .min_success
+                .and_then(|p| costs.bound_for(p, &problem.start));
+            let upper = match (time_upper_bound, floor) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
+            let end = run_costed(
+                &setup,
+                term,
+                &mut stats,
+                (opts.weight, upper),
+                |a, b| costs.estimate(a, b),
+                |a, b| costs.cost(a, b),
+                |k| costs.h(setup.h(&h, k)),
+            );
+            let mut ended = costed(end, stats);
+            // Pruned at the least success asked for, with no incumbent's bound: a search
+            // that ends without a plan proves (or, stopped, fails to find) none that good.
+            if let (Some(p), None) = (problem.min_success, time_upper_bound) {
+                let limit = match ended.outcome.status {
+                    Status::Infeasible { .. } => Some(None),
+                    Status::BudgetExhausted { limit, .. } => Some(Some(limit)),
+                    _ => None,
+                };
+                if let Some(limit) = limit {
+                    ended.outcome.status = Status::TooRisky {
+                        min_success: p,
+                        best: None,
+                        limit,
+                    };
+                }
+            }
+            return ended;
+        }
+        Objective::Actions => {}
     }
     let h_start = Some(setup.h(&h, setup.start)).filter(|&v| v != DEAD_END);
     let mut search = BestFirst::new(

@@ -24,6 +24,7 @@
 
 use super::action_elimination::eliminate_actions;
 use super::astar::{solve_best_first, BestFirstRun};
+use super::outcome::states;
 use super::outcome::{finish, plan_micros, quality_of};
 use super::search_setup::{whole_grid, with_defaults, SearchSetup};
 use super::window_improve::{improve_sweep, WindowSettings};
@@ -35,8 +36,8 @@ use crate::exact::heuristic::{self, Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, TableSpec, ASTAR_PAIRINGS};
+use crate::exact::risk::{plan_risk_cost, plan_success};
 use crate::exact::{HeldTables, TableCache};
-use crate::motion::Limits;
 use crate::rules::Profile;
 use crate::search::astar::BestFirst;
 use crate::search::{drive, BestFirstOptions, SearchEnd, DEAD_END};
@@ -177,16 +178,17 @@ impl Auto {
             lb: 0,
             on_event,
         };
-        let Objective::Time(lim) = problem.objective else {
+        if let Objective::Actions = problem.objective {
             return match self.fewest_actions(problem, &outer, &term, &mut any) {
                 Ok((stopped, stats)) => self.outcome(any, stopped, stats, &term),
                 Err(o) => *o,
             };
-        };
-        // Under the time objective the action phases run first, with half the budget (the
-        // first plan with all of it if it needs it): their plan, timed, is the incumbent
-        // the time search must beat, so `auto` never returns a plan slower than its own
-        // action-objective plan.
+        }
+        // Under the time (risk) objective the action phases run first, with half the budget
+        // (the first plan with all of it if it needs it): their plan, timed (costed), is the
+        // incumbent the cost search must beat, so `auto` never returns a plan slower (less
+        // likely to succeed) than its own action-objective plan. Under `--min-success` only
+        // a plan that meets it is an incumbent.
         let actions = Problem::new(
             problem.env.clone(),
             Profile::new(problem.profile.name()),
@@ -199,7 +201,7 @@ impl Auto {
         });
         match self.fewest_actions(&actions, &outer, &half, &mut any) {
             Ok((_, stats)) if any.lb == DEAD_END => self.outcome(any, None, stats, &term),
-            Ok((_, stats)) => self.fastest(problem, lim, &term, any.best, stats),
+            Ok((_, stats)) => self.fastest(problem, &term, any.best, stats),
             Err(o) => *o,
         }
     }
@@ -270,12 +272,27 @@ impl Auto {
     fn fastest(
         &self,
         problem: &Problem,
-        lim: Limits,
         term: &Termination,
         seed: Option<Vec<Step>>,
         mut stats: Stats,
     ) -> Outcome {
-        let seed_us = seed.as_ref().map(|s| plan_micros(&lim, problem.start, s));
+        let seed_cost = |s: &Vec<Step>| match problem.objective {
+            Objective::Time(lim) => plan_micros(&lim, problem.start, s),
+            Objective::Risk(lim) => plan_risk_cost(&lim, &problem.env, problem.start, &states(s)),
+            Objective::Actions => s.len() as u64,
+        };
+        // Under `--min-success` a seed less likely to succeed is no incumbent; its success
+        // is the best the message can name if nothing better is found.
+        let mut seed_success = None;
+        let seed = match (problem.objective, problem.min_success) {
+            (Objective::Risk(lim), Some(p)) => seed.filter(|s| {
+                let ok = plan_success(&lim, &problem.env, problem.start, &states(s));
+                seed_success = Some(ok);
+                ok >= p
+            }),
+            _ => seed,
+        };
+        let seed_us = seed.as_ref().map(seed_cost);
         let rest = term.narrowed(Budget {
             max_expansions: term
                 .budget()
@@ -297,12 +314,17 @@ impl Auto {
         stats.absorb(&best.stats);
         best.stats = stats;
         if best.status.is_solved() {
-            best.lower_bound_us = Some(plan_micros(&lim, problem.start, &best.steps));
+            if let Objective::Time(_) = problem.objective {
+                best.lower_bound_us = Some(seed_cost(&best.steps));
+            }
             return finish(best, term);
         }
         let Some(steps) = seed else {
-            // No seed: whatever the time search found out (a proof of infeasibility, or
-            // what stopped it).
+            // No seed: whatever the cost search found out (a proof of infeasibility, or
+            // what stopped it), naming the action plan's success under `--min-success`.
+            if let Status::TooRisky { best: b, .. } = &mut best.status {
+                *b = seed_success;
+            }
             return finish(best, term);
         };
         let seed_us = seed_us.unwrap_or(u64::MAX);
@@ -316,7 +338,9 @@ impl Auto {
         let quality = quality_of(seed_us, lb);
         let mut o = Outcome::failed(Status::Solved { quality }, best.stats);
         o.steps = steps;
-        o.lower_bound_us = Some(lb).filter(|&b| b > 0);
+        if let Objective::Time(_) = problem.objective {
+            o.lower_bound_us = Some(lb).filter(|&b| b > 0);
+        }
         o.stopped = if lb >= seed_us { None } else { stopped };
         finish(o, term)
     }

@@ -84,7 +84,8 @@ impl Planner for Hybrid {
         };
         let costs = match problem.objective {
             Objective::Time(lim) => Some(TimeCosts::new(lim, setup.pk)),
-            Objective::Actions => None,
+            // The registry refuses hybrid the risk objective.
+            Objective::Actions | Objective::Risk(_) => None,
         };
         let mut steps: Vec<Step> = Vec::new();
         let mut cur = setup.start;

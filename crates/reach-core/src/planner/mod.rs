@@ -10,6 +10,7 @@ mod greedy;
 mod greedy_recover;
 mod hybrid;
 mod iddfs;
+mod min_success;
 mod outcome;
 mod registry;
 mod search_setup;
@@ -30,10 +31,11 @@ pub use greedy_recover::{
 };
 pub use hybrid::Hybrid;
 pub use iddfs::Iddfs;
+pub use min_success::MinSuccess;
 pub use outcome::{plan_micros, Outcome, Quality, Status, Step};
 pub use registry::{
     planner_by_name, planner_with_tables, PlannerSettings, UnknownPlanner, PLANNER_NAMES,
-    TIME_PLANNERS,
+    RISK_PLANNERS, TIME_PLANNERS,
 };
 pub use search_setup::{DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_SECONDS};
 pub use wastar::WAStar;

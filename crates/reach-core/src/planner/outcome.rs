@@ -118,6 +118,17 @@ pub enum Status {
         /// bound), when a lower bound is known.
         factor: Option<f64>,
     },
+    /// `--min-success`: no plan found succeeds with probability at least `min_success`.
+    /// Code `infeasible` when the search was exhaustive (no `limit`: no such plan exists),
+    /// else `budget_exhausted`.
+    TooRisky {
+        /// The least success probability asked for.
+        min_success: f64,
+        /// The success probability of the most likely plan found, if any.
+        best: Option<f64>,
+        /// The limit that stopped the search before it was exhaustive.
+        limit: Option<Limit>,
+    },
 }
 
 impl From<IllegalEnd> for Status {
@@ -169,9 +180,13 @@ impl Status {
             Status::InvalidStart(_) => "invalid_start",
             Status::InvalidGoal(_) => "invalid_goal",
             Status::NoBodyPath => "no_body_path",
-            Status::Infeasible { .. } | Status::Unholdable(_) => "infeasible",
+            Status::Infeasible { .. }
+            | Status::Unholdable(_)
+            | Status::TooRisky { limit: None, .. } => "infeasible",
             Status::TooLarge { .. } => "too_large",
-            Status::BudgetExhausted { .. } | Status::SeedKept { .. } => "budget_exhausted",
+            Status::BudgetExhausted { .. }
+            | Status::SeedKept { .. }
+            | Status::TooRisky { limit: Some(_), .. } => "budget_exhausted",
         }
     }
 }
@@ -232,6 +247,27 @@ impl fmt::Display for Status {
                 match factor {
                     Some(x) => write!(f, ", at most {x} x optimal"),
                     None => write!(f, ", with no bound on its length"),
+                }
+            }
+            Status::TooRisky {
+                min_success,
+                best,
+                limit,
+            } => {
+                match limit {
+                    Some(l) => write!(
+                        f,
+                        "budget exhausted ({}) before a plan of success probability at least {min_success} was found",
+                        l.as_str()
+                    )?,
+                    None => write!(
+                        f,
+                        "no plan succeeds with probability at least {min_success} (the search was exhaustive)"
+                    )?,
+                }
+                match best {
+                    Some(b) => write!(f, "; the most likely plan found succeeds with probability {b:.6}"),
+                    None => write!(f, "; no plan was found"),
                 }
             }
         }
@@ -341,6 +377,11 @@ pub fn plan_micros(lim: &Limits, start: Config, steps: &[Step]) -> u64 {
         cur = s.state;
     }
     total
+}
+
+/// The configuration after each step.
+pub(crate) fn states(steps: &[Step]) -> Vec<Config> {
+    steps.iter().map(|s| s.state).collect()
 }
 
 /// `x` rounded up to 1/1000, so a bound stays true and prints short.

@@ -30,6 +30,11 @@ pub const PLANNER_NAMES: &[&str] = &[
 /// greedy gaits minimise nothing.
 pub const TIME_PLANNERS: &[&str] = &["auto", "astar", "wastar", "hybrid"];
 
+/// The planners that maximise the success probability when the objective is `risk`: A*
+/// and weighted A* on risk costs ([`crate::exact::risk`]), and `auto` (a first plan, then
+/// A* on risk costs).
+pub const RISK_PLANNERS: &[&str] = &["auto", "astar", "wastar"];
+
 /// A planner choice and its parameters, as written in a scenario's `planner:` field.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -71,6 +76,10 @@ pub struct PlannerSettings {
     /// time under the scenario's motion model (only the [`TIME_PLANNERS`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub objective: Option<ObjectiveName>,
+    /// Plans less likely to succeed than this are refused (from 0 to 1; see
+    /// [`MinSuccess`](super::MinSuccess)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_success: Option<f64>,
 }
 
 impl Default for PlannerSettings {
@@ -86,6 +95,7 @@ impl Default for PlannerSettings {
             body_path: None,
             subgoals: None,
             objective: None,
+            min_success: None,
         }
     }
 }
@@ -104,19 +114,30 @@ impl PlannerSettings {
         if self.max_depth == Some(0) {
             return Err("`planner.max_depth` must be at least 1".into());
         }
-        if self.objective == Some(ObjectiveName::Time) {
-            if !TIME_PLANNERS.contains(&self.name.as_str()) {
+        if let Some(p) = self.min_success {
+            if !(0.0..=1.0).contains(&p) {
                 return Err(format!(
-                    "`planner.objective` is time, but planner `{}` cannot minimise execution time (the planners that can: {})",
-                    self.name,
-                    TIME_PLANNERS.join(", ")
+                    "`planner.min_success` (--min-success) is {p}; it must be a probability from 0 to 1"
                 ));
             }
-            if self.max_depth.is_some() {
-                return Err(
-                    "`planner.max_depth` bounds actions and cannot be combined with `planner.objective` time".into(),
-                );
-            }
+        }
+        let (planners, what) = match self.objective {
+            Some(ObjectiveName::Time) => (TIME_PLANNERS, "minimise execution time"),
+            Some(ObjectiveName::Risk) => (RISK_PLANNERS, "maximise the success probability"),
+            _ => return Ok(()),
+        };
+        let objective = self.objective.unwrap_or_default();
+        if !planners.contains(&self.name.as_str()) {
+            return Err(format!(
+                "`planner.objective` is {objective}, but planner `{}` cannot {what} (the planners that can: {})",
+                self.name,
+                planners.join(", ")
+            ));
+        }
+        if self.max_depth.is_some() {
+            return Err(format!(
+                "`planner.max_depth` bounds actions and cannot be combined with `planner.objective` {objective}"
+            ));
         }
         Ok(())
     }
@@ -163,6 +184,21 @@ pub fn planner_by_name(
 /// cache build the shapes of a reach once between them (a benchmark suite, a long-lived
 /// service).
 pub fn planner_with_tables(
+    settings: &PlannerSettings,
+    tables: &TableCache,
+) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {
+    let planner = named(settings, tables)?;
+    Ok(match settings.min_success {
+        Some(_) => Box::new(super::MinSuccess {
+            inner: planner,
+            tables: tables.clone(),
+        }),
+        None => planner,
+    })
+}
+
+/// The planner of [`planner_with_tables`] without the `--min-success` check.
+fn named(
     settings: &PlannerSettings,
     tables: &TableCache,
 ) -> Result<Box<dyn Planner + Send + Sync>, UnknownPlanner> {

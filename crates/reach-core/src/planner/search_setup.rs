@@ -81,7 +81,8 @@ impl<'a> SearchSetup<'a> {
             start,
             goal,
             skip_repeat: Limb::ALL.map(|l| {
-                let timed = matches!(problem.objective, Objective::Time(_));
+                // Two body moves cost another time and risk than one along both.
+                let timed = !matches!(problem.objective, Objective::Actions);
                 problem.profile.merges_repeated_moves(l) && !(timed && l == Limb::Body)
             }),
             shapes: OnceCell::new(),
@@ -258,7 +259,7 @@ pub(crate) fn solve_uninformed(
     // reaches the goal (the registry refuses them an objective of time).
     let quality = match problem.objective {
         Objective::Actions => Quality::Optimal,
-        Objective::Time(_) => Quality::Feasible,
+        Objective::Time(_) | Objective::Risk(_) => Quality::Feasible,
     };
     let o = outcome(&setup, end, quality, max_depth, stats);
     finish(o, &term)

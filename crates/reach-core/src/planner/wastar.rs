@@ -27,7 +27,9 @@ use crate::search::BestFirstOptions;
 /// execution time (costs and heuristic of [`crate::exact::time`]) without the seed, whose
 /// length bounds actions, not time: a plan found takes at most `w` times the least
 /// execution time (the same argument, on costs: without reopening, a consistent heuristic
-/// keeps `g <= w * g*`).
+/// keeps `g <= w * g*`). With [`Objective::Risk`](crate::Objective::Risk) likewise on risk
+/// costs: the plan's `-ln` success is at most `w` times the least (its success at least the
+/// best's to the power `w`), to within the rounding of [`crate::exact::risk`].
 #[derive(Clone, Debug)]
 pub struct WAStar {
     /// The weight `w >= 1` (read to 1/1000).
@@ -69,7 +71,7 @@ impl Planner for WAStar {
         } else {
             1.0
         };
-        if let crate::Objective::Time(_) = problem.objective {
+        if !matches!(problem.objective, crate::Objective::Actions) {
             let quality = if w == 1.0 {
                 Quality::Optimal
             } else {

@@ -346,19 +346,22 @@ impl Scenario {
             self.goal.config(),
         )
         .with_objective(self.objective())
+        .with_min_success(self.planner.min_success)
     }
 
-    /// The objective `planner.objective` names: actions, or execution time under
+    /// The motion limits, or (only for a hand-built, unvalidated scenario) the defaults.
+    fn limits_or_defaults(&self) -> Limits {
+        self.motion_limits()
+            .unwrap_or_else(|_| Limits::defaults(&self.robot))
+    }
+
+    /// The objective `planner.objective` names: actions, or execution time or risk under
     /// [`Scenario::motion_limits`].
     pub fn objective(&self) -> Objective {
         match self.planner.objective.unwrap_or_default() {
             ObjectiveName::Actions => Objective::Actions,
-            // Reading a scenario refuses a physical model without limits, so only a
-            // hand-built, unvalidated scenario falls back to the default model here.
-            ObjectiveName::Time => Objective::Time(
-                self.motion_limits()
-                    .unwrap_or_else(|_| Limits::defaults(&self.robot)),
-            ),
+            ObjectiveName::Time => Objective::Time(self.limits_or_defaults()),
+            ObjectiveName::Risk => Objective::Risk(self.limits_or_defaults()),
         }
     }
 }

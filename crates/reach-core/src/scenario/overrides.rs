@@ -25,8 +25,10 @@ pub struct PlannerOverrides {
     pub weight: Option<f64>,
     /// `planner.max_depth`.
     pub max_depth: Option<u32>,
-    /// `planner.objective`: `actions` or `time`.
+    /// `planner.objective`: `actions`, `time` or `risk`.
     pub objective: Option<String>,
+    /// `planner.min_success`: the least success probability of a plan (0 to 1).
+    pub min_success: Option<f64>,
 }
 
 /// Why overrides were refused.
@@ -69,6 +71,7 @@ impl PlannerOverrides {
             scenario.planner.objective = Some(o.parse().map_err(|e| unknown("objective", &e))?);
         }
         scenario.planner.weight = self.weight.or(scenario.planner.weight);
+        scenario.planner.min_success = self.min_success.or(scenario.planner.min_success);
         scenario.planner.max_depth = self.max_depth.or(scenario.planner.max_depth);
         let b = &mut scenario.planner.budget;
         b.max_expansions = self.max_expansions.or(b.max_expansions);
@@ -99,6 +102,7 @@ mod tests {
             weight: Some(1.5),
             max_depth: None,
             objective: Some("time".into()),
+            min_success: Some(0.5),
         };
         o.apply(&mut sc, "t").unwrap();
         // A depth limit bounds actions, so it goes with the actions objective.
@@ -116,6 +120,7 @@ mod tests {
             ("astar", 3, "strict")
         );
         assert_eq!((p.weight, p.max_depth), (Some(1.5), None));
+        assert_eq!(p.min_success, Some(0.5));
         assert_eq!(p.objective, Some(crate::ObjectiveName::Time));
         assert_eq!(
             (

@@ -474,6 +474,12 @@ where
                 }
             }
             let info = &mut self.info[top_idx as usize];
+            if self.upper_bound.is_some_and(|b| info.g.plus(info.h) >= b) {
+                // Admitted on an estimate, over the bound at its exact cost: dropped (not
+                // closed, so a cheaper way to it is still taken).
+                self.pruned = true;
+                continue;
+            }
             info.closed = true;
             self.best_f = self.best_f.max(info.g.plus(info.h));
             break (top_idx, info.g);

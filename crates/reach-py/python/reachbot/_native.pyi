@@ -54,13 +54,15 @@ class Scenario:
         inflate: Optional[int] = None,
         weight: Optional[float] = None,
         max_depth: Optional[int] = None,
+        min_success: Optional[float] = None,
     ) -> "Plan":
         """Plans the scenario and re-checks the plan with the checker.
 
         `planner` None runs `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` runs the
         scenario's own); the other options left None keep the scenario's values. They are
-        `reach plan`'s flags, applied by the same function: `objective` is `actions` or
-        `time` (minimise execution time under the scenario's motion model). The search runs on a worker thread with the GIL released; Ctrl-C
+        `reach plan`'s flags, applied by the same function: `objective` is `actions`,
+        `time` (minimise execution time under the scenario's motion model) or `risk`
+        (maximise the success probability); `min_success` refuses plans below it. The search runs on a worker thread with the GIL released; Ctrl-C
         stops it and raises `KeyboardInterrupt`. A search that ends without a plan returns
         a `Plan` whose `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
     def __eq__(self, other: object, /) -> bool: ...
