@@ -1301,6 +1301,39 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "objective risk for a planner that cannot maximise success",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--planner", "bfs", "--objective", "risk"],
+            2,
+        ),
+        c(
+            "min-success above 1",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--min-success", "1.5"],
+            2,
+        ),
+        c(
+            "min-success below 0",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--min-success=-0.1"],
+            2,
+        ),
+        c(
+            "min-success NaN",
+            scenario("x", "x"),
+            &["plan", "s.ron", "--min-success", "NaN"],
+            2,
+        ),
+        c(
+            "min_success in the file above 1",
+            scenario(
+                "goal: (body: (8, 8)),",
+                "goal: (body: (8, 8)), planner: (min_success: 2.0),",
+            ),
+            &["plan", "s.ron"],
+            2,
+        ),
+        c(
             "unknown objective flag value",
             scenario("x", "x"),
             &["plan", "s.ron", "--objective", "speed"],

@@ -186,7 +186,9 @@ pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Res
 pub fn exit_code(status: &Status) -> u8 {
     match status {
         Status::Solved { .. } => exit::SUCCESS,
-        Status::BudgetExhausted { .. } | Status::SeedKept { .. } => exit::BUDGET_EXHAUSTED,
+        Status::BudgetExhausted { .. }
+        | Status::SeedKept { .. }
+        | Status::TooRisky { limit: Some(_), .. } => exit::BUDGET_EXHAUSTED,
         // The problem is outside what this planner takes: another planner may take it.
         Status::InvalidStart(_) | Status::InvalidGoal(_) | Status::TooLarge { .. } => {
             exit::BAD_INPUT

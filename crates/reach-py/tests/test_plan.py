@@ -82,6 +82,28 @@ def test_objective_time_is_the_cli_plan_byte_for_byte(tmp_path: Path) -> None:
     assert plan.trajectory()["total_s"] <= actions.trajectory()["total_s"]
 
 
+@pytest.mark.parametrize("min_success", [None, 0.0, 0.5])
+def test_objective_risk_and_min_success_are_the_cli_plan_byte_for_byte(
+    tmp_path: Path, min_success: Optional[float]
+) -> None:
+    # `objective="risk"` and `min_success` go through the same reach-core function as
+    # `reach plan --objective risk --min-success P`; an expansion budget keeps auto
+    # deterministic. empty10's paper plans break the statics, so P 0.5 is refused.
+    budget = ("--max-expansions", "20000", "--max-seconds", "600")
+    extra = () if min_success is None else ("--min-success", str(min_success))
+    cli, cli_text, code = cli_plan(
+        tmp_path, "empty10", "--planner", "auto", "--objective", "risk", *extra, *budget
+    )
+    plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(
+        planner="auto", objective="risk", min_success=min_success,
+        max_expansions=20000, max_seconds=600,
+    )
+    plan.save(tmp_path / "py.json")
+    assert untimed((tmp_path / "py.json").read_text()) == cli_text
+    assert cli["objective"] == "risk"
+    assert code == (3 if min_success == 0.5 else 0)
+
+
 def test_optimal_plan_is_its_own_lower_bound() -> None:
     plan = reachbot.Scenario.load("scenarios/empty10.ron").plan(planner="astar")
     assert plan.status == "optimal"

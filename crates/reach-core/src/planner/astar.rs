@@ -200,24 +200,7 @@ pub(crate) fn solve_best_first(
                 |a, b| costs.cost(a, b),
                 |k| costs.h(setup.h(&h, k)),
             );
-            let mut ended = costed(end, stats);
-            // Pruned at the least success asked for, with no incumbent's bound: a search
-            // that ends without a plan proves (or, stopped, fails to find) none that good.
-            if let (Some(p), None) = (problem.min_success, time_upper_bound) {
-                let limit = match ended.outcome.status {
-                    Status::Infeasible { .. } => Some(None),
-                    Status::BudgetExhausted { limit, .. } => Some(Some(limit)),
-                    _ => None,
-                };
-                if let Some(limit) = limit {
-                    ended.outcome.status = Status::TooRisky {
-                        min_success: p,
-                        best: None,
-                        limit,
-                    };
-                }
-            }
-            return ended;
+            return costed(end, stats);
         }
         Objective::Actions => {}
     }

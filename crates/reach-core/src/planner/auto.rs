@@ -322,8 +322,19 @@ impl Auto {
         let Some(steps) = seed else {
             // No seed: whatever the cost search found out (a proof of infeasibility, or
             // what stopped it), naming the action plan's success under `--min-success`.
-            if let Status::TooRisky { best: b, .. } = &mut best.status {
-                *b = seed_success;
+            if let (Some(p), Some(_)) = (problem.min_success, seed_success) {
+                let limit = match best.status {
+                    Status::Infeasible { .. } => Some(None),
+                    Status::BudgetExhausted { limit, .. } => Some(Some(limit)),
+                    _ => None,
+                };
+                if let Some(limit) = limit {
+                    best.status = Status::TooRisky {
+                        min_success: p,
+                        best: seed_success,
+                        limit,
+                    };
+                }
             }
             return finish(best, term);
         };

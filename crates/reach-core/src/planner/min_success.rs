@@ -30,6 +30,19 @@ impl Planner for MinSuccess {
             return o;
         };
         if !o.status.reaches_goal() {
+            // A search pruned at `P` (or any search) that proved no plan, or stopped: no
+            // plan that meets `P`, proved or not found.
+            let limit = match o.status {
+                Status::Infeasible { max_depth: None } => None,
+                Status::BudgetExhausted { limit, .. } => Some(limit),
+                _ => return o,
+            };
+            let mut o = o;
+            o.status = Status::TooRisky {
+                min_success: p,
+                best: None,
+                limit,
+            };
             return o;
         }
         let lim = match problem.objective {

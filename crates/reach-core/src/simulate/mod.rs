@@ -168,9 +168,18 @@ pub fn planned_loads(traj: &Trajectory) -> Vec<([f64; 4], bool)> {
 }
 
 impl Segment {
-    fn new(lim: &Limits, start: Config, steps: Vec<Step>) -> Result<Self, String> {
+    /// The segment `steps` from `start`, its loads the tensions the plan is executed with:
+    /// those of its trajectory under the world's grasp model `grasp` (most likely to hold
+    /// under a load or declared strengths).
+    fn new(
+        lim: &Limits,
+        grasp: &crate::model::GraspTable,
+        start: Config,
+        steps: Vec<Step>,
+    ) -> Result<Self, String> {
         let states: Vec<Config> = steps.iter().map(|s| s.state).collect();
-        let traj = Trajectory::new(*lim, start, &states).map_err(|e| e.to_string())?;
+        let traj = Trajectory::with_grasp(*lim, grasp.clone(), start, &states)
+            .map_err(|e| e.to_string())?;
         // Where no tensions hold the body the plan breaks the motion model (`reach
         // trajectory` lists it): those instants load no grasp and are not slip tests.
         let loads = planned_loads(&traj).into_iter().map(|(l, _)| l).collect();
@@ -254,8 +263,8 @@ impl<'a> Simulator<'a> {
             tables: TableCache::new(),
             cache: HashMap::new(),
         };
-        let first =
-            Segment::new(&lim, plan.start, plan.steps.clone()).map_err(SimulateError::Plan)?;
+        let first = Segment::new(&lim, &sim.strengths, plan.start, plan.steps.clone())
+            .map_err(SimulateError::Plan)?;
         sim.cache
             .insert((plan.start, Vec::new()), Some(Rc::new(first)));
         Ok(sim)
@@ -312,7 +321,7 @@ impl<'a> Simulator<'a> {
         };
         let mut steps = vec![regrasp];
         steps.extend(rest);
-        Segment::new(&self.lim, from, steps).ok()
+        Segment::new(&self.lim, &self.strengths, from, steps).ok()
     }
 
     /// Runs trial `k`.
