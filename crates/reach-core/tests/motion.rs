@@ -420,9 +420,11 @@ fn trajectory_files_are_deterministic_bytes() {
         (133179, 15627483383841569708),
         "csv before the success keys"
     );
+    // Re-pinned when `success` became a product over actions (docs/motion.md): only its
+    // value changed, the keys-stripped bytes above and the CSV did not.
     assert_eq!(
         (j1.len(), fnv1a(j1.as_bytes())),
-        (449205, 17667366285307103933),
+        (449205, 5082300511306311292),
         "json"
     );
     assert_eq!(

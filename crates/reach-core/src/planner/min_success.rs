@@ -93,7 +93,9 @@ impl Planner for MinSuccess {
                 };
                 r
             }
-            Status::TooRisky { limit, .. } => refused(got, limit),
+            // Pruned at `P`: a proof that no plan meets it, or a search that stopped.
+            Status::Infeasible { max_depth: None } => refused(got, None),
+            Status::BudgetExhausted { limit, .. } => refused(got, Some(limit)),
             _ => r,
         }
     }
