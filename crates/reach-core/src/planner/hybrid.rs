@@ -1,17 +1,16 @@
 //! `hybrid`: the paper's body path and line-of-sight subgoals, each segment solved by A*.
 
+use super::best_first::BestFirstSearch;
+use super::follow_guide::follow_guide;
 use super::outcome::finish;
 use super::search_setup::{defaults, whole_grid, SearchSetup};
-use super::{Outcome, Planner, Problem, Quality, Stats, Status, Step, Termination};
+use super::{Outcome, Planner, Problem, Stats, Status, Termination};
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ALL_PAIRINGS};
-use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::guide::{plan_guide, GivenGuide, SubgoalKind, SubgoalStance};
-use crate::search::astar::{BestFirst, Lazy};
-use crate::search::BestFirstOptions;
-use crate::search::{drive, SearchEnd};
-use crate::{Cell, Objective};
+use crate::search::{BestFirstOptions, SearchEnd};
+use crate::Cell;
 
 /// The greedy planner's A* body path and line-of-sight subgoals, with each segment solved
 /// by exact search (A*, pattern tables toward the segment's goal) instead of the fixed
@@ -26,7 +25,7 @@ use crate::{Cell, Objective};
 /// keeps the body in the window, the segment is searched again over the whole grid; only
 /// when that fails too is the plan `Stuck` there.
 ///
-/// With the objective [`Objective::Time`] each segment's A* minimises execution time
+/// With the objective [`Objective::Time`](crate::Objective::Time) each segment's A* minimises execution time
 /// instead (costs and heuristic of [`crate::exact::time`]); the whole plan is feasible, as
 /// with actions.
 #[derive(Clone, Debug)]
@@ -66,7 +65,7 @@ impl Planner for Hybrid {
 
     fn solve_with(&self, problem: &Problem, term: &Termination) -> Outcome {
         let term = defaults(term);
-        let mut stats = Stats::default();
+        let stats = Stats::default();
         let mut setup = match SearchSetup::new(problem, &term) {
             Ok(s) => s,
             Err(status) => return finish(Outcome::failed(status, stats), &term),
@@ -82,20 +81,12 @@ impl Planner for Hybrid {
             Ok(g) => g,
             Err(e) => return finish(Outcome::failed(e.into(), stats), &term),
         };
-        let costs = match problem.objective {
-            Objective::Time(lim) => Some(TimeCosts::new(lim, setup.pk)),
-            // The registry refuses hybrid the risk objective.
-            Objective::Actions | Objective::Risk(_) => None,
-        };
-        let mut steps: Vec<Step> = Vec::new();
-        let mut cur = setup.start;
-        let mut status = Status::Solved {
-            quality: Quality::Feasible,
-        };
-        for (k, (sg, kind)) in guide.subgoals.iter().zip(&guide.kinds).enumerate() {
-            let here = setup.body(cur);
-            if kind.reached(&setup.pk.decode(cur), sg) {
-                continue;
+        let start = setup.start;
+        follow_guide(guide, start, &term, |leg, cur, steps, stats| {
+            let (sg, kind) = (leg.goal, leg.kind);
+            let here = setup.body(*cur);
+            if kind.reached(&setup.pk.decode(*cur), sg) {
+                return None;
             }
             let goal = match kind {
                 SubgoalKind::Configuration => PatternGoal::Config(*sg),
@@ -123,13 +114,12 @@ impl Planner for Hybrid {
             for window in windows {
                 setup.moves.set_window(Some(window));
                 let seg = Segment {
-                    cur,
+                    cur: *cur,
                     goal,
                     window,
                     pairings,
-                    costs: costs.as_ref(),
                 };
-                end = match self.segment(&setup, seg, &term, &mut stats) {
+                end = match self.segment(&setup, seg, &term, stats) {
                     Ok(end) => end,
                     Err(limit) => SearchEnd::Stopped {
                         limit,
@@ -143,36 +133,28 @@ impl Planner for Hybrid {
             match end {
                 SearchEnd::Found(path) => {
                     steps.extend(setup.steps(&path));
-                    cur = path.last().map_or(cur, |n| n.key());
+                    *cur = path.last().map_or(*cur, |n| n.key());
+                    None
                 }
-                SearchEnd::Exhausted { .. } => {
-                    status = Status::Stuck {
-                        subproblem: k,
-                        state: setup.pk.decode(cur),
-                    };
-                    break;
-                }
-                SearchEnd::Stopped { limit, .. } => {
-                    status = Status::BudgetExhausted {
-                        limit,
-                        lower_bound: None,
-                    };
-                    break;
-                }
+                SearchEnd::Exhausted { .. } => Some(Status::Stuck {
+                    subproblem: leg.k,
+                    state: setup.pk.decode(*cur),
+                }),
+                SearchEnd::Stopped { limit, .. } => Some(Status::BudgetExhausted {
+                    limit,
+                    lower_bound: None,
+                }),
             }
-        }
-        finish(Outcome::with_guide(status, steps, guide, stats), &term)
+        })
     }
 }
 
 /// One segment's search: from `cur` toward `goal`, bodies kept in `window`.
-struct Segment<'c, 'p> {
+struct Segment<'p> {
     cur: u64,
     goal: PatternGoal,
     window: (Cell, Cell),
     pairings: &'p [usize],
-    /// Execution-time costs, when time is the objective.
-    costs: Option<&'c TimeCosts>,
 }
 
 impl Hybrid {
@@ -180,7 +162,7 @@ impl Hybrid {
     fn segment(
         &self,
         setup: &SearchSetup<'_>,
-        seg: Segment<'_, '_>,
+        seg: Segment<'_>,
         term: &Termination,
         stats: &mut Stats,
     ) -> Result<SearchEnd<Node>, super::Limit> {
@@ -189,7 +171,6 @@ impl Hybrid {
             goal,
             window,
             pairings,
-            costs,
         } = seg;
         let h = setup.heuristic(self.heuristic, &self.tables, goal, window, pairings, term)?;
         // A configuration that cannot be packed is never reached.
@@ -203,31 +184,16 @@ impl Hybrid {
         };
         // Every segment's search counts in the solve's statistics directly, so the expansion
         // budget counts over all segments.
-        if let Some(costs) = costs {
-            let env = &setup.problem.env;
-            let th = TimeHeuristic::new(h, goal, *costs.limits(), env);
-            let mut search = BestFirst::with_costs(
-                Node::new(cur, None),
-                |n: &Node| setup.successors(n),
-                Lazy {
-                    estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                    exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-                },
-                |n: &Node| th.h(env, &setup.pk, n.key()),
-                success,
-                1.0,
-                None,
-            );
-            return Ok(drive(&mut search, term, stats));
-        }
-        let mut search = BestFirst::new(
-            Node::new(cur, None),
-            |n: &Node| setup.successors(n),
-            |n: &Node| setup.h(&h, n.key()),
+        let run = BestFirstSearch {
+            moves: None,
+            from: cur,
             success,
-            BestFirstOptions::default(),
-        );
-        Ok(drive(&mut search, term, stats))
+            opts: BestFirstOptions::default(),
+            time_upper_bound: None,
+        };
+        Ok(setup
+            .best_first(&setup.estimate(h, goal), run, term, stats)
+            .end)
     }
 
     fn window(&self, problem: &Problem, a: Cell, b: Cell) -> (Cell, Cell) {

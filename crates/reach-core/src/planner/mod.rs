@@ -3,8 +3,10 @@
 mod action_elimination;
 mod astar;
 mod auto;
+mod best_first;
 mod bfs;
 mod bfs_tree;
+mod follow_guide;
 mod gait;
 mod greedy;
 mod greedy_recover;
