@@ -11,7 +11,7 @@ use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, TIME_PAIRINGS};
 use crate::exact::risk::RiskCosts;
-use crate::exact::time::TimeHeuristic;
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeldTables, TableCache};
 use crate::motion::Limits;
 use crate::search::astar::{BestFirst, Lazy};
@@ -57,6 +57,37 @@ pub(crate) struct Searched {
     pub time_bound: Option<u64>,
 }
 
+/// The edge costs and heuristic of a costed [`Estimate`].
+enum Costed<'e> {
+    /// Execution time.
+    Time(&'e TimeCosts, &'e TimeHeuristic),
+    /// Risk, the heuristic the action heuristic's.
+    Risk(&'e RiskCosts, &'e Heuristic),
+}
+
+impl Costed<'_> {
+    fn estimate(&self, a: u64, b: u64) -> (u64, bool) {
+        match self {
+            Costed::Time(c, _) => c.estimate(a, b),
+            Costed::Risk(c, _) => c.estimate(a, b),
+        }
+    }
+
+    fn cost(&self, a: u64, b: u64) -> u64 {
+        match self {
+            Costed::Time(c, _) => c.cost(a, b),
+            Costed::Risk(c, _) => c.cost(a, b),
+        }
+    }
+
+    fn h(&self, setup: &SearchSetup<'_>, key: u64) -> u64 {
+        match self {
+            Costed::Time(_, th) => th.h(&setup.problem.env, &setup.pk, key),
+            Costed::Risk(c, h) => c.h(setup.h(h, key)),
+        }
+    }
+}
+
 impl SearchSetup<'_> {
     /// The estimate of the problem's objective toward `goal`, from the action heuristic `h`
     /// built toward it.
@@ -98,7 +129,7 @@ impl SearchSetup<'_> {
             out
         };
         let env = &self.problem.env;
-        match est {
+        let costed = match est {
             Estimate::Actions(h) => {
                 let h = h.borrow();
                 let mut search = BestFirst::new(
@@ -109,58 +140,34 @@ impl SearchSetup<'_> {
                     opts,
                 );
                 let end = drive(&mut search, term, stats);
-                Searched {
+                return Searched {
                     end,
                     time_bound: None,
-                }
-            }
-            // The same kernel with costs; the bound is on time, so the upper bound on
-            // actions does not apply.
-            Estimate::Time(time) => {
-                let (th, lim) = &**time;
-                let costs = self.time_costs(*lim);
-                let mut search = BestFirst::with_costs(
-                    Node::new(from, None),
-                    successors,
-                    Lazy {
-                        estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                        exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-                    },
-                    |n: &Node| th.h(env, &self.pk, n.key()),
-                    success,
-                    opts.weight,
-                    time_upper_bound,
-                );
-                let end = drive(&mut search, term, stats);
-                let time_bound = match end {
-                    SearchEnd::Stopped { .. } => search.cost_lower_bound(),
-                    _ => None,
                 };
-                Searched { end, time_bound }
             }
-            // Likewise on risk costs: the bound is on the cost.
-            Estimate::Risk(risk) => {
-                let (h, costs) = &**risk;
-                let mut search = BestFirst::with_costs(
-                    Node::new(from, None),
-                    successors,
-                    Lazy {
-                        estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                        exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-                    },
-                    |n: &Node| costs.h(self.h(h, n.key())),
-                    success,
-                    opts.weight,
-                    time_upper_bound,
-                );
-                let end = drive(&mut search, term, stats);
-                let time_bound = match end {
-                    SearchEnd::Stopped { .. } => search.cost_lower_bound(),
-                    _ => None,
-                };
-                Searched { end, time_bound }
-            }
-        }
+            Estimate::Time(time) => Costed::Time(self.time_costs(time.1), &time.0),
+            Estimate::Risk(risk) => Costed::Risk(&risk.1, &risk.0),
+        };
+        // The same kernel with costs; the bound is on the cost, so the upper bound on
+        // actions does not apply.
+        let mut search = BestFirst::with_costs(
+            Node::new(from, None),
+            successors,
+            Lazy {
+                estimate: |a: &Node, b: &Node| costed.estimate(a.key(), b.key()),
+                exact: |a: &Node, b: &Node| costed.cost(a.key(), b.key()),
+            },
+            |n: &Node| costed.h(self, n.key()),
+            success,
+            opts.weight,
+            time_upper_bound,
+        );
+        let end = drive(&mut search, term, stats);
+        let time_bound = match end {
+            SearchEnd::Stopped { .. } => search.cost_lower_bound(),
+            _ => None,
+        };
+        Searched { end, time_bound }
     }
 }
 

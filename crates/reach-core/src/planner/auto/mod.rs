@@ -25,8 +25,10 @@
 //!
 //! One file per phase: [`first_plan`] (step 1), [`restarts`] (steps 2 and 3), [`windows`]
 //! (step 4), [`proof`] (the incumbent, the bound and what the outcome may claim) and
-//! [`time`] and [`risk`] (the time and risk objectives' A* after the action phases).
+//! [`time`] and [`risk`] (the time and risk objectives after the action phases, sharing
+//! the A* of [`cost_phase`]).
 
+mod cost_phase;
 mod first_plan;
 mod proof;
 mod restarts;
