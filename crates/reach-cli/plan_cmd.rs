@@ -38,10 +38,14 @@ pub struct PlannerArgs {
     /// Deepest plan `bfs-tree`, `iddfs` and `astar` look for, in actions.
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
-    /// What to minimise instead of the scenario's: `actions` (default) or `time`, the
-    /// plan's execution time under the motion model (auto, astar, wastar, hybrid only).
-    #[arg(long, value_name = "actions|time")]
+    /// What to minimise instead of the scenario's: `actions` (default), `time`, the
+    /// plan's execution time under the motion model (auto, astar, wastar, hybrid only), or
+    /// `risk`, the plan's probability of failing (auto, astar, wastar only).
+    #[arg(long, value_name = "actions|time|risk")]
     pub objective: Option<String>,
+    /// Refuse plans whose success probability (every grasp holds) is below P (0 to 1).
+    #[arg(long, value_name = "P")]
+    pub min_success: Option<f64>,
     /// Write 0 for every wall-clock figure (`stats.seconds`), so that plan files are
     /// byte-identical from run to run and machine to machine.
     #[arg(long)]
@@ -61,6 +65,7 @@ impl PlannerArgs {
             weight: self.weight,
             max_depth: self.max_depth,
             objective: self.objective.clone(),
+            min_success: self.min_success,
         };
         match overrides.apply(scenario, origin) {
             Ok(()) => Ok(()),
@@ -148,7 +153,9 @@ pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Res
 pub fn exit_code(status: &Status) -> u8 {
     match status {
         Status::Solved { .. } => exit::SUCCESS,
-        Status::BudgetExhausted { .. } | Status::SeedKept { .. } => exit::BUDGET_EXHAUSTED,
+        Status::BudgetExhausted { .. }
+        | Status::SeedKept { .. }
+        | Status::TooRisky { limit: Some(_), .. } => exit::BUDGET_EXHAUSTED,
         // The problem is outside what this planner takes: another planner may take it.
         Status::InvalidStart(_) | Status::InvalidGoal(_) | Status::TooLarge { .. } => {
             exit::BAD_INPUT

@@ -162,15 +162,18 @@ impl Scenario {
     ///
     /// `planner` None is `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` takes the
     /// scenario's own); every other option left `None` keeps the scenario's value. The
-    /// options are `reach plan`'s flags (`objective` is `actions` or `time`), applied by the
-    /// same reach-core function; `no_timing` writes 0 for the wall-clock figure (as
-    /// `--no-timing`), `timed` records each step's start and duration (as `--timed`), and
-    /// `library` answers from a plan library (as `--library`). The search runs on a worker thread with the GIL released; Ctrl-C stops it and raises
+    /// options are `reach plan`'s flags (`objective` is `actions`, `time` or `risk`;
+    /// `min_success` is `--min-success`), applied by the same reach-core function;
+    /// `no_timing` writes 0 for the wall-clock figure (as `--no-timing`), `timed` records
+    /// each step's start and duration (as `--timed`), and `library` answers from a plan
+    /// library (as `--library`). The search runs on a worker thread with the GIL released;
+    /// Ctrl-C stops it and raises
     /// `KeyboardInterrupt` (the plan found so far is dropped).
     #[pyo3(signature = (
         planner = None, constraints = None, max_seconds = None, *, objective = None,
         max_expansions = None, max_memory_mb = None, inflate = None, weight = None,
-        max_depth = None, no_timing = false, timed = false, library = None
+        max_depth = None, min_success = None, no_timing = false, timed = false,
+        library = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -185,6 +188,7 @@ impl Scenario {
         inflate: Option<u32>,
         weight: Option<f64>,
         max_depth: Option<u32>,
+        min_success: Option<f64>,
         no_timing: bool,
         timed: bool,
         library: Option<PyRef<'_, Library>>,
@@ -203,6 +207,7 @@ impl Scenario {
             weight,
             max_depth,
             objective,
+            min_success,
         };
         let scenario = apply(py, self, &overrides)?;
         let library = library.map(|l| l.inner.clone());

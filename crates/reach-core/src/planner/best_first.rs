@@ -1,7 +1,7 @@
 //! The one best-first search of the informed planners: astar, wastar, hybrid's segments,
-//! auto's restarts and time phase, and the windows. The objective branch (fewest actions,
-//! or least execution time with its edge costs and time heuristic) is taken here and
-//! nowhere else.
+//! auto's restarts, time and risk phases, and the windows. The objective branch (fewest
+//! actions, least execution time with its edge costs and time heuristic, or least risk with
+//! the costs and heuristic of [`crate::exact::risk`]) is taken here and nowhere else.
 
 use super::outcome::finish;
 use super::search_setup::{outcome, whole_grid, SearchSetup};
@@ -10,7 +10,8 @@ use crate::exact::heuristic::{self, Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, TIME_PAIRINGS};
-use crate::exact::time::TimeHeuristic;
+use crate::exact::risk::RiskCosts;
+use crate::exact::time::{TimeCosts, TimeHeuristic};
 use crate::exact::{HeldTables, TableCache};
 use crate::motion::Limits;
 use crate::search::astar::{BestFirst, Lazy};
@@ -19,14 +20,17 @@ use crate::Objective;
 use std::borrow::Borrow;
 
 /// What a best-first search orders its nodes by: an action heuristic (owned, or borrowed
-/// by a caller that adds tables between searches), or under the time objective the time
-/// heuristic built on one.
+/// by a caller that adds tables between searches), or under the time (risk) objective the
+/// time (risk) heuristic built on one.
 pub(crate) enum Estimate<H: Borrow<Heuristic> = Heuristic> {
     /// Fewest actions: every edge costs 1.
     Actions(H),
     /// Least execution time: edges cost their durations in microseconds under the limits
     /// (boxed: far larger than a borrowed action heuristic).
     Time(Box<(TimeHeuristic, Limits)>),
+    /// Least risk: edges cost their `-ln` success in units of [`crate::exact::risk`], the
+    /// heuristic the action heuristic times the least action cost (boxed likewise).
+    Risk(Box<(Heuristic, RiskCosts)>),
 }
 
 /// One best-first search of a set-up problem.
@@ -39,8 +43,8 @@ pub(crate) struct BestFirstSearch<'m, 'p, G> {
     pub success: G,
     /// Weight, and upper bound on actions (under the time objective only the weight).
     pub opts: BestFirstOptions,
-    /// Under the time objective: nodes with `g + h` at least this many microseconds are
-    /// dropped (an incumbent's execution time).
+    /// Under the time (risk) objective: nodes with `g + h` at least this many microseconds
+    /// (risk units) are dropped (an incumbent's cost).
     pub time_upper_bound: Option<u64>,
 }
 
@@ -53,6 +57,37 @@ pub(crate) struct Searched {
     pub time_bound: Option<u64>,
 }
 
+/// The edge costs and heuristic of a costed [`Estimate`].
+enum Costed<'e> {
+    /// Execution time.
+    Time(&'e TimeCosts, &'e TimeHeuristic),
+    /// Risk, the heuristic the action heuristic's.
+    Risk(&'e RiskCosts, &'e Heuristic),
+}
+
+impl Costed<'_> {
+    fn estimate(&self, a: u64, b: u64) -> (u64, bool) {
+        match self {
+            Costed::Time(c, _) => c.estimate(a, b),
+            Costed::Risk(c, _) => c.estimate(a, b),
+        }
+    }
+
+    fn cost(&self, a: u64, b: u64) -> u64 {
+        match self {
+            Costed::Time(c, _) => c.cost(a, b),
+            Costed::Risk(c, _) => c.cost(a, b),
+        }
+    }
+
+    fn h(&self, setup: &SearchSetup<'_>, key: u64) -> u64 {
+        match self {
+            Costed::Time(_, th) => th.h(&setup.problem.env, &setup.pk, key),
+            Costed::Risk(c, h) => c.h(setup.h(h, key)),
+        }
+    }
+}
+
 impl SearchSetup<'_> {
     /// The estimate of the problem's objective toward `goal`, from the action heuristic `h`
     /// built toward it.
@@ -61,6 +96,10 @@ impl SearchSetup<'_> {
             Objective::Time(lim) => {
                 let th = TimeHeuristic::new(h, goal, lim, &self.problem.env);
                 Estimate::Time(Box::new((th, lim)))
+            }
+            Objective::Risk(lim) => {
+                let costs = RiskCosts::new(lim, &self.problem.env, self.pk);
+                Estimate::Risk(Box::new((h, costs)))
             }
             Objective::Actions => Estimate::Actions(h),
         }
@@ -90,7 +129,7 @@ impl SearchSetup<'_> {
             out
         };
         let env = &self.problem.env;
-        match est {
+        let costed = match est {
             Estimate::Actions(h) => {
                 let h = h.borrow();
                 let mut search = BestFirst::new(
@@ -101,36 +140,34 @@ impl SearchSetup<'_> {
                     opts,
                 );
                 let end = drive(&mut search, term, stats);
-                Searched {
+                return Searched {
                     end,
                     time_bound: None,
-                }
-            }
-            // The same kernel with costs; the bound is on time, so the upper bound on
-            // actions does not apply.
-            Estimate::Time(time) => {
-                let (th, lim) = &**time;
-                let costs = self.time_costs(*lim);
-                let mut search = BestFirst::with_costs(
-                    Node::new(from, None),
-                    successors,
-                    Lazy {
-                        estimate: |a: &Node, b: &Node| costs.estimate(a.key(), b.key()),
-                        exact: |a: &Node, b: &Node| costs.cost(a.key(), b.key()),
-                    },
-                    |n: &Node| th.h(env, &self.pk, n.key()),
-                    success,
-                    opts.weight,
-                    time_upper_bound,
-                );
-                let end = drive(&mut search, term, stats);
-                let time_bound = match end {
-                    SearchEnd::Stopped { .. } => search.cost_lower_bound(),
-                    _ => None,
                 };
-                Searched { end, time_bound }
             }
-        }
+            Estimate::Time(time) => Costed::Time(self.time_costs(time.1), &time.0),
+            Estimate::Risk(risk) => Costed::Risk(&risk.1, &risk.0),
+        };
+        // The same kernel with costs; the bound is on the cost, so the upper bound on
+        // actions does not apply.
+        let mut search = BestFirst::with_costs(
+            Node::new(from, None),
+            successors,
+            Lazy {
+                estimate: |a: &Node, b: &Node| costed.estimate(a.key(), b.key()),
+                exact: |a: &Node, b: &Node| costed.cost(a.key(), b.key()),
+            },
+            |n: &Node| costed.h(self, n.key()),
+            success,
+            opts.weight,
+            time_upper_bound,
+        );
+        let end = drive(&mut search, term, stats);
+        let time_bound = match end {
+            SearchEnd::Stopped { .. } => search.cost_lower_bound(),
+            _ => None,
+        };
+        Searched { end, time_bound }
     }
 }
 
@@ -148,8 +185,8 @@ pub(crate) struct BestFirstRun<'a> {
     pub quality: Quality,
     /// Deepest plan looked for.
     pub max_depth: Option<u32>,
-    /// Under the time objective: nodes with `g + h` at least this many microseconds are
-    /// dropped (an incumbent's execution time).
+    /// Under the time (risk) objective: nodes with `g + h` at least this many microseconds
+    /// (risk units) are dropped (an incumbent's cost).
     pub time_upper_bound: Option<u64>,
 }
 
@@ -218,8 +255,19 @@ pub(crate) fn solve_best_first(
             Some(setup.h(h, setup.start)).filter(|&v| v != DEAD_END),
             max_depth,
         ),
-        // A depth limit bounds actions, not time.
-        Estimate::Time(_) => (None, None),
+        // A depth limit bounds actions, not time or risk.
+        Estimate::Time(_) | Estimate::Risk(_) => (None, None),
+    };
+    // Under `--min-success` no plan costs more than the least success allows (a bound from
+    // the problem's start, so only here, not in windows).
+    let time_upper_bound = match (&est, problem.min_success) {
+        (Estimate::Risk(risk), Some(p)) => {
+            match (time_upper_bound, risk.1.bound_for(p, &problem.start)) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            }
+        }
+        _ => time_upper_bound,
     };
     let run = BestFirstSearch {
         moves: None,

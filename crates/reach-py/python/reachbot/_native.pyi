@@ -57,13 +57,16 @@ class Scenario:
         no_timing: bool = False,
         timed: bool = False,
         library: Optional["Library"] = None,
+        min_success: Optional[float] = None,
     ) -> "Plan":
         """Plans the scenario and re-checks the plan with the checker.
 
         `planner` None runs `reachbot.DEFAULT_PLANNER` (`planner=scenario.planner` runs the
         scenario's own); the other options left None keep the scenario's values. They are
-        `reach plan`'s flags, applied by the same function: `objective` is `actions` or
-        `time` (minimise execution time under the scenario's motion model); `no_timing`
+        `reach plan`'s flags, applied by the same function: `objective` is `actions`,
+        `time` (minimise execution time under the scenario's motion model) or `risk`
+        (maximise the success probability); `min_success` refuses plans below it
+        (`--min-success`); `no_timing`
         writes 0 for the wall-clock figure (`--no-timing`), `timed` records each step's
         start and duration (`--timed`), `library` answers from a plan library
         (`--library`; `LibraryError` when it was built for another world, robot or

@@ -25,11 +25,14 @@
 //!
 //! One file per phase: [`first_plan`] (step 1), [`restarts`] (steps 2 and 3), [`windows`]
 //! (step 4), [`proof`] (the incumbent, the bound and what the outcome may claim) and
-//! [`time`] (the time objective's A* after the action phases).
+//! [`time`] and [`risk`] (the time and risk objectives after the action phases, sharing
+//! the A* of [`cost_phase`]).
 
+mod cost_phase;
 mod first_plan;
 mod proof;
 mod restarts;
+mod risk;
 mod time;
 mod windows;
 
@@ -135,16 +138,21 @@ impl Auto {
             lb: 0,
             on_event,
         };
-        let Objective::Time(lim) = problem.objective else {
-            return match self.fewest_actions(problem, &outer, &term, &mut any) {
-                Ok((stopped, stats)) => self.outcome(any, stopped, stats, &term),
-                Err(o) => *o,
-            };
+        let (lim, risk) = match problem.objective {
+            Objective::Time(lim) => (lim, false),
+            Objective::Risk(lim) => (lim, true),
+            Objective::Actions => {
+                return match self.fewest_actions(problem, &outer, &term, &mut any) {
+                    Ok((stopped, stats)) => self.outcome(any, stopped, stats, &term),
+                    Err(o) => *o,
+                };
+            }
         };
-        // Under the time objective the action phases run first, with half the budget (the
-        // first plan with all of it if it needs it): their plan, timed, is the incumbent
-        // the time search must beat, so `auto` never returns a plan slower than its own
-        // action-objective plan.
+        // Under the time (risk) objective the action phases run first, with half the budget
+        // (the first plan with all of it if it needs it): their plan, timed (costed), is the
+        // incumbent the cost search must beat, so `auto` never returns a plan slower (less
+        // likely to succeed) than its own action-objective plan. Under `--min-success` only
+        // a plan that meets it is an incumbent.
         let actions = Problem::new(
             problem.env.clone(),
             Profile::new(problem.profile.name()),
@@ -157,6 +165,7 @@ impl Auto {
         });
         match self.fewest_actions(&actions, &outer, &half, &mut any) {
             Ok((_, stats)) if any.lb == DEAD_END => self.outcome(any, None, stats, &term),
+            Ok((_, stats)) if risk => self.safest(problem, lim, &term, any.best, stats),
             Ok((_, stats)) => self.fastest(problem, lim, &term, any.best, stats),
             Err(o) => *o,
         }
