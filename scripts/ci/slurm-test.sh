@@ -110,7 +110,8 @@ run_array() {
 run_array "1-$TASKS" "$TASKS"
 lap "4-task array"
 SHARDS=$STUDY/shards
-[[ $(find "$SHARDS" -name 'bench.shard-*-of-4.ron' | wc -l) == "$TASKS" ]] ||
+# Top level only: on Unix each output is a link into its set's hidden folder.
+[[ $(find "$SHARDS" -maxdepth 1 -name 'bench.shard-*-of-4.ron' | wc -l) == "$TASKS" ]] ||
   fail "expected $TASKS shard manifests in $SHARDS"
 grep -q -- "--shard slurm --jobs" "$STUDY"/logs/*.out || fail "the array's tasks did not run with --shard slurm"
 ok "the 4-task array completed, one shard manifest per task, shards from the array's variables"
