@@ -646,8 +646,13 @@ fn two_writers_at_once_leave_one_whole_set() {
                     Some(c) if job.ok.contains(&c) => {}
                     Some(5) => {
                         let e = text(&o.stderr);
+                        // The holder names itself once it holds the lock; a writer refused
+                        // in between reads an empty holder file (a message of its own).
                         assert!(
-                            e.contains("another run of reach is writing this output (pid "),
+                            e.contains("another run of reach is writing this output (pid ")
+                                || e.contains(
+                                    "another run of reach is writing this output (a process that has not said which)"
+                                ),
                             "{e}"
                         );
                     }
