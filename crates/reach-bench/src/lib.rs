@@ -29,6 +29,7 @@ pub mod source;
 pub mod suite;
 pub mod summary;
 pub mod table;
+pub mod vary;
 
 use thiserror::Error;
 
