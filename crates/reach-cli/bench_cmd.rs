@@ -14,6 +14,7 @@ use reach_bench::shard::{Shard, ShardSpec};
 use reach_bench::slurm::{shard_of_task, ArrayTask};
 use reach_bench::source::{SourceError, SuiteSource};
 use reach_bench::suite::{run_suite, Row, SuiteSpec};
+use reach_bench::vary::{check_fields, expand, parse_vary, Vary};
 use reach_bench::BenchError;
 use reach_core::OutputSet;
 use reach_core::ProfileName;
@@ -98,6 +99,24 @@ pub struct BenchArgs {
     /// Write 0 in the seconds column (byte-identical CSVs from run to run).
     #[arg(long)]
     pub no_timing: bool,
+    /// A design study: run the suite once per value of FIELD, a dotted path into the
+    /// scenarios' `robot` or `world` (robot.mass, robot.gravity, world.grasp.mean), the
+    /// values RON, split at top-level commas (robot.gravity=(0.0,-1.0),(0.0,-3.71)).
+    /// Repeatable: the cross product, the first FIELD outermost. Adds a column per FIELD
+    /// and `success` to bench.csv, a study table to summary.md and study.png.
+    #[arg(long, value_name = "FIELD=V1,V2,...")]
+    pub vary: Vec<String>,
+}
+
+/// The study's fields, checked (`--vary`).
+fn varies(args: &[String]) -> Result<Vec<Vary>> {
+    let vary = args
+        .iter()
+        .map(|a| parse_vary(a))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| anyhow!("--vary {e}"))?;
+    check_fields(&vary).map_err(|e| anyhow!("--vary {e}"))?;
+    Ok(vary)
 }
 
 fn parse_gen(s: &str) -> Result<(u64, u64)> {
@@ -175,8 +194,10 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         },
         constraints,
         tables: TableCache::new(),
+        success: !args.vary.is_empty(),
     };
     spec.validate().context("--planners")?;
+    let vary = varies(&args.vary)?;
     if !(args.max_seconds.is_finite() && args.max_seconds > 0.0) {
         bail!(
             "--max-seconds {} must be a positive number",
@@ -204,6 +225,8 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         SourceError::Generate(e) => flag_error(e),
         e => e.into(),
     })?;
+    let maps = mine.len();
+    let mine = expand(mine, &vary).map_err(|e| anyhow!("--vary {e}"))?;
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -242,6 +265,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         constraints: constraints.map(|c| c.as_str().to_string()),
         budget: spec.budget,
         no_timing: args.no_timing,
+        vary,
     };
     // A run given --shard (even 1/1) names its files by the shard and writes a manifest
     // last, so a shard without one did not finish; `reach bench merge` reads them.
@@ -251,7 +275,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         String::new()
     };
     // The run's files are one output set (the manifest too), written all or nothing.
-    let mut finals: Vec<PathBuf> = report_files(&args.out, &suffix);
+    let mut finals: Vec<PathBuf> = report_files(&args.out, &suffix, &suite);
     let manifest = args.shard.is_some().then(|| ShardManifest {
         format: FORMAT.to_string(),
         shard: shard.index,
@@ -275,7 +299,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         &rows,
         &suite,
         shard.index == 1,
-        mine.len(),
+        maps,
         &format!("Wall time {wall:.2} s with {jobs} jobs"),
     )?;
     if let Some(m) = &manifest {
@@ -288,11 +312,13 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
 }
 
 /// The files [`write_report`] writes into `dir`, the CSV first.
-fn report_files(dir: &Path, suffix: &str) -> Vec<PathBuf> {
-    ["csv", "md", "png"]
-        .iter()
-        .map(|ext| {
-            let stem = if *ext == "md" { "summary" } else { "bench" };
+fn report_files(dir: &Path, suffix: &str, suite: &SuiteSettings) -> Vec<PathBuf> {
+    let study = (!suite.vary.is_empty()).then_some("study.png");
+    ["bench.csv", "summary.md", "bench.png"]
+        .into_iter()
+        .chain(study)
+        .map(|name| {
+            let (stem, ext) = name.split_once('.').expect("a name with an extension");
             dir.join(format!("{stem}{suffix}.{ext}"))
         })
         .collect()
@@ -325,7 +351,7 @@ fn unchecked_exit(report: &Report) -> u8 {
 /// Runs `reach bench merge`: the shards' rows into the whole suite's files.
 fn merge(args: &MergeArgs) -> Result<u8> {
     let merged = merge_shards(&args.dirs)?;
-    let finals = report_files(&args.out, "");
+    let finals = report_files(&args.out, "", &merged.suite);
     let set = OutputSet::begin(&finals)?;
     let mut report = write_report(
         &staged_dir(&set, &finals[0]),

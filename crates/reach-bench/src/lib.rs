@@ -9,6 +9,9 @@
 //!   [`table`] writes the rows as CSV; [`summary`] summarises them as a markdown table and
 //!   a figure (drawn by `reach-render` from plain numbers); [`report`] writes a run's
 //!   files.
+//! - [`vary`]: a design study, the suite at every combination of values of some robot or
+//!   world fields; [`study`] summarises it against the first field, in a table and a
+//!   figure.
 //! - [`manifest`]: what a shard records of itself; [`merge`] joins shards into the files a
 //!   single run of the whole suite writes.
 //!
@@ -26,6 +29,7 @@ pub mod rng;
 pub mod shard;
 pub mod slurm;
 pub mod source;
+pub mod study;
 pub mod suite;
 pub mod summary;
 pub mod table;

@@ -9,6 +9,7 @@
 use crate::report::ReportError;
 use crate::slurm::ArrayTask;
 use crate::suite::Row;
+use crate::vary::Vary;
 use reach_core::write_atomic;
 use reach_core::Budget;
 use serde::{Deserialize, Serialize};
@@ -76,6 +77,9 @@ pub struct SuiteSettings {
     pub budget: Budget,
     /// Whether the seconds column was written as 0.
     pub no_timing: bool,
+    /// A design study's varied fields and their values, in order (none without one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub vary: Vec<Vary>,
 }
 
 fn opt<T: fmt::Display>(v: &Option<T>, none: &str) -> String {
@@ -83,6 +87,16 @@ fn opt<T: fmt::Display>(v: &Option<T>, none: &str) -> String {
 }
 
 impl SuiteSettings {
+    /// The names of the varied fields, in order (the study's CSV columns).
+    pub fn varied(&self) -> Vec<String> {
+        self.vary.iter().map(|v| v.field.clone()).collect()
+    }
+
+    /// Points of the study (combinations of values), 1 without one.
+    pub fn points(&self) -> usize {
+        self.vary.iter().map(|v| v.values.len()).product()
+    }
+
     /// The first setting in which `other` differs, as `what a vs b`; `None` when they agree.
     pub fn difference(&self, other: &SuiteSettings) -> Option<String> {
         let budget = |b: &Budget| {
@@ -120,6 +134,11 @@ impl SuiteSettings {
                 budget(&other.budget),
             ),
             (
+                "varied fields",
+                vary_text(&self.vary),
+                vary_text(&other.vary),
+            ),
+            (
                 "seconds column",
                 (if self.no_timing { "0" } else { "timed" }).to_string(),
                 (if other.no_timing { "0" } else { "timed" }).to_string(),
@@ -130,6 +149,17 @@ impl SuiteSettings {
             .find(|(_, a, b)| a != b)
             .map(|(what, a, b)| format!("{what} `{a}` vs `{b}`"))
     }
+}
+
+/// A study's fields as given, `robot.mass=5,10.4 world.grasp.mean=20` (`none`).
+fn vary_text(vary: &[Vary]) -> String {
+    if vary.is_empty() {
+        return "none".into();
+    }
+    vary.iter()
+        .map(|v| format!("{}={}", v.field, v.values.join(",")))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// One shard's record of itself.
@@ -237,6 +267,7 @@ mod tests {
             constraints: None,
             budget: Budget::default(),
             no_timing: false,
+            vary: Vec::new(),
         };
         let mut b = a.clone();
         assert_eq!(a.difference(&b), None);
@@ -244,6 +275,12 @@ mod tests {
         assert_eq!(
             a.difference(&b).as_deref(),
             Some("planners `greedy` vs `greedy,astar`")
+        );
+        let mut c = a.clone();
+        c.vary = vec![crate::vary::parse_vary("robot.mass=5,10.4").unwrap()];
+        assert_eq!(
+            a.difference(&c).as_deref(),
+            Some("varied fields `none` vs `robot.mass=5,10.4`")
         );
     }
 }

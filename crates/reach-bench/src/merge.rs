@@ -172,10 +172,16 @@ fn read_manifest(path: &Path) -> Result<ShardManifest, MergeError> {
             m.first, m.end, m.shard, m.shards, m.suite.scenarios, block.start, block.end
         )));
     }
-    let want = block.len() * m.suite.planners.len();
+    let points = m.suite.points();
+    let want = block.len() * points * m.suite.planners.len();
     if m.rows.len() != want {
+        let of_points = if m.suite.vary.is_empty() {
+            String::new()
+        } else {
+            format!(" x {points} points of the study")
+        };
         return Err(bad(format!(
-            "holds {} rows, not the {want} of its {} scenarios x {} planners",
+            "holds {} rows, not the {want} of its {} scenarios{of_points} x {} planners",
             m.rows.len(),
             block.len(),
             m.suite.planners.len()
@@ -186,7 +192,7 @@ fn read_manifest(path: &Path) -> Result<ShardManifest, MergeError> {
         path: csv_path.display().to_string(),
         source,
     })?;
-    if on_disk != csv(&m.rows, m.shard == 1).as_bytes() {
+    if on_disk != csv(&m.rows, &m.suite.varied(), m.shard == 1).as_bytes() {
         return Err(MergeError::BadShard {
             path: csv_path.display().to_string(),
             message: format!(

@@ -1,10 +1,12 @@
-//! The files of a run: `bench.csv` ([`crate::table`]), `summary.md` (the summary table, how
-//! many plans the checker passed, the wall time and the budget) and `bench.png` (the
-//! summary's figure), each written atomically. A shard's run and a merge of shards write
+//! The files of a run: `bench.csv` ([`crate::table`]), `summary.md` (the summary table, a
+//! design study's table and sentences, how many plans the checker passed, the wall time and
+//! the budget), `bench.png` (the summary's figure) and, for a design study, `study.png`
+//! ([`crate::study`]), each written atomically. A shard's run and a merge of shards write
 //! them with the same code, so a merge gives the files a single run of the whole suite would
 //! give, but for the wall-time line (and the seconds, which differ from run to run).
 
 use crate::manifest::{Source, SuiteSettings};
+use crate::study::study;
 use crate::suite::Row;
 use crate::summary::summarize;
 use crate::table::csv;
@@ -84,8 +86,9 @@ fn budget_line(suite: &SuiteSettings) -> String {
     )
 }
 
-/// Writes `bench{suffix}.csv` (with the header when `header`), `summary{suffix}.md` and
-/// `bench{suffix}.png` for `rows` into `dir` (created if missing). `scenarios` is how many
+/// Writes `bench{suffix}.csv` (with the header when `header`), `summary{suffix}.md`,
+/// `bench{suffix}.png` and, for a design study, `study{suffix}.png` for `rows` into `dir`
+/// (created if missing). `scenarios` is how many
 /// the rows cover (for the title); `wall` is the summary's wall-time line, without its
 /// budget part.
 pub fn write_report(
@@ -109,11 +112,15 @@ pub fn write_report(
         })
     };
     let csv_path = dir.join(format!("bench{suffix}.csv"));
-    write(&csv_path, csv(rows, header).as_bytes())?;
+    write(&csv_path, csv(rows, &suite.varied(), header).as_bytes())?;
     let unchecked = summary.unchecked();
+    let study = study(rows, suite);
     let markdown = format!(
-        "{}\n{} of {} plans (partial ones included) pass `reach check`.\n{wall}; {}.\n",
+        "{}{}\n{} of {} plans (partial ones included) pass `reach check`.\n{wall}; {}.\n",
         summary.markdown(),
+        study
+            .as_ref()
+            .map_or(String::new(), |s| format!("\n{}", s.markdown())),
         rows.len() - unchecked,
         rows.len(),
         budget_line(suite)
@@ -126,6 +133,12 @@ pub fn write_report(
         &dir.join(format!("bench{suffix}.png")),
         &title(suite, scenarios),
     )?;
+    if let Some(s) = &study {
+        s.write_plot(
+            &dir.join(format!("study{suffix}.png")),
+            &title(suite, scenarios),
+        )?;
+    }
     Ok(Report {
         markdown,
         unchecked,

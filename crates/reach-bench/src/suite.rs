@@ -7,10 +7,11 @@
 //! ([`check_plan`]); the row says whether it passed. The runs of one suite share one
 //! pattern-table cache ([`SuiteSpec::tables`]).
 
+use crate::vary::Varied;
 use crate::BenchError;
 use reach_core::ProfileName;
 use reach_core::Scenario;
-use reach_core::{check_plan, PlanFile};
+use reach_core::{check_plan, PlanFile, Solved};
 use reach_core::{
     planner_by_name, planner_with_tables, Budget, PlannerSettings, SubgoalStance, TableCache,
 };
@@ -55,6 +56,9 @@ pub struct SuiteSpec {
     pub constraints: Option<ProfileName>,
     /// The pattern-table cache every run of the suite shares.
     pub tables: TableCache,
+    /// Whether to compute each plan's success probability (a design study's `success`
+    /// column).
+    pub success: bool,
 }
 
 impl SuiteSpec {
@@ -76,6 +80,10 @@ impl SuiteSpec {
 /// One run: a planner on a scenario (serialised in a shard's manifest, `crate::manifest`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
+    /// The values of a design study's varied fields ([`crate::vary`]), in their order;
+    /// empty without a study.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub values: Vec<String>,
     /// Scenario name.
     pub scenario: String,
     /// Planner name.
@@ -94,6 +102,11 @@ pub struct Row {
     pub checked: bool,
     /// The lower bound on the fewest actions the planner proved, if any.
     pub lower_bound: Option<u32>,
+    /// The probability that every grasp holds through the plan, for a plan that reaches
+    /// the goal under a load or declared grasp strengths (computed only when the suite
+    /// asks, [`SuiteSpec::success`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success: Option<f64>,
     /// Wall time of the solve.
     pub seconds: f64,
 }
@@ -110,6 +123,7 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
     }
     sc.planner.budget = spec.budget;
     let fail = |status: &str| Row {
+        values: Vec::new(),
         scenario: sc.name.clone(),
         planner: planner.to_string(),
         status: status.to_string(),
@@ -119,6 +133,7 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
         recoveries: 0,
         checked: true,
         lower_bound: None,
+        success: None,
         seconds: 0.0,
     };
     // With another profile the start or goal may be illegal; the planner says so.
@@ -128,7 +143,8 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
     let outcome = p.solve(&sc.problem(), &spec.budget);
     let plan = PlanFile::from_outcome(&sc, p.name(), &outcome);
     let checked = check_plan(&plan).is_ok();
-    Row {
+    let mut row = Row {
+        values: Vec::new(),
         scenario: sc.name.clone(),
         planner: planner.to_string(),
         status: outcome.status.code().to_string(),
@@ -138,20 +154,37 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
         recoveries: outcome.stats.recoveries,
         checked,
         lower_bound: outcome.lower_bound,
+        success: None,
         seconds: outcome.stats.seconds,
+    };
+    if spec.success && checked {
+        // The success `reach plan` records in a plan file, computed the same way.
+        let mut solved = Solved {
+            scenario: sc,
+            outcome,
+            plan,
+        };
+        if solved.record_success().is_ok() {
+            row.success = solved.plan.success;
+        }
     }
+    row
 }
 
-/// Runs the suite: for each scenario (in order), each planner (in order). `map` runs the
-/// jobs and must return their results in job order (a sequential `map`, or rayon's
-/// `par_iter().map().collect()`).
-pub fn run_suite<M>(scenarios: &[Scenario], spec: &SuiteSpec, map: M) -> Vec<Row>
+/// Runs the suite: for each scenario (in order: a study's scenario at each point, from
+/// [`crate::vary::expand`]), each planner (in order); each row carries its scenario's
+/// values. `map` runs the jobs and must return their results in job order (a sequential
+/// `map`, or rayon's `par_iter().map().collect()`).
+pub fn run_suite<M>(scenarios: &[Varied], spec: &SuiteSpec, map: M) -> Vec<Row>
 where
     M: FnOnce(&[(usize, usize)], &(dyn Fn(&(usize, usize)) -> Row + Sync)) -> Vec<Row>,
 {
     let jobs: Vec<(usize, usize)> = (0..scenarios.len())
         .flat_map(|s| (0..spec.planners.len()).map(move |p| (s, p)))
         .collect();
-    let one = |&(s, p): &(usize, usize)| run_one(&scenarios[s], &spec.planners[p], spec);
+    let one = |&(s, p): &(usize, usize)| Row {
+        values: scenarios[s].values.clone(),
+        ..run_one(&scenarios[s].scenario, &spec.planners[p], spec)
+    };
     map(&jobs, &one)
 }

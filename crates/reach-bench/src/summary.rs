@@ -70,25 +70,33 @@ fn median(sorted: &[f64]) -> Option<f64> {
     })
 }
 
-/// Summarises rows (of one suite run, in any order).
+/// A scenario at a point of a study: its values and its name.
+type Key<'a> = (&'a [String], &'a str);
+
+fn key(r: &Row) -> Key<'_> {
+    (&r.values, &r.scenario)
+}
+
+/// Summarises rows (of one suite run, in any order). A scenario at each point of a study
+/// counts as a scenario of its own.
 pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
     use std::collections::BTreeMap;
-    let mut best: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut best: BTreeMap<Key, usize> = BTreeMap::new();
     // The best proved lower bound per scenario: any planner's bound, and an optimal plan's
     // length (its own bound).
-    let mut bound: BTreeMap<&str, u32> = BTreeMap::new();
-    let mut names: std::collections::BTreeSet<&str> = Default::default();
+    let mut bound: BTreeMap<Key, u32> = BTreeMap::new();
+    let mut names: std::collections::BTreeSet<Key> = Default::default();
     for r in rows {
-        names.insert(&r.scenario);
+        names.insert(key(r));
         if r.solved {
-            let b = best.entry(&r.scenario).or_insert(r.actions);
+            let b = best.entry(key(r)).or_insert(r.actions);
             *b = (*b).min(r.actions);
         }
         let proved = r
             .lower_bound
             .or((r.solved && r.status == "optimal").then_some(r.actions as u32));
         if let Some(l) = proved.filter(|&l| l > 0) {
-            let b = bound.entry(&r.scenario).or_insert(l);
+            let b = bound.entry(key(r)).or_insert(l);
             *b = (*b).max(l);
         }
     }
@@ -100,7 +108,7 @@ pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
                 .iter()
                 .filter(|r| r.solved)
                 .filter_map(|r| {
-                    let b = *best.get(r.scenario.as_str())?;
+                    let b = *best.get(&key(r))?;
                     Some(if b == 0 {
                         1.0
                     } else {
@@ -112,9 +120,7 @@ pub fn summarize(rows: &[Row], planners: &[String]) -> Summary {
             let mut bound_ratios: Vec<f64> = mine
                 .iter()
                 .filter(|r| r.solved)
-                .filter_map(|r| {
-                    Some(r.actions as f64 / f64::from(*bound.get(r.scenario.as_str())?))
-                })
+                .filter_map(|r| Some(r.actions as f64 / f64::from(*bound.get(&key(r))?)))
                 .collect();
             bound_ratios.sort_by(f64::total_cmp);
             let mut secs: Vec<f64> = mine.iter().map(|r| r.seconds).collect();
@@ -233,6 +239,7 @@ mod tests {
 
     fn row(scenario: &str, planner: &str, status: &str, actions: usize, lb: Option<u32>) -> Row {
         Row {
+            values: Vec::new(),
             scenario: scenario.into(),
             planner: planner.into(),
             status: status.into(),
@@ -242,6 +249,7 @@ mod tests {
             recoveries: 0,
             checked: true,
             lower_bound: lb,
+            success: None,
             seconds: 0.0,
         }
     }

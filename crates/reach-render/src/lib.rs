@@ -5,7 +5,8 @@
 //! coordinates through a [`Viewport`]; frames are drawn into in-memory RGB buffers
 //! ([`frame`]), encoded as PNG ([`png`]) and as a GIF with a fixed palette ([`gif_anim`]),
 //! and written atomically ([`output`]). [`diff`] compares folders of frames pixel by
-//! pixel; [`bars`] draws a bar chart of plain numbers (the benchmark suite's figure).
+//! pixel; [`bars`] draws a bar chart of plain numbers (the benchmark suite's figure) and
+//! [`lines`] line series against one axis (its design study's figure).
 //! [`smooth`] samples a plan's timed trajectory into the smooth animation, and
 //! [`timeline`] plots its boom lengths and tensions over time; [`view`] writes the whole
 //! plan as one self-contained HTML page to scrub through in a browser. Everything is
@@ -20,6 +21,7 @@ mod error;
 pub mod font;
 pub mod frame;
 pub mod gif_anim;
+pub mod lines;
 pub mod output;
 pub mod palette;
 pub mod png;
