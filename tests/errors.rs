@@ -955,6 +955,42 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "bench --vary: a field the robot does not have",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "robot.masss=5,10.4"],
+            2,
+        ),
+        c(
+            "bench --vary: a value the field does not take (a negative mass)",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "robot.mass=5,-10.4"],
+            2,
+        ),
+        c(
+            "bench --vary: a value of the wrong type",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "robot.gravity=-3.71"],
+            2,
+        ),
+        c(
+            "bench --vary: tuple values with a bracket not closed",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "robot.gravity=(0.0,-1.0),(0.0,-3.71"],
+            2,
+        ),
+        c(
+            "bench --vary: a field outside the robot and the world",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "planner.name=astar"],
+            2,
+        ),
+        c(
+            "bench --vary: one field varied twice",
+            vec![],
+            &["bench", "--gen", "0,1", "--vary", "robot.mass=5", "--vary", "robot.mass=10"],
+            2,
+        ),
+        c(
             "bench merge: a folder without shards",
             vec![("a/bench.csv", b"scenario\n".to_vec())],
             &["bench", "merge", "a", "--out", "m"],

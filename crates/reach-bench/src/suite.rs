@@ -13,7 +13,8 @@ use reach_core::ProfileName;
 use reach_core::Scenario;
 use reach_core::{check_plan, PlanFile, Solved};
 use reach_core::{
-    planner_by_name, planner_with_tables, Budget, PlannerSettings, SubgoalStance, TableCache,
+    planner_by_name, planner_with_tables, Budget, PlannerSettings, Status, SubgoalStance,
+    TableCache,
 };
 use serde::{Deserialize, Serialize};
 
@@ -142,7 +143,16 @@ pub fn run_one(scenario: &Scenario, planner: &str, spec: &SuiteSpec) -> Row {
     };
     let outcome = p.solve(&sc.problem(), &spec.budget);
     let plan = PlanFile::from_outcome(&sc, p.name(), &outcome);
-    let checked = check_plan(&plan).is_ok();
+    // A start or goal the planner refuses (another profile, a study's heavier robot) has no
+    // plan to check: the checker agrees when it refuses the start too.
+    let refused = matches!(
+        outcome.status,
+        Status::InvalidStart(_) | Status::InvalidGoal(_)
+    ) && outcome.steps.is_empty();
+    let checked = match check_plan(&plan) {
+        Ok(_) => true,
+        Err(v) => refused && v.step == 0,
+    };
     let mut row = Row {
         values: Vec::new(),
         scenario: sc.name.clone(),

@@ -150,9 +150,14 @@ pub fn check_fields(varies: &[Vary]) -> Result<(), VaryError> {
         for b in &varies[..i] {
             let inside = |x: &str, y: &str| x == y || x.starts_with(&format!("{y}."));
             if inside(&a.field, &b.field) || inside(&b.field, &a.field) {
+                let message = if a.field == b.field {
+                    "is varied twice: vary each field once".to_string()
+                } else {
+                    format!("overlaps `{}`, also varied: vary one of them", b.field)
+                };
                 return Err(VaryError {
                     arg: a.field.clone(),
-                    message: format!("varied twice (with `{}`): vary each field once", b.field),
+                    message,
                 });
             }
         }
@@ -474,7 +479,7 @@ mod tests {
         let g1 = parse_vary("robot.gravity.1=-1.0").unwrap();
         assert_eq!(
             check_fields(&[g, g1]).unwrap_err().to_string(),
-            "`robot.gravity.1`: varied twice (with `robot.gravity`): vary each field once"
+            "`robot.gravity.1`: overlaps `robot.gravity`, also varied: vary one of them"
         );
         assert!(check_fields(&[a.clone(), a]).is_err());
     }
