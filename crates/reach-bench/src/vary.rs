@@ -77,10 +77,9 @@ pub fn split_values(text: &str) -> Result<Vec<&str>, String> {
             '(' => open.push(')'),
             '[' => open.push(']'),
             '{' => open.push('}'),
-            ')' | ']' | '}' => {
-                if open.pop() != Some(c) {
-                    return Err(format!("`{c}` at byte {i} closes nothing open"));
-                }
+            // The guard pops: a closer that matches falls through to `_`.
+            ')' | ']' | '}' if open.pop() != Some(c) => {
+                return Err(format!("`{c}` at byte {i} closes nothing open"));
             }
             ',' if open.is_empty() => {
                 parts.push(text[start..i].trim());
