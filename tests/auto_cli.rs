@@ -95,19 +95,18 @@ fn sigint_ends_auto_and_writes_its_best_plan() {
 fn sigint_ends_astar_with_the_budget_code() {
     let d = tmp();
     let out = d.path().join("cluttered.json");
+    // An earlier plan under that name: an interrupted run without a plan leaves it as it was.
+    let earlier = b"an earlier run's plan";
+    std::fs::write(&out, earlier).unwrap();
     let (status, _, stdout) = interrupt("astar", &out, Duration::from_millis(1500));
     assert_eq!(status.code(), Some(3), "exit code; stdout: {stdout}");
     assert!(
         stdout.contains("budget_exhausted: budget exhausted (cancelled)"),
         "{stdout}"
     );
-    let plan: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).expect("plan written")).unwrap();
-    assert_eq!(plan["status"], "budget_exhausted");
-    assert_eq!(
-        reach(&["check", out.to_str().unwrap()]).status.code(),
-        Some(0)
-    );
+    assert_eq!(std::fs::read(&out).unwrap(), earlier, "nothing is written");
+    let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
+    assert_eq!(names.len(), 1, "no staging left: {names:?}");
 }
 
 #[test]

@@ -1451,7 +1451,8 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
          final names are left as they were; `tests/faults.rs`). The internal errors below are injected on purpose with\n\
          `REACH_DEBUG_FAULT`, which only debug builds obey. Ctrl-C (SIGINT) while planning is not\n\
          an error: the search stops and the best plan so far is written; the exit code is the one\n\
-         a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`); a second\n\
+         a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`, and\n\
+         then `-o` writes nothing and leaves an earlier plan as it was); a second\n\
          Ctrl-C, or one outside planning, ends the process with 130 (`tests/auto_cli.rs`).\n\n",
     );
     for (i, case, code, msg) in rows {

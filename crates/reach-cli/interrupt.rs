@@ -1,6 +1,6 @@
 //! Ctrl-C (SIGINT) while a planner runs: the first one raises the solve's cancel flag, so the
 //! search stops and the best plan so far is written (`auto` keeps its incumbent; a search
-//! without a plan ends `budget_exhausted`, limit `cancelled`, exit 3). Outside a solve, or
+//! without a plan ends `budget_exhausted`, limit `cancelled`, exit 3, and writes nothing). Outside a solve, or
 //! a second Ctrl-C, ends the process at once with exit code 130 (128 + SIGINT), as the
 //! default action would. A Ctrl-C while an output set is committed waits for the commit
 //! ([`during_commit`]), so that it never leaves half of the renames done.

@@ -5,8 +5,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use reach_core::Library;
 use reach_core::{write_file, PlanFileError};
+use reach_core::{Limit, PlanEncoding, Scenario, SolveError, Solved, Status, Termination};
 use reach_core::{OverrideError, PlannerOverrides};
-use reach_core::{PlanEncoding, Scenario, SolveError, Solved, Status, Termination};
 use std::path::{Path, PathBuf};
 
 /// Options that choose and limit the planner, shared by every command that plans.
@@ -149,6 +149,18 @@ pub fn plan_from_library(path: &Path, library: &Path, args: &PlannerArgs) -> Res
     reach_core::solve_from_library(scenario, &lib).map_err(solve_error)
 }
 
+/// Whether Ctrl-C stopped the solve before it had a plan that reaches the goal: such a run
+/// leaves `-o`'s earlier plan as it was, like any interrupted run leaves its outputs.
+fn interrupted_without_a_plan(planned: &Planned) -> bool {
+    let cancelled = |l: &Limit| *l == Limit::Cancelled;
+    let by_cancel = match &planned.outcome.status {
+        Status::BudgetExhausted { limit, .. } | Status::SeedKept { limit, .. } => cancelled(limit),
+        Status::TooRisky { limit, .. } => limit.as_ref().is_some_and(cancelled),
+        _ => false,
+    } || planned.outcome.stopped.as_ref().is_some_and(cancelled);
+    by_cancel && !planned.plan.reached_goal
+}
+
 /// The exit code for a planner outcome.
 pub fn exit_code(status: &Status) -> u8 {
     match status {
@@ -184,7 +196,8 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
     }
     // Under a load or declared grasp strengths, the probability that every grasp holds.
     planned.record_success().context("success")?;
-    if let Some(out) = &args.output {
+    let interrupted = interrupted_without_a_plan(&planned);
+    if let Some(out) = args.output.as_ref().filter(|_| !interrupted) {
         let enc = PlanEncoding::from_path(out).ok_or_else(|| PlanFileError::Extension {
             path: out.display().to_string(),
         })?;
@@ -192,5 +205,11 @@ pub fn run(args: &PlanArgs) -> Result<u8> {
         crate::interrupt::during_commit(|| write_file(out, text.as_bytes()))?;
     }
     println!("{}", planned.summary());
+    if let Some(out) = args.output.as_ref().filter(|_| interrupted) {
+        eprintln!(
+            "reach: interrupted before a plan reached the goal: nothing written, {} is left as it was",
+            out.display()
+        );
+    }
     Ok(exit_code(&planned.outcome.status))
 }
