@@ -823,3 +823,58 @@ fn hundred_kills() {
     );
     assert!(t.broken.is_empty());
 }
+
+/// `reach gen --count 100` (100 outputs, a lock file open on each) under open-file limits.
+fn gen_with_limits(dir: &Path, soft: u64, hard: u64) -> (ExitStatus, String) {
+    let mut c = reach_cmd(
+        dir,
+        &strings(&[
+            "gen", "--seed", "5", "--count", "100", "--size", "20", "--out", "maps/sub",
+        ]),
+    );
+    use std::os::unix::process::CommandExt;
+    // SAFETY: setrlimit(2) only, between fork and exec: no allocation, no lock.
+    unsafe {
+        c.pre_exec(move || {
+            let l = libc::rlimit {
+                rlim_cur: soft as libc::rlim_t,
+                rlim_max: hard as libc::rlim_t,
+            };
+            if libc::setrlimit(libc::RLIMIT_NOFILE, &l) == 0 {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        });
+    }
+    let o = c.output().unwrap();
+    (o.status, text(&o.stderr))
+}
+
+#[test]
+fn a_set_of_more_outputs_than_open_files_is_written_or_refused_whole() {
+    let work = scratch("nofile");
+    // A soft limit below the set's size is raised up to the hard one.
+    let (s, e) = gen_with_limits(work.path(), 32, 1024);
+    assert_eq!(s.code(), Some(0), "{e}");
+    let maps = std::fs::read_dir(work.path().join("maps/sub")).unwrap();
+    let names: Vec<String> = maps
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.iter().filter(|n| n.ends_with(".ron")).count(), 100);
+    assert!(!names.iter().any(|n| n.ends_with(".lock")), "{names:?}");
+    // A hard limit below it: refused before anything is written, exit 5, no folder made.
+    let fresh = scratch("nofile-hard");
+    let (s, e) = gen_with_limits(fresh.path(), 32, 64);
+    assert_eq!(s.code(), Some(5), "{e}");
+    assert!(
+        e.contains(
+            "maps/sub/rand-5.ron: this command writes 100 outputs at once and holds a lock on \
+             each until all are in place, but this process may open only 64 files"
+        ),
+        "{e}"
+    );
+    let left: Vec<_> = std::fs::read_dir(fresh.path()).unwrap().flatten().collect();
+    assert!(left.is_empty(), "{left:?}");
+}

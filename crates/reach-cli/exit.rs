@@ -60,7 +60,8 @@ pub fn is_machine_failure(e: &anyhow::Error) -> bool {
     use reach_core::OutputError;
     e.chain().any(|c| {
         if let Some(o) = c.downcast_ref::<OutputError>() {
-            return matches!(o, OutputError::Busy { .. }) || o.io_error().is_some_and(machine_io);
+            return matches!(o, OutputError::Busy { .. } | OutputError::TooMany { .. })
+                || o.io_error().is_some_and(machine_io);
         }
         let io = c.downcast_ref::<std::io::Error>().or_else(|| {
             use reach_bench::report::ReportError;

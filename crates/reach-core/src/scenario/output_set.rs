@@ -95,7 +95,10 @@
 //! line of its holder, and removed (still locked) when the set is done. A second writer of
 //! any output of a held set is refused at once with [`OutputError::Busy`], which names the holder: of two runs writing one set at
 //! once, one writes its whole set and the other nothing. The lock is released by the kernel
-//! when its holder dies, so a killed run never blocks the next.
+//! when its holder dies, so a killed run never blocks the next. A set holds one open file per
+//! output: when the soft limit on open files is too low for that, it is raised up to the hard
+//! limit, and a set larger than even that is refused ([`OutputError::TooMany`]) before
+//! anything is written (`tests/faults.rs`).
 
 use super::files::{sync_dir, write_atomic};
 use serde::{Deserialize, Serialize};
@@ -138,6 +141,21 @@ pub enum OutputError {
     Twice {
         /// The output.
         path: String,
+    },
+    /// The set has more outputs than the process may hold lock files open for.
+    #[error(
+        "{path}: this command writes {count} outputs at once and holds a lock on each until \
+         all are in place, but this process may open only {limit} files (`ulimit -n`, the hard \
+         limit); nothing was written: raise the limit, or write fewer outputs at once (e.g. \
+         `reach gen --count` into several folders)"
+    )]
+    TooMany {
+        /// The first output.
+        path: String,
+        /// How many outputs the set has.
+        count: usize,
+        /// The hard limit on open files.
+        limit: u64,
     },
 }
 
@@ -198,7 +216,7 @@ pub struct OutputSet {
     /// The prefix of the set's staging and set folders: `.KEY`.
     key: String,
     /// The lock files and their paths.
-    locks: Vec<(PathBuf, fs::File)>,
+    locks: Locks,
     /// Folders [`begin`](Self::begin) created, outermost first: removed again (when empty)
     /// if the set is dropped uncommitted, so a failed run leaves nothing where was nothing.
     created: Vec<PathBuf>,
@@ -211,9 +229,7 @@ impl Drop for OutputSet {
     fn drop(&mut self) {
         self.stages.clear();
         self.linked = None;
-        for (path, _) in &self.locks {
-            let _ = fs::remove_file(path);
-        }
+        self.locks.release();
         if !self.committed {
             for d in self.created.iter().rev() {
                 let _ = fs::remove_dir(d);
@@ -269,6 +285,72 @@ fn short_hash(p: &str) -> String {
         h = h.wrapping_mul(0x0100_0193);
     }
     format!("{h:08x}")
+}
+
+/// The lock files of a set, removed (still locked) when released or dropped, so that a set
+/// refused or failed part-way through locking leaves none behind.
+#[derive(Debug, Default)]
+struct Locks(Vec<(PathBuf, fs::File)>);
+
+impl Locks {
+    fn release(&mut self) {
+        for (path, _) in self.0.drain(..) {
+            let _ = fs::remove_file(path);
+        }
+    }
+}
+
+impl Drop for Locks {
+    fn drop(&mut self) {
+        self.release();
+    }
+}
+
+/// Folders made for a set that is not yet begun: removed again (when empty) if it is refused.
+#[derive(Debug, Default)]
+struct Created(Vec<PathBuf>);
+
+impl Drop for Created {
+    fn drop(&mut self) {
+        for d in self.0.iter().rev() {
+            let _ = fs::remove_dir(d);
+        }
+    }
+}
+
+/// Open files a set needs beside its lock files: the files being written, staging, and
+/// what the process has open already.
+const SPARE_FILES: u64 = 64;
+
+/// Makes room for a set of `count` outputs, each holding a lock file open: raises the soft
+/// limit on open files up to the hard one when it is too low (as Go's runtime does for
+/// every program), or refuses the set before anything is written.
+fn room_for_locks(count: usize, first: &Path) -> Result<(), OutputError> {
+    #[cfg(unix)]
+    {
+        use rustix::process::{getrlimit, setrlimit, Resource, Rlimit};
+        let need = count as u64 + SPARE_FILES;
+        let now = getrlimit(Resource::Nofile);
+        if now.current.is_none_or(|soft| soft >= need) {
+            return Ok(());
+        }
+        let refused = |limit: u64| OutputError::TooMany {
+            path: first.display().to_string(),
+            count,
+            limit,
+        };
+        if let Some(hard) = now.maximum.filter(|&h| h < need) {
+            return Err(refused(hard));
+        }
+        let raised = Rlimit {
+            current: Some(need),
+            maximum: now.maximum,
+        };
+        setrlimit(Resource::Nofile, raised).map_err(|_| refused(now.current.unwrap_or(0)))?;
+    }
+    #[cfg(not(unix))]
+    let _ = (count, first);
+    Ok(())
 }
 
 /// Opens and locks `path` for the output `shown`, recording the holder in it. The lock file
@@ -419,7 +501,8 @@ impl OutputSet {
     /// [`commit`](Self::commit). The first output names the set (its journal and staging).
     pub fn begin<P: AsRef<Path>>(finals: impl IntoIterator<Item = P>) -> Result<Self, OutputError> {
         let mut entries: Vec<Entry> = Vec::new();
-        let mut created = Vec::new();
+        // Removes the folders made here if the set is refused before it exists.
+        let mut created = Created::default();
         for given in finals {
             let given = given.as_ref().to_path_buf();
             let name = given
@@ -441,7 +524,7 @@ impl OutputSet {
                 .map(Path::to_path_buf)
                 .collect();
             fs::create_dir_all(parent).map_err(|e| OutputError::io(parent, e))?;
-            created.extend(missing.into_iter().rev());
+            created.0.extend(missing.into_iter().rev());
             let dir = std::path::absolute(parent).map_err(|e| OutputError::io(parent, e))?;
             utf8(&dir, &given)?;
             utf8(Path::new(&name), &given)?;
@@ -465,8 +548,8 @@ impl OutputSet {
                 stages: Vec::new(),
                 linked: None,
                 key: String::new(),
-                locks: Vec::new(),
-                created,
+                locks: Locks::default(),
+                created: std::mem::take(&mut created.0),
                 committed: false,
             });
         };
@@ -490,11 +573,12 @@ impl OutputSet {
         let set_prefix = format!("{key}.set-");
         let root = first.dir.clone();
         // Try-locks never wait, so the order of locking cannot deadlock.
-        let mut locks = Vec::new();
+        room_for_locks(entries.len(), &first.given)?;
+        let mut locks = Locks::default();
         for e in &entries {
             let path = beside(&e.dir, &e.name, "lock");
             let file = lock(&path, &e.given)?;
-            locks.push((path, file));
+            locks.0.push((path, file));
         }
         for e in &entries {
             let j = beside(&e.dir, &e.name, "commit");
@@ -608,7 +692,7 @@ impl OutputSet {
             linked,
             key,
             locks,
-            created,
+            created: std::mem::take(&mut created.0),
             committed: false,
         })
     }
