@@ -17,13 +17,14 @@ jobs:
         run: bash .ci/run
         env:
           CI: "true"
-      # The pictures of every change, to look at without building: all frames and GIFs.
+      # The pictures of every change, to look at without building: all frames and GIFs
+      # (out/ with its links resolved, which .ci/run copies into target/ci-artifact/out).
       - name: upload out/
         if: always()
         uses: actions/upload-artifact@v4
         with:
           name: out
-          path: out/
+          path: target/ci-artifact/out/
           if-no-files-found: warn
       # Diff images of a failed golden-frame test (expected | actual | changed).
       - name: upload golden diffs
