@@ -79,12 +79,12 @@ fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
-/// The top of an axis from 0 with four gridline steps of 1, 2, 2.5 or 5 times a power of
-/// ten, at or above `max`.
+/// The top of an axis from 0 with four gridline steps of a round size (1, 1.5, 2, 2.5, 3,
+/// 4, 5, 6 or 7.5 times a power of ten), at or above `max`.
 fn nice_top(max: f64) -> f64 {
     let raw = max / 4.0;
     let decade = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+    let step = [1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.5, 10.0]
         .iter()
         .map(|m| m * decade)
         .find(|s| *s >= raw)
@@ -245,9 +245,13 @@ mod tests {
         };
         let a = plot(&chart).unwrap();
         assert_eq!((a.width, a.height), (960, 44 + 2 * 230 + 20 + 2 * 22 + 10));
-        assert_eq!(nice_top(51.975), 60.0);
-        assert_eq!(nice_top(9.0), 10.0);
-        assert_eq!(nice_top(0.7), 0.8);
+        for (max, top) in [(51.975, 60.0), (9.0, 10.0), (0.7, 0.8), (223.0, 240.0)] {
+            assert!(
+                (nice_top(max) - top).abs() < 1e-9,
+                "{max}: {}",
+                nice_top(max)
+            );
+        }
         // The same numbers, the same pixels.
         assert_eq!(a.rgb, plot(&chart).unwrap().rgb);
         // Something of the first series' colour is drawn.
