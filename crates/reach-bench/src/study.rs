@@ -41,16 +41,10 @@ pub struct Study {
     pub cells: Vec<StudyCell>,
 }
 
+/// The median of unsorted values.
 fn median(mut v: Vec<f64>) -> Option<f64> {
     v.sort_by(f64::total_cmp);
-    let n = v.len();
-    (n > 0).then(|| {
-        if n % 2 == 1 {
-            v[n / 2]
-        } else {
-            (v[n / 2 - 1] + v[n / 2]) / 2.0
-        }
-    })
+    crate::summary::median(&v)
 }
 
 /// The study of a suite's rows; `None` without varied fields.

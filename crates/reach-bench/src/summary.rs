@@ -59,7 +59,7 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 }
 
 /// The median of sorted values (mean of the middle two for an even count).
-fn median(sorted: &[f64]) -> Option<f64> {
+pub(crate) fn median(sorted: &[f64]) -> Option<f64> {
     let n = sorted.len();
     (n > 0).then(|| {
         if n % 2 == 1 {

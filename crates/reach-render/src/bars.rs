@@ -43,8 +43,10 @@ const PANEL: i32 = 360;
 const GAP: i32 = 40;
 const BAR: RGBColor = RGBColor(70, 110, 170);
 const P95: RGBColor = RGBColor(200, 140, 60);
-const INK: RGBColor = RGBColor(30, 30, 30);
-const GRID: RGBColor = RGBColor(215, 215, 215);
+/// Text and axes (the line charts' too, `crate::lines`).
+pub(crate) const INK: RGBColor = RGBColor(30, 30, 30);
+/// Gridlines.
+pub(crate) const GRID: RGBColor = RGBColor(215, 215, 215);
 /// Times below this are drawn at it (the log axis starts here).
 const T_MIN: f64 = 1e-5;
 

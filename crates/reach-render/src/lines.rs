@@ -4,6 +4,7 @@
 //! types; a missing value breaks its series' line. Drawn with plotters' bitmap backend and
 //! the bundled font, like [`crate::bars`]; written atomically.
 
+use crate::bars::{GRID, INK};
 use crate::font::{self, FAMILY};
 use crate::{output, png, Frame, RenderError};
 use plotters::prelude::*;
@@ -54,8 +55,6 @@ const RIGHT: i32 = 40;
 const PANEL_H: i32 = 230;
 const PLOT_H: i32 = 170;
 const LEGEND_ROW: i32 = 22;
-const INK: RGBColor = RGBColor(30, 30, 30);
-const GRID: RGBColor = RGBColor(215, 215, 215);
 const COLOURS: [RGBColor; 8] = [
     RGBColor(70, 110, 170),
     RGBColor(200, 140, 60),
