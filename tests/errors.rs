@@ -985,6 +985,12 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "bench --vary: more scenario runs than a suite holds",
+            vec![],
+            &["bench", "--gen", "0,60000", "--vary", "robot.mass=1,2"],
+            2,
+        ),
+        c(
             "bench --vary: one field varied twice",
             vec![],
             &["bench", "--gen", "0,1", "--vary", "robot.mass=5", "--vary", "robot.mass=10"],

@@ -14,7 +14,7 @@ use reach_bench::shard::{Shard, ShardSpec};
 use reach_bench::slurm::{shard_of_task, ArrayTask};
 use reach_bench::source::{SourceError, SuiteSource};
 use reach_bench::suite::{run_suite, Row, SuiteSpec};
-use reach_bench::vary::{check_fields, expand, parse_vary, Vary};
+use reach_bench::vary::{check_fields, check_size, expand, parse_vary, Vary};
 use reach_bench::BenchError;
 use reach_core::OutputSet;
 use reach_core::ProfileName;
@@ -221,6 +221,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
             source.len()
         ));
     }
+    check_size(block.len(), &vary).map_err(|e| anyhow!("--vary {e}"))?;
     let mine = source.load(block.clone()).map_err(|e| match e {
         SourceError::Generate(e) => flag_error(e),
         e => e.into(),

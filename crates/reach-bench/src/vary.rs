@@ -177,6 +177,28 @@ pub fn check_fields(varies: &[Vary]) -> Result<(), VaryError> {
     Ok(())
 }
 
+/// Checks that `scenarios` at every point of the study are at most
+/// [`MAX_SCENARIOS`](crate::source::MAX_SCENARIOS) scenarios to run (a shard counts its own
+/// block), before any is loaded.
+pub fn check_size(scenarios: usize, varies: &[Vary]) -> Result<(), VaryError> {
+    let points: usize = varies.iter().map(|v| v.values.len()).product();
+    let max = crate::source::MAX_SCENARIOS;
+    if scenarios.saturating_mul(points) > max {
+        return Err(VaryError {
+            arg: varies
+                .iter()
+                .map(|v| v.field.as_str())
+                .collect::<Vec<_>>()
+                .join(" x "),
+            message: format!(
+                "{scenarios} scenarios at {points} points are more than {max} to run at once: \
+                 run it in shards (--shard I/N)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// The study's points, as indices into each field's values: the cross product with the
 /// first field outermost and each field's values in the order given (`[]` once, without a
 /// study).
@@ -480,7 +502,13 @@ mod tests {
             check_fields(&[g, g1]).unwrap_err().to_string(),
             "`robot.gravity.1`: overlaps `robot.gravity`, also varied: vary one of them"
         );
-        assert!(check_fields(&[a.clone(), a]).is_err());
+        assert!(check_fields(&[a.clone(), a.clone()]).is_err());
+        assert!(check_size(50_000, &[a.clone()]).is_ok());
+        assert_eq!(
+            check_size(50_001, &[a]).unwrap_err().to_string(),
+            "`robot.mass`: 50001 scenarios at 2 points are more than 100000 to run at once: \
+             run it in shards (--shard I/N)"
+        );
     }
 
     #[test]
