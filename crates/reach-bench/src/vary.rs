@@ -503,7 +503,7 @@ mod tests {
             "`robot.gravity.1`: overlaps `robot.gravity`, also varied: vary one of them"
         );
         assert!(check_fields(&[a.clone(), a.clone()]).is_err());
-        assert!(check_size(50_000, &[a.clone()]).is_ok());
+        assert!(check_size(50_000, std::slice::from_ref(&a)).is_ok());
         assert_eq!(
             check_size(50_001, &[a]).unwrap_err().to_string(),
             "`robot.mass`: 50001 scenarios at 2 points are more than 100000 to run at once: \
