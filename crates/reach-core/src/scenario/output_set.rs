@@ -41,7 +41,9 @@
 //!   folders is touched. `KEY` is the first output's name and a hash of the list of outputs
 //!   relative to its folder: a command writing other outputs (`render` without `--svg`
 //!   after one with it) is another set, which takes over the names they share by the
-//!   journaled moves and leaves the other names, and the other set's folder, as they were.
+//!   journaled moves and leaves the other names, and the other set's folder, as they were;
+//!   when it took the other set's last name (a set folder lists its names in `names`), that
+//!   set's link and folder are removed after the commit.
 //!   A copied or moved folder (`cp -R` keeps links) is the same set.
 //! - **Otherwise** (Windows; a final name that is not yet such a link, as written by an
 //!   earlier version of `reach`, by hand or by another command sharing one output): the
@@ -628,6 +630,14 @@ impl OutputSet {
                 .prefix(&set_prefix)
                 .tempdir_in(&root)
                 .map_err(|e| OutputError::io(&root, e))?;
+            let mut names = String::new();
+            for e in &entries {
+                let down = relative(&root_canon, &canon(&e.dir)?).join(&e.name);
+                names.push_str(utf8(&down, &e.given)?);
+                names.push('\n');
+            }
+            let manifest = dir.path().join(MANIFEST);
+            write_atomic(&manifest, names.as_bytes()).map_err(|e| OutputError::io(&manifest, e))?;
             let set_name = Path::new(current.file_name().unwrap_or_default()).to_path_buf();
             for (i, d) in dirs.iter().enumerate() {
                 let sub = dir.path().join(format!("d{i}"));
@@ -726,14 +736,26 @@ impl OutputSet {
         if self.entries.is_empty() {
             return Ok(());
         }
+        // Other sets whose names this one takes over: removed after the commit if it took
+        // their last name (their writers would need the locks held here).
+        let ours = self.linked.as_ref().and_then(|l| owner(&l.current));
+        let owners: BTreeSet<PathBuf> = self
+            .entries
+            .iter()
+            .filter_map(|e| owner_of_output(&e.dir.join(&e.name)))
+            .filter(|o| Some(o) != ours.as_ref())
+            .collect();
         #[cfg(unix)]
         if self.linked.is_some() {
-            return self.commit_linked();
-        }
-        if self.entries.len() == 1 && self.commit_one()? {
+            self.commit_linked()?;
+            owners.iter().for_each(|o| remove_if_orphaned(o));
             return Ok(());
         }
-        self.commit_journaled()
+        if !(self.entries.len() == 1 && self.commit_one()?) {
+            self.commit_journaled()?;
+        }
+        owners.iter().for_each(|o| remove_if_orphaned(o));
+        Ok(())
     }
 
     /// The commit of one output by one rename (or exchange); `false` when it needs the
@@ -908,6 +930,60 @@ impl OutputSet {
             sync_dir(d).map_err(|e| OutputError::io(d, e))?;
         }
         Ok(())
+    }
+}
+
+/// The file name of a set's manifest in its set folder: the set's outputs, one a line,
+/// relative to the folder of `.KEY.set`.
+const MANIFEST: &str = "names";
+
+/// `path` with its folder made canonical (the path itself may be a link).
+fn canonical_parent(path: &Path) -> Option<PathBuf> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    Some(fs::canonicalize(parent).ok()?.join(path.file_name()?))
+}
+
+/// The `.KEY.set` link `link` itself, made canonical: how sets are compared.
+fn owner(link: &Path) -> Option<PathBuf> {
+    canonical_parent(link)
+}
+
+/// The `.KEY.set` link an output `fin` reaches its set through, when it is a set's link.
+fn owner_of_output(fin: &Path) -> Option<PathBuf> {
+    let target = fs::read_link(fin).ok()?;
+    let parts: Vec<_> = target.components().collect();
+    let at = parts.iter().position(|c| {
+        let n = c.as_os_str().to_string_lossy();
+        n.starts_with('.') && n.ends_with(".set")
+    })?;
+    let link: PathBuf = parts[..=at].iter().collect();
+    owner(&fin.parent()?.join(link))
+}
+
+/// Removes the set whose `.KEY.set` link is `link`, and its set folder, when none of the
+/// outputs its manifest lists reaches it any more. Sets written without a manifest, and
+/// anything that cannot be read, are left as they are: this only frees space.
+fn remove_if_orphaned(link: &Path) {
+    let (Ok(folder), Some(root)) = (fs::read_link(link), link.parent()) else {
+        return;
+    };
+    let folder = root.join(folder);
+    let Ok(names) = fs::read_to_string(folder.join(MANIFEST)) else {
+        return;
+    };
+    let owned = Some(link.to_path_buf());
+    if names
+        .lines()
+        .any(|n| owner_of_output(&root.join(n)) == owned)
+    {
+        return;
+    }
+    if fs::remove_file(link).is_ok() && folder.starts_with(root) {
+        let _ = fs::remove_dir_all(&folder);
+        let _ = sync_dir(root);
     }
 }
 
@@ -1127,6 +1203,47 @@ mod tests {
             0,
             "{:?}",
             hidden(d.path())
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_set_whose_last_output_is_taken_over_is_removed_and_one_still_used_stays() {
+        let d = tempfile::tempdir().unwrap();
+        let (a, b, c) = (d.path().join("a"), d.path().join("b"), d.path().join("c"));
+        let write = |outs: &[&PathBuf], text: &str| {
+            let set = OutputSet::begin(outs.iter().copied()).unwrap();
+            for o in outs {
+                fs::write(set.stage(o), text).unwrap();
+            }
+            set.commit().unwrap();
+        };
+        let sets = || {
+            hidden(d.path())
+                .into_iter()
+                .filter(|n| n.ends_with(".set"))
+                .collect::<Vec<_>>()
+        };
+        write(&[&a, &b], "1");
+        let first = sets();
+        assert_eq!(first.len(), 1);
+        // Another set (other outputs) takes over `a` only: the first still has `b`.
+        write(&[&a, &c], "2");
+        assert_eq!(sets().len(), 2);
+        assert!(sets().contains(&first[0]));
+        assert_eq!(
+            (read(&a), read(&b), read(&c)),
+            ("2".into(), "1".into(), "2".into())
+        );
+        // A one-output set takes over `b`, the first set's last output: it is removed, its
+        // link and its folder, and the second stays whole.
+        write(&[&b], "3");
+        assert!(!sets().contains(&first[0]), "{:?}", hidden(d.path()));
+        assert_eq!(sets().len(), 1);
+        assert_eq!(hidden(d.path()).len(), 2, "{:?}", hidden(d.path()));
+        assert_eq!(
+            (read(&a), read(&b), read(&c)),
+            ("2".into(), "3".into(), "2".into())
         );
     }
 
