@@ -21,6 +21,12 @@ timed() {
   echo "-- $what: $((SECONDS - start)) s"
 }
 
+# Every cargo step below builds into the main workspace's target/, so that the dependencies
+# the module shares with the `reach` binary at the same features (most; serde, nalgebra and
+# a few others are built again with the module's features) are compiled once, for clippy
+# (checked by the main clippy stage) as for the wheel (built by the release stage).
+export CARGO_TARGET_DIR=$root/target
+
 echo "== python: fmt and clippy of crates/reach-py (its own workspace)"
 cargo fmt --manifest-path "$manifest" --check
 timed clippy cargo clippy --manifest-path "$manifest" --all-targets --locked -- -D warnings
@@ -49,10 +55,6 @@ PY
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
-# The wheel builds into the main workspace's target/ too, so that the dependencies it shares
-# with the `reach` binary at the same features (most; serde, nalgebra and a few others are
-# built again with the module's features) are compiled once.
-export CARGO_TARGET_DIR=$root/target
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
@@ -123,6 +125,8 @@ for needed in reach-render/fonts/DejaVuSans.ttf reach-py/Cargo.lock Cargo.lock; 
   }
 done
 new_venv "$tmp/venv-sdist"
+# Its crates are compiled from the sdist's own sources (their paths differ from the
+# checkout's, so nothing of ours is reused from target/); only crates.io dependencies are.
 timed "pip install the sdist" "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
 # Away from the checkout, so that nothing but the installed module is imported.
 (cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
