@@ -210,11 +210,8 @@ fn an_old_solved_status_reads_as_feasible() {
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     assert_eq!(v["status"], "feasible");
     v["status"] = "solved".into();
-    let plan = reach_core::plan::PlanFile::parse(
-        &v.to_string(),
-        reach_core::plan::PlanEncoding::Json,
-        "e.json",
-    )
-    .unwrap();
+    let plan =
+        reach_core::PlanFile::parse(&v.to_string(), reach_core::PlanEncoding::Json, "e.json")
+            .unwrap();
     assert_eq!(plan.status, "feasible");
 }

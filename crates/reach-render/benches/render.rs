@@ -4,9 +4,9 @@
 //! `cargo bench -p reach-render --bench render -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
+use reach_core::PlanFile;
+use reach_core::Scenario;
 use reach_render::frame::{render_frame, render_frame_into};
 use reach_render::gif_anim::GifWriter;
 use reach_render::{output, png, Frame, Scene};

@@ -5,10 +5,10 @@
 //! `cargo bench -p reach-render --bench smooth -- --warm-up-time 1 --measurement-time 5`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use reach_core::motion::{Limits, Trajectory};
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
+use reach_core::PlanFile;
+use reach_core::Scenario;
+use reach_core::{Limits, Trajectory};
 use reach_render::gif_anim::GifWriter;
 use reach_render::smooth::{self, SmoothOptions, SmoothScene};
 use reach_render::{png, timeline, Frame};

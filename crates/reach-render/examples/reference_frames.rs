@@ -10,10 +10,10 @@
 //! ghost-grey samples and more of them than of page or obstacle. Feet are read by colour, so on the 10x10 figure, whose feet the paper numbers
 //! differently (`docs/rendering.md`), the robot is also compared as a set of cells.
 
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
 use reach_core::Cell;
+use reach_core::PlanFile;
+use reach_core::Scenario;
 use reach_render::frame::render_frame;
 use reach_render::style::{BODY, FEET, GHOST, OBSTACLE, PAPER};
 use reach_render::{png, Frame, Scene, Viewport};

@@ -4,9 +4,9 @@
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
+use reach_core::PlanFile;
+use reach_core::Scenario;
 use reach_render::{frame::render_frame, output::write_png, png, Frame, Scene};
 use std::path::{Path, PathBuf};
 

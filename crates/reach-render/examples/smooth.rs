@@ -10,10 +10,10 @@
 //! Writes `OUT_DIR/NAME.smooth.gif`, `OUT_DIR/NAME.timeline.png` and, with `--frames`,
 //! `OUT_DIR/NAME/smooth/0000.png ...`; prints the figures.
 
-use reach_core::motion::{Limits, Trajectory};
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
+use reach_core::PlanFile;
+use reach_core::Scenario;
+use reach_core::{Limits, Trajectory};
 use reach_render::output::Targets;
 use reach_render::smooth::{self, SmoothOptions, SmoothScene};
 use reach_render::timeline;

@@ -4,8 +4,8 @@
 
 mod common;
 
-use reach_core::guide::SubgoalKind;
 use reach_core::Config;
+use reach_core::SubgoalKind;
 use reach_render::frame::render_frame;
 use reach_render::style::{GHOST, GHOST_LEG};
 use reach_render::{Frame, Scene};

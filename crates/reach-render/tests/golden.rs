@@ -16,7 +16,7 @@
 
 mod common;
 
-use reach_core::plan::PlanFile;
+use reach_core::PlanFile;
 use reach_render::diff::compare_dirs;
 use reach_render::frame::render_frame;
 use reach_render::output::{frame_name, write_png};

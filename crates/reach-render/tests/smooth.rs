@@ -3,9 +3,9 @@
 
 mod common;
 
-use reach_core::motion::{Limits, Trajectory};
-use reach_core::plan::PlanFile;
 use reach_core::Limb;
+use reach_core::PlanFile;
+use reach_core::{Limits, Trajectory};
 use reach_render::frame::render_frame;
 use reach_render::output::{frame_name, Targets};
 use reach_render::pose::Pose;
@@ -250,7 +250,7 @@ fn more_frames_than_the_cap_are_refused_with_a_speed_that_fits() {
         ..slow
     };
     let s = SmoothScene::new(&plan, &traj, fits).unwrap();
-    assert!(s.frame_count() <= reach_core::scenario::limits::MAX_FRAMES);
+    assert!(s.frame_count() <= reach_core::MAX_FRAMES);
 }
 
 /// A plan without actions is one frame: the start, held.

@@ -14,8 +14,8 @@
 
 mod common;
 
-use reach_core::motion::{Limits, Phase, Trajectory};
-use reach_core::plan::PlanFile;
+use reach_core::PlanFile;
+use reach_core::{Limits, Phase, Trajectory};
 use reach_render::diff::compare_dirs;
 use reach_render::output::{frame_name, write_png};
 use reach_render::smooth::{self, SmoothOptions, SmoothScene};

@@ -1,9 +1,9 @@
 //! Fixtures: the workspace's scenarios planned with their own planner (greedy).
 #![allow(dead_code)]
 
-use reach_core::plan::PlanFile;
-use reach_core::planner::planner_by_name;
-use reach_core::scenario::Scenario;
+use reach_core::planner_by_name;
+use reach_core::PlanFile;
+use reach_core::Scenario;
 use reach_render::Scene;
 use std::path::PathBuf;
 
