@@ -17,12 +17,12 @@ pub enum Objective {
     Actions,
     /// Execution time: each action costs the duration of its time-optimal trajectory
     /// under these motion limits, in whole microseconds rounded up (see
-    /// [`crate::exact::time`]).
+    /// `exact/time.rs`).
     Time(Limits),
     /// Risk: the most likely plan to succeed under these motion limits and the world's
     /// grasp strengths (the largest [`Trajectory::success`](crate::motion::Trajectory::success)),
     /// ties broken by fewer actions; each action costs `-ln` of the probability that the
-    /// grasps it loads hold, in whole nano-nats rounded down (see [`crate::exact::risk`]).
+    /// grasps it loads hold, in whole nano-nats rounded down (see `exact/risk.rs`).
     Risk(Limits),
 }
 

@@ -1,7 +1,8 @@
 //! The workspace's own crates use reach-core through its root only (`reach_core::PlanFile`,
 //! not `reach_core::plan::PlanFile`): the root is the API, and what it re-exports is what
-//! the binary, the renderer, the benches, the Python module and the fuzz targets need.
-//! Their tests and benches are left out: they may reach further in.
+//! the binary, the renderer, the benches, the Python module and the fuzz targets need
+//! (the renderer's and reach-bench's tests, benches and examples too). reach-core's own
+//! tests reach further in, through its `testing` feature.
 //!
 //! Read from the sources: every `reach_core::` path outside comments whose next segment is
 //! a lower-case name (a module) is a non-root import.
@@ -11,8 +12,8 @@ use std::path::{Path, PathBuf};
 /// The source folders of the crates that depend on reach-core, from the workspace root.
 const CRATE_SOURCES: &[&str] = &[
     "crates/reach-cli",
-    "crates/reach-render/src",
-    "crates/reach-bench/src",
+    "crates/reach-render",
+    "crates/reach-bench",
     "crates/reach-py/src",
     "fuzz/fuzz_targets",
     "fuzz/harness.rs",

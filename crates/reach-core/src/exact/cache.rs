@@ -6,9 +6,9 @@ use crate::search::{Limit, Reservation, Termination};
 use std::fmt;
 use std::sync::{Arc, Mutex};
 
-/// Pattern shapes ([`PatternShapes`]: the world-independent part of the pattern tables,
+/// Pattern shapes (`PatternShapes`: the world-independent part of the pattern tables,
 /// about 50 ms and 29 MB to build at reach 5), built once per reach and tension rule, and
-/// the pattern tables themselves ([`Patterns`]), shared by every solve that holds this cache.
+/// the pattern tables themselves (`Patterns`), shared by every solve that holds this cache.
 ///
 /// The caller owns it: create one, hand clones of it to the planners that should share it
 /// (clones share one store; [`planner_with_tables`](crate::planner::planner_with_tables)

@@ -16,7 +16,7 @@ pub enum HeuristicKind {
     /// it uses only the reach rule).
     Parts,
     /// The (body, foot i, foot j) pattern tables, max over pairings, with the completions
-    /// of the profile's tension rule (see [`super::patterns::Tension::of`]). Built where
+    /// of the profile's tension rule (see `patterns::Tension::of`). Built where
     /// the reach is at most 5 cells; elsewhere, and when the tables do not fit the memory
     /// budget, [`Parts`](HeuristicKind::Parts) is used.
     #[default]

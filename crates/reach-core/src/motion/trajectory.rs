@@ -545,7 +545,7 @@ impl Trajectory {
     /// only by pulling out; a cell loaded in several actions is tested in each, so this
     /// is at most the probability with one strength per cell for the whole plan, and it
     /// is a product over actions, the cost the `risk` objective adds up
-    /// ([`crate::exact::risk`]). 0 when at some instant no tensions hold the body.
+    /// (`exact/risk.rs`). 0 when at some instant no tensions hold the body.
     pub fn success(&self) -> f64 {
         super::normal::exp(self.ln_success())
     }

@@ -12,7 +12,7 @@ use crate::search::BestFirstOptions;
 /// pattern tables where they apply, the per-part bound elsewhere; see `docs/search.md`): a
 /// plan with the fewest actions, or, when the problem's objective is
 /// [`Objective::Time`](crate::Objective::Time), the least execution time (each action costing its duration in
-/// whole microseconds, with the time heuristic of [`crate::exact::time`]; `max_depth`
+/// whole microseconds, with the time heuristic of `exact/time.rs`; `max_depth`
 /// is then ignored, as it bounds actions, not time).
 #[derive(Clone, Debug, Default)]
 pub struct AStar {

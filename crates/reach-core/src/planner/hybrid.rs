@@ -26,7 +26,7 @@ use crate::Cell;
 /// when that fails too is the plan `Stuck` there.
 ///
 /// With the objective [`Objective::Time`](crate::Objective::Time) each segment's A* minimises execution time
-/// instead (costs and heuristic of [`crate::exact::time`]); the whole plan is feasible, as
+/// instead (costs and heuristic of `exact/time.rs`); the whole plan is feasible, as
 /// with actions.
 #[derive(Clone, Debug)]
 pub struct Hybrid {

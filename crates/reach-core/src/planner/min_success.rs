@@ -8,7 +8,7 @@ use crate::{Objective, Profile};
 /// Any planner under `--min-success` ([`Problem::min_success`]). Under the risk objective the
 /// searches prune partial plans already less likely than `P` (exact: `-ln p` only grows);
 /// their plan is kept if it meets `P` (it does, but for the rounding of
-/// [`crate::exact::risk`]). Under another objective the inner planner's plan is kept when it
+/// `exact/risk.rs`). Under another objective the inner planner's plan is kept when it
 /// meets `P`; otherwise A* on risk costs, pruned at `P`, looks for one in what is left of the
 /// budget (a plan it finds is only `feasible` for the inner objective). No plan that meets
 /// `P`: [`Status::TooRisky`], `infeasible` only when a search was exhaustive.

@@ -368,7 +368,7 @@ pub(crate) fn finish(mut o: Outcome, term: &super::Termination) -> Outcome {
 }
 
 /// A plan's execution time in whole microseconds: its actions' costs as the time searches
-/// add them ([`action_cost`]).
+/// add them (`exact::risk::action_cost`).
 pub fn plan_micros(lim: &Limits, start: Config, steps: &[Step]) -> u64 {
     let mut cur = start;
     let mut total = 0u64;

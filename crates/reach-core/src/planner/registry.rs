@@ -31,7 +31,7 @@ pub const PLANNER_NAMES: &[&str] = &[
 pub const TIME_PLANNERS: &[&str] = &["auto", "astar", "wastar", "hybrid"];
 
 /// The planners that maximise the success probability when the objective is `risk`: A*
-/// and weighted A* on risk costs ([`crate::exact::risk`]), and `auto` (a first plan, then
+/// and weighted A* on risk costs (`exact/risk.rs`), and `auto` (a first plan, then
 /// A* on risk costs).
 pub const RISK_PLANNERS: &[&str] = &["auto", "astar", "wastar"];
 

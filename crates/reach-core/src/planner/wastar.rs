@@ -24,12 +24,12 @@ use crate::search::BestFirstOptions;
 /// its inflation, hind-foot rule and any given body path or subgoals).
 ///
 /// With the objective [`Objective::Time`](crate::Objective::Time) it is weighted A* on
-/// execution time (costs and heuristic of [`crate::exact::time`]) without the seed, whose
+/// execution time (costs and heuristic of `exact/time.rs`) without the seed, whose
 /// length bounds actions, not time: a plan found takes at most `w` times the least
 /// execution time (the same argument, on costs: without reopening, a consistent heuristic
 /// keeps `g <= w * g*`). With [`Objective::Risk`](crate::Objective::Risk) likewise on risk
 /// costs: the plan's `-ln` success is at most `w` times the least (its success at least the
-/// best's to the power `w`), to within the rounding of [`crate::exact::risk`].
+/// best's to the power `w`), to within the rounding of `exact/risk.rs`.
 #[derive(Clone, Debug)]
 pub struct WAStar {
     /// The weight `w >= 1` (read to 1/1000).

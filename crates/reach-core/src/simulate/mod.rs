@@ -6,7 +6,7 @@
 //! A trial is a pure function of the plan, the settings and `(seed, trial)`: its generator
 //! is [`SplitMix64`] seeded from both, so trial `k` replays alone (`reach simulate
 //! --animate k`). Execution time is the sum of the executed actions' durations (the time
-//! objective's [`action_cost`]), an aborted action counted whole; planning time is not
+//! objective's `exact::risk::action_cost`), an aborted action counted whole; planning time is not
 //! counted, so the figures do not depend on the machine.
 
 mod strength;
