@@ -142,6 +142,15 @@ pub fn parse_vary(arg: &str) -> Result<Vary, VaryError> {
     })
 }
 
+/// The study's fields, `robot.mass x robot.gravity` (what a refused study names).
+fn all_fields(varies: &[Vary]) -> String {
+    varies
+        .iter()
+        .map(|v| v.field.as_str())
+        .collect::<Vec<_>>()
+        .join(" x ")
+}
+
 /// Checks a study's fields together: none twice, none inside another, at most
 /// [`MAX_POINTS`] points.
 pub fn check_fields(varies: &[Vary]) -> Result<(), VaryError> {
@@ -166,11 +175,7 @@ pub fn check_fields(varies: &[Vary]) -> Result<(), VaryError> {
         .try_fold(1usize, |n, v| n.checked_mul(v.values.len()));
     if points.is_none_or(|n| n > MAX_POINTS) {
         return Err(VaryError {
-            arg: varies
-                .iter()
-                .map(|v| v.field.as_str())
-                .collect::<Vec<_>>()
-                .join(" x "),
+            arg: all_fields(varies),
             message: format!("more than {MAX_POINTS} combinations of values"),
         });
     }
@@ -185,11 +190,7 @@ pub fn check_size(scenarios: usize, varies: &[Vary]) -> Result<(), VaryError> {
     let max = crate::source::MAX_SCENARIOS;
     if scenarios.saturating_mul(points) > max {
         return Err(VaryError {
-            arg: varies
-                .iter()
-                .map(|v| v.field.as_str())
-                .collect::<Vec<_>>()
-                .join(" x "),
+            arg: all_fields(varies),
             message: format!(
                 "{scenarios} scenarios at {points} points are more than {max} to run at once: \
                  run it in shards (--shard I/N)"
