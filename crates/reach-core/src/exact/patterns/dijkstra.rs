@@ -1,9 +1,10 @@
 //! One projection's distances: a bucketed Dijkstra (Dial's) from the goal's projection over
-//! the projected moves, with the costs of [`TableCost`]: action levels (foot moves 2, body
+//! the projected moves, with the costs of [`TableCost`](super::TableCost): action levels (foot moves 2, body
 //! moves 1, in doubled units) or execution time (the weights of `weights.rs`).
 
+use super::shapes::ShapePattern;
 use super::tables::{BuildCounts, Frame};
-use super::weights::TableCost;
+use super::weights::TimeWeights;
 use super::{bits, PatternGoal, NONE};
 use crate::search::{Limit, Termination};
 
@@ -19,6 +20,7 @@ pub(super) trait Level: Copy + Ord + Into<u32> + Send {
 impl Level for u8 {
     const FAR: u8 = u8::MAX;
     const TOP: u8 = u8::MAX - 1;
+    #[inline(always)]
     fn at(v: usize) -> u8 {
         v.min(usize::from(Self::TOP)) as u8
     }
@@ -27,19 +29,91 @@ impl Level for u8 {
 impl Level for u16 {
     const FAR: u16 = u16::MAX;
     const TOP: u16 = u16::MAX - 1;
+    #[inline(always)]
     fn at(v: usize) -> u16 {
         v.min(usize::from(Self::TOP)) as u16
     }
 }
 
-/// Sets `dist[s2]` to level `nd` and queues it when that is shorter.
-fn relax<D: Level>(dist: &mut [D], buckets: &mut Vec<Vec<u32>>, s2: usize, nd: usize) {
-    let v = D::at(nd);
+/// What one build's projected moves cost, one implementation per [`TableCost`](super::TableCost) so that
+/// each kind compiles to its own loop: under action levels every foot move costs 2 and
+/// every body move 1, constants the compiler folds into the loop (each clique relaxed once,
+/// no push beyond level `g + 2`); under time each move has its own weight.
+pub(super) trait Costs {
+    /// The stored distance.
+    type D: Level;
+    /// Whether every foot move costs the same and no move more than 2: then the first
+    /// member of a clique settled is its nearest (each clique is relaxed once) and the
+    /// queue only ever needs levels `g + 1` and `g + 2`.
+    const UNIFORM: bool;
+    /// Foot `moved` from offset `a` to `b` (`n` offsets).
+    fn foot(&self, n: usize, moved: usize, a: u32, b: u32) -> usize;
+    /// Listed move `k` of the projection (an index into its `moves`).
+    fn body(&self, k: usize) -> usize;
+}
+
+/// Action levels: foot moves 2, body moves 1.
+pub(super) struct ActionCosts;
+
+impl Costs for ActionCosts {
+    type D = u8;
+    const UNIFORM: bool = true;
+    #[inline(always)]
+    fn foot(&self, _: usize, _: usize, _: u32, _: u32) -> usize {
+        2
+    }
+    #[inline(always)]
+    fn body(&self, _: usize) -> usize {
+        1
+    }
+}
+
+/// Execution time: the weights of `weights.rs`, the body moves' computed once per build.
+pub(super) struct TimeCosts<'w> {
+    w: &'w TimeWeights,
+    /// Per listed move of the projection, its cost.
+    body: Vec<u16>,
+}
+
+impl<'w> TimeCosts<'w> {
+    /// The costs of projection `which` of `f` under `w`.
+    pub(super) fn new(f: &Frame<'_>, which: usize, w: &'w TimeWeights) -> Self {
+        let sp = &f.shapes.pats[which];
+        let mut body = vec![0u16; sp.moves.len()];
+        for p in 0..sp.pairs.len() {
+            let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
+            for (k, m) in sp.moves[range.clone()].iter().enumerate() {
+                let d = (i32::from(m.dx), i32::from(m.dy));
+                body[range.start + k] = w.body(&f.pk, (sp.i, sp.j), sp.pairs[p], d);
+            }
+        }
+        Self { w, body }
+    }
+}
+
+impl Costs for TimeCosts<'_> {
+    type D = u16;
+    const UNIFORM: bool = false;
+    #[inline]
+    fn foot(&self, n: usize, moved: usize, a: u32, b: u32) -> usize {
+        usize::from(self.w.foot(n, moved, a, b))
+    }
+    #[inline]
+    fn body(&self, k: usize) -> usize {
+        usize::from(self.body[k])
+    }
+}
+
+/// Sets `dist[s2]` to level `nd` and queues it when that is shorter. Under uniform costs
+/// the caller has made the queue long enough.
+#[inline(always)]
+fn relax<C: Costs>(dist: &mut [C::D], buckets: &mut Vec<Vec<u32>>, s2: usize, nd: usize) {
+    let v = C::D::at(nd);
     if dist[s2] > v {
         dist[s2] = v;
         let b: u32 = v.into();
         let b = b as usize;
-        if buckets.len() <= b {
+        if !C::UNIFORM && buckets.len() <= b {
             buckets.resize_with(b + 1, Vec::new);
         }
         buckets[b].push(s2 as u32);
@@ -47,30 +121,26 @@ fn relax<D: Level>(dist: &mut [D], buckets: &mut Vec<Vec<u32>>, s2: usize, nd: u
 }
 
 /// Fills one projection's distances (`which`: index into the shapes' six projections) under
-/// `cost`. The kept distances were reserved by the caller; the scratch space is reserved
+/// `costs`. The kept distances were reserved by the caller; the scratch space is reserved
 /// here.
-pub(super) fn build_table<D: Level>(
+pub(super) fn build_table<C: Costs>(
     f: &Frame<'_>,
     which: usize,
-    cost: &TableCost,
+    costs: &C,
     term: &Termination,
-) -> Result<(Vec<D>, BuildCounts), Limit> {
+) -> Result<(Vec<C::D>, BuildCounts), Limit> {
     let sh = f.shapes;
     let sp = &sh.pats[which];
     let (i, j, n) = (sp.i, sp.j, sh.n);
     let np = sp.pairs.len();
     let cells = (f.ww * f.wh) as usize;
-    let time = match cost {
-        TableCost::Actions => None,
-        TableCost::Time(w) => Some(w),
-    };
     // Scratch: the clique flags, the interior flags and the move steps and weights now;
     // the bucket queues as they grow.
     let mut held = term.reserve((2 * cells * n + cells + sp.moves.len() * 10) as u64)?;
     let mut queued = 0usize;
     let mut counts = BuildCounts::default();
     // Valid states start FAR, invalid ones 0 (nothing relaxes them).
-    let mut dist = vec![D::at(0); cells * np];
+    let mut dist = vec![C::D::at(0); cells * np];
     for (cell, &mb) in f.free.iter().enumerate() {
         if let Some(limit) = term.exceeded(0, 0) {
             return Err(limit);
@@ -80,7 +150,7 @@ pub(super) fn build_table<D: Level>(
         }
         let row = &mut dist[cell * np..(cell + 1) * np];
         if f.full[cell] {
-            row.fill(D::FAR);
+            row.fill(C::D::FAR);
             continue;
         }
         for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
@@ -88,15 +158,15 @@ pub(super) fn build_table<D: Level>(
                 continue;
             }
             if bits(sp.nonempty[p] & mb).any(|ok| sp.comp[p * n + ok as usize] & mb != 0) {
-                row[p] = D::FAR;
+                row[p] = C::D::FAR;
             }
         }
     }
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); 3];
-    let mut seed = |cell: usize, p: usize, dist: &mut Vec<D>| {
+    let mut seed = |cell: usize, p: usize, dist: &mut Vec<C::D>| {
         let s = cell * np + p;
-        if dist[s] == D::FAR {
-            dist[s] = D::at(0);
+        if dist[s] == C::D::FAR {
+            dist[s] = C::D::at(0);
             buckets[0].push(s as u32);
         }
     };
@@ -123,20 +193,21 @@ pub(super) fn build_table<D: Level>(
         }
     }
     // Per listed move, the step in `dist` from its source state to its target (for cells
-    // far enough from the window's edge that no move leaves it), and its cost.
+    // far enough from the window's edge that no move leaves it).
     let mut deltas = vec![0isize; sp.moves.len()];
-    let mut weights = vec![1u16; sp.moves.len()];
     for p in 0..np {
         let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
-        for (k, m) in sp.moves[range.clone()].iter().enumerate() {
+        for (m, d) in sp.moves[range.clone()].iter().zip(&mut deltas[range]) {
             let step = i64::from(m.dy) * i64::from(f.ww) + i64::from(m.dx);
-            deltas[range.start + k] = (step * np as i64 + i64::from(m.pid2) - p as i64) as isize;
-            if let Some(w) = time {
-                let d = (i32::from(m.dx), i32::from(m.dy));
-                weights[range.start + k] = w.body(&f.pk, (i, j), sp.pairs[p], d);
-            }
+            *d = (step * np as i64 + i64::from(m.pid2) - p as i64) as isize;
         }
     }
+    let walk = Walk {
+        f,
+        sp,
+        costs,
+        deltas: &deltas,
+    };
     let reach2 = 2 * sh.r;
     let interior: Vec<bool> = (0..cells)
         .map(|l| {
@@ -147,7 +218,7 @@ pub(super) fn build_table<D: Level>(
     let mut clique_i = vec![false; cells * n];
     let mut clique_j = vec![false; cells * n];
     let mut g = 0usize;
-    let top: u32 = D::TOP.into();
+    let top: u32 = C::D::TOP.into();
     let top = top as usize;
     let cap = f.cap.map_or(top, usize::from).min(top - 1);
     let mut stopped_at = None;
@@ -185,6 +256,9 @@ pub(super) fn build_table<D: Level>(
         let mb = f.free[cell];
         let full = f.full[cell];
         counts.full_settled += u64::from(full);
+        if C::UNIFORM && buckets.len() < g + 3 {
+            buckets.resize_with(g + 3, Vec::new);
+        }
         // Foot i (then j) anywhere that keeps the state valid, the other foot fixed: one
         // clique per (cell, other offset). Under action levels every member costs 2, so
         // the first member settled is the nearest and each clique is relaxed once; under
@@ -192,7 +266,7 @@ pub(super) fn build_table<D: Level>(
         for (flags, moved, fixed, om, of) in
             [(&mut clique_i, i, j, oi, oj), (&mut clique_j, j, i, oj, oi)]
         {
-            if time.is_none() {
+            if C::UNIFORM {
                 if flags[cell * n + of as usize] {
                     continue;
                 }
@@ -208,41 +282,27 @@ pub(super) fn build_table<D: Level>(
                 if p2 == NONE {
                     continue;
                 }
-                let w = time.map_or(2, |w| usize::from(w.foot(n, moved, o2, om)));
-                relax(&mut dist, &mut buckets, cell * np + p2 as usize, g + w);
+                let w = costs.foot(n, moved, o2, om);
+                relax::<C>(&mut dist, &mut buckets, cell * np + p2 as usize, g + w);
             }
         }
-        let (m0, m1) = (sp.moves_start[p] as usize, sp.moves_start[p + 1] as usize);
-        let (x, y) = ((cell % f.ww as usize) as i32, (cell / f.ww as usize) as i32);
-        let inner = interior[cell];
-        for ((m, &delta), &w) in sp.moves[m0..m1]
-            .iter()
-            .zip(&deltas[m0..m1])
-            .zip(&weights[m0..m1])
-        {
-            let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
-            // Near the window's edge: the same step, once the target cell is inside.
-            if !inner && (((x + dx) as u32) >= f.ww as u32 || ((y + dy) as u32) >= f.wh as u32) {
-                continue;
-            }
-            let s2 = (s as isize + delta) as usize;
-            let nd = g + usize::from(w);
-            if dist[s2] <= D::at(nd) {
-                continue;
-            }
-            // With every offset free the world-independent edge holds as listed.
-            if !full {
-                counts.edge_tests += 1;
-                if !sh.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
-                    continue;
-                }
-            }
-            relax(&mut dist, &mut buckets, s2, nd);
+        let at = Settled {
+            s,
+            p,
+            g,
+            mb,
+            full,
+        };
+        // Each case its own loop (no per-move test of the cell's place).
+        if interior[cell] {
+            body_moves::<C, false>(&walk, &mut dist, &mut buckets, &mut counts, &at);
+        } else {
+            body_moves::<C, true>(&walk, &mut dist, &mut buckets, &mut counts, &at);
         }
     }
     if let Some(level) = stopped_at {
         // Every state not settled has a distance above the last level settled.
-        let floor = D::at(level);
+        let floor = C::D::at(level);
         for v in dist.iter_mut() {
             if *v > floor {
                 *v = floor;
@@ -251,4 +311,58 @@ pub(super) fn build_table<D: Level>(
         // States settled keep their exact values (all <= cap < floor).
     }
     Ok((dist, counts))
+}
+
+/// What the body moves of every settled state read.
+struct Walk<'a, C> {
+    f: &'a Frame<'a>,
+    sp: &'a ShapePattern,
+    costs: &'a C,
+    /// Per listed move, the step in `dist` from its source state to its target.
+    deltas: &'a [isize],
+}
+
+/// A settled state: its index, pair, level and its cell's free offsets.
+struct Settled {
+    s: usize,
+    p: usize,
+    g: usize,
+    mb: u128,
+    full: bool,
+}
+
+/// The body moves of `at`, feet fixed, when one completion is legal at both ends. `EDGE`:
+/// near the window's edge, where a move counts once its target cell is inside.
+#[inline(always)]
+fn body_moves<C: Costs, const EDGE: bool>(
+    w: &Walk<'_, C>,
+    dist: &mut [C::D],
+    buckets: &mut Vec<Vec<u32>>,
+    counts: &mut BuildCounts,
+    at: &Settled,
+) {
+    let (f, sp) = (w.f, w.sp);
+    let Settled { s, p, g, mb, full } = *at;
+    let (m0, m1) = (sp.moves_start[p] as usize, sp.moves_start[p + 1] as usize);
+    let cell = s / sp.pairs.len();
+    let (x, y) = ((cell % f.ww as usize) as i32, (cell / f.ww as usize) as i32);
+    for (k, (m, &delta)) in sp.moves[m0..m1].iter().zip(&w.deltas[m0..m1]).enumerate() {
+        let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
+        if EDGE && (((x + dx) as u32) >= f.ww as u32 || ((y + dy) as u32) >= f.wh as u32) {
+            continue;
+        }
+        let s2 = (s as isize + delta) as usize;
+        let nd = g + w.costs.body(m0 + k);
+        if dist[s2] <= C::D::at(nd) {
+            continue;
+        }
+        // With every offset free the world-independent edge holds as listed.
+        if !full {
+            counts.edge_tests += 1;
+            if !f.shapes.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
+                continue;
+            }
+        }
+        relax::<C>(dist, buckets, s2, nd);
+    }
 }

@@ -1,7 +1,7 @@
 //! The pattern tables for one goal and one window of the world: the exact distance of
 //! every projected state to the goal's projection, and the bound they give a configuration.
 
-use super::dijkstra::{build_table, Level};
+use super::dijkstra::{build_table, ActionCosts, Level, TimeCosts};
 use super::shapes::PatternShapes;
 use super::weights::TableCost;
 use super::{PatternGoal, NONE, PAIRINGS};
@@ -407,10 +407,11 @@ fn table(
     let sp = &f.shapes.pats[which];
     let dist = match cost {
         TableCost::Actions => {
-            build_table::<u8>(f, which, cost, term).map(|(d, c)| (Dist::Levels(d), c))?
+            build_table(f, which, &ActionCosts, term).map(|(d, c)| (Dist::Levels(d), c))?
         }
-        TableCost::Time(_) => {
-            build_table::<u16>(f, which, cost, term).map(|(d, c)| (Dist::Time(d), c))?
+        TableCost::Time(w) => {
+            let costs = TimeCosts::new(f, which, w);
+            build_table(f, which, &costs, term).map(|(d, c)| (Dist::Time(d), c))?
         }
     };
     Ok((
