@@ -1,6 +1,7 @@
 //! One projection's distances: a bucketed Dijkstra (Dial's) from the goal's projection over
-//! the projected moves, with the costs of [`TableCost`](super::TableCost): action levels (foot moves 2, body
-//! moves 1, in doubled units) or execution time (the weights of `weights.rs`).
+//! the projected moves, with the costs of [`TableCost`](super::TableCost): action levels
+//! (foot moves 2, body moves 1, in doubled units) or execution time (the weights of
+//! `weights.rs`), one loop per kind through [`Costs`].
 
 use super::shapes::ShapePattern;
 use super::tables::{BuildCounts, Frame};
@@ -35,10 +36,11 @@ impl Level for u16 {
     }
 }
 
-/// What one build's projected moves cost, one implementation per [`TableCost`](super::TableCost) so that
-/// each kind compiles to its own loop: under action levels every foot move costs 2 and
-/// every body move 1, constants the compiler folds into the loop (each clique relaxed once,
-/// no push beyond level `g + 2`); under time each move has its own weight.
+/// What one build's projected moves cost, one implementation per
+/// [`TableCost`](super::TableCost) so that each kind compiles to its own loop: under action
+/// levels every foot move costs 2 and every body move 1, constants the compiler folds into
+/// the loop (each clique relaxed once, no push beyond level `g + 2`); under time each move
+/// has its own weight.
 pub(super) trait Costs {
     /// The stored distance.
     type D: Level;
@@ -286,13 +288,7 @@ pub(super) fn build_table<C: Costs>(
                 relax::<C>(&mut dist, &mut buckets, cell * np + p2 as usize, g + w);
             }
         }
-        let at = Settled {
-            s,
-            p,
-            g,
-            mb,
-            full,
-        };
+        let at = Settled { s, p, g, mb, full };
         // Each case its own loop (no per-move test of the cell's place).
         if interior[cell] {
             body_moves::<C, false>(&walk, &mut dist, &mut buckets, &mut counts, &at);
