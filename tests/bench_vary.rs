@@ -96,6 +96,10 @@ fn a_two_value_study_gives_a_row_per_value_a_column_per_field_and_a_chart() {
             .join("\n")
     };
     assert_eq!(timeless(summary), timeless(read(d.path(), "b/summary.md")));
+    // A run without --vary into that folder: its set has no study, so no chart stays.
+    bench(d.path(), &["--out", "b"]);
+    assert!(!d.path().join("b/study.png").exists());
+    assert!(!read(d.path(), "b/bench.csv").starts_with("robot.mass"));
 }
 
 #[test]

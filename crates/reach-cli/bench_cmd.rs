@@ -276,7 +276,7 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
         String::new()
     };
     // The run's files are one output set (the manifest too), written all or nothing.
-    let mut finals: Vec<PathBuf> = report_files(&args.out, &suffix, &suite);
+    let mut finals: Vec<PathBuf> = report_files(&args.out, &suffix);
     let manifest = args.shard.is_some().then(|| ShardManifest {
         format: FORMAT.to_string(),
         shard: shard.index,
@@ -312,12 +312,12 @@ pub fn run(args: &BenchArgs) -> Result<u8> {
     Ok(unchecked_exit(&report))
 }
 
-/// The files [`write_report`] writes into `dir`, the CSV first.
-fn report_files(dir: &Path, suffix: &str, suite: &SuiteSettings) -> Vec<PathBuf> {
-    let study = (!suite.vary.is_empty()).then_some("study.png");
-    ["bench.csv", "summary.md", "bench.png"]
+/// The files [`write_report`] writes into `dir`, the CSV first. `study.png` is one of them
+/// with or without `--vary` (written only with it), so that a run without it removes an
+/// earlier study's chart rather than leave it beside another run's CSV.
+fn report_files(dir: &Path, suffix: &str) -> Vec<PathBuf> {
+    ["bench.csv", "summary.md", "bench.png", "study.png"]
         .into_iter()
-        .chain(study)
         .map(|name| {
             let (stem, ext) = name.split_once('.').expect("a name with an extension");
             dir.join(format!("{stem}{suffix}.{ext}"))
@@ -352,7 +352,7 @@ fn unchecked_exit(report: &Report) -> u8 {
 /// Runs `reach bench merge`: the shards' rows into the whole suite's files.
 fn merge(args: &MergeArgs) -> Result<u8> {
     let merged = merge_shards(&args.dirs)?;
-    let finals = report_files(&args.out, "", &merged.suite);
+    let finals = report_files(&args.out, "");
     let set = OutputSet::begin(&finals)?;
     let mut report = write_report(
         &staged_dir(&set, &finals[0]),
