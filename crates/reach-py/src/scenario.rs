@@ -220,6 +220,67 @@ impl Scenario {
         })
     }
 
+    /// One row of `reach bench`'s bench.csv (no header, no line break) for this scenario
+    /// and `planner` (a column of `--planners`: `NAME` or `NAME:STANCE`), made by the
+    /// functions `reach bench` runs: the scenario's budget replaced by bench's (its
+    /// defaults: 10 s, 1024 MiB, no expansion limit), `constraints` the profile instead of
+    /// the scenario's, the plan re-checked, and `no_timing` writing 0 for the seconds
+    /// (`--no-timing`). Bad options raise `ValueError` with the CLI's messages.
+    #[pyo3(signature = (
+        planner, constraints = None, max_seconds = 10.0, *, max_expansions = None,
+        max_memory_mb = 1024, no_timing = false
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn bench_row(
+        &self,
+        py: Python<'_>,
+        planner: String,
+        constraints: Option<String>,
+        max_seconds: f64,
+        max_expansions: Option<u64>,
+        max_memory_mb: u64,
+        no_timing: bool,
+    ) -> PyResult<String> {
+        use pyo3::exceptions::PyValueError;
+        let bad = |m: String| PyValueError::new_err(m);
+        let constraints = constraints
+            .map(|c| c.parse::<reach_core::ProfileName>())
+            .transpose()
+            .map_err(|e| bad(format!("constraints: {e}")))?;
+        let spec = reach_bench::suite::SuiteSpec {
+            planners: vec![planner.clone()],
+            budget: reach_core::Budget {
+                max_expansions,
+                max_seconds: Some(max_seconds),
+                max_memory_mb: Some(max_memory_mb),
+            },
+            constraints,
+            tables: reach_core::TableCache::new(),
+            success: false,
+        };
+        spec.validate().map_err(|e| bad(format!("planner: {e}")))?;
+        if !(max_seconds.is_finite() && max_seconds > 0.0) {
+            return Err(bad(format!(
+                "max_seconds {max_seconds} must be a positive number"
+            )));
+        }
+        if max_expansions == Some(0) || max_memory_mb == 0 {
+            return Err(bad(
+                "max_expansions and max_memory_mb must be at least 1".into()
+            ));
+        }
+        let scenario = self.inner.clone();
+        let mut row = interrupt::run(py, move |_| {
+            reach_bench::suite::run_one(&scenario, &planner, &spec)
+        })?;
+        if no_timing {
+            row.seconds = 0.0;
+        }
+        Ok(reach_bench::table::csv(&[row], &[], false)
+            .trim_end()
+            .to_string())
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<reachbot.Scenario {:?}: {}x{} grid, {} obstacles, planner {:?}, constraints {:?}>",

@@ -146,3 +146,31 @@ def test_every_planner_flag_of_the_cli_is_a_python_option() -> None:
     }
     params = set(inspect.signature(reachbot.Scenario.plan).parameters)
     assert flags - {"help", "output"} <= params, sorted(flags - params)
+
+
+@pytest.mark.parametrize("name", ["empty10", "cluttered", "strict-slow"])
+@pytest.mark.parametrize("constraints", [None, "strict"])
+def test_bench_rows_are_the_same_bytes(name: str, constraints, tmp_path: Path) -> None:
+    # `reach bench` on a folder holding the one scenario, and `Scenario.bench_row`.
+    suite = tmp_path / "suite"
+    suite.mkdir()
+    source = scenario_file(name, tmp_path)
+    (suite / source.name).write_bytes(source.read_bytes())
+    args = ["bench", suite, "--planners", PLANNER[name], "--no-timing", "--jobs", "1"]
+    options = {}
+    if constraints:
+        args += ["--constraints", constraints]
+        options["constraints"] = constraints
+    run_reach(*args, "--out", tmp_path / "out")
+    header, row = (tmp_path / "out" / "bench.csv").read_text().splitlines()
+    assert header.startswith("scenario,planner,status,")
+    py = reachbot.Scenario.load(source).bench_row(PLANNER[name], no_timing=True, **options)
+    assert py == row
+
+
+def test_bench_row_refuses_what_bench_refuses() -> None:
+    scenario = reachbot.Scenario.load("scenarios/empty10.ron")
+    with pytest.raises(ValueError, match="max_seconds -1 must be a positive number"):
+        scenario.bench_row("greedy", max_seconds=-1.0)
+    with pytest.raises(ValueError, match="planner: "):
+        scenario.bench_row("no-such-planner")

@@ -73,6 +73,21 @@ class Scenario:
         profile). The search runs on a worker thread with the GIL released; Ctrl-C
         stops it and raises `KeyboardInterrupt`. A search that ends without a plan returns
         a `Plan` whose `status` says why (`stuck`, `infeasible`, `budget_exhausted`, ...)."""
+    def bench_row(
+        self,
+        planner: str,
+        constraints: Optional[str] = None,
+        max_seconds: float = 10.0,
+        *,
+        max_expansions: Optional[int] = None,
+        max_memory_mb: int = 1024,
+        no_timing: bool = False,
+    ) -> str:
+        """One row of `reach bench`'s bench.csv (no header, no line break) for this scenario
+        and `planner` (`NAME` or `NAME:STANCE`), made by the functions `reach bench` runs:
+        bench's budget (10 s, 1024 MiB by default), `constraints` instead of the scenario's
+        profile, the plan re-checked; `no_timing` writes 0 for the seconds (`--no-timing`).
+        Bad options raise `ValueError`."""
     def __eq__(self, other: object, /) -> bool: ...
 
 @final
