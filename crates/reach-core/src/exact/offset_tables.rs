@@ -126,16 +126,19 @@ impl ShapeTables {
     }
 
     /// Whether offset `o` is within reach of the body (and not the body's cell).
+    #[inline]
     pub fn in_reach(&self, o: u32) -> bool {
         self.reach[o as usize]
     }
 
     /// Whether the leg of foot `i` at offset `o` stays clear of the body's centre lines.
+    #[inline]
     pub fn plus_ok(&self, i: usize, o: u32) -> bool {
         self.plus_ok[i][o as usize]
     }
 
     /// Whether the legs of feet `i < j` at offsets `oi`, `oj` intersect.
+    #[inline]
     pub fn crosses(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
         let (p, a, b) = if i < j {
             (pair_index(i, j), oi, oj)
@@ -148,6 +151,7 @@ impl ShapeTables {
 
     /// Whether two feet at these offsets are compatible: both within reach, different
     /// cells, legs clear of the body and of each other.
+    #[inline]
     pub fn pair_ok(&self, i: usize, oi: u32, j: usize, oj: u32) -> bool {
         oi != oj
             && self.in_reach(oi)

@@ -49,17 +49,18 @@ pub fn leg_directions(cfg: &Config) -> [Dir; 4] {
 
 /// Whether the directions positively span the plane: positive tensions along all of them
 /// can balance (the body is held with every leg pulling). A zero vector never helps.
+#[inline]
 pub fn positively_span<T: Exact>(dirs: &[Dir<T>]) -> bool {
+    let zero = T::zero();
     // Fewer than three vectors never span the plane positively.
     dirs.len() >= 3
         && dirs.iter().all(|a| {
+            // Branch-free: the move generator runs this on every candidate stance.
             let (mut left, mut right) = (false, false);
             for b in dirs {
-                match a.perp(b).cmp(&T::zero()) {
-                    std::cmp::Ordering::Greater => left = true,
-                    std::cmp::Ordering::Less => right = true,
-                    std::cmp::Ordering::Equal => {}
-                }
+                let c = a.perp(b);
+                left |= c > zero;
+                right |= c < zero;
             }
             left && right
         })
@@ -67,6 +68,7 @@ pub fn positively_span<T: Exact>(dirs: &[Dir<T>]) -> bool {
 
 /// Whether non-negative tensions, not all zero, along the directions can balance: the
 /// origin lies in their convex hull (no angular gap exceeds 180 degrees).
+#[inline]
 pub fn admit_equilibrium<T: Exact>(dirs: &[Dir<T>]) -> bool {
     let zero = T::zero();
     if dirs.iter().any(|d| d.x == zero && d.y == zero) {

@@ -19,6 +19,7 @@ mod tension_box;
 mod tension_equilibrium;
 // Motion rules.
 mod body_translation;
+pub(crate) use body_translation::translation_legal;
 // The load on the body, shared by the tension and motion rules.
 mod load;
 pub(crate) use load::Loading;

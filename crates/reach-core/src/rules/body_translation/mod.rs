@@ -6,7 +6,8 @@ mod sweep;
 use super::load::Loading;
 use super::{MotionConstraint, Violation, ViolationKind};
 use crate::{Cell, Config, Env, Limb, MotionCause};
-use sweep::body_move_failure;
+pub(crate) use sweep::translation_legal;
+use sweep::{body_move_failure, body_move_legal};
 
 /// A body move translates the body in a straight line with the feet fixed; every
 /// intermediate configuration keeps the legs uncrossed and out of the body square, the body
@@ -50,7 +51,13 @@ impl MotionConstraint for BodyTranslation {
                 },
             ))
         };
-        if let Some((cause, n, d)) = body_move_failure(env, from, to) {
+        // The verdict first; the earliest failure and its cause only for a refusal.
+        let failure = if body_move_legal(env, from, to) {
+            None
+        } else {
+            body_move_failure(env, from, to)
+        };
+        if let Some((cause, n, d)) = failure {
             // n / d lies in (0, 1): the permille fits.
             return blocked(u32::try_from(n * 1000 / d).unwrap_or(999), cause);
         }

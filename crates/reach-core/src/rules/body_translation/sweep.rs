@@ -13,6 +13,11 @@
 //! The reach rule needs no sweep: a foot's distance to the moving body is convex along the
 //! line, so it is largest at an end. The ends themselves are judged by the state rules.
 //!
+//! Two entries share one sweep: [`body_move_failure`] finds the earliest failure and its
+//! cause (what the rule reports), [`translation_legal`] only the verdict, stopping at the
+//! first condition that fails (what the strict move generator asks, and what the rule asks
+//! first).
+//!
 //! # Why this is exact, without sampling
 //! Each predicate above is a boolean combination of the signs of finitely many quantities,
 //! and every one of those quantities is an *affine* function of `t`: coordinate differences
@@ -23,41 +28,65 @@
 //! at a rational root. Between consecutive roots every sign is constant, hence every
 //! predicate is; testing each root and one rational point strictly between each pair of
 //! neighbouring roots (their mediant) decides the whole open interval exactly. At a rational
-//! `t = n/d` all coordinates are scaled by `d` and the tests run in exact `i128` integers.
+//! `t = n/d` all coordinates are scaled by `d` and the tests run in exact integers.
 //!
-//! Magnitudes: doubled coordinates stay below 2^12 on the largest grid (1024 cells a side),
-//! the quantities below 2^26, so roots and mediants have denominators below 2^28, scaled
-//! coordinates below 2^41 and the products of the tests below 2^85, far inside `i128`.
+//! Magnitudes: coordinates are doubled and taken relative to the body's lower-left corner
+//! at the start, and obstacles are clipped to the move's surroundings, so every coordinate
+//! is at most `M = 4 R + 6` in size for a reach of `R` cells (feet within `2R + 1`, the
+//! displacement within `4R`, the clip margin 2). Quantities are then below `8 M^2`, roots
+//! and mediants have denominators below `32 M^2`, scaled coordinates below `32 M^3` and the
+//! products of the tests below `2^13 M^6`: inside `i64` up to `M = 322` (reach 79, above the
+//! caps' 64), far inside `i128`, which the rule uses.
 
 use crate::model::geometry::{
-    centre, orient, rect_corners, segment_enters_open_rect, segments_intersect, Segment, V2,
+    centre, corner, orient, rect_corners, segment_enters_open_rect, segments_intersect, Exact,
+    Segment, P2, V2,
 };
 use crate::model::statics::positively_span;
 use crate::model::CORNER_OFFSETS;
 use crate::{Cell, Config, Env, Limb, MotionCause};
+use std::ops::{Div, Neg, Rem};
 
-/// A point in doubled coordinates scaled by a parameter's denominator.
-type Pt = V2<i128>;
+/// The exact integer a sweep runs in: `i128` for the rule, `i64` for the strict move
+/// generator (see the magnitudes above).
+pub(crate) trait SweepInt:
+    Exact + From<i64> + Into<i128> + Neg<Output = Self> + Div<Output = Self> + Rem<Output = Self>
+{
+}
 
-fn wide(p: V2<i64>) -> Pt {
-    p.map(i128::from)
+impl<T> SweepInt for T where
+    T: Exact + From<i64> + Into<i128> + Neg<Output = T> + Div<Output = T> + Rem<Output = T>
+{
+}
+
+fn wide<T: SweepInt>(p: P2) -> V2<T> {
+    p.map(T::from)
 }
 
 /// A rational parameter `n / d` with `d > 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Param {
-    n: i128,
-    d: i128,
+struct Param<T> {
+    n: T,
+    d: T,
 }
 
-impl Param {
-    fn less(self, o: Param) -> bool {
+impl<T: SweepInt> Param<T> {
+    fn zero() -> Self {
+        Param {
+            n: T::zero(),
+            d: T::from(1),
+        }
+    }
+    fn one() -> Self {
+        Param {
+            n: T::from(1),
+            d: T::from(1),
+        }
+    }
+    fn less(self, o: Self) -> bool {
         self.n * o.d < o.n * self.d
     }
-    fn same(self, o: Param) -> bool {
-        self.n * o.d == o.n * self.d
-    }
-    fn mediant(self, o: Param) -> Param {
+    fn mediant(self, o: Self) -> Self {
         Param {
             n: self.n + o.n,
             d: self.d + o.d,
@@ -65,121 +94,270 @@ impl Param {
     }
 }
 
-/// One body move: the start corner, the displacement and the fixed feet, doubled.
-struct BodyMove {
-    b0: Pt,
-    delta: Pt,
-    feet: [Pt; 4],
-    /// Obstacles that can be touched at all (index, doubled corners).
-    obstacles: Vec<(usize, Pt, Pt)>,
+/// One body move, doubled, relative to the body's lower-left corner at the start: the
+/// displacement and the fixed feet.
+pub(crate) struct BodyMove<T> {
+    delta: V2<T>,
+    feet: [V2<T>; 4],
+    /// Obstacles that can be touched at all (index in the world, doubled corners clipped
+    /// to the move's surroundings).
+    obstacles: Vec<(usize, V2<T>, V2<T>)>,
 }
 
 /// The configuration at parameter `n/d`, every coordinate scaled by `d`.
-struct Scene {
-    body: Pt,
-    side: i128,
-    shoulders: [Pt; 4],
-    feet: [Pt; 4],
-    scale: i128,
+struct Scene<T> {
+    body: V2<T>,
+    side: T,
+    shoulders: [V2<T>; 4],
+    feet: [V2<T>; 4],
+    scale: T,
 }
 
-impl BodyMove {
+/// One condition of the rule, whose failure names one [`MotionCause`].
+#[derive(Clone, Copy, Debug)]
+enum Condition {
+    /// Leg `i` enters the open body square.
+    LegThroughBody(usize),
+    /// Legs `i < j` intersect.
+    LegsCross(usize, usize),
+    /// The body square enters obstacle `k` (an index into `BodyMove::obstacles`).
+    BodyThroughObstacle(usize),
+    /// Leg `i` enters obstacle `k`: `(k, i)`.
+    LegThroughObstacle(usize, usize),
+    /// The legs no longer span the plane positively.
+    Tension,
+}
+
+impl Condition {
+    fn cause<T>(self, mv: &BodyMove<T>) -> MotionCause {
+        match self {
+            Condition::LegThroughBody(i) => MotionCause::LegThroughBody {
+                foot: Limb::foot(i),
+            },
+            Condition::LegsCross(i, j) => MotionCause::LegsCross {
+                a: Limb::foot(i),
+                b: Limb::foot(j),
+            },
+            Condition::BodyThroughObstacle(k) => MotionCause::BodyThroughObstacle {
+                obstacle: mv.obstacles[k].0,
+            },
+            Condition::LegThroughObstacle(k, i) => MotionCause::LegThroughObstacle {
+                foot: Limb::foot(i),
+                obstacle: mv.obstacles[k].0,
+            },
+            Condition::Tension => MotionCause::NoTensionEquilibrium,
+        }
+    }
+
+    /// Appends the affine quantities whose signs decide the condition.
+    fn quantities<T: SweepInt>(self, mv: &BodyMove<T>, s: &Scene<T>, out: &mut Vec<T>) {
+        let (a, f) = (&s.shoulders, &s.feet);
+        match self {
+            Condition::LegThroughBody(i) => out.extend_from_slice((f[i] - a[i]).as_slice()),
+            Condition::LegsCross(i, j) => {
+                out.push(orient(a[i], f[i], a[j]));
+                out.push(orient(a[i], f[i], f[j]));
+                out.push(orient(a[j], f[j], a[i]));
+                out.push(orient(a[j], f[j], f[i]));
+            }
+            Condition::BodyThroughObstacle(k) => {
+                let (lo, hi) = mv.obstacle(k, s);
+                for k in 0..2 {
+                    out.push(s.body[k] - hi[k]);
+                    out.push(s.body[k] + s.side - lo[k]);
+                }
+            }
+            Condition::LegThroughObstacle(k, i) => {
+                let (lo, hi) = mv.obstacle(k, s);
+                for k in 0..2 {
+                    out.push(a[i][k] - lo[k]);
+                    out.push(a[i][k] - hi[k]);
+                }
+                for c in rect_corners(lo, hi) {
+                    out.push(orient(a[i], f[i], c));
+                }
+            }
+            Condition::Tension => {
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        out.push((f[i] - a[i]).perp(&(f[j] - a[j])));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Appends the quantities that matter only when one of [`Self::quantities`] vanishes
+    /// all along the move: collinear legs, whose overlap tests compare coordinates.
+    fn degenerate<T: SweepInt>(self, s: &Scene<T>, out: &mut Vec<T>) {
+        if let Condition::LegsCross(i, j) = self {
+            let (a, f) = (&s.shoulders, &s.feet);
+            for d in [f[i] - a[j], f[j] - a[i], f[i] - a[i], f[j] - a[j]] {
+                out.extend_from_slice(d.as_slice());
+            }
+        }
+    }
+
+    /// Whether the condition fails in the scene.
+    fn bad<T: SweepInt>(self, mv: &BodyMove<T>, s: &Scene<T>) -> bool {
+        let (a, f) = (&s.shoulders, &s.feet);
+        match self {
+            Condition::LegThroughBody(i) => {
+                // A leg enters the open body square exactly when it leaves its corner
+                // pointing strictly inwards along both axes.
+                let (ox, oy) = CORNER_OFFSETS[i];
+                let u = f[i] - a[i];
+                let zero = T::zero();
+                let inward_x = if ox == 0 { u[0] > zero } else { u[0] < zero };
+                let inward_y = if oy == 0 { u[1] > zero } else { u[1] < zero };
+                inward_x && inward_y
+            }
+            Condition::LegsCross(i, j) => {
+                segments_intersect(Segment::new(a[i], f[i]), Segment::new(a[j], f[j]))
+            }
+            Condition::BodyThroughObstacle(k) => {
+                let (lo, hi) = mv.obstacle(k, s);
+                (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k])
+            }
+            Condition::LegThroughObstacle(k, i) => {
+                let (lo, hi) = mv.obstacle(k, s);
+                segment_enters_open_rect(Segment::new(a[i], f[i]), lo, hi)
+            }
+            Condition::Tension => !positively_span(&[0, 1, 2, 3].map(|i| f[i] - a[i])),
+        }
+    }
+}
+
+/// The quantities and roots of one condition (buffers reused across conditions).
+struct Work<T> {
+    q0: Vec<T>,
+    q1: Vec<T>,
+    roots: Vec<Param<T>>,
+}
+
+impl<T: SweepInt> BodyMove<T> {
+    /// The move of the body of `from` to `to` in `env`'s world.
     fn new(env: &Env, from: &Config, to: Cell) -> Self {
-        let b0 = wide(crate::model::geometry::corner(from.body));
-        let b1 = wide(crate::model::geometry::corner(to));
-        let feet = from.feet.map(|f| wide(centre(f)));
-        // Everything swept lies in the bounding box of the feet and both body squares.
-        let side = Pt::new(2, 2);
-        let mut lo = b0.inf(&b1);
-        let mut hi = b0.sup(&b1) + side;
+        let obstacles = env.world().obstacles.iter().map(|o| (o.lo2(), o.hi2()));
+        Self::between(
+            corner(from.body),
+            from.feet.map(centre),
+            corner(to),
+            obstacles,
+        )
+    }
+
+    /// The move of the body's lower-left corner from `b0` to `b1` with the feet's centres
+    /// at `feet`, among `obstacles` (lower and upper corners, in the world's order), all
+    /// doubled.
+    fn between(b0: P2, feet: [P2; 4], b1: P2, obstacles: impl Iterator<Item = (P2, P2)>) -> Self {
+        let delta = b1 - b0;
+        let feet = feet.map(|f| f - b0);
+        // Everything swept lies in the closed bounding box of the feet and both body
+        // squares. An obstacle's open interior meets that box exactly when its part inside
+        // the box grown by 2 does, so obstacles are clipped to the grown box (which also
+        // bounds every coordinate by the reach).
+        let zero = P2::zeros();
+        let (mut lo, mut hi) = (zero.inf(&delta), zero.sup(&delta) + P2::new(2, 2));
         for f in feet {
             lo = lo.inf(&f);
             hi = hi.sup(&f);
         }
-        let obstacles = env
-            .world()
-            .obstacles
-            .iter()
+        let (lo, hi) = (lo - P2::new(2, 2), hi + P2::new(2, 2));
+        let obstacles = obstacles
             .enumerate()
-            .filter_map(|(i, o)| {
-                let (l, h) = (wide(o.lo2()), wide(o.hi2()));
-                let touches = (0..2).all(|k| l[k] < hi[k] && h[k] > lo[k]);
-                touches.then_some((i, l, h))
+            .filter_map(|(i, (l, h))| {
+                let (l, h) = ((l - b0).sup(&lo), (h - b0).inf(&hi));
+                (l.x < h.x && l.y < h.y).then(|| (i, wide(l), wide(h)))
             })
             .collect();
         Self {
-            b0,
-            delta: b1 - b0,
-            feet,
+            delta: wide(delta),
+            feet: feet.map(wide),
             obstacles,
         }
     }
 
-    fn scene(&self, t: Param) -> Scene {
-        let body = self.b0 * t.d + self.delta * t.n;
-        let shoulders = CORNER_OFFSETS
-            .map(|(ox, oy)| body + Pt::new(2 * i128::from(ox), 2 * i128::from(oy)) * t.d);
+    fn scene(&self, t: Param<T>) -> Scene<T> {
+        let body = self.delta * t.n;
+        let shoulders = CORNER_OFFSETS.map(|(ox, oy)| {
+            body + V2::new(T::from(2 * i64::from(ox)), T::from(2 * i64::from(oy))) * t.d
+        });
         Scene {
             body,
-            side: 2 * t.d,
+            side: T::from(2) * t.d,
             shoulders,
             feet: self.feet.map(|f| f * t.d),
             scale: t.d,
         }
     }
 
-    /// The earliest parameter in (0, 1) at which `bad` holds, as the start of the first bad
-    /// stretch: a root where `bad` holds there, or the root (or 0) opening an open interval
-    /// on which it holds. `main` lists the affine quantities whose signs decide `bad`;
-    /// `degenerate` lists more that matter only when one of `main` vanishes identically.
-    fn first_bad(
-        &self,
-        main: &dyn Fn(&Scene, &mut Vec<i128>),
-        degenerate: &dyn Fn(&Scene, &mut Vec<i128>),
-        bad: &dyn Fn(&Scene) -> bool,
-    ) -> Option<Param> {
-        let (s0, s1) = (self.scene(ZERO), self.scene(ONE));
-        let (mut q0, mut q1) = (Vec::with_capacity(16), Vec::with_capacity(16));
-        main(&s0, &mut q0);
-        main(&s1, &mut q1);
-        if q0.iter().zip(&q1).any(|(&a, &b)| a == 0 && b == 0) {
-            degenerate(&s0, &mut q0);
-            degenerate(&s1, &mut q1);
-        }
-        let mut roots: Vec<Param> = q0
+    /// Obstacle `k`'s corners scaled like the scene.
+    fn obstacle(&self, k: usize, s: &Scene<T>) -> (V2<T>, V2<T>) {
+        let (_, lo, hi) = self.obstacles[k];
+        (lo * s.scale, hi * s.scale)
+    }
+
+    /// Every condition, in the order ties are broken.
+    fn conditions(&self) -> impl Iterator<Item = Condition> {
+        let n = self.obstacles.len();
+        (0..4)
+            .map(Condition::LegThroughBody)
+            .chain((0..4).flat_map(|i| (i + 1..4).map(move |j| Condition::LegsCross(i, j))))
+            .chain((0..n).map(Condition::BodyThroughObstacle))
+            .chain((0..n).flat_map(|k| (0..4).map(move |i| Condition::LegThroughObstacle(k, i))))
+            .chain(std::iter::once(Condition::Tension))
+    }
+
+    /// The earliest parameter in (0, 1) at which condition `c` fails, as the start of the
+    /// first bad stretch: a root where it fails there, or the root (or 0) opening an open
+    /// interval on which it fails. `ends` are the scenes at 0, 1 and 1/2.
+    fn first_bad(&self, c: Condition, ends: &[Scene<T>; 3], w: &mut Work<T>) -> Option<Param<T>> {
+        let zero = T::zero();
+        w.q0.clear();
+        w.q1.clear();
+        c.quantities(self, &ends[0], &mut w.q0);
+        c.quantities(self, &ends[1], &mut w.q1);
+        if w.q0
             .iter()
-            .zip(&q1)
-            .filter_map(|(&a, &b1)| {
+            .zip(&w.q1)
+            .any(|(&a, &b)| a == zero && b == zero)
+        {
+            c.degenerate(&ends[0], &mut w.q0);
+            c.degenerate(&ends[1], &mut w.q1);
+        }
+        w.roots.clear();
+        w.roots
+            .extend(w.q0.iter().zip(&w.q1).filter_map(|(&a, &b1)| {
                 // a + (b1 - a) t = 0 at t = a / (a - b1).
                 let (mut n, mut d) = (a, a - b1);
-                if d == 0 {
+                if d == zero {
                     return None;
                 }
-                if d < 0 {
+                if d < zero {
                     (n, d) = (-n, -d);
                 }
-                (n > 0 && n < d).then(|| {
+                (n > zero && n < d).then(|| {
                     let g = gcd(n, d);
                     Param { n: n / g, d: d / g }
                 })
-            })
-            .collect();
-        roots.sort_by(|x, y| {
-            if x.same(*y) {
-                std::cmp::Ordering::Equal
-            } else if x.less(*y) {
-                std::cmp::Ordering::Less
+            }));
+        // Reduced fractions: equal values are equal pairs.
+        w.roots
+            .sort_unstable_by(|x, y| (x.n * y.d).cmp(&(y.n * x.d)));
+        w.roots.dedup();
+        let mut prev = Param::zero();
+        for r in w.roots.iter().copied().chain(std::iter::once(Param::one())) {
+            // Most conditions have no root inside the move: their one test is at 1/2.
+            let mid = if w.roots.is_empty() {
+                None
             } else {
-                std::cmp::Ordering::Greater
-            }
-        });
-        roots.dedup_by(|x, y| x.same(*y));
-        let mut prev = ZERO;
-        for r in roots.iter().copied().chain(std::iter::once(ONE)) {
-            if bad(&self.scene(prev.mediant(r))) {
+                Some(self.scene(prev.mediant(r)))
+            };
+            if c.bad(self, mid.as_ref().unwrap_or(&ends[2])) {
                 return Some(prev);
             }
-            if r != ONE && bad(&self.scene(r)) {
+            if r != Param::one() && c.bad(self, &self.scene(r)) {
                 return Some(r);
             }
             prev = r;
@@ -187,75 +365,82 @@ impl BodyMove {
         None
     }
 
+    /// The scenes at 0, 1 and 1/2.
+    fn ends(&self) -> [Scene<T>; 3] {
+        let half = Param::zero().mediant(Param::one());
+        [
+            self.scene(Param::zero()),
+            self.scene(Param::one()),
+            self.scene(half),
+        ]
+    }
+
+    fn work() -> Work<T> {
+        Work {
+            q0: Vec::with_capacity(16),
+            q1: Vec::with_capacity(16),
+            roots: Vec::with_capacity(16),
+        }
+    }
+
     /// The first thing wrong with the scene, if any (the whole predicate at once: the tests'
-    /// oracle for the per-condition sweep).
+    /// oracle for the sweep).
     #[cfg(test)]
-    fn failure(&self, s: &Scene) -> Option<MotionCause> {
-        let (a, f) = (&s.shoulders, &s.feet);
-        for i in 0..4 {
-            // A leg enters the open body square exactly when it leaves its corner pointing
-            // strictly inwards along both axes.
-            let (ox, oy) = CORNER_OFFSETS[i];
-            let u = f[i] - a[i];
-            let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
-            let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
-            if inward_x && inward_y {
-                return Some(MotionCause::LegThroughBody {
-                    foot: Limb::foot(i),
-                });
-            }
+    fn failure(&self, s: &Scene<T>) -> Option<MotionCause> {
+        self.conditions()
+            .find(|c| c.bad(self, s))
+            .map(|c| c.cause(self))
+    }
+
+    /// Whether every configuration strictly inside the move is legal.
+    fn legal(&self, boom_min: f64) -> bool {
+        if (0..4).any(|i| self.too_short(i, boom_min).is_some()) {
+            return false;
         }
-        for i in 0..4 {
-            for j in i + 1..4 {
-                if segments_intersect(Segment::new(a[i], f[i]), Segment::new(a[j], f[j])) {
-                    return Some(MotionCause::LegsCross {
-                        a: Limb::foot(i),
-                        b: Limb::foot(j),
-                    });
+        let ends = self.ends();
+        let mut w = Self::work();
+        self.conditions()
+            .all(|c| self.first_bad(c, &ends, &mut w).is_none())
+    }
+
+    /// The first failure and where its illegal stretch begins.
+    fn failure_along(&self, boom_min: f64) -> Option<(Param<T>, MotionCause)> {
+        let ends = self.ends();
+        let mut w = Self::work();
+        let mut best: Option<(Param<T>, MotionCause)> = None;
+        for c in self.conditions() {
+            if let Some(t) = self.first_bad(c, &ends, &mut w) {
+                if best.is_none_or(|(b, _)| t.less(b)) {
+                    best = Some((t, c.cause(self)));
                 }
             }
         }
-        for &(obstacle, lo, hi) in &self.obstacles {
-            let (lo, hi) = (lo * s.scale, hi * s.scale);
-            let overlap = (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k]);
-            if overlap {
-                return Some(MotionCause::BodyThroughObstacle { obstacle });
-            }
-            for i in 0..4 {
-                if segment_enters_open_rect(Segment::new(a[i], f[i]), lo, hi) {
-                    return Some(MotionCause::LegThroughObstacle {
-                        foot: Limb::foot(i),
-                        obstacle,
-                    });
+        for i in 0..4 {
+            if let Some(t) = self.first_too_short(i, boom_min) {
+                if best.is_none_or(|(b, _)| t.less(b)) {
+                    best = Some((
+                        t,
+                        MotionCause::BoomTooShort {
+                            foot: Limb::foot(i),
+                        },
+                    ));
                 }
             }
         }
-        let u: [Pt; 4] = [0, 1, 2, 3].map(|i| f[i] - a[i]);
-        if !positively_span(&u) {
-            return Some(MotionCause::NoTensionEquilibrium);
-        }
-        None
+        best
     }
 }
 
-fn gcd(mut a: i128, mut b: i128) -> i128 {
-    while b != 0 {
+fn gcd<T: SweepInt>(mut a: T, mut b: T) -> T {
+    let zero = T::zero();
+    while b != zero {
         (a, b) = (b, a % b);
     }
-    a.abs()
-}
-
-const ZERO: Param = Param { n: 0, d: 1 };
-const ONE: Param = Param { n: 1, d: 1 };
-
-fn leg_enters_body(s: &Scene, i: usize) -> bool {
-    // A leg enters the open body square exactly when it leaves its corner pointing strictly
-    // inwards along both axes.
-    let (ox, oy) = CORNER_OFFSETS[i];
-    let u = s.feet[i] - s.shoulders[i];
-    let inward_x = if ox == 0 { u[0] > 0 } else { u[0] < 0 };
-    let inward_y = if oy == 0 { u[1] > 0 } else { u[1] < 0 };
-    inward_x && inward_y
+    if a < zero {
+        -a
+    } else {
+        a
+    }
 }
 
 /// The first failure along the move of the body of `from` to `to`, as the cause and the
@@ -270,149 +455,52 @@ pub fn body_move_failure(env: &Env, from: &Config, to: Cell) -> Option<(MotionCa
     if from.body == to {
         return None;
     }
-    let mv = BodyMove::new(env, from, to);
-    let mut best: Option<(Param, MotionCause)> = None;
-    let mut consider = |cause: MotionCause,
-                        main: &dyn Fn(&Scene, &mut Vec<i128>),
-                        degenerate: &dyn Fn(&Scene, &mut Vec<i128>),
-                        bad: &dyn Fn(&Scene) -> bool| {
-        if let Some(t) = mv.first_bad(main, degenerate, bad) {
-            if best.is_none_or(|(b, _)| t.less(b)) {
-                best = Some((t, cause));
-            }
-        }
-    };
-    let none = |_: &Scene, _: &mut Vec<i128>| {};
-    let u = |s: &Scene, i: usize| s.feet[i] - s.shoulders[i];
-    for i in 0..4 {
-        consider(
-            MotionCause::LegThroughBody {
-                foot: Limb::foot(i),
-            },
-            &|s, out| out.extend_from_slice(u(s, i).as_slice()),
-            &none,
-            &|s| leg_enters_body(s, i),
-        );
-    }
-    for i in 0..4 {
-        for j in i + 1..4 {
-            consider(
-                MotionCause::LegsCross {
-                    a: Limb::foot(i),
-                    b: Limb::foot(j),
-                },
-                &|s, out| {
-                    let (a, f) = (&s.shoulders, &s.feet);
-                    out.push(orient(a[i], f[i], a[j]));
-                    out.push(orient(a[i], f[i], f[j]));
-                    out.push(orient(a[j], f[j], a[i]));
-                    out.push(orient(a[j], f[j], f[i]));
-                },
-                // Collinear legs: the overlap tests compare coordinates.
-                &|s, out| {
-                    let (a, f) = (&s.shoulders, &s.feet);
-                    for d in [f[i] - a[j], f[j] - a[i], u(s, i), u(s, j)] {
-                        out.extend_from_slice(d.as_slice());
-                    }
-                },
-                &|s| {
-                    segments_intersect(
-                        Segment::new(s.shoulders[i], s.feet[i]),
-                        Segment::new(s.shoulders[j], s.feet[j]),
-                    )
-                },
-            );
-        }
-    }
-    for &(obstacle, lo, hi) in &mv.obstacles {
-        consider(
-            MotionCause::BodyThroughObstacle { obstacle },
-            &|s, out| {
-                let (lo, hi) = (lo * s.scale, hi * s.scale);
-                for k in 0..2 {
-                    out.push(s.body[k] - hi[k]);
-                    out.push(s.body[k] + s.side - lo[k]);
-                }
-            },
-            &none,
-            &|s| {
-                let (lo, hi) = (lo * s.scale, hi * s.scale);
-                (0..2).all(|k| s.body[k] < hi[k] && s.body[k] + s.side > lo[k])
-            },
-        );
-    }
-    for &(obstacle, lo, hi) in &mv.obstacles {
-        for i in 0..4 {
-            consider(
-                MotionCause::LegThroughObstacle {
-                    foot: Limb::foot(i),
-                    obstacle,
-                },
-                &|s, out| {
-                    let (lo, hi) = (lo * s.scale, hi * s.scale);
-                    let (a, f) = (s.shoulders[i], s.feet[i]);
-                    for k in 0..2 {
-                        out.push(a[k] - lo[k]);
-                        out.push(a[k] - hi[k]);
-                    }
-                    for c in rect_corners(lo, hi) {
-                        out.push(orient(a, f, c));
-                    }
-                },
-                &none,
-                &|s| {
-                    let (lo, hi) = (lo * s.scale, hi * s.scale);
-                    segment_enters_open_rect(Segment::new(s.shoulders[i], s.feet[i]), lo, hi)
-                },
-            );
-        }
-    }
-    consider(
-        MotionCause::NoTensionEquilibrium,
-        &|s, out| {
-            for i in 0..4 {
-                for j in i + 1..4 {
-                    out.push(u(s, i).perp(&u(s, j)));
-                }
-            }
-        },
-        &none,
-        &|s| !positively_span(&[0, 1, 2, 3].map(|i| u(s, i))),
-    );
     let boom_min = env.robot().motion.boom_min_or_default();
-    for i in 0..4 {
-        if let Some(t) = mv.first_too_short(i, boom_min) {
-            if best.is_none_or(|(b, _)| t.less(b)) {
-                best = Some((
-                    t,
-                    MotionCause::BoomTooShort {
-                        foot: Limb::foot(i),
-                    },
-                ));
-            }
-        }
-    }
-    best.map(|(t, cause)| (cause, t.n, t.d))
+    BodyMove::<i128>::new(env, from, to)
+        .failure_along(boom_min)
+        .map(|(t, cause)| (cause, t.n, t.d))
+}
+
+/// Whether every configuration strictly inside the move of the body of `from` to `to` is
+/// legal: the verdict of [`body_move_failure`] without its reason.
+pub fn body_move_legal(env: &Env, from: &Config, to: Cell) -> bool {
+    let boom_min = env.robot().motion.boom_min_or_default();
+    from.body == to || BodyMove::<i128>::new(env, from, to).legal(boom_min)
+}
+
+/// [`body_move_legal`] in the scalar `T`, for a move given by the body's lower-left corner
+/// `b0` before and `b1` after, the feet's centres and every obstacle's corners (all
+/// doubled): what the strict move generator calls, in `i64`, without building a
+/// configuration.
+pub fn translation_legal<T: SweepInt>(
+    b0: P2,
+    feet: [P2; 4],
+    b1: P2,
+    obstacles: impl Iterator<Item = (P2, P2)>,
+    boom_min: f64,
+) -> bool {
+    b0 == b1 || BodyMove::<T>::between(b0, feet, b1, obstacles).legal(boom_min)
 }
 
 /// Denominator of the parameter reported for a leg's length: the entry into the short
 /// stretch is irrational in general, so it is given as the first multiple of 2^-20 of the
 /// move inside it.
-const SHORT_DENOM: i128 = 1 << 20;
+const SHORT_DENOM: i64 = 1 << 20;
 
-impl BodyMove {
-    /// Where leg `i` first gets shorter than `boom_min` (cells), if it does inside the
-    /// move. The squared distance from the moving shoulder `a0 + t D` to the foot `f` is
-    /// the quadratic `|w|^2 + 2 t (w.D) + t^2 |D|^2` with `w = a0 - f`; its minimum over
-    /// the line is at `t* = -(w.D) / |D|^2`, with value `(|w|^2 |D|^2 - (w.D)^2) / |D|^2`.
-    /// The ends are legal stances, whose legs are at least `sqrt(2)/2 >= boom_min` long, so
-    /// the leg is too short somewhere exactly when `t*` lies in (0, 1) and that minimum is
-    /// below `boom_min^2` (in doubled coordinates, `4 boom_min^2`): decided with the exact
-    /// integers on the left and one rounded product on the right.
-    fn first_too_short(&self, i: usize, boom_min: f64) -> Option<Param> {
-        let a0 = self.scene(ZERO).shoulders[i];
-        let w = a0 - self.feet[i];
-        let d = self.delta;
+impl<T: SweepInt> BodyMove<T> {
+    /// `(|D|^2, w.D, |w|^2)` of leg `i` when it gets shorter than `boom_min` (cells)
+    /// inside the move. The squared distance from the moving shoulder `a0 + t D` to the
+    /// foot `f` is the quadratic `|w|^2 + 2 t (w.D) + t^2 |D|^2` with `w = a0 - f`; its
+    /// minimum over the line is at `t* = -(w.D) / |D|^2`, with value `(|w|^2 |D|^2 -
+    /// (w.D)^2) / |D|^2`. The ends are legal stances, whose legs are at least `sqrt(2)/2 >=
+    /// boom_min` long, so the leg is too short somewhere exactly when `t*` lies in (0, 1)
+    /// and that minimum is below `boom_min^2` (in doubled coordinates, `4 boom_min^2`):
+    /// decided with the exact integers on the left and one rounded product on the right.
+    fn too_short(&self, i: usize, boom_min: f64) -> Option<(i128, i128, i128)> {
+        let (ox, oy) = CORNER_OFFSETS[i];
+        let a0 = V2::new(T::from(2 * i64::from(ox)), T::from(2 * i64::from(oy)));
+        let w = (a0 - self.feet[i]).map(Into::<i128>::into);
+        let d = self.delta.map(Into::<i128>::into);
         let dd = d[0] * d[0] + d[1] * d[1];
         let wd = w[0] * d[0] + w[1] * d[1];
         let ww = w[0] * w[0] + w[1] * w[1];
@@ -422,18 +510,23 @@ impl BodyMove {
         // Magnitudes below 2^52: exact in f64.
         let gap = (ww * dd - wd * wd) as f64;
         let limit = 4.0 * boom_min * boom_min;
-        if gap >= limit * dd as f64 {
-            return None;
-        }
+        (gap < limit * dd as f64).then_some((dd, wd, ww))
+    }
+
+    /// Where leg `i` first gets shorter than `boom_min` (cells), if it does inside the
+    /// move ([`Self::too_short`]).
+    fn first_too_short(&self, i: usize, boom_min: f64) -> Option<Param<T>> {
+        let (dd, wd, ww) = self.too_short(i, boom_min)?;
         // The entry root of |w + t D|^2 = limit.
+        let limit = 4.0 * boom_min * boom_min;
         let (dd, wd, ww) = (dd as f64, wd as f64, ww as f64);
         let disc = (wd * wd - dd * (ww - limit)).max(0.0);
         let t = ((-wd - disc.sqrt()) / dd).clamp(0.0, 1.0);
-        let n = ((t * SHORT_DENOM as f64).ceil() as i128).clamp(1, SHORT_DENOM - 1);
+        let n = ((t * SHORT_DENOM as f64).ceil() as i64).clamp(1, SHORT_DENOM - 1);
         let g = gcd(n, SHORT_DENOM);
         Some(Param {
-            n: n / g,
-            d: SHORT_DENOM / g,
+            n: T::from(n / g),
+            d: T::from(SHORT_DENOM / g),
         })
     }
 }
@@ -508,7 +601,7 @@ mod tests {
                     continue;
                 }
                 moves += 1;
-                let mv = BodyMove::new(&env, &from, to);
+                let mv = BodyMove::<i128>::new(&env, &from, to);
                 let sampled =
                     (1..128).any(|k| mv.failure(&mv.scene(Param { n: k, d: 128 })).is_some());
                 let exact = body_move_failure(&env, &from, to).is_some();
@@ -558,10 +651,19 @@ mod tests {
                 continue;
             }
             legal += 1;
-            let mv = BodyMove::new(&env, &from, to);
+            let mv = BodyMove::<i128>::new(&env, &from, to);
             let sampled = (1..64).find(|&k| mv.failure(&mv.scene(Param { n: k, d: 64 })).is_some());
             let exact = body_move_failure(&env, &from, to);
             exact_fail += usize::from(exact.is_some());
+            // Both verdict-only entries, in both scalars, agree with the failure.
+            assert_eq!(body_move_legal(&env, &from, to), exact.is_none());
+            let obstacles = env.world().obstacles.iter().map(|o| (o.lo2(), o.hi2()));
+            let (feet, b0, b1) = (from.feet.map(centre), corner(from.body), corner(to));
+            let boom_min = env.robot().motion.boom_min_or_default();
+            assert_eq!(
+                translation_legal::<i64>(b0, feet, b1, obstacles, boom_min),
+                exact.is_none()
+            );
             if let Some(k) = sampled {
                 sampled_fail += 1;
                 let (_, n, d) = exact.unwrap_or_else(|| panic!("{from} -> {to}"));
