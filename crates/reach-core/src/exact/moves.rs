@@ -75,6 +75,35 @@ fn paper_profile(problem: &Problem) -> Option<bool> {
     paper.then_some(anchors)
 }
 
+/// The foot offsets after a body move by `d` that puts foot1 at offset `e` (`rel` are the
+/// feet's offsets before, as `(dx, dy)`), when every foot stays within reach with its leg
+/// clear of the body's centre lines: the translation-invariant part of a body move both
+/// fast back ends decide first.
+#[inline]
+pub(super) fn moved_offsets(
+    pk: &Packing,
+    t: &ShapeTables,
+    rel: &[(i32, i32); 4],
+    e: u32,
+    d: (i32, i32),
+) -> Option<[u32; 4]> {
+    if !t.plus_ok(0, e) {
+        return None;
+    }
+    let mut next = [e, 0, 0, 0];
+    for k in 1..4 {
+        let (nx, ny) = (rel[k].0 - d.0, rel[k].1 - d.1);
+        if !pk.in_square(nx, ny) {
+            return None;
+        }
+        next[k] = pk.offset_index(nx, ny);
+        if !(t.in_reach(next[k]) && t.plus_ok(k, next[k])) {
+            return None;
+        }
+    }
+    Some(next)
+}
+
 impl<'a> MoveGen<'a> {
     /// The generator for a problem, using the fast path where it applies.
     pub fn new(problem: &'a Problem, pk: Packing) -> Self {
@@ -316,21 +345,10 @@ impl<'a> MoveGen<'a> {
             {
                 continue;
             }
-            let mut next = [e, 0, 0, 0];
-            let mut ok = t.plus_ok(0, e);
-            for k in 1..4 {
-                if !ok {
-                    break;
-                }
-                let (nx, ny) = (rel[k].0 - ddx, rel[k].1 - ddy);
-                if !pk.in_square(nx, ny) {
-                    ok = false;
-                    break;
-                }
-                next[k] = pk.offset_index(nx, ny);
-                ok = t.in_reach(next[k]) && t.plus_ok(k, next[k]);
-            }
-            if !ok || !t.tension_ok(&next) {
+            let Some(next) = moved_offsets(pk, t, &rel, e, (ddx, ddy)) else {
+                continue;
+            };
+            if !t.tension_ok(&next) {
                 continue;
             }
             if PAIRS

@@ -18,7 +18,7 @@
 //!
 //! All of its geometry is the model's one exact geometry (`model::geometry`).
 
-use super::moves::MoveGen;
+use super::moves::{moved_offsets, MoveGen};
 use super::offset_tables::ShapeTables;
 use super::packing::{Node, Packing};
 use crate::model::geometry::{centre, corner, segment_enters_open_rect, shoulder, Segment, P2};
@@ -249,24 +249,12 @@ impl<'a> StrictMoves<'a> {
                     continue;
                 }
             }
-            let mut next = [e, 0, 0, 0];
-            let mut ok = t.plus_ok(0, e);
-            for k in 1..4 {
-                if !ok {
-                    break;
-                }
-                let (nx, ny) = (rel[k].0 - ddx, rel[k].1 - ddy);
-                if !pk.in_square(nx, ny) {
-                    ok = false;
-                    break;
-                }
-                next[k] = pk.offset_index(nx, ny);
-                ok = t.in_reach(next[k]) && t.plus_ok(k, next[k]);
-            }
-            if !ok
-                || super::offset_tables::PAIRS
-                    .iter()
-                    .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
+            let Some(next) = moved_offsets(pk, t, &rel, e, (ddx, ddy)) else {
+                continue;
+            };
+            if super::offset_tables::PAIRS
+                .iter()
+                .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
             {
                 continue;
             }
