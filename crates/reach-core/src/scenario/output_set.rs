@@ -41,7 +41,9 @@
 //!   folders is touched. `KEY` is the first output's name and a hash of the list of outputs
 //!   relative to its folder: a command writing other outputs (`render` without `--svg`
 //!   after one with it) is another set, which takes over the names they share by the
-//!   journaled moves and leaves the other names, and the other set's folder, as they were.
+//!   journaled moves and leaves the other names, and the other set's folder, as they were;
+//!   when it took the other set's last name (a set folder lists its names in `names`), that
+//!   set's link and folder are removed after the commit.
 //!   A copied or moved folder (`cp -R` keeps links) is the same set.
 //! - **Otherwise** (Windows; a final name that is not yet such a link, as written by an
 //!   earlier version of `reach`, by hand or by another command sharing one output): the
@@ -95,7 +97,10 @@
 //! line of its holder, and removed (still locked) when the set is done. A second writer of
 //! any output of a held set is refused at once with [`OutputError::Busy`], which names the holder: of two runs writing one set at
 //! once, one writes its whole set and the other nothing. The lock is released by the kernel
-//! when its holder dies, so a killed run never blocks the next.
+//! when its holder dies, so a killed run never blocks the next. A set holds one open file per
+//! output: when the soft limit on open files is too low for that, it is raised up to the hard
+//! limit, and a set larger than even that is refused ([`OutputError::TooMany`]) before
+//! anything is written (`tests/faults.rs`).
 
 use super::files::{sync_dir, write_atomic};
 use serde::{Deserialize, Serialize};
@@ -138,6 +143,21 @@ pub enum OutputError {
     Twice {
         /// The output.
         path: String,
+    },
+    /// The set has more outputs than the process may hold lock files open for.
+    #[error(
+        "{path}: this command writes {count} outputs at once and holds a lock on each until \
+         all are in place, but this process may open only {limit} files (`ulimit -n`, the hard \
+         limit); nothing was written: raise the limit, or write fewer outputs at once (e.g. \
+         `reach gen --count` into several folders)"
+    )]
+    TooMany {
+        /// The first output.
+        path: String,
+        /// How many outputs the set has.
+        count: usize,
+        /// The hard limit on open files.
+        limit: u64,
     },
 }
 
@@ -198,7 +218,7 @@ pub struct OutputSet {
     /// The prefix of the set's staging and set folders: `.KEY`.
     key: String,
     /// The lock files and their paths.
-    locks: Vec<(PathBuf, fs::File)>,
+    locks: Locks,
     /// Folders [`begin`](Self::begin) created, outermost first: removed again (when empty)
     /// if the set is dropped uncommitted, so a failed run leaves nothing where was nothing.
     created: Vec<PathBuf>,
@@ -211,9 +231,7 @@ impl Drop for OutputSet {
     fn drop(&mut self) {
         self.stages.clear();
         self.linked = None;
-        for (path, _) in &self.locks {
-            let _ = fs::remove_file(path);
-        }
+        self.locks.release();
         if !self.committed {
             for d in self.created.iter().rev() {
                 let _ = fs::remove_dir(d);
@@ -269,6 +287,72 @@ fn short_hash(p: &str) -> String {
         h = h.wrapping_mul(0x0100_0193);
     }
     format!("{h:08x}")
+}
+
+/// The lock files of a set, removed (still locked) when released or dropped, so that a set
+/// refused or failed part-way through locking leaves none behind.
+#[derive(Debug, Default)]
+struct Locks(Vec<(PathBuf, fs::File)>);
+
+impl Locks {
+    fn release(&mut self) {
+        for (path, _) in self.0.drain(..) {
+            let _ = fs::remove_file(path);
+        }
+    }
+}
+
+impl Drop for Locks {
+    fn drop(&mut self) {
+        self.release();
+    }
+}
+
+/// Folders made for a set that is not yet begun: removed again (when empty) if it is refused.
+#[derive(Debug, Default)]
+struct Created(Vec<PathBuf>);
+
+impl Drop for Created {
+    fn drop(&mut self) {
+        for d in self.0.iter().rev() {
+            let _ = fs::remove_dir(d);
+        }
+    }
+}
+
+/// Open files a set needs beside its lock files: the files being written, staging, and
+/// what the process has open already.
+const SPARE_FILES: u64 = 64;
+
+/// Makes room for a set of `count` outputs, each holding a lock file open: raises the soft
+/// limit on open files up to the hard one when it is too low (as Go's runtime does for
+/// every program), or refuses the set before anything is written.
+fn room_for_locks(count: usize, first: &Path) -> Result<(), OutputError> {
+    #[cfg(unix)]
+    {
+        use rustix::process::{getrlimit, setrlimit, Resource, Rlimit};
+        let need = count as u64 + SPARE_FILES;
+        let now = getrlimit(Resource::Nofile);
+        if now.current.is_none_or(|soft| soft >= need) {
+            return Ok(());
+        }
+        let refused = |limit: u64| OutputError::TooMany {
+            path: first.display().to_string(),
+            count,
+            limit,
+        };
+        if let Some(hard) = now.maximum.filter(|&h| h < need) {
+            return Err(refused(hard));
+        }
+        let raised = Rlimit {
+            current: Some(need),
+            maximum: now.maximum,
+        };
+        setrlimit(Resource::Nofile, raised).map_err(|_| refused(now.current.unwrap_or(0)))?;
+    }
+    #[cfg(not(unix))]
+    let _ = (count, first);
+    Ok(())
 }
 
 /// Opens and locks `path` for the output `shown`, recording the holder in it. The lock file
@@ -419,7 +503,8 @@ impl OutputSet {
     /// [`commit`](Self::commit). The first output names the set (its journal and staging).
     pub fn begin<P: AsRef<Path>>(finals: impl IntoIterator<Item = P>) -> Result<Self, OutputError> {
         let mut entries: Vec<Entry> = Vec::new();
-        let mut created = Vec::new();
+        // Removes the folders made here if the set is refused before it exists.
+        let mut created = Created::default();
         for given in finals {
             let given = given.as_ref().to_path_buf();
             let name = given
@@ -441,7 +526,7 @@ impl OutputSet {
                 .map(Path::to_path_buf)
                 .collect();
             fs::create_dir_all(parent).map_err(|e| OutputError::io(parent, e))?;
-            created.extend(missing.into_iter().rev());
+            created.0.extend(missing.into_iter().rev());
             let dir = std::path::absolute(parent).map_err(|e| OutputError::io(parent, e))?;
             utf8(&dir, &given)?;
             utf8(Path::new(&name), &given)?;
@@ -465,8 +550,8 @@ impl OutputSet {
                 stages: Vec::new(),
                 linked: None,
                 key: String::new(),
-                locks: Vec::new(),
-                created,
+                locks: Locks::default(),
+                created: std::mem::take(&mut created.0),
                 committed: false,
             });
         };
@@ -490,11 +575,12 @@ impl OutputSet {
         let set_prefix = format!("{key}.set-");
         let root = first.dir.clone();
         // Try-locks never wait, so the order of locking cannot deadlock.
-        let mut locks = Vec::new();
+        room_for_locks(entries.len(), &first.given)?;
+        let mut locks = Locks::default();
         for e in &entries {
             let path = beside(&e.dir, &e.name, "lock");
             let file = lock(&path, &e.given)?;
-            locks.push((path, file));
+            locks.0.push((path, file));
         }
         for e in &entries {
             let j = beside(&e.dir, &e.name, "commit");
@@ -544,6 +630,14 @@ impl OutputSet {
                 .prefix(&set_prefix)
                 .tempdir_in(&root)
                 .map_err(|e| OutputError::io(&root, e))?;
+            let mut names = String::new();
+            for e in &entries {
+                let down = relative(&root_canon, &canon(&e.dir)?).join(&e.name);
+                names.push_str(utf8(&down, &e.given)?);
+                names.push('\n');
+            }
+            let manifest = dir.path().join(MANIFEST);
+            write_atomic(&manifest, names.as_bytes()).map_err(|e| OutputError::io(&manifest, e))?;
             let set_name = Path::new(current.file_name().unwrap_or_default()).to_path_buf();
             for (i, d) in dirs.iter().enumerate() {
                 let sub = dir.path().join(format!("d{i}"));
@@ -608,7 +702,7 @@ impl OutputSet {
             linked,
             key,
             locks,
-            created,
+            created: std::mem::take(&mut created.0),
             committed: false,
         })
     }
@@ -642,14 +736,26 @@ impl OutputSet {
         if self.entries.is_empty() {
             return Ok(());
         }
+        // Other sets whose names this one takes over: removed after the commit if it took
+        // their last name (their writers would need the locks held here).
+        let ours = self.linked.as_ref().and_then(|l| owner(&l.current));
+        let owners: BTreeSet<PathBuf> = self
+            .entries
+            .iter()
+            .filter_map(|e| owner_of_output(&e.dir.join(&e.name)))
+            .filter(|o| Some(o) != ours.as_ref())
+            .collect();
         #[cfg(unix)]
         if self.linked.is_some() {
-            return self.commit_linked();
-        }
-        if self.entries.len() == 1 && self.commit_one()? {
+            self.commit_linked()?;
+            owners.iter().for_each(|o| remove_if_orphaned(o));
             return Ok(());
         }
-        self.commit_journaled()
+        if !(self.entries.len() == 1 && self.commit_one()?) {
+            self.commit_journaled()?;
+        }
+        owners.iter().for_each(|o| remove_if_orphaned(o));
+        Ok(())
     }
 
     /// The commit of one output by one rename (or exchange); `false` when it needs the
@@ -824,6 +930,60 @@ impl OutputSet {
             sync_dir(d).map_err(|e| OutputError::io(d, e))?;
         }
         Ok(())
+    }
+}
+
+/// The file name of a set's manifest in its set folder: the set's outputs, one a line,
+/// relative to the folder of `.KEY.set`.
+const MANIFEST: &str = "names";
+
+/// `path` with its folder made canonical (the path itself may be a link).
+fn canonical_parent(path: &Path) -> Option<PathBuf> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    Some(fs::canonicalize(parent).ok()?.join(path.file_name()?))
+}
+
+/// The `.KEY.set` link `link` itself, made canonical: how sets are compared.
+fn owner(link: &Path) -> Option<PathBuf> {
+    canonical_parent(link)
+}
+
+/// The `.KEY.set` link an output `fin` reaches its set through, when it is a set's link.
+fn owner_of_output(fin: &Path) -> Option<PathBuf> {
+    let target = fs::read_link(fin).ok()?;
+    let parts: Vec<_> = target.components().collect();
+    let at = parts.iter().position(|c| {
+        let n = c.as_os_str().to_string_lossy();
+        n.starts_with('.') && n.ends_with(".set")
+    })?;
+    let link: PathBuf = parts[..=at].iter().collect();
+    owner(&fin.parent()?.join(link))
+}
+
+/// Removes the set whose `.KEY.set` link is `link`, and its set folder, when none of the
+/// outputs its manifest lists reaches it any more. Sets written without a manifest, and
+/// anything that cannot be read, are left as they are: this only frees space.
+fn remove_if_orphaned(link: &Path) {
+    let (Ok(folder), Some(root)) = (fs::read_link(link), link.parent()) else {
+        return;
+    };
+    let folder = root.join(folder);
+    let Ok(names) = fs::read_to_string(folder.join(MANIFEST)) else {
+        return;
+    };
+    let owned = Some(link.to_path_buf());
+    if names
+        .lines()
+        .any(|n| owner_of_output(&root.join(n)) == owned)
+    {
+        return;
+    }
+    if fs::remove_file(link).is_ok() && folder.starts_with(root) {
+        let _ = fs::remove_dir_all(&folder);
+        let _ = sync_dir(root);
     }
 }
 
@@ -1043,6 +1203,47 @@ mod tests {
             0,
             "{:?}",
             hidden(d.path())
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_set_whose_last_output_is_taken_over_is_removed_and_one_still_used_stays() {
+        let d = tempfile::tempdir().unwrap();
+        let (a, b, c) = (d.path().join("a"), d.path().join("b"), d.path().join("c"));
+        let write = |outs: &[&PathBuf], text: &str| {
+            let set = OutputSet::begin(outs.iter().copied()).unwrap();
+            for o in outs {
+                fs::write(set.stage(o), text).unwrap();
+            }
+            set.commit().unwrap();
+        };
+        let sets = || {
+            hidden(d.path())
+                .into_iter()
+                .filter(|n| n.ends_with(".set"))
+                .collect::<Vec<_>>()
+        };
+        write(&[&a, &b], "1");
+        let first = sets();
+        assert_eq!(first.len(), 1);
+        // Another set (other outputs) takes over `a` only: the first still has `b`.
+        write(&[&a, &c], "2");
+        assert_eq!(sets().len(), 2);
+        assert!(sets().contains(&first[0]));
+        assert_eq!(
+            (read(&a), read(&b), read(&c)),
+            ("2".into(), "1".into(), "2".into())
+        );
+        // A one-output set takes over `b`, the first set's last output: it is removed, its
+        // link and its folder, and the second stays whole.
+        write(&[&b], "3");
+        assert!(!sets().contains(&first[0]), "{:?}", hidden(d.path()));
+        assert_eq!(sets().len(), 1);
+        assert_eq!(hidden(d.path()).len(), 2, "{:?}", hidden(d.path()));
+        assert_eq!(
+            (read(&a), read(&b), read(&c)),
+            ("2".into(), "3".into(), "2".into())
         );
     }
 
