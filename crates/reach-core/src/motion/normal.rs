@@ -145,6 +145,23 @@ pub fn ln_phi_cdf(x: f64) -> f64 {
     }
 }
 
+/// [`ln_phi_cdf`] and [`mills`] of one `x` together, sharing their `erfcx` and `exp`: the
+/// same bits as the two calls, for half the work (the tension solver needs both at every
+/// point it tries).
+pub fn ln_phi_cdf_and_mills(x: f64) -> (f64, f64) {
+    let z = x.abs() * FRAC_1_SQRT_2;
+    let q = erfcx(z);
+    if x >= 0.0 {
+        let e = exp(-0.5 * x * x);
+        (
+            ln_1p(-0.5 * e * q),
+            FRAC_1_SQRT_2PI * e / (1.0 - 0.5 * e * q),
+        )
+    } else {
+        (-0.5 * x * x + ln(0.5 * q), 2.0 * FRAC_1_SQRT_2PI / q)
+    }
+}
+
 /// The ratio `phi(x) / Phi(x)` of the standard normal density to its distribution function
 /// (the derivative of `ln Phi`), without underflow in the lower tail.
 pub fn mills(x: f64) -> f64 {
@@ -215,6 +232,13 @@ mod tests {
         assert!((ln_phi_cdf(x) - asym).abs() < 2e-3, "{}", ln_phi_cdf(x));
         assert!((mills(x) + x).abs() < 0.04, "{}", mills(x));
         assert!(ln_phi_cdf(8.0) < 0.0 && ln_phi_cdf(8.0) > -1e-15);
+        // The pair shares its work and keeps the bits of the two functions.
+        for i in -400..400 {
+            let x = f64::from(i) * 0.0731;
+            let (l, m) = ln_phi_cdf_and_mills(x);
+            assert_eq!(l.to_bits(), ln_phi_cdf(x).to_bits(), "{x}");
+            assert_eq!(m.to_bits(), mills(x).to_bits(), "{x}");
+        }
         // phi / Phi against a difference quotient of ln Phi.
         for &x in &[-6.0, -1.3, 0.0, 0.7, 3.0] {
             let h = 1e-5;

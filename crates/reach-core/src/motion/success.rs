@@ -30,7 +30,7 @@
 // read as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use super::normal::{ln_phi_cdf, mills, phi_cdf};
+use super::normal::{ln_phi_cdf, ln_phi_cdf_and_mills, phi_cdf};
 use super::tension::{hold, TensionBounds, TensionLimit};
 use crate::model::physical::GraspStrength;
 
@@ -86,6 +86,94 @@ pub fn most_likely_hold(
     );
     let t0 = hold(dirs, load, bounds)?;
     Ok(Solver::new(dirs, bounds, &grasps[..k]).run(t0))
+}
+
+/// [`most_likely_hold`], answered from the last answers of this thread when it was asked
+/// the same problem (the same bits) before ([`memo`]).
+pub(crate) fn most_likely_hold_memo(
+    dirs: &[[f64; 2]],
+    load: [f64; 2],
+    bounds: TensionBounds,
+    grasps: &[GraspStrength],
+) -> Result<LikelyHold, TensionLimit> {
+    let key = MemoKey::new(dirs, load, bounds, &grasps[..dirs.len().min(grasps.len())]);
+    if let Some(r) = memo::get(&key) {
+        return r;
+    }
+    let r = most_likely_hold(dirs, load, bounds, grasps);
+    memo::put(key, r);
+    r
+}
+
+/// The exact bits of one [`most_likely_hold`] problem: the boom count, then the directions,
+/// the load, the bounds and the strengths.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct MemoKey([u64; 22]);
+
+impl MemoKey {
+    fn new(dirs: &[[f64; 2]], load: [f64; 2], b: TensionBounds, g: &[GraspStrength]) -> Self {
+        let mut w = [0u64; 22];
+        w[0] = dirs.len() as u64;
+        let bounds = [b.lo, b.hi, b.total];
+        let words = dirs
+            .iter()
+            .flatten()
+            .chain(&load)
+            .chain(&bounds)
+            .copied()
+            .chain(g.iter().flat_map(|s| [s.mean, s.sd]));
+        for (slot, v) in w[1..].iter_mut().zip(words) {
+            *slot = v.to_bits();
+        }
+        Self(w)
+    }
+
+    fn slot(&self) -> usize {
+        let h = self.0.iter().fold(0u64, |h, &v| {
+            (h.rotate_left(5) ^ v).wrapping_mul(0x51_7cc1_b727_220a_95)
+        });
+        (h >> (64 - memo::BITS)) as usize
+    }
+}
+
+/// The last answers by problem, so that a problem asked again is not solved again. The
+/// solver is a pure function of its inputs' bits, so an answer from here is the one it
+/// would compute: a trajectory asks the same problem at every sample of a foot move (the
+/// body still, the same booms gripping), at the nodes its intervals share with the same
+/// acceleration, and once more for each action of a shape seen before (success is costed in
+/// the body's frame). Direct-mapped, per thread.
+mod memo {
+    use super::{LikelyHold, MemoKey, TensionLimit};
+    use std::cell::RefCell;
+
+    /// `2^BITS` slots (each about 250 bytes).
+    pub(super) const BITS: u32 = 9;
+
+    type Entry = Option<(MemoKey, Result<LikelyHold, TensionLimit>)>;
+
+    thread_local! {
+        static SLOTS: RefCell<Vec<Entry>> = RefCell::new(vec![None; 1 << BITS]);
+    }
+
+    pub(super) fn get(key: &MemoKey) -> Option<Result<LikelyHold, TensionLimit>> {
+        SLOTS.with(|s| match &s.borrow()[key.slot()] {
+            Some((k, r)) if k == key => Some(*r),
+            _ => None,
+        })
+    }
+
+    pub(super) fn put(key: MemoKey, r: Result<LikelyHold, TensionLimit>) {
+        SLOTS.with(|s| s.borrow_mut()[key.slot()] = Some((key, r)));
+    }
+}
+
+/// A point the solver evaluated: tensions, objective, and per boom `ln Phi` and `phi / Phi`.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    t: [f64; 4],
+    f: f64,
+    ln_phi: [f64; 4],
+    mills: [f64; 4],
 }
 
 /// One constraint `a . z <= b` on the null-space coordinates.
@@ -180,23 +268,33 @@ impl<'a> Solver<'a> {
         t
     }
 
-    /// The objective at `t`.
-    fn value(&self, t: &[f64; 4]) -> f64 {
-        (0..self.k)
-            .map(|i| {
-                let g = self.grasps[i];
-                ln_phi_cdf((g.mean - t[i]) / g.sd) - REG * t[i] * t[i] * self.inv_hi2
-            })
-            .sum()
+    /// The objective at `t`, with what [`derivatives`](Self::derivatives) and the final
+    /// `ln_success` need there (each boom's `ln Phi` and `phi / Phi`, computed together).
+    fn value(&self, t: &[f64; 4]) -> Point {
+        let mut p = Point {
+            t: *t,
+            f: 0.0,
+            ln_phi: [0.0; 4],
+            mills: [0.0; 4],
+        };
+        for i in 0..self.k {
+            let g = self.grasps[i];
+            (p.ln_phi[i], p.mills[i]) = ln_phi_cdf_and_mills((g.mean - t[i]) / g.sd);
+        }
+        p.f = (0..self.k)
+            .map(|i| p.ln_phi[i] - REG * t[i] * t[i] * self.inv_hi2)
+            .sum();
+        p
     }
 
-    /// Gradient and Hessian in `z`.
-    fn derivatives(&self, t: &[f64; 4]) -> ([f64; 2], [[f64; 2]; 2]) {
+    /// Gradient and Hessian in `z` at the point `p` ([`value`](Self::value)).
+    fn derivatives(&self, p: &Point) -> ([f64; 2], [[f64; 2]; 2]) {
         let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
+        let t = &p.t;
         for i in 0..self.k {
             let s = self.grasps[i];
             let x = (s.mean - t[i]) / s.sd;
-            let m = mills(x);
+            let m = p.mills[i];
             // d/dt ln Phi((mu - t)/s) = -m / s; d2/dt2 = -m (x + m) / s^2.
             let gi = -m / s.sd - 2.0 * REG * t[i] * self.inv_hi2;
             let hi = -m * (x + m) / (s.sd * s.sd) - 2.0 * REG * self.inv_hi2;
@@ -212,8 +310,15 @@ impl<'a> Solver<'a> {
 
     fn run(mut self, t0: [f64; 4]) -> LikelyHold {
         let k = self.k;
-        let finish = |s: &Self, t: [f64; 4], steps: usize| {
-            let ln_success = (0..k).map(|i| ln_hold_probability(s.grasps[i], t[i])).sum();
+        // The final `ln_success`, reusing the last point's `ln Phi` where the clamp below
+        // left a tension's bits alone (the same value either way).
+        let finish = |s: &Self, t: [f64; 4], at: Option<&Point>, steps: usize| {
+            let ln_success = (0..k)
+                .map(|i| match at {
+                    Some(p) if p.t[i].to_bits() == t[i].to_bits() => p.ln_phi[i],
+                    _ => ln_hold_probability(s.grasps[i], t[i]),
+                })
+                .sum();
             LikelyHold {
                 tensions: t,
                 ln_success,
@@ -221,7 +326,7 @@ impl<'a> Solver<'a> {
             }
         };
         if self.d == 0 {
-            return finish(&self, t0, 0);
+            return finish(&self, t0, None, 0);
         }
         let b = self.bounds;
         let scale = b.hi.max(1.0);
@@ -278,12 +383,12 @@ impl<'a> Solver<'a> {
                 work.push(r);
             }
         }
-        let mut t = self.tensions(&t0, z);
-        let mut f = self.value(&t);
+        let mut cur = self.value(&self.tensions(&t0, z));
         let mut steps = 0;
         while steps < MAX_NEWTON_STEPS {
             steps += 1;
-            let (g, h) = self.derivatives(&t);
+            let f = cur.f;
+            let (g, h) = self.derivatives(&cur);
             // Newton direction within the face of the working set.
             let p: [f64; 2] = match (self.d, work.len()) {
                 (1, 0) => [-g[0] / h[0][0], 0.0],
@@ -355,24 +460,22 @@ impl<'a> Solver<'a> {
             }
             // Backtrack until the objective rises (it is concave along p), up to rounding.
             let mut tries = 0;
-            let (znew, tnew, fnew) = loop {
+            let (znew, next) = loop {
                 let zn = [z[0] + alpha * p[0], z[1] + alpha * p[1]];
-                let tn = self.tensions(&t0, zn);
-                let fv = self.value(&tn);
-                if fv >= f + 1e-4 * alpha * slope - 1e-15 * f.abs() || tries == 30 {
-                    break (zn, tn, fv);
+                let pt = self.value(&self.tensions(&t0, zn));
+                if pt.f >= f + 1e-4 * alpha * slope - 1e-15 * f.abs() || tries == 30 {
+                    break (zn, pt);
                 }
                 alpha *= 0.5;
                 block = None;
                 tries += 1;
             };
-            if fnew < f - 1e-15 * f.abs() {
+            if next.f < f - 1e-15 * f.abs() {
                 // No progress is possible (rounding): stop at the best point.
                 break;
             }
             z = znew;
-            t = tnew;
-            f = fnew;
+            cur = next;
             if let Some(r) = block {
                 if independent(&self, &work, r) {
                     work.push(r);
@@ -380,10 +483,11 @@ impl<'a> Solver<'a> {
             }
         }
         // Clamp rounding excursions (at most the solver's tolerance) into the bounds.
+        let mut t = cur.t;
         for v in t.iter_mut().take(k) {
             *v = v.clamp(b.lo, b.hi);
         }
-        finish(&self, t, steps)
+        finish(&self, t, Some(&cur), steps)
     }
 }
 

@@ -62,102 +62,276 @@ const TOL: f64 = 1e-9;
 
 /// The optimal tensions, or `None` when the constraints leave none. `dirs` are unit
 /// vectors (at most four), `need` the force the booms must produce together.
+///
+/// The answer is the enumeration's ([`solve_with`]: the first case in its order that is
+/// feasible and optimal), found without visiting most cases: a primal-dual active-set
+/// guess (fix the booms the last point put out of bounds, free the ones whose multiplier
+/// has the wrong sign) reaches an optimal case in a few steps, and its tensions tell
+/// which cases could be optimal at all: a case that holds a boom at a bound is the optimum
+/// only if the optimum's tension is at that bound, so only cases whose every fixed boom
+/// (and the preload row, if active) lies within [`NEAR`] of its bound at the guessed
+/// optimum are tried, in the enumeration's order, up to the guess's own case. Every case is
+/// computed by the same code ([`case`]), so the first of them that passes is the
+/// enumeration's answer, bit for bit (test `the_shortcut_is_the_enumeration_bit_for_bit`).
+/// When the guess finds no optimal case (no tensions exist, or it cycles), the whole
+/// enumeration runs.
 fn solve(dirs: &[[f64; 2]], need: [f64; 2], b: TensionBounds) -> Option<[f64; 4]> {
-    solve_with(dirs, need, b, true)
+    let p = Problem::new(dirs, need, b);
+    let Some((code, sum_active, t)) = p.guess() else {
+        return p.enumerate(true);
+    };
+    let near = NEAR * p.scale;
+    let total: f64 = t[..p.k].iter().sum();
+    let sum_ok = total <= b.total + near;
+    for c in 0..=code {
+        let state = p.decode(c);
+        let fixed_ok = (0..p.k).all(|i| match state[i] {
+            0 => true,
+            1 => t[i] <= b.lo + near,
+            _ => t[i] >= b.hi - near,
+        });
+        if !fixed_ok {
+            continue;
+        }
+        for sum in [false, true] {
+            if (c, sum) == (code, true) && !sum_active {
+                break;
+            }
+            if sum && !sum_ok {
+                continue;
+            }
+            if let Case::Point { t, kkt: true, .. } = p.case(state, sum) {
+                return Some(t);
+            }
+        }
+    }
+    // Not reached when the guess is right (its own case passes); kept exact regardless.
+    p.enumerate(true)
 }
 
-/// [`solve`], optionally without the early stop (to test that it changes nothing).
+/// How close to a bound (relative to the problem's scale) the guessed optimum's tension must
+/// be for a case holding that boom at the bound to be tried. Any case that passes the
+/// optimality test has tensions within rounding of the unique optimum (it is a feasible
+/// Karush-Kuhn-Tucker point of a strictly convex problem), so a margin far above the
+/// tolerance [`TOL`] loses none.
+const NEAR: f64 = 1e-2;
+
+/// The enumeration of every case in order, optionally without the early stop (to test that
+/// it changes nothing).
+#[cfg(test)]
 fn solve_with(
     dirs: &[[f64; 2]],
     need: [f64; 2],
     b: TensionBounds,
     early: bool,
 ) -> Option<[f64; 4]> {
-    let k = dirs.len();
-    assert!(k <= 4, "at most four booms");
-    let hi_finite = if b.hi.is_finite() { b.hi.abs() } else { 0.0 };
-    let scale = hi_finite
-        .max(b.lo.abs())
-        .max(b.total.abs())
-        .max(need[0].abs())
-        .max(need[1].abs())
-        .max(1.0);
-    let tol = TOL * scale;
-    let states = if b.hi.is_finite() { 3usize } else { 2 };
-    let mut best: Option<([f64; 4], f64)> = None;
-    let cases = states.pow(k as u32);
-    for code in 0..cases {
-        for sum_active in [false, true] {
-            // 0 = free, 1 = at lo, 2 = at hi.
-            let mut state = [0usize; 4];
-            let mut c = code;
-            for s in state.iter_mut().take(k) {
-                *s = c % states;
-                c /= states;
-            }
-            let mut t = [0.0f64; 4];
-            let mut free = [0usize; 4];
-            let mut nf = 0;
-            for i in 0..k {
-                match state[i] {
-                    0 => {
-                        free[nf] = i;
-                        nf += 1;
-                    }
-                    1 => t[i] = b.lo,
-                    _ => t[i] = b.hi,
-                }
-            }
-            // Rows: force x, force y, (preload); right-hand sides net of the fixed booms.
-            let mut rows: [[f64; 4]; 3] = [[0.0; 4]; 3];
-            let mut rhs = [need[0], need[1], b.total];
-            let m = if sum_active { 3 } else { 2 };
-            for i in 0..k {
-                if state[i] != 0 {
-                    rhs[0] -= t[i] * dirs[i][0];
-                    rhs[1] -= t[i] * dirs[i][1];
-                    rhs[2] -= t[i];
-                }
-            }
-            for (j, &i) in free[..nf].iter().enumerate() {
-                rows[0][j] = dirs[i][0];
-                rows[1][j] = dirs[i][1];
-                rows[2][j] = 1.0;
-            }
-            let Some((x, y)) = min_norm(&rows[..m], &rhs[..m], nf, tol) else {
-                continue;
-            };
-            for (j, &i) in free[..nf].iter().enumerate() {
-                t[i] = x[j];
-            }
-            let ok = (0..k).all(|i| t[i] >= b.lo - tol && t[i] <= b.hi + tol)
-                && t[..k].iter().sum::<f64>() >= b.total - tol;
-            if !ok {
-                continue;
-            }
-            // Karush-Kuhn-Tucker: 2 t = A^T lambda + mu - nu + gamma 1 with mu, nu, gamma >= 0.
-            // The free booms' rows give lambda = 2 y and gamma = 2 y_sum; a feasible point
-            // whose bound multipliers have the right signs is the (unique) optimum.
-            let (lx, ly, gamma) = (2.0 * y[0], 2.0 * y[1], 2.0 * y[2]);
-            let kkt = gamma >= -tol
-                && (0..k).all(|i| {
-                    let g = lx * dirs[i][0] + ly * dirs[i][1] + gamma;
-                    match state[i] {
-                        0 => true,
-                        1 => 2.0 * t[i] - g >= -tol,
-                        _ => g - 2.0 * t[i] >= -tol,
-                    }
-                });
-            if kkt && early {
-                return Some(t);
-            }
-            let obj: f64 = t[..k].iter().map(|v| v * v).sum();
-            if best.is_none_or(|(_, o)| obj < o) {
-                best = Some((t, obj));
-            }
+    Problem::new(dirs, need, b).enumerate(early)
+}
+
+/// One least-effort problem and its tolerances.
+struct Problem<'a> {
+    dirs: &'a [[f64; 2]],
+    need: [f64; 2],
+    b: TensionBounds,
+    k: usize,
+    scale: f64,
+    tol: f64,
+    /// States a boom can take: free and at `lo`, and at `hi` when it is finite.
+    states: usize,
+}
+
+/// What one case (each boom free, at `lo` or at `hi`; the preload row active or not)
+/// gives.
+enum Case {
+    /// Its equalities have no solution.
+    Inconsistent,
+    /// Their minimum-norm solution: whether it is feasible and whether its multipliers
+    /// certify optimality (`kkt`, only for a feasible point), and each fixed boom's
+    /// multiplier (`2 t_i - g_i`, the sign it must have being checked in `kkt`).
+    Point {
+        t: [f64; 4],
+        feasible: bool,
+        kkt: bool,
+        mult: [f64; 4],
+        gamma: f64,
+    },
+}
+
+impl<'a> Problem<'a> {
+    fn new(dirs: &'a [[f64; 2]], need: [f64; 2], b: TensionBounds) -> Self {
+        let k = dirs.len();
+        assert!(k <= 4, "at most four booms");
+        let hi_finite = if b.hi.is_finite() { b.hi.abs() } else { 0.0 };
+        let scale = hi_finite
+            .max(b.lo.abs())
+            .max(b.total.abs())
+            .max(need[0].abs())
+            .max(need[1].abs())
+            .max(1.0);
+        Self {
+            dirs,
+            need,
+            b,
+            k,
+            scale,
+            tol: TOL * scale,
+            states: if b.hi.is_finite() { 3 } else { 2 },
         }
     }
-    best.map(|(t, _)| t)
+
+    /// The booms' states of case `code` in the enumeration's order (0 = free, 1 = at lo,
+    /// 2 = at hi; boom 0 varies fastest).
+    fn decode(&self, code: usize) -> [usize; 4] {
+        let mut state = [0usize; 4];
+        let mut c = code;
+        for s in state.iter_mut().take(self.k) {
+            *s = c % self.states;
+            c /= self.states;
+        }
+        state
+    }
+
+    fn encode(&self, state: &[usize; 4]) -> usize {
+        (0..self.k).rev().fold(0, |c, i| c * self.states + state[i])
+    }
+
+    /// Every case in order: the first feasible one satisfying the Karush-Kuhn-Tucker
+    /// conditions when `early`, otherwise the feasible one of least objective.
+    fn enumerate(&self, early: bool) -> Option<[f64; 4]> {
+        let mut best: Option<([f64; 4], f64)> = None;
+        let cases = self.states.pow(self.k as u32);
+        for code in 0..cases {
+            for sum_active in [false, true] {
+                let Case::Point {
+                    t,
+                    feasible: true,
+                    kkt,
+                    ..
+                } = self.case(self.decode(code), sum_active)
+                else {
+                    continue;
+                };
+                if kkt && early {
+                    return Some(t);
+                }
+                let obj: f64 = t[..self.k].iter().map(|v| v * v).sum();
+                if best.is_none_or(|(_, o)| obj < o) {
+                    best = Some((t, obj));
+                }
+            }
+        }
+        best.map(|(t, _)| t)
+    }
+
+    /// A primal-dual active-set walk from the all-free case: fix at its bound every free
+    /// boom the last point put outside it (and activate the preload row if the total fell
+    /// short), free every fixed boom whose multiplier has the wrong sign (and the preload
+    /// row if its multiplier is negative), until a case is optimal. The optimal case's
+    /// code, preload row and tensions; `None` after a few steps without one.
+    fn guess(&self) -> Option<(usize, bool, [f64; 4])> {
+        let (b, tol) = (self.b, self.tol);
+        let (mut state, mut sum_active) = ([0usize; 4], false);
+        for _ in 0..6 {
+            let Case::Point {
+                t,
+                feasible,
+                kkt,
+                mult,
+                gamma,
+            } = self.case(state, sum_active)
+            else {
+                return None;
+            };
+            if feasible && kkt {
+                return Some((self.encode(&state), sum_active, t));
+            }
+            let mut next = state;
+            for i in 0..self.k {
+                next[i] = match state[i] {
+                    0 if t[i] < b.lo - tol => 1,
+                    0 if t[i] > b.hi + tol => 2,
+                    1 if mult[i] < -tol => 0,
+                    2 if mult[i] < -tol => 0,
+                    s => s,
+                };
+            }
+            let total: f64 = t[..self.k].iter().sum();
+            let next_sum = if sum_active {
+                gamma >= -tol
+            } else {
+                total < b.total - tol
+            };
+            if (next, next_sum) == (state, sum_active) {
+                return None;
+            }
+            (state, sum_active) = (next, next_sum);
+        }
+        None
+    }
+
+    /// The minimum-norm solution of one case's equalities, and whether it is feasible and
+    /// optimal.
+    fn case(&self, state: [usize; 4], sum_active: bool) -> Case {
+        let (dirs, b, k, tol) = (self.dirs, self.b, self.k, self.tol);
+        let mut t = [0.0f64; 4];
+        let mut free = [0usize; 4];
+        let mut nf = 0;
+        for i in 0..k {
+            match state[i] {
+                0 => {
+                    free[nf] = i;
+                    nf += 1;
+                }
+                1 => t[i] = b.lo,
+                _ => t[i] = b.hi,
+            }
+        }
+        // Rows: force x, force y, (preload); right-hand sides net of the fixed booms.
+        let mut rows: [[f64; 4]; 3] = [[0.0; 4]; 3];
+        let mut rhs = [self.need[0], self.need[1], b.total];
+        let m = if sum_active { 3 } else { 2 };
+        for i in 0..k {
+            if state[i] != 0 {
+                rhs[0] -= t[i] * dirs[i][0];
+                rhs[1] -= t[i] * dirs[i][1];
+                rhs[2] -= t[i];
+            }
+        }
+        for (j, &i) in free[..nf].iter().enumerate() {
+            rows[0][j] = dirs[i][0];
+            rows[1][j] = dirs[i][1];
+            rows[2][j] = 1.0;
+        }
+        let Some((x, y)) = min_norm(&rows[..m], &rhs[..m], nf, tol) else {
+            return Case::Inconsistent;
+        };
+        for (j, &i) in free[..nf].iter().enumerate() {
+            t[i] = x[j];
+        }
+        let feasible = (0..k).all(|i| t[i] >= b.lo - tol && t[i] <= b.hi + tol)
+            && t[..k].iter().sum::<f64>() >= b.total - tol;
+        // Karush-Kuhn-Tucker: 2 t = A^T lambda + mu - nu + gamma 1 with mu, nu, gamma >= 0.
+        // The free booms' rows give lambda = 2 y and gamma = 2 y_sum; a feasible point
+        // whose bound multipliers have the right signs is the (unique) optimum.
+        let (lx, ly, gamma) = (2.0 * y[0], 2.0 * y[1], 2.0 * y[2]);
+        let mut mult = [0.0; 4];
+        for i in 0..k {
+            let g = lx * dirs[i][0] + ly * dirs[i][1] + gamma;
+            mult[i] = match state[i] {
+                0 => 0.0,
+                1 => 2.0 * t[i] - g,
+                _ => g - 2.0 * t[i],
+            };
+        }
+        let kkt = feasible && gamma >= -tol && (0..k).all(|i| mult[i] >= -tol);
+        Case::Point {
+            t,
+            feasible,
+            kkt,
+            mult,
+            gamma,
+        }
+    }
 }
 
 /// The minimum-norm `x` (length `n`) with `rows x = rhs`, or `None` when inconsistent,
@@ -481,6 +655,67 @@ mod tests {
             solved > 500 && refused > 500,
             "{solved} solved, {refused} refused"
         );
+    }
+
+    #[test]
+    fn the_shortcut_is_the_enumeration_bit_for_bit() {
+        let mut seed: u64 = 777;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let (mut solved, mut refused) = (0, 0);
+        for case in 0..40_000 {
+            let k = [3, 4, 4, 2][case % 4];
+            // Every fifth set nearly degenerate: directions bunched within a few degrees.
+            let spread = if case % 5 == 0 { 0.05 } else { 1.0 };
+            let base = next() * std::f64::consts::TAU;
+            let dirs: Vec<[f64; 2]> = (0..k)
+                .map(|_| {
+                    let a = base + (next() - 0.5) * spread * std::f64::consts::TAU;
+                    let a = if next() < 0.5 {
+                        a
+                    } else {
+                        a + std::f64::consts::PI
+                    };
+                    let (s, c) = crate::motion::angle::sin_cos(a);
+                    [c, s]
+                })
+                .collect();
+            let need = [next() * 30.0 - 15.0, next() * 30.0 - 15.0];
+            let hi = if case % 7 == 0 {
+                f64::INFINITY
+            } else {
+                5.0 + next() * 30.0
+            };
+            let b = bounds(next() * 2.0, hi, next() * 3.0);
+            let fast = solve(&dirs, need, b);
+            let slow = solve_with(&dirs, need, b, true);
+            assert_eq!(
+                fast.map(|t| t.map(f64::to_bits)),
+                slow.map(|t| t.map(f64::to_bits)),
+                "{dirs:?} {need:?} {b:?}"
+            );
+            if fast.is_some() {
+                solved += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            solved > 10_000 && refused > 10_000,
+            "{solved} solved, {refused} refused"
+        );
+        eprintln!("{solved} solved, {refused} refused");
+        // The answers of the stances trajectories meet, including the default's ties.
+        let dirs = [[-H, H], [H, H], [-H, -H], [H, -H]];
+        for load in [[0.0, 0.0], [0.0, -37.1], [3.0, -10.4], [0.0, -100.0]] {
+            let b = bounds(0.4, 30.0, 0.4);
+            let need = [-load[0], -load[1]];
+            assert_eq!(solve(&dirs, need, b), solve_with(&dirs, need, b, true));
+        }
     }
 
     #[test]

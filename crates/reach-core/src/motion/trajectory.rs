@@ -3,7 +3,7 @@
 
 use super::action::{ActionMotion, Kinematics, NotOneMove, Phase};
 use super::kinematics::{body_point, boom, unit, V2};
-use super::success::{hold_probability, ln_hold_probability, most_likely_hold};
+use super::success::{hold_probability, ln_hold_probability, most_likely_hold_memo};
 use super::tension::{hold, TensionBounds, TensionLimit};
 use crate::model::physical::Limits;
 use crate::model::GraspTable;
@@ -161,7 +161,7 @@ fn tensions_at(
     }
     let load = lim.load_accelerating(accel);
     let t = if likely {
-        most_likely_hold(&dirs[..k], load, bounds(lim, k), &strengths[..k])?.tensions
+        most_likely_hold_memo(&dirs[..k], load, bounds(lim, k), &strengths[..k])?.tensions
     } else {
         hold(&dirs[..k], load, bounds(lim, k))?
     };
