@@ -393,6 +393,21 @@ impl Trajectory {
         )
     }
 
+    /// Whether the booms `grip` hold the body at `body` (accelerating at `accel`), or the
+    /// limit that leaves no tensions. The least-effort and the most likely tensions have the
+    /// same feasible set, and [`most_likely_hold`](super::most_likely_hold) classifies an
+    /// infeasible problem by the very [`hold`] call made here, so the violations need only
+    /// this (the likelihood's Newton solve is left to the tensions that are reported).
+    fn held(
+        &self,
+        body: V2,
+        accel: V2,
+        feet: &[Cell; 4],
+        grip: [bool; 4],
+    ) -> Result<(), TensionLimit> {
+        tensions_at(&self.limits, &self.grasp, false, body, accel, feet, grip).map(|_| ())
+    }
+
     fn find_violations(&self) -> Vec<MotionViolation> {
         let lim = &self.limits;
         let mut out: Vec<MotionViolation> = Vec::new();
@@ -426,7 +441,7 @@ impl Trajectory {
                     });
                 }
             }
-            if let Err(e) = self.tensions(body_point(c.body), [0.0; 2], &c.feet, [true; 4]) {
+            if let Err(e) = self.held(body_point(c.body), [0.0; 2], &c.feet, [true; 4]) {
                 add(MotionViolation {
                     step,
                     limb,
@@ -443,8 +458,7 @@ impl Trajectory {
                 Some(i) => {
                     let mut grip = [true; 4];
                     grip[i] = false;
-                    if let Err(e) =
-                        self.tensions(body_point(a.from.body), [0.0; 2], &a.from.feet, grip)
+                    if let Err(e) = self.held(body_point(a.from.body), [0.0; 2], &a.from.feet, grip)
                     {
                         add(MotionViolation {
                             step: a.step,
@@ -488,7 +502,7 @@ impl Trajectory {
                             let u = p.interval_accel(j);
                             let accel = [p.dir[0] * u, p.dir[1] * u];
                             let at = p.point(p.at(t).0);
-                            if let Err(e) = self.tensions(at, accel, &a.from.feet, [true; 4]) {
+                            if let Err(e) = self.held(at, accel, &a.from.feet, [true; 4]) {
                                 add(MotionViolation {
                                     step: a.step,
                                     limb,
