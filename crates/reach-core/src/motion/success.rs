@@ -130,7 +130,7 @@ impl MemoKey {
 
     fn slot(&self) -> usize {
         let h = self.0.iter().fold(0u64, |h, &v| {
-            (h.rotate_left(5) ^ v).wrapping_mul(0x51_7cc1_b727_220a_95)
+            (h.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95)
         });
         (h >> (64 - memo::BITS)) as usize
     }
