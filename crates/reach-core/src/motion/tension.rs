@@ -504,6 +504,16 @@ mod tests {
         TensionBounds { lo, hi, total }
     }
 
+    /// A small deterministic generator of uniform numbers in [0, 1).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        }
+    }
+
     #[test]
     fn default_stance_pulls_evenly_at_the_minimum() {
         let dirs = [[-H, H], [H, H], [-H, -H], [H, -H]];
@@ -589,13 +599,7 @@ mod tests {
 
     #[test]
     fn least_ratio_is_exact() {
-        let mut seed: u64 = 99;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut next = uniform(99);
         let mut some = 0;
         for _ in 0..2000 {
             let k = if next() < 0.3 { 3 } else { 4 };
@@ -622,14 +626,8 @@ mod tests {
 
     #[test]
     fn the_early_stop_finds_the_exhaustive_optimum() {
-        // A small deterministic generator of direction sets, loads and bounds.
-        let mut seed: u64 = 12345;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        // Random direction sets, loads and bounds.
+        let mut next = uniform(12345);
         let (mut solved, mut refused) = (0, 0);
         for _ in 0..3000 {
             let k = if next() < 0.5 { 3 } else { 4 };
@@ -666,13 +664,7 @@ mod tests {
 
     #[test]
     fn the_shortcut_is_the_enumeration_bit_for_bit() {
-        let mut seed: u64 = 777;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut next = uniform(777);
         let (mut solved, mut refused) = (0, 0);
         for case in 0..40_000 {
             let k = [3, 4, 4, 2][case % 4];
