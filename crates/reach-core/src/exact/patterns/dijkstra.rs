@@ -3,10 +3,11 @@
 //! (foot moves 2, body moves 1, in doubled units) or execution time (the weights of
 //! `weights.rs`), one loop per kind through [`Costs`].
 
+use super::mask::Mask;
 use super::shapes::ShapePattern;
 use super::tables::{BuildCounts, Frame};
 use super::weights::TimeWeights;
-use super::{bits, PatternGoal, NONE};
+use super::{PatternGoal, NONE};
 use crate::search::{Limit, Termination};
 
 /// A stored distance: `u8` action levels or `u16` time units. `FAR` is not (yet) reached;
@@ -79,7 +80,7 @@ pub(super) struct TimeCosts<'w> {
 
 impl<'w> TimeCosts<'w> {
     /// The costs of projection `which` of `f` under `w`.
-    pub(super) fn new(f: &Frame<'_>, which: usize, w: &'w TimeWeights) -> Self {
+    pub(super) fn new<M>(f: &Frame<'_, M>, which: usize, w: &'w TimeWeights) -> Self {
         let sp = &f.shapes.pats[which];
         let mut body = vec![0u16; sp.moves.len()];
         for p in 0..sp.pairs.len() {
@@ -125,8 +126,8 @@ fn relax<C: Costs>(dist: &mut [C::D], buckets: &mut Vec<Vec<u32>>, s2: usize, nd
 /// Fills one projection's distances (`which`: index into the shapes' six projections) under
 /// `costs`. The kept distances were reserved by the caller; the scratch space is reserved
 /// here.
-pub(super) fn build_table<C: Costs>(
-    f: &Frame<'_>,
+pub(super) fn build_table<C: Costs, M: Mask>(
+    f: &Frame<'_, M>,
     which: usize,
     costs: &C,
     term: &Termination,
@@ -147,7 +148,7 @@ pub(super) fn build_table<C: Costs>(
         if let Some(limit) = term.exceeded(0, 0) {
             return Err(limit);
         }
-        if mb == 0 {
+        if mb.is_zero() {
             continue;
         }
         let row = &mut dist[cell * np..(cell + 1) * np];
@@ -156,10 +157,13 @@ pub(super) fn build_table<C: Costs>(
             continue;
         }
         for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
-            if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
+            if !mb.has(oi) || !mb.has(oj) {
                 continue;
             }
-            if bits(sp.nonempty[p] & mb).any(|ok| sp.comp[p * n + ok as usize] & mb != 0) {
+            if (sp.nonempty[p] & mb)
+                .bits()
+                .any(|ok| !(sp.comp[p * n + ok as usize] & mb).is_zero())
+            {
                 row[p] = C::D::FAR;
             }
         }
@@ -274,7 +278,7 @@ pub(super) fn build_table<C: Costs>(
                 }
                 flags[cell * n + of as usize] = true;
             }
-            for o2 in bits(sh.cm(fixed, of, moved) & mb) {
+            for o2 in (sh.cm(fixed, of, moved) & mb).bits() {
                 let q = if moved == i {
                     o2 as usize * n + of as usize
                 } else {
@@ -291,9 +295,9 @@ pub(super) fn build_table<C: Costs>(
         let at = Settled { s, p, g, mb, full };
         // Each case its own loop (no per-move test of the cell's place).
         if interior[cell] {
-            body_moves::<C, false>(&walk, &mut dist, &mut buckets, &mut counts, &at);
+            body_moves::<C, M, false>(&walk, &mut dist, &mut buckets, &mut counts, &at);
         } else {
-            body_moves::<C, true>(&walk, &mut dist, &mut buckets, &mut counts, &at);
+            body_moves::<C, M, true>(&walk, &mut dist, &mut buckets, &mut counts, &at);
         }
     }
     if let Some(level) = stopped_at {
@@ -310,32 +314,32 @@ pub(super) fn build_table<C: Costs>(
 }
 
 /// What the body moves of every settled state read.
-struct Walk<'a, C> {
-    f: &'a Frame<'a>,
-    sp: &'a ShapePattern,
+struct Walk<'a, C, M> {
+    f: &'a Frame<'a, M>,
+    sp: &'a ShapePattern<M>,
     costs: &'a C,
     /// Per listed move, the step in `dist` from its source state to its target.
     deltas: &'a [isize],
 }
 
 /// A settled state: its index, pair, level and its cell's free offsets.
-struct Settled {
+struct Settled<M> {
     s: usize,
     p: usize,
     g: usize,
-    mb: u128,
+    mb: M,
     full: bool,
 }
 
 /// The body moves of `at`, feet fixed, when one completion is legal at both ends. `EDGE`:
 /// near the window's edge, where a move counts once its target cell is inside.
 #[inline(always)]
-fn body_moves<C: Costs, const EDGE: bool>(
-    w: &Walk<'_, C>,
+fn body_moves<C: Costs, M: Mask, const EDGE: bool>(
+    w: &Walk<'_, C, M>,
     dist: &mut [C::D],
     buckets: &mut Vec<Vec<u32>>,
     counts: &mut BuildCounts,
-    at: &Settled,
+    at: &Settled<M>,
 ) {
     let (f, sp) = (w.f, w.sp);
     let Settled { s, p, g, mb, full } = *at;

@@ -27,11 +27,12 @@
 //! cap plus one, a lower bound).
 
 mod dijkstra;
+mod mask;
 mod shapes;
 mod tables;
 mod weights;
 
-pub use shapes::PatternShapes;
+pub use shapes::{PatternShapes, MAX_OFFSETS};
 pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
 pub use weights::{TableCost, TimeWeights, TIME_UNIT_US};
 
@@ -105,17 +106,6 @@ pub const ASTAR_PAIRINGS: &[usize] = &[0, 1];
 /// bound at empty10's start unchanged (193.7 s) and its A* expansions within 13% (840
 /// against 958) for twice the build, the larger part of a time search's cost on 40x40.
 pub const TIME_PAIRINGS: &[usize] = &[0];
-
-/// The set bits of a mask, lowest first.
-pub(super) fn bits(mut m: u128) -> impl Iterator<Item = u32> {
-    std::iter::from_fn(move || {
-        (m != 0).then(|| {
-            let b = m.trailing_zeros();
-            m &= m - 1;
-            b
-        })
-    })
-}
 
 #[cfg(test)]
 mod tests {

@@ -1,7 +1,8 @@
 //! The world-independent part of the projections for one reach and tension rule.
 
+use super::mask::{first, Mask, Wide};
 use super::tables::CellMask;
-use super::{bits, Tension, NONE};
+use super::{Tension, NONE};
 use crate::exact::moves::MoveGen;
 use crate::exact::offset_tables::{ShapeTables, PAIRS};
 use crate::exact::packing::Packing;
@@ -24,44 +25,44 @@ pub(super) struct BodyMove {
 }
 
 #[derive(Debug)]
-pub(super) struct ShapePattern {
+pub(super) struct ShapePattern<M> {
     pub(super) i: usize,
     pub(super) j: usize,
     /// Pair id of `(oi, oj)` (index `oi * n + oj`), or `NONE`.
     pub(super) pid: Vec<u32>,
     pub(super) pairs: Vec<(u32, u32)>,
     /// `comp[pid * n + ok]`: the `ol` completing `(oi, oj, ok)`.
-    pub(super) comp: Vec<u128>,
+    pub(super) comp: Vec<M>,
     /// Per pair, the `ok` with some completion.
-    pub(super) nonempty: Vec<u128>,
+    pub(super) nonempty: Vec<M>,
     pub(super) moves_start: Vec<u32>,
     pub(super) moves: Vec<BodyMove>,
 }
 
-impl ShapePattern {
+impl<M: Mask> ShapePattern<M> {
     fn bytes(&self) -> u64 {
         (self.pid.len() * 4
             + self.pairs.len() * 8
-            + (self.comp.len() + self.nonempty.len()) * 16
+            + (self.comp.len() + self.nonempty.len()) * M::bytes()
             + self.moves_start.len() * 4
             + self.moves.len() * std::mem::size_of::<BodyMove>()) as u64
     }
 }
 
 /// Precomputed masks for the tension rules.
-struct TensionAux {
+struct TensionAux<M> {
     /// Sides (bit 0 left, 1 right, 2 below, 3 above) of each offset.
     sides: Vec<u8>,
     /// Offsets on each side.
-    side: [u128; 4],
+    side: [M; 4],
     /// `pos[(f * n + o) * 4 + l]`: offsets `ol` of foot `l` with `cross(u_f(o), u_l(ol)) > 0`.
-    pos: Vec<u128>,
-    neg: Vec<u128>,
+    pos: Vec<M>,
+    neg: Vec<M>,
     /// Doubled leg directions per foot and offset.
     dirs: Vec<Dir>,
 }
 
-impl TensionAux {
+impl<M: Mask> TensionAux<M> {
     fn new(pk: &Packing, disc: &[u32]) -> Self {
         let n = pk.offsets();
         let sides: Vec<u8> = (0..n as u32)
@@ -73,11 +74,11 @@ impl TensionAux {
                     | u8::from(dy > 0) << 3
             })
             .collect();
-        let mut side = [0u128; 4];
+        let mut side = [M::ZERO; 4];
         for &o in disc {
             for (s, m) in side.iter_mut().enumerate() {
                 if sides[o as usize] >> s & 1 == 1 {
-                    *m |= 1 << o;
+                    *m |= M::bit(o);
                 }
             }
         }
@@ -85,8 +86,8 @@ impl TensionAux {
             .flat_map(|f| (0..n as u32).map(move |o| (f, o)))
             .map(|(f, o)| leg_dir(f, pk.offset(o)))
             .collect();
-        let mut pos = vec![0u128; 4 * n * 4];
-        let mut neg = vec![0u128; 4 * n * 4];
+        let mut pos = vec![M::ZERO; 4 * n * 4];
+        let mut neg = vec![M::ZERO; 4 * n * 4];
         for f in 0..4 {
             for &o in disc {
                 let a = dirs[f * n + o as usize];
@@ -95,9 +96,9 @@ impl TensionAux {
                         let b = dirs[l * n + ol as usize];
                         let c = dir_cross(a, b);
                         if c > 0 {
-                            pos[(f * n + o as usize) * 4 + l] |= 1 << ol;
+                            pos[(f * n + o as usize) * 4 + l] |= M::bit(ol);
                         } else if c < 0 {
-                            neg[(f * n + o as usize) * 4 + l] |= 1 << ol;
+                            neg[(f * n + o as usize) * 4 + l] |= M::bit(ol);
                         }
                     }
                 }
@@ -119,23 +120,38 @@ impl TensionAux {
         )
     }
 }
-
 /// Everything about the six projections that depends only on the reach and the tension
 /// rule: which offset pairs of two feet some placement of the other two completes, those
 /// completions as bit masks, and the body moves some completion allows at both ends. Built
 /// once per reach and rule (a [`TableCache`](crate::exact::TableCache) keeps them) and
-/// shared by every table built from them.
+/// shared by every table built from them. The masks are `u128` up to reach 5 and four
+/// 64-bit words at reach 6 and 7 (`mask.rs`).
 #[derive(Debug)]
 pub struct PatternShapes {
+    pub(super) of: AnyShapes,
+}
+
+/// The shapes at one mask width.
+#[derive(Debug)]
+pub(super) enum AnyShapes {
+    /// Up to 128 offsets (reach 5).
+    Narrow(Shapes<u128>),
+    /// Up to 256 offsets (reach 7).
+    Wide(Shapes<Wide<4>>),
+}
+
+/// The shapes over masks `M`.
+#[derive(Debug)]
+pub(super) struct Shapes<M> {
     pub(super) n: usize,
     pub(super) r: i32,
     side: i32,
     /// `cm[(a * n + oa) * 4 + b]`: offsets of foot b compatible with foot a at `oa`.
-    cm: Vec<u128>,
-    colmask: Vec<u128>,
+    cm: Vec<M>,
+    colmask: Vec<M>,
     pub(super) disc: Vec<u32>,
-    pub(super) disc_mask: u128,
-    pub(super) pats: Vec<ShapePattern>,
+    pub(super) disc_mask: M,
+    pub(super) pats: Vec<ShapePattern<M>>,
     tension: Tension,
 }
 
@@ -148,17 +164,20 @@ fn leg_dir(f: usize, (dx, dy): (i32, i32)) -> Dir {
     ]
 }
 
+/// Most offsets the shapes cover: 256, the reach of 7 cells (`(2R+1)^2 = 225`).
+pub const MAX_OFFSETS: usize = 256;
+
 impl PatternShapes {
     /// The shapes for a problem's moves (the tension rule of its profile), or `None` where
-    /// no table is admissible ([`Tension::of`]) or the reach is above 5 cells (the masks
-    /// are `u128` over the `(2R+1)^2` offsets).
+    /// no table is admissible ([`Tension::of`]) or the reach is above 7 cells (more than
+    /// [`MAX_OFFSETS`] offsets).
     pub fn new(moves: &MoveGen<'_>) -> Option<Self> {
         let tension = Tension::of(&moves.problem().profile, &moves.problem().env)?;
         Self::with_tension(&moves.packing(), moves.reach_sq(), tension)
     }
 
     /// The shapes for a packing's reach and a tension rule, or `None` when the reach is
-    /// above 5 cells.
+    /// above 7 cells.
     pub fn with_tension(pk: &Packing, reach_sq: i64, tension: Tension) -> Option<Self> {
         let unlimited = Termination::start(Budget::default());
         Self::budgeted(pk, reach_sq, tension, &unlimited)
@@ -168,9 +187,10 @@ impl PatternShapes {
     }
 
     /// [`with_tension`](Self::with_tension) within a solve's budget: the shared masks are
-    /// reserved in the memory ledger before they are built, each projection as soon as it
-    /// is (so the ledger runs at most one projection, a few MB at reach 5, behind), and the
-    /// clock is checked between projections. The reservation is returned with the shapes.
+    /// reserved in the memory ledger before they are built, and each projection's masks
+    /// before they are allocated (in steps of at most 1 MiB), so the build never holds
+    /// more than the ledger allows; the clock is checked between projections. The
+    /// reservation is returned with the shapes.
     pub fn budgeted(
         pk: &Packing,
         reach_sq: i64,
@@ -178,15 +198,80 @@ impl PatternShapes {
         term: &Termination,
     ) -> Result<Option<(Self, Reservation)>, Limit> {
         let n = pk.offsets();
-        if n > 128 {
+        let of = if n <= 128 {
+            Shapes::budgeted(pk, reach_sq, tension, term)?.map(|(s, h)| (AnyShapes::Narrow(s), h))
+        } else if n <= MAX_OFFSETS {
+            Shapes::budgeted(pk, reach_sq, tension, term)?.map(|(s, h)| (AnyShapes::Wide(s), h))
+        } else {
+            None
+        };
+        Ok(of.map(|(of, h)| (Self { of }, h)))
+    }
+
+    /// The tension rule the completions obey.
+    pub fn tension(&self) -> Tension {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.tension,
+            AnyShapes::Wide(s) => s.tension,
+        }
+    }
+
+    /// Bytes the shapes hold.
+    pub fn bytes(&self) -> u64 {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.bytes(),
+            AnyShapes::Wide(s) => s.bytes(),
+        }
+    }
+
+    /// The number of configurations of the world whose shape the completions accept,
+    /// from the completion masks of the first projection (body, foot1, foot2): per free
+    /// body cell, per pair of free offsets, per free `o3`, the free `o4` completing them.
+    /// Under `paper` (box rule) these are exactly the legal configurations: a third way to
+    /// count them (the tests also count with the constraint checks and with the moves).
+    pub fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.count_legal(moves),
+            AnyShapes::Wide(s) => s.count_legal(moves),
+        }
+    }
+
+    /// Valid `(oi, oj)` pairs of each of the six projections (the size of a table is this
+    /// times the window's cells).
+    pub fn pair_counts(&self) -> [usize; 6] {
+        let pats = |k: usize| match &self.of {
+            AnyShapes::Narrow(s) => s.pats[k].pairs.len(),
+            AnyShapes::Wide(s) => s.pats[k].pairs.len(),
+        };
+        std::array::from_fn(pats)
+    }
+
+    /// Offsets of the packing the shapes index (`(2R+1)^2`).
+    pub(super) fn n(&self) -> usize {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.n,
+            AnyShapes::Wide(s) => s.n,
+        }
+    }
+}
+
+impl<M: Mask> Shapes<M> {
+    fn budgeted(
+        pk: &Packing,
+        reach_sq: i64,
+        tension: Tension,
+        term: &Termination,
+    ) -> Result<Option<(Self, Reservation)>, Limit> {
+        let n = pk.offsets();
+        if n > M::BITS {
             return Ok(None);
         }
-        let mut held = term.reserve((4 * n * 4 * 16 + 2 * n * 4) as u64)?;
+        let mut held = term.reserve((4 * n * 4 * M::bytes() + 2 * n * 4) as u64)?;
         let Some(t) = ShapeTables::new(*pk, reach_sq) else {
             return Ok(None);
         };
         let (r, side) = (pk.reach_cells(), pk.side());
-        let mut cm = vec![0u128; 4 * n * 4];
+        let mut cm = vec![M::ZERO; 4 * n * 4];
         for a in 0..4 {
             for &oa in &t.disc {
                 for b in (0..4).filter(|&b| b != a) {
@@ -194,24 +279,20 @@ impl PatternShapes {
                         .disc
                         .iter()
                         .filter(|&&ob| t.pair_ok(a, oa, b, ob))
-                        .fold(0u128, |m, &ob| m | 1 << ob);
+                        .fold(M::ZERO, |m, &ob| m | M::bit(ob));
                 }
             }
         }
-        let all = if n == 128 {
-            u128::MAX
-        } else {
-            (1u128 << n) - 1
-        };
+        let all: M = first(n);
         let colmask = (-2 * r..=2 * r)
             .map(|ddx| {
                 (0..n as u32)
                     .filter(|&o| (pk.offset(o).0 - ddx).abs() <= r)
-                    .fold(0u128, |m, o| m | 1 << o)
+                    .fold(M::ZERO, |m, o| m | M::bit(o))
                     & all
             })
             .collect();
-        let disc_mask = t.disc.iter().fold(0u128, |m, &o| m | 1 << o);
+        let disc_mask = t.disc.iter().fold(M::ZERO, |m, &o| m | M::bit(o));
         let mut s = Self {
             n,
             r,
@@ -228,74 +309,66 @@ impl PatternShapes {
             if let Some(limit) = term.exceeded(0, 0) {
                 return Err(limit);
             }
-            let p = s.shape_pattern(pk, &aux, i, j);
-            held.grow(p.bytes())?;
+            let before = held.bytes();
+            let p = s.shape_pattern(pk, &aux, i, j, &mut held)?;
+            // The rest of the projection (pairs, moves) beyond what was reserved while
+            // its masks grew.
+            held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
             s.pats.push(p);
         }
         Ok(Some((s, held)))
     }
 
-    /// The tension rule the completions obey.
-    pub fn tension(&self) -> Tension {
-        self.tension
-    }
-
-    /// Bytes the shapes hold.
-    pub fn bytes(&self) -> u64 {
-        ((self.cm.len() + self.colmask.len()) * 16 + self.disc.len() * 4) as u64
+    fn bytes(&self) -> u64 {
+        ((self.cm.len() + self.colmask.len()) * M::bytes() + self.disc.len() * 4) as u64
             + self.pats.iter().map(ShapePattern::bytes).sum::<u64>()
     }
 
-    /// The number of configurations of the world whose shape the completions accept,
-    /// from the completion masks of the first projection (body, foot1, foot2): per free
-    /// body cell, per pair of free offsets, per free `o3`, the free `o4` completing them.
-    /// Under `paper` (box rule) these are exactly the legal configurations: a third way to
-    /// count them (the tests also count with the constraint checks and with the moves).
-    pub fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
+    fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
         let (cells, pk) = (CellMask::new(moves), moves.packing());
         let sp = &self.pats[0];
         let mut total = 0u64;
         for bi in 0..pk.cells() as u32 {
             let mb = cells.offsets_free(self, &pk, pk.cell(bi));
             for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
-                if mb >> oi & 1 == 0 || mb >> oj & 1 == 0 {
+                if !mb.has(oi) || !mb.has(oj) {
                     continue;
                 }
-                for ok in bits(sp.nonempty[p] & mb) {
-                    total += u64::from((sp.comp[p * self.n + ok as usize] & mb).count_ones());
+                for ok in (sp.nonempty[p] & mb).bits() {
+                    total += u64::from((sp.comp[p * self.n + ok as usize] & mb).count());
                 }
             }
         }
         total
     }
 
-    pub(super) fn cm(&self, a: usize, oa: u32, b: usize) -> u128 {
+    #[inline(always)]
+    pub(super) fn cm(&self, a: usize, oa: u32, b: usize) -> M {
         self.cm[(a * self.n + oa as usize) * 4 + b]
     }
 
-    pub(super) fn shift(&self, x: u128, dx: i32, dy: i32) -> u128 {
-        let k = dy * self.side + dx;
-        let y = if k >= 0 { x << k } else { x >> -k };
-        y & self.colmask[(dx + 2 * self.r) as usize]
+    #[inline(always)]
+    pub(super) fn shift(&self, x: M, dx: i32, dy: i32) -> M {
+        x.shifted(dy * self.side + dx) & self.colmask[(dx + 2 * self.r) as usize]
     }
 
     /// Whether some completion `(ok, ol)` with cells free (`mb`, offsets from `b`) is legal
     /// with pair `p1` at `b` and with pair `p2` at `b + d`.
     pub(super) fn edge(
         &self,
-        sp: &ShapePattern,
+        sp: &ShapePattern<M>,
         p1: usize,
         p2: usize,
         dx: i32,
         dy: i32,
-        mb: u128,
+        mb: M,
     ) -> bool {
         let n = self.n;
         let ks = sp.nonempty[p1] & mb & self.shift(sp.nonempty[p2], dx, dy);
         let didx = dy * self.side + dx;
-        bits(ks).any(|ok| {
+        ks.bits().any(|ok| {
             let other = sp.comp[p2 * n + (ok as i32 - didx) as usize];
-            sp.comp[p1 * n + ok as usize] & mb & self.shift(other, dx, dy) != 0
+            !(sp.comp[p1 * n + ok as usize] & mb & self.shift(other, dx, dy)).is_zero()
         })
     }
 
@@ -306,13 +379,13 @@ impl PatternShapes {
     #[allow(clippy::too_many_arguments)]
     fn tension_filter(
         &self,
-        aux: &TensionAux,
+        aux: &TensionAux<M>,
         (i, oi): (usize, u32),
         (j, oj): (usize, u32),
         (k, ok): (usize, u32),
         l: usize,
-        mut ml: u128,
-    ) -> u128 {
+        mut ml: M,
+    ) -> M {
         match self.tension {
             Tension::Free => ml,
             Tension::Box => {
@@ -329,7 +402,7 @@ impl PatternShapes {
                 let n = self.n;
                 let pos = |f: usize, o: u32| aux.pos[(f * n + o as usize) * 4 + l];
                 let neg = |f: usize, o: u32| aux.neg[(f * n + o as usize) * 4 + l];
-                let (mut any_pos, mut any_neg) = (0u128, 0u128);
+                let (mut any_pos, mut any_neg) = (M::ZERO, M::ZERO);
                 for (a, &(fa, oa)) in v.iter().enumerate() {
                     // Vector a needs a vector on each side; the other two may provide them.
                     let (mut left, mut right) = (false, false);
@@ -355,7 +428,17 @@ impl PatternShapes {
         }
     }
 
-    fn shape_pattern(&self, pk: &Packing, aux: &TensionAux, i: usize, j: usize) -> ShapePattern {
+    /// Projection `(i, j)`; its completion masks are reserved in `held` before they are
+    /// allocated.
+    fn shape_pattern(
+        &self,
+        pk: &Packing,
+        aux: &TensionAux<M>,
+        i: usize,
+        j: usize,
+        held: &mut Reservation,
+    ) -> Result<ShapePattern<M>, Limit> {
+        const STEP: u64 = 1 << 20;
         let n = self.n;
         let mut rest = (0..4).filter(|&f| f != i && f != j);
         let (k, l) = (
@@ -372,20 +455,27 @@ impl PatternShapes {
             moves_start: Vec::new(),
             moves: Vec::new(),
         };
-        let mut row = vec![0u128; n];
+        let row_bytes = (n * M::bytes()) as u64;
+        let mut ahead = 0u64;
+        let mut row = vec![M::ZERO; n];
         for &oi in &self.disc {
-            for oj in bits(self.cm(i, oi, j)) {
-                let mut ne = 0u128;
-                row.fill(0);
-                for ok in bits(self.cm(i, oi, k) & self.cm(j, oj, k)) {
+            for oj in self.cm(i, oi, j).bits() {
+                let mut ne = M::ZERO;
+                row.fill(M::ZERO);
+                for ok in (self.cm(i, oi, k) & self.cm(j, oj, k)).bits() {
                     let ml = self.cm(i, oi, l) & self.cm(j, oj, l) & self.cm(k, ok, l);
                     let ml = self.tension_filter(aux, (i, oi), (j, oj), (k, ok), l, ml);
-                    if ml != 0 {
+                    if !ml.is_zero() {
                         row[ok as usize] = ml;
-                        ne |= 1 << ok;
+                        ne |= M::bit(ok);
                     }
                 }
-                if ne != 0 {
+                if !ne.is_zero() {
+                    if ahead < row_bytes {
+                        held.grow(STEP)?;
+                        ahead += STEP;
+                    }
+                    ahead -= row_bytes;
                     sp.pid[oi as usize * n + oj as usize] = sp.pairs.len() as u32;
                     sp.pairs.push((oi, oj));
                     sp.comp.extend_from_slice(&row);
@@ -408,7 +498,7 @@ impl PatternShapes {
                     let q = pk.offset_index(ix - dx, iy - dy) as usize * n
                         + pk.offset_index(jx - dx, jy - dy) as usize;
                     let p2 = sp.pid[q];
-                    if p2 != NONE && self.edge(&sp, p1, p2 as usize, dx, dy, u128::MAX) {
+                    if p2 != NONE && self.edge(&sp, p1, p2 as usize, dx, dy, M::ALL) {
                         sp.moves.push(BodyMove {
                             dx: dx as i8,
                             dy: dy as i8,
@@ -419,12 +509,6 @@ impl PatternShapes {
             }
         }
         sp.moves_start.push(sp.moves.len() as u32);
-        sp
-    }
-
-    /// Valid `(oi, oj)` pairs of each of the six projections (the size of a table is this
-    /// times the window's cells).
-    pub fn pair_counts(&self) -> [usize; 6] {
-        std::array::from_fn(|k| self.pats[k].pairs.len())
+        Ok(sp)
     }
 }

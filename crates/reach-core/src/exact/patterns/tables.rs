@@ -2,7 +2,8 @@
 //! every projected state to the goal's projection, and the bound they give a configuration.
 
 use super::dijkstra::{build_table, ActionCosts, Level, TimeCosts};
-use super::shapes::PatternShapes;
+use super::mask::Mask;
+use super::shapes::{AnyShapes, PatternShapes, Shapes};
 use super::weights::TableCost;
 use super::{PatternGoal, NONE, PAIRINGS};
 use crate::exact::moves::MoveGen;
@@ -59,9 +60,9 @@ impl CellMask {
 
     /// The in-reach offsets around body cell `b` a foot may stand on (0 when the body may
     /// not stand on `b`).
-    pub(super) fn offsets_free(&self, shapes: &PatternShapes, pk: &Packing, b: Cell) -> u128 {
+    pub(super) fn offsets_free<M: Mask>(&self, shapes: &Shapes<M>, pk: &Packing, b: Cell) -> M {
         if !self.body_ok(b) {
-            return 0;
+            return M::ZERO;
         }
         shapes
             .disc
@@ -70,7 +71,7 @@ impl CellMask {
                 let (dx, dy) = pk.offset(o);
                 self.foot_ok(b.offset(dx, dy))
             })
-            .fold(0u128, |m, &o| m | 1 << o)
+            .fold(M::ZERO, |m, &o| m | M::bit(o))
     }
 
     /// Width and height of the grid.
@@ -132,11 +133,10 @@ impl TableSpec {
             TableCost::Time(_) => 2,
         };
         let cells = (ww * wh) as u64 * per;
+        let (pairs, n) = (shapes.pair_counts(), shapes.n() as u64);
         self.projections()
             .iter()
-            .map(|&p| {
-                cells * shapes.pats[p].pairs.len() as u64 + shapes.pats[p].pid.len() as u64 * 4
-            })
+            .map(|&p| cells * pairs[p] as u64 + n * n * 4)
             .sum()
     }
 }
@@ -203,11 +203,11 @@ pub struct Patterns {
 }
 
 /// The world, window and goal of one build.
-pub(super) struct Frame<'a> {
-    pub(super) shapes: &'a PatternShapes,
+pub(super) struct Frame<'a, M> {
+    pub(super) shapes: &'a Shapes<M>,
     pub(super) pk: Packing,
     /// Free, in-reach offsets per window cell (0 when the cell itself is not free).
-    pub(super) free: Vec<u128>,
+    pub(super) free: Vec<M>,
     /// Whether every in-reach offset of the cell is free.
     pub(super) full: Vec<bool>,
     pub(super) lo: Cell,
@@ -217,7 +217,7 @@ pub(super) struct Frame<'a> {
     pub(super) cap: Option<u8>,
 }
 
-impl Frame<'_> {
+impl<M> Frame<'_, M> {
     pub(super) fn local(&self, c: Cell) -> Option<usize> {
         let (x, y) = (c.x - self.lo.x, c.y - self.lo.y);
         (x >= 0 && y >= 0 && x < self.ww && y < self.wh).then(|| (y * self.ww + x) as usize)
@@ -259,10 +259,28 @@ impl Patterns {
         threads: usize,
         term: &Termination,
     ) -> Result<(Self, Reservation), Limit> {
+        let kept = spec.bytes(shapes);
+        match &shapes.of {
+            AnyShapes::Narrow(s) => Self::build_masks(pk, s, cells, spec, threads, term, kept),
+            AnyShapes::Wide(s) => Self::build_masks(pk, s, cells, spec, threads, term, kept),
+        }
+    }
+
+    /// [`build_spec`](Self::build_spec) over masks `M`; `kept`: the spec's bytes.
+    #[allow(clippy::too_many_arguments)]
+    fn build_masks<M: Mask>(
+        pk: &Packing,
+        shapes: &Shapes<M>,
+        cells: &CellMask,
+        spec: &TableSpec,
+        threads: usize,
+        term: &Termination,
+        kept: u64,
+    ) -> Result<(Self, Reservation), Limit> {
         let which = spec.projections();
         let (lo, _) = spec.window;
         let (ww, wh) = spec.dims();
-        let held = term.reserve(spec.bytes(shapes) + (ww * wh) as u64 * 17)?;
+        let held = term.reserve(kept + (ww * wh) as u64 * (M::bytes() as u64 + 1))?;
         let mut free = Vec::with_capacity((ww * wh) as usize);
         let mut full = Vec::with_capacity((ww * wh) as usize);
         for l in 0..(ww * wh) {
@@ -398,8 +416,8 @@ impl Patterns {
 }
 
 /// One projection's table under `cost`.
-fn table(
-    f: &Frame<'_>,
+fn table<M: Mask>(
+    f: &Frame<'_, M>,
     which: usize,
     cost: &TableCost,
     term: &Termination,
