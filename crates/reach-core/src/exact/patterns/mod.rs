@@ -198,4 +198,141 @@ mod tests {
             "the box tables claim no dead end under strict"
         );
     }
+
+    /// Breadth-first distances to `goal` over the problem's moves (strict moves are
+    /// reversible: searched from the goal) of every state within `depth` moves of it, with
+    /// the moves between them; exact for each (a breadth-first layer is its distance).
+    fn distances_within(
+        moves: &MoveGen<'_>,
+        goal: u64,
+        depth: u32,
+    ) -> (HashMap<u64, u32>, Vec<(u64, u64)>) {
+        let mut dist = HashMap::from([(goal, 0u32)]);
+        let (mut edges, mut out) = (Vec::new(), Vec::new());
+        let mut q = VecDeque::from([goal]);
+        while let Some(k) = q.pop_front() {
+            let d = dist[&k];
+            if d == depth {
+                continue;
+            }
+            out.clear();
+            moves.successors(k, None, &mut out);
+            for n in &out {
+                edges.push((k, n.key()));
+                dist.entry(n.key()).or_insert_with(|| {
+                    q.push_back(n.key());
+                    d + 1
+                });
+            }
+        }
+        (dist, edges)
+    }
+
+    /// Reach 6 and 7 (169 and 225 offsets, the wide masks): the spanning tables never
+    /// exceed the exact strict distance of a state within a few moves of the goal, claim
+    /// no dead end there, are consistent along every strict move between them, and are
+    /// tight somewhere.
+    #[test]
+    fn wide_tables_at_reach_6_and_7_are_admissible_and_consistent_under_strict() {
+        let world = World {
+            width: 8,
+            height: 6,
+            obstacles: vec![crate::Rect::new(Cell::new(5, 0), Cell::new(6, 1))],
+            anchors: None,
+            stations: Vec::new(),
+            grasp: None,
+        };
+        for (reach, depth) in [(6.0, 5), (7.0, 4)] {
+            let env = Env::new(world.clone(), Robot::new(reach));
+            let goal = Config::default_stance(Cell::new(3, 3));
+            assert!(Profile::strict().is_legal(&env, &goal));
+            let pk = Packing::new(&env).expect("packs");
+            assert!(pk.offsets() > 128, "{} offsets", pk.offsets());
+            let term = Termination::start(Budget::default());
+            let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
+            let moves = MoveGen::new(&problem, pk);
+            let shapes = PatternShapes::new(&moves).expect("wide shapes");
+            assert!(matches!(shapes.of, shapes::AnyShapes::Wide(_)));
+            assert_eq!(shapes.tension(), Tension::Spanning);
+            let window = (Cell::new(0, 0), Cell::new(7, 5));
+            let goal_pattern = PatternGoal::Config(goal);
+            let tab = Patterns::build(&moves, &shapes, goal_pattern, window, ALL_PAIRINGS, &term)
+                .expect("tables");
+            let g = pk.encode(&goal).expect("packs");
+            let (dist, edges) = distances_within(&moves, g, depth);
+            assert!(dist.len() > 2_000, "reach {reach}: {} states", dist.len());
+            let h = |k: u64| tab.h(&pk, k).expect("no dead end on a path to the goal");
+            let mut tight = 0;
+            for (&k, &d) in &dist {
+                let hk = h(k);
+                assert!(hk <= d, "reach {reach}: h {hk} > {d} at {}", pk.decode(k));
+                tight += usize::from(hk == d && d == depth);
+            }
+            for &(a, b) in &edges {
+                assert!(h(a) <= h(b) + 1, "reach {reach}: not consistent");
+            }
+            assert!(tight > 0, "reach {reach}: no state at depth {depth} is tight");
+        }
+    }
+
+    /// The wide masks are a representation only: at reach 5 (121 offsets, two words, so
+    /// every shift crosses a word) they give the `u128` shapes bit for bit under each
+    /// tension rule, and the same distances in every table of a world with an obstacle.
+    #[test]
+    fn wide_masks_build_the_narrow_shapes_and_tables() {
+        use mask::{Mask, Wide};
+        use shapes::{AnyShapes, Shapes};
+        let world = World {
+            width: 12,
+            height: 11,
+            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
+            anchors: None,
+            stations: Vec::new(),
+            grasp: None,
+        };
+        let env = Env::new(world, Robot::new(5.0));
+        let goal = Config::default_stance(Cell::new(3, 7));
+        let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
+        let pk = Packing::new(&env).expect("packs");
+        let moves = MoveGen::new(&problem, pk);
+        let term = Termination::start(Budget::default());
+        fn bits_of<M: Mask>(v: &[M]) -> Vec<Vec<u32>> {
+            v.iter().map(|m| m.bits().collect()).collect()
+        }
+        for t in [Tension::Spanning, Tension::Box] {
+            let build = |wide: bool| {
+                let of = if wide {
+                    let s = Shapes::<Wide<4>>::budgeted(&pk, env.reach_sq(), t, &term);
+                    AnyShapes::Wide(s.expect("in budget").expect("fits").0)
+                } else {
+                    let s = Shapes::<u128>::budgeted(&pk, env.reach_sq(), t, &term);
+                    AnyShapes::Narrow(s.expect("in budget").expect("fits").0)
+                };
+                PatternShapes { of }
+            };
+            let (narrow, wide) = (build(false), build(true));
+            let (AnyShapes::Narrow(a), AnyShapes::Wide(b)) = (&narrow.of, &wide.of) else {
+                unreachable!()
+            };
+            assert_eq!(a.disc, b.disc);
+            assert_eq!(bits_of(&[a.disc_mask]), bits_of(&[b.disc_mask]));
+            for (pa, pb) in a.pats.iter().zip(&b.pats) {
+                assert_eq!((&pa.pid, &pa.pairs, &pa.moves_start), (&pb.pid, &pb.pairs, &pb.moves_start));
+                assert_eq!(bits_of(&pa.comp), bits_of(&pb.comp), "{t:?}");
+                assert_eq!(bits_of(&pa.nonempty), bits_of(&pb.nonempty), "{t:?}");
+                let mv = |m: &shapes::BodyMove| (m.dx, m.dy, m.pid2);
+                let ma: Vec<_> = pa.moves.iter().map(mv).collect();
+                let mb: Vec<_> = pb.moves.iter().map(mv).collect();
+                assert_eq!(ma, mb, "{t:?}");
+            }
+            let window = (Cell::new(0, 0), Cell::new(11, 10));
+            let tables = |s: &PatternShapes| {
+                Patterns::build(&moves, s, PatternGoal::Config(goal), window, ALL_PAIRINGS, &term)
+                    .expect("tables")
+            };
+            let (ta, tb) = (tables(&narrow), tables(&wide));
+            assert!(ta.counts.edge_tests > 0);
+            assert_eq!(ta.all_distances(), tb.all_distances(), "{t:?}");
+        }
+    }
 }

@@ -256,7 +256,8 @@ impl PatternShapes {
 }
 
 impl<M: Mask> Shapes<M> {
-    fn budgeted(
+    /// See [`PatternShapes::budgeted`]; `None` when `M` holds too few bits.
+    pub(super) fn budgeted(
         pk: &Packing,
         reach_sq: i64,
         tension: Tension,

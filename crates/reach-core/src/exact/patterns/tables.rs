@@ -363,6 +363,21 @@ impl Patterns {
         Ok((out, held))
     }
 
+    /// Every table's distances, state by state (for the tests).
+    #[cfg(test)]
+    pub(super) fn all_distances(&self) -> Vec<Vec<Option<u32>>> {
+        self.tables
+            .iter()
+            .map(|t| {
+                let len = match &t.dist {
+                    Dist::Levels(d) => d.len(),
+                    Dist::Time(d) => d.len(),
+                };
+                (0..len).map(|k| t.dist.get(k)).collect()
+            })
+            .collect()
+    }
+
     /// Bytes the tables hold (the shared shapes not included).
     pub fn bytes(&self) -> u64 {
         self.bytes
