@@ -139,25 +139,22 @@ impl<const W: usize> Mask for Wide<W> {
     fn count(self) -> u32 {
         self.0.iter().map(|w| w.count_ones()).sum()
     }
+    #[inline(always)]
     fn shifted(self, k: i32) -> Self {
+        // Each word of the result from the two input words it straddles, as one u128
+        // (branch-free in the bit offset; words outside the set are 0).
         let (words, bits) = (k.unsigned_abs() as usize / 64, k.unsigned_abs() % 64);
-        let mut out = Self::ZERO;
-        for (t, slot) in out.0.iter_mut().enumerate() {
-            // Bit b of the result comes from bit b - k of the input.
-            let (lo, hi) = if k >= 0 {
-                let s = t.checked_sub(words);
-                let lo = s.map_or(0, |s| self.0[s]);
-                let hi = s.and_then(|s| s.checked_sub(1)).map_or(0, |s| self.0[s]);
-                (lo << bits, if bits == 0 { 0 } else { hi >> (64 - bits) })
+        let get = |i: usize| self.0.get(i).copied().map_or(0, u128::from);
+        Self(std::array::from_fn(|t| {
+            if k >= 0 {
+                let hi = t.checked_sub(words).map_or(0, get);
+                let lo = t.checked_sub(words + 1).map_or(0, get);
+                ((hi << 64 | lo) << bits >> 64) as u64
             } else {
-                let s = t + words;
-                let lo = self.0.get(s).copied().unwrap_or(0);
-                let hi = self.0.get(s + 1).copied().unwrap_or(0);
-                (lo >> bits, if bits == 0 { 0 } else { hi << (64 - bits) })
-            };
-            *slot = lo | hi;
-        }
-        out
+                let (lo, hi) = (get(t + words), get(t + words + 1));
+                ((hi << 64 | lo) >> bits) as u64
+            }
+        }))
     }
     #[inline(always)]
     fn bits(self) -> impl Iterator<Item = u32> {
