@@ -107,7 +107,7 @@ fn false_claim(p: &Problem, o: &Outcome, opt: Option<u32>) -> Option<String> {
     }
 }
 
-fn contract_holds(profile: ProfileName) {
+fn contract_holds(profile: ProfileName, auto: &Auto) {
     let ps = problems(profile);
     assert!(ps.len() >= 4, "{profile}: {} valid problems", ps.len());
     let started = std::time::Instant::now();
@@ -123,7 +123,7 @@ fn contract_holds(profile: ProfileName) {
             });
             let mut last: Option<usize> = None;
             let mut events = 0;
-            let o = Auto::default().solve_anytime(p, &term, &mut |e| {
+            let o = auto.solve_anytime(p, &term, &mut |e| {
                 events += 1;
                 assert!(
                     e.lower_bound <= opt_len,
@@ -175,6 +175,10 @@ fn contract_holds(profile: ProfileName) {
                     "{name}: final plan longer than an incumbent"
                 );
             }
+            // It ends at a proof or at a named limit, never early with time left.
+            if o.status.code() != "optimal" {
+                assert!(o.stopped.is_some(), "{name}: {} with no limit", o.status);
+            }
             if max_expansions.is_none() {
                 assert!(o.status.reaches_goal(), "{name}: auto {}", o.status);
                 if o.status.code() == "optimal" {
@@ -190,12 +194,24 @@ fn contract_holds(profile: ProfileName) {
 
 #[test]
 fn anytime_contract_under_paper() {
-    contract_holds(ProfileName::Paper);
+    contract_holds(ProfileName::Paper, &Auto::default());
 }
 
 #[test]
 fn anytime_contract_under_strict() {
-    contract_holds(ProfileName::Strict);
+    contract_holds(ProfileName::Strict, &Auto::default());
+}
+
+/// Without pattern tables (as at a reach above the tables' or over their memory share) the
+/// windows improve the plan and A* on the per-part bound proves it.
+#[test]
+fn anytime_contract_without_tables() {
+    let auto = Auto {
+        max_table_mb: 0,
+        ..Auto::default()
+    };
+    contract_holds(ProfileName::Paper, &auto);
+    contract_holds(ProfileName::Strict, &auto);
 }
 
 /// With no time budget given, `auto` searches for [`reach_core::planner::AUTO_DEFAULT_SECONDS`]

@@ -12,7 +12,7 @@
 
 use super::best_first::{BestFirstSearch, Estimate};
 use super::search_setup::SearchSetup;
-use super::{Budget, Problem, Stats, Step, Termination};
+use super::{Budget, Limit, Problem, Stats, Step, Termination};
 use crate::exact::heuristic::Heuristic;
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
@@ -39,6 +39,9 @@ pub(crate) struct SweepStats {
     pub windows: usize,
     /// Windows that found a shorter path.
     pub improved: usize,
+    /// Windows whose search stopped at its expansion cap (a larger cap may still find a
+    /// shorter path there).
+    pub capped: usize,
     /// What the windows' searches did, over all windows.
     pub stats: Stats,
 }
@@ -114,12 +117,19 @@ pub(crate) fn improve_sweep(
             .end;
         st.windows += 1;
         st.stats.absorb(&s);
-        if let SearchEnd::Found(path) = end {
-            let steps = setup.steps(&path);
-            if steps.len() < b - a {
-                st.improved += 1;
-                plan.splice(a..b, steps);
+        match end {
+            SearchEnd::Found(path) => {
+                let steps = setup.steps(&path);
+                if steps.len() < b - a {
+                    st.improved += 1;
+                    plan.splice(a..b, steps);
+                }
             }
+            SearchEnd::Stopped {
+                limit: Limit::Expansions,
+                ..
+            } => st.capped += 1,
+            _ => {}
         }
         moves.set_window(None);
         a += ws.k.div_ceil(2);
