@@ -17,7 +17,8 @@
 //! [`Tension::Free`] for both (the proof is in `docs/search.md`).
 //!
 //! The projection is translation invariant: completions are enumerated once over offsets
-//! from the body (bit masks over the `(2R+1)^2` offsets, so `R <= 5`) in
+//! from the body (bit masks over the `(2R+1)^2` offsets: `u128` up to `R = 5`, four words
+//! up to `R = 7`, `mask.rs`) in
 //! [`PatternShapes`] (`shapes.rs`, per reach and tension rule, shared through a
 //! [`TableCache`](super::TableCache)); a world enters only through which cells a body and a
 //! foot may occupy ([`CellMask`]). [`Patterns`] (`tables.rs`) holds the distances for one
