@@ -55,6 +55,9 @@ pub(crate) struct Searched {
     /// Under the time objective, a search that stopped: a lower bound on the execution
     /// time of any plan (us), from the largest `f` expanded.
     pub time_bound: Option<u64>,
+    /// Whether an exhaustion proves that no plan is shorter (cheaper) than the upper bound,
+    /// whatever the weight (see `exhaustion_proves_bound` in `search/astar.rs`).
+    pub proves_bound: bool,
 }
 
 /// The edge costs and heuristic of a costed [`Estimate`].
@@ -143,6 +146,7 @@ impl SearchSetup<'_> {
                 return Searched {
                     end,
                     time_bound: None,
+                    proves_bound: search.exhaustion_proves_bound(),
                 };
             }
             Estimate::Time(time) => Costed::Time(self.time_costs(time.1), &time.0),
@@ -167,7 +171,11 @@ impl SearchSetup<'_> {
             SearchEnd::Stopped { .. } => search.cost_lower_bound(),
             _ => None,
         };
-        Searched { end, time_bound }
+        Searched {
+            end,
+            time_bound,
+            proves_bound: search.exhaustion_proves_bound(),
+        }
     }
 }
 

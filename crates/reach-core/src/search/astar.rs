@@ -296,6 +296,9 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
     /// Whether every edge costs 1, so that costs are edge counts (depth, lower bounds).
     unit: bool,
     pruned: bool,
+    /// Whether an expanded node was later reached more cheaply (possible above weight 1 or
+    /// with an inconsistent heuristic; it is not reopened).
+    undercut: bool,
     h_start: C,
     best_f: C,
     start: Option<N>,
@@ -364,6 +367,7 @@ where
             upper_bound,
             unit: false,
             pruned: false,
+            undercut: false,
             h_start,
             best_f: C::ZERO,
             start: Some(start),
@@ -388,6 +392,15 @@ where
         } else {
             self.h_start
         })
+    }
+
+    /// Whether an exhausted open list proves that no path to a goal costs less than the
+    /// upper bound, at any weight: true unless an expanded node was reached more cheaply
+    /// later. (Along a cheaper path every node is then generated with at most its cost on
+    /// that path, so under the bound and an admissible heuristic it is admitted and
+    /// expanded, and the goal at its end would have been found.)
+    pub(crate) fn exhaustion_proves_bound(&self) -> bool {
+        !self.undercut
     }
 
     /// `1000 g + 1000 w h`, exact for `u32` costs, saturating for larger ones.
@@ -503,6 +516,8 @@ where
                     let info = self.info[seen as usize];
                     // The new way costs at least g1; the old one exactly info.g unless lazy.
                     if info.closed || (!info.lazy && info.g <= g1) {
+                        // `g1` is at most the new way's cost: below `g`, it may be cheaper.
+                        self.undercut |= info.closed && g1 < info.g;
                         stats.duplicates += 1;
                         continue;
                     }
@@ -601,5 +616,56 @@ where
             return None;
         }
         u32::try_from(self.cost_lower_bound()?.to_u64()).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::search::{Budget, Termination};
+
+    /// 0 -> a(1) -> b(2) -> c(3) -> goal(4), and the shortcut 0 -> x(5) -> c: the goal is 3
+    /// edges away. `h` is admissible (x is 2 from the goal), so at weight 5 the long branch
+    /// closes c first (at g 3) and x reaches it more cheaply afterwards.
+    fn search(weight: f64, upper_bound: u32) -> (SearchEnd<u32>, bool) {
+        let succ = |&n: &u32| match n {
+            0 => vec![1, 5],
+            1 => vec![2],
+            2 => vec![3],
+            3 => vec![4],
+            5 => vec![3],
+            _ => vec![],
+        };
+        let h = |&n: &u32| u32::from(n == 5) * 2;
+        let opts = BestFirstOptions {
+            weight,
+            upper_bound: Some(upper_bound),
+        };
+        let mut s = BestFirst::new(0u32, succ, h, |&n: &u32| n == 4, opts);
+        let term = Termination::start(Budget::default());
+        let end = drive(&mut s, &term, &mut Stats::default());
+        (end, s.exhaustion_proves_bound())
+    }
+
+    #[test]
+    fn an_exhaustion_after_an_undercut_proves_nothing() {
+        // Under the bound 4 the 3-edge path exists; weight 5 misses it and says so.
+        let (end, proves) = search(5.0, 4);
+        assert_eq!(end, SearchEnd::Exhausted { complete: false });
+        assert!(!proves);
+        // Weight 1 is no cure: h is inconsistent at x (2 > 1 + h(c)), the tie at f 3 goes
+        // to c (the larger g), and x undercuts it again.
+        let (end, proves) = search(1.0, 4);
+        assert_eq!(end, SearchEnd::Exhausted { complete: false });
+        assert!(!proves);
+    }
+
+    #[test]
+    fn an_exhaustion_without_an_undercut_proves_the_bound() {
+        // Nothing is shorter than 3: weight 5 under the bound 3 empties its list, and with
+        // no expanded node reached more cheaply that is a proof.
+        let (end, proves) = search(5.0, 3);
+        assert_eq!(end, SearchEnd::Exhausted { complete: false });
+        assert!(proves);
     }
 }

@@ -20,7 +20,8 @@
 //!
 //! The lower bound is the largest of `h(start)`, `ceil(L / w)` for each weighted search that
 //! found a plan of length `L`, `ceil(U / w)` for each that emptied its open list under the
-//! incumbent `U`, and the largest `f` a stopped A* expanded (arguments in `docs/search.md`).
+//! incumbent `U` (`U` itself, a proof, when it never reached an expanded node more cheaply),
+//! and the largest `f` a stopped A* expanded (arguments in `docs/search.md`).
 
 //!
 //! One file per phase: [`first_plan`] (step 1), [`restarts`] (steps 2 and 3), [`windows`]

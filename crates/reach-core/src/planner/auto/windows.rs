@@ -104,12 +104,10 @@ impl Auto {
             expanded: before,
             ..Stats::default()
         };
-        let end = setup
-            .best_first(&Estimate::Actions(&tables), run, term, &mut s)
-            .end;
+        let searched = setup.best_first(&Estimate::Actions(&tables), run, term, &mut s);
         s.expanded -= before;
         stats.absorb(&s);
-        match end {
+        match searched.end {
             SearchEnd::Found(path) => {
                 // Admissible at weight 1: shorter than the incumbent and optimal.
                 let steps = setup.steps(&path);
@@ -118,7 +116,7 @@ impl Auto {
                 None
             }
             SearchEnd::Exhausted { .. } => {
-                if let Some(u) = bound {
+                if let Some(u) = bound.filter(|_| searched.proves_bound) {
                     any.raise(u, term, "A*: nothing shorter");
                 }
                 None
