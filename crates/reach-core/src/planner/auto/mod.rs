@@ -9,7 +9,8 @@
 //!    profile's tension rule (`Box` for `paper`, positive spanning for `strict`: the paper
 //!    tables are not admissible under `strict`; see `docs/search.md`), two pairings of the
 //!    feet, the first built alone so the weighted searches can start; the per-part bound
-//!    where no table fits (reach above 5 cells, tables over their memory share).
+//!    where no table fits (above 256 offsets, reach 7; tables over their memory share) or
+//!    its build does not finish in two thirds of the time left.
 //! 3. **Restarting weighted A*** (as LAMA, Richter et al. 2010): one search per weight of a
 //!    falling schedule, each from scratch, each pruned by the incumbent (`g + h >= best` is
 //!    dropped), each plan shortened by action elimination. The last weight is 1: A* bounded

@@ -29,12 +29,16 @@ impl Auto {
         let table_bytes = self.max_table_mb.min(memory_mb / 4) << 20;
         let goal = PatternGoal::Config(problem.goal);
         let window = whole_grid(problem);
-        // `Ok(None)` where no table fits (the per-part bound instead); `Err` when the time
-        // budget or the cancel flag stopped the build: the solve ends there.
+        // `Ok(None)` where no table fits (the per-part bound instead) or where the build
+        // did not finish in its share of the time; `Err` when the solve's own budget or the
+        // cancel flag stopped it: the solve ends there.
         let build = |pairings: &[usize]| -> Result<Option<HeldTables>, Limit> {
             let spec = TableSpec::new(goal, window, pairings);
-            match setup.pattern_tables(&self.tables, &spec, self.threads, Some(table_bytes), term) {
+            let share = build_share(term);
+            match setup.pattern_tables(&self.tables, &spec, self.threads, Some(table_bytes), &share)
+            {
                 Err(Limit::Expansions) => Ok(None),
+                Err(Limit::Seconds) if term.exceeded(0, 0).is_none() => Ok(None),
                 r => r,
             }
         };
@@ -184,3 +188,20 @@ impl Auto {
         ControlFlow::Continue(stopped)
     }
 }
+
+/// The budget of one table build: two thirds of the time left, so that a build too slow for
+/// the budget (reach 7 on a 40x40 map with every cell graspable: 21 to 46 s on a loaded
+/// machine) leaves the rest to the windows instead of ending the solve with the first plan.
+fn build_share(term: &Termination) -> Termination {
+    let Some(total) = term.budget().max_seconds else {
+        return term.clone();
+    };
+    let now = term.elapsed();
+    term.narrowed(Budget {
+        max_seconds: Some(now + (total - now).max(0.0) * BUILD_SHARE),
+        ..*term.budget()
+    })
+}
+
+/// The share of the time left that one table build may take.
+const BUILD_SHARE: f64 = 2.0 / 3.0;
