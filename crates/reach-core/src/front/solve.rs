@@ -138,8 +138,7 @@ impl Solved {
                 .motion_limits()
                 .is_ok_and(|l| l.mass != 0.0 || l.body_load() != [0.0, 0.0]);
         if loaded && p.reached_goal {
-            let traj = self.plan.trajectory()?;
-            self.plan.set_success(&traj);
+            self.plan.record_success()?;
         }
         Ok(())
     }

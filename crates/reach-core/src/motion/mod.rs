@@ -52,7 +52,8 @@ pub use success::{
 };
 pub use tension::{hold, least_ratio, TensionBounds, TensionLimit};
 pub use trajectory::{
-    action_ln_hold, action_peaks, local_action_peaks, most_likely_tensions, stance_ln_hold,
-    stance_tensions, start_peaks, MotionLimit, MotionViolation, RobotState, Trajectory,
+    action_ln_hold, action_peaks, local_action_peaks, most_likely_tensions, plan_ln_success,
+    stance_ln_hold, stance_tensions, start_peaks, MotionLimit, MotionViolation, RobotState,
+    Trajectory,
 };
 pub use verify::{verify_trajectory, TrajectoryReport, TrajectoryViolation};

@@ -330,6 +330,22 @@ pub fn stance_ln_hold(lim: &Limits, grasp: &GraspTable, c: &Config) -> f64 {
     }
 }
 
+/// `ln` of the success probability of the plan from `start` through `states` (one
+/// configuration after each action): the start stance's [`stance_ln_hold`] plus every
+/// action's [`action_ln_hold`]; `-inf` when at some instant no tensions hold the body or two
+/// states are not one action apart. [`Trajectory::ln_success`] of that plan, bit for bit,
+/// without timing the plan or looking for its violations (which the success does not use).
+pub fn plan_ln_success(lim: &Limits, grasp: &GraspTable, start: &Config, states: &[Config]) -> f64 {
+    let mut prev = start;
+    states
+        .iter()
+        .fold(stance_ln_hold(lim, grasp, start), |s, next| {
+            let s = s + action_ln_hold(lim, grasp, prev, next);
+            prev = next;
+            s
+        })
+}
+
 impl Trajectory {
     /// The trajectory of the plan that starts at `start` and passes through `states` (one
     /// configuration after each action, as plan files list them).
@@ -542,13 +558,10 @@ impl Trajectory {
         Ok(peak.into_iter().collect())
     }
 
-    /// `ln` of [`success`](Self::success): the start stance's [`stance_ln_hold`] plus every action's [`action_ln_hold`]; `-inf` when at some instant no tensions
-    /// hold the body.
+    /// `ln` of [`success`](Self::success): [`plan_ln_success`] of its start and actions.
     pub fn ln_success(&self) -> f64 {
-        let start = stance_ln_hold(&self.limits, &self.grasp, &self.start);
-        self.actions.iter().fold(start, |s, a| {
-            s + action_ln_hold(&self.limits, &self.grasp, &a.from, &a.to)
-        })
+        let states: Vec<Config> = self.actions.iter().map(|a| a.to).collect();
+        plan_ln_success(&self.limits, &self.grasp, &self.start, &states)
     }
 
     /// The probability that every grasp holds through the whole plan, each action taken as

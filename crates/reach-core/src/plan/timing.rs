@@ -3,7 +3,10 @@
 
 use super::PlanFile;
 use crate::model::GraspTable;
-use crate::motion::{q12, q6, MotionModelError, NotOneMove, Trajectory};
+use crate::motion::normal::exp;
+use crate::motion::{
+    most_likely_tensions, plan_ln_success, q12, q6, MotionModelError, NotOneMove, Trajectory,
+};
 use thiserror::Error;
 
 /// Why a plan file has no trajectory.
@@ -56,6 +59,28 @@ impl PlanFile {
     pub fn set_success(&mut self, traj: &Trajectory) {
         let risk = self.objective == Some(crate::ObjectiveName::Risk);
         self.success = (risk || traj.most_likely()).then(|| q12(traj.success()));
+    }
+
+    /// [`Self::set_success`] of this plan's trajectory, computed from its states alone
+    /// ([`plan_ln_success`]: the same bits, without timing the plan or finding its
+    /// violations, which the success does not use); the errors of [`Self::trajectory`].
+    pub fn record_success(&mut self) -> Result<(), PlanTimingError> {
+        let limits = self.robot.motion_limits()?;
+        let mut prev = &self.start;
+        for (k, s) in self.steps.iter().enumerate() {
+            let moved = prev.diff(&s.state).len();
+            if moved != 1 {
+                return Err(NotOneMove { step: k + 1, moved }.into());
+            }
+            prev = &s.state;
+        }
+        let grasp = GraspTable::new(self.world.grasp.as_ref(), limits.tension_max);
+        let risk = self.objective == Some(crate::ObjectiveName::Risk);
+        self.success = (risk || most_likely_tensions(&limits, &grasp)).then(|| {
+            let states: Vec<_> = self.steps.iter().map(|s| s.state).collect();
+            q12(exp(plan_ln_success(&limits, &grasp, &self.start, &states)))
+        });
+        Ok(())
     }
 
     /// [`Self::trajectory`] of a plan that moves: [`PlanTimingError::NoActions`] for a plan
