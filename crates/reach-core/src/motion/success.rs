@@ -385,6 +385,8 @@ impl<'a> Solver<'a> {
         }
         let mut cur = self.value(&self.tensions(&t0, z));
         let mut steps = 0;
+        // The last step gained no more than the objective's rounding (below).
+        let mut stalled = false;
         while steps < MAX_NEWTON_STEPS {
             steps += 1;
             let f = cur.f;
@@ -413,7 +415,7 @@ impl<'a> Solver<'a> {
             // The Newton decrement g.p bounds what the face has left to gain: below the
             // objective's rounding the face is solved, however flat it is.
             let slope = g[0] * p[0] + g[1] * p[1];
-            if !(plen > 1e-10 * scale && slope > 1e-15 * f.abs()) {
+            if std::mem::take(&mut stalled) || !(plen > 1e-10 * scale && slope > 1e-15 * f.abs()) {
                 // The optimum of this face: check the multipliers, g = sum lambda_j a_j.
                 let drop = match work.len() {
                     0 => None,
@@ -473,6 +475,15 @@ impl<'a> Solver<'a> {
             if next.f < f - 1e-15 * f.abs() {
                 // No progress is possible (rounding): stop at the best point.
                 break;
+            }
+            if tries > 0 && next.f <= f + 1e-15 * f.abs() {
+                // The Newton step failed and the backtracked one gains only rounding: the
+                // face is solved as far as the objective can tell (its decrement is just
+                // above the test above, where every grasp is nearly sure). Without this the
+                // solver crept on by rounding-sized steps, 30 evaluations each, to its step
+                // limit.
+                stalled = true;
+                continue;
             }
             z = znew;
             cur = next;
@@ -545,6 +556,27 @@ mod tests {
         assert!(r.tensions[1] < ls[1] - 1.0, "{:?} vs {ls:?}", r.tensions);
         let p_ls: f64 = (0..4).map(|i| ln_hold_probability(g[i], ls[i])).sum();
         assert!(r.ln_success > p_ls);
+    }
+
+    #[test]
+    fn a_flat_optimum_stops_at_the_objectives_rounding() {
+        // A stance of rand-1800's first plan under `mass: 10.4, gravity: (0.0, -1.0)`: every
+        // grasp nearly sure, the Newton decrement just above the stopping test. It used to
+        // creep by rounding-sized steps to the step limit (1,100 evaluations); now 11.
+        let dirs = [
+            [0.7968098990428659, 0.6042300760366848],
+            [0.2769086072363197, -0.9608962603936189],
+            [-0.35398279773728303, 0.9352519333880502],
+            [-0.9268523345410751, -0.3754260912027279],
+        ];
+        let load = [1.040000000000001, -10.4];
+        let g = [GraspStrength::default_for(30.0); 4];
+        let r = most_likely_hold(&dirs, load, bounds(0.4, 30.0, 0.4), &g).unwrap();
+        assert!(r.steps <= 12, "{r:?}");
+        assert!(balance_error(&dirs, load, &r.tensions) < 1e-9);
+        // What the 40 steps reached, to a few roundings of the objective (1.4e-15 relative).
+        let before = -2.470255260477347e-4;
+        assert!((r.ln_success - before).abs() <= 4e-15 * before.abs(), "{r:?}");
     }
 
     #[test]
