@@ -576,7 +576,10 @@ mod tests {
         assert!(balance_error(&dirs, load, &r.tensions) < 1e-9);
         // What the 40 steps reached, to a few roundings of the objective (1.4e-15 relative).
         let before = -2.470255260477347e-4;
-        assert!((r.ln_success - before).abs() <= 4e-15 * before.abs(), "{r:?}");
+        assert!(
+            (r.ln_success - before).abs() <= 4e-15 * before.abs(),
+            "{r:?}"
+        );
     }
 
     #[test]
