@@ -1,5 +1,5 @@
 // Fuzz harness bodies, shared by the fuzz targets (fuzz/fuzz_targets/*.rs) and by the test
-// that replays the committed corpora (crates/reach-core/tests/fuzz_corpus.rs), so both run
+// that replays the committed corpora (tests/all/fuzz_corpus.rs), so both run
 // exactly the same code. Each must return normally on every input: any panic is a bug.
 
 /// The scenario parser and validator on arbitrary text: parse, validate, and for a valid

@@ -73,14 +73,14 @@
 //!
 //! ## Measured
 //!
-//! `tests/faults.rs` kills (SIGKILL) or interrupts (SIGINT) every writing command at seeded
+//! `tests/all/faults.rs` kills (SIGKILL) or interrupts (SIGINT) every writing command at seeded
 //! random points while it replaces an earlier set, and asserts that each left the old set
 //! or the new one, whole, byte for byte: no mixed and no partial set. Its ignored test
 //! `hundred_kills` is the target measurement: `reach run` on the cluttered world, greedy's
 //! set (99 frames) replaced by greedy-recover's, killed 100 times at seeded points uniform
 //! over 1.2 times the run's length, then 100 times aimed at the commit (within 20 ms after
 //! the last output, the GIF, is staged in the new set folder): `KILLS=100
-//! REACH_BIN=$PWD/target/release/reach cargo test --test faults -- --ignored hundred_kills
+//! REACH_BIN=$PWD/target/release/reach cargo test --test all -- --ignored faults::hundred_kills
 //! --nocapture`. With this protocol (release build, load 8 to 11): uniform kills left the
 //! old set 82 times and the new 18, aimed kills 87 and 13, and **0 of the 200 a mixed or
 //! partial set**. The journaled moves alone (the protocol before, as the fallback is now)
@@ -100,7 +100,7 @@
 //! when its holder dies, so a killed run never blocks the next. A set holds one open file per
 //! output: when the soft limit on open files is too low for that, it is raised up to the hard
 //! limit, and a set larger than even that is refused ([`OutputError::TooMany`]) before
-//! anything is written (`tests/faults.rs`).
+//! anything is written (`tests/all/faults.rs`).
 
 use super::files::{sync_dir, write_atomic};
 use serde::{Deserialize, Serialize};
