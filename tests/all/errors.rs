@@ -785,7 +785,9 @@ fn cases() -> Vec<Case> {
         c(
             "internal error: a planner's plan that the checker rejects (injected fault)",
             scenario("x", "x"),
-            &["plan", "s.ron", "-o", "p.json"],
+            // Time enough for `auto` to prove its plan whatever the load: the plan, and so
+            // the step named, is then the same on every run.
+            &["plan", "s.ron", "-o", "p.json", "--max-seconds", "60"],
             4,
         )
         .fault("reject-plan"),
@@ -1128,7 +1130,7 @@ fn cases() -> Vec<Case> {
         c(
             "render: smooth animation with more frames than the cap",
             scenario("x", "x"),
-            &["render", "s.ron", "--smooth", "--speed", "0.001"],
+            &["render", "s.ron", "--smooth", "--speed", "0.001", "--max-seconds", "60"],
             2,
         ),
         c(
