@@ -1,11 +1,11 @@
 //! Best-first search: A* and weighted A*, on unit-cost edges ([`astar`], [`best_first`]) or
 //! on whole-number edge costs from a closure ([`best_first_costed`]); one kernel for both.
 
+use super::node_index::{hash_of, NodeIndex};
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
-use super::{drive, table_bytes, trace, vec_bytes, KeyMap, Progress, Search, SearchEnd};
+use super::{drive, trace, vec_bytes, Progress, Search, SearchEnd};
 use super::{Limit, Stats, Termination};
-use std::collections::hash_map::Entry;
 use std::hash::Hash;
 
 /// The heuristic value that marks a node from which no goal can be reached: it is dropped.
@@ -273,11 +273,13 @@ where
     }
 }
 
-/// Per-node bookkeeping: parent index, path cost so far, heuristic, expanded flag, and
-/// whether `g` is only a lower bound (the last edge's cost not yet exact). With `u32`
-/// costs 16 bytes, as before costs were generic.
+/// Per-node bookkeeping: the node, parent index, path cost so far, heuristic, expanded
+/// flag, and whether `g` is only a lower bound (the last edge's cost not yet exact). The
+/// node sits beside its bookkeeping so that a duplicate costs one cache miss, not two:
+/// with `u32` costs and a packed configuration 24 bytes.
 #[derive(Clone, Copy, Debug)]
-struct Info<C> {
+struct Info<N, C> {
+    node: N,
     parent: u32,
     g: C,
     h: C,
@@ -287,9 +289,14 @@ struct Info<C> {
 
 /// The state machine behind [`best_first`] and [`best_first_costed`].
 pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
-    nodes: Vec<N>,
-    info: Vec<Info<C>>,
-    index: KeyMap<N, u32>,
+    info: Vec<Info<N, C>>,
+    index: NodeIndex,
+    /// One expansion's successors, their hashes, the nodes their first slots name, and
+    /// the heuristic of those not yet seen (buffers kept from one expansion to the next).
+    children: Vec<N>,
+    hashes: Vec<u64>,
+    guesses: Vec<u32>,
+    fresh_h: Vec<Option<C>>,
     open: OpenList<C>,
     weight_milli: u64,
     upper_bound: Option<C>,
@@ -356,9 +363,12 @@ where
         let h_start = heuristic(&start);
         let weight_milli = (weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
         Self {
-            nodes: Vec::new(),
             info: Vec::new(),
-            index: KeyMap::default(),
+            index: NodeIndex::default(),
+            children: Vec::new(),
+            hashes: Vec::new(),
+            guesses: Vec::new(),
+            fresh_h: Vec::new(),
             open: OpenList::default(),
             weight_milli,
             upper_bound,
@@ -415,17 +425,30 @@ where
         true
     }
 
-    fn push(&mut self, node: N, parent: Option<u32>, g: C, h: C) {
-        let idx = self.nodes.len() as u32;
-        self.nodes.push(node.clone());
+    /// Makes room in the index for `more` nodes.
+    fn reserve(&mut self, more: usize) {
+        if !self.index.fits(more) {
+            let info = &self.info;
+            self.index.grow(more, info.iter().map(|i| hash_of(&i.node)));
+        }
+    }
+
+    /// Adds a node not seen before, with its hash, and queues it.
+    fn push(&mut self, node: N, hash: u64, parent: u32, g: C, h: C, lazy: bool) {
+        let idx = self.info.len() as u32;
+        let info = &self.info;
+        let Err(pos) = self.index.find(hash, |i| info[i as usize].node == node) else {
+            unreachable!("pushed nodes are new")
+        };
+        self.index.insert_at(pos, hash, idx);
         self.info.push(Info {
-            parent: parent.unwrap_or(idx),
+            node,
+            parent,
             g,
             h,
             closed: false,
-            lazy: false,
+            lazy,
         });
-        self.index.insert(node, idx);
         self.open.push(self.f(g, h), g, idx);
     }
 }
@@ -446,7 +469,9 @@ where
         if let Some(start) = self.start.take() {
             let h = self.h_start;
             if self.admit(C::ZERO, h) {
-                self.push(start, None, C::ZERO, h);
+                self.reserve(1);
+                let hash = hash_of(&start);
+                self.push(start, hash, 0, C::ZERO, h, false);
             }
         }
         let (idx, g) = loop {
@@ -464,7 +489,7 @@ where
                 info.lazy = false;
                 let p = info.parent as usize;
                 let (gp, h) = (self.info[p].g, self.info[top_idx as usize].h);
-                let e = (self.cost).exact(&self.nodes[p], &self.nodes[top_idx as usize]);
+                let e = (self.cost).exact(&self.info[p].node, &self.info[top_idx as usize].node);
                 let g = gp.plus(e);
                 if g != top_g {
                     self.info[top_idx as usize].g = g;
@@ -484,40 +509,88 @@ where
             self.best_f = self.best_f.max(info.g.plus(info.h));
             break (top_idx, info.g);
         };
-        let node = self.nodes[idx as usize].clone();
+        let node = self.info[idx as usize].node.clone();
         if (self.success)(&node) {
-            return Progress::Found(trace(&self.nodes, |i| self.info[i as usize].parent, idx));
+            return Progress::Found(trace(
+                |i| self.info[i as usize].node.clone(),
+                |i| self.info[i as usize].parent,
+                idx,
+            ));
         }
         stats.expanded += 1;
         if self.unit {
             stats.depth = stats.depth.max(g.to_u64() as u32);
         }
-        for child in (self.successors)(&node) {
+        let mut children = std::mem::take(&mut self.children);
+        let mut hashes = std::mem::take(&mut self.hashes);
+        let mut fresh_h = std::mem::take(&mut self.fresh_h);
+        children.clear();
+        children.extend((self.successors)(&node));
+        self.reserve(children.len());
+        // Passes over all successors before they are handled one by one, so that the cache
+        // misses of the large visited set overlap instead of queueing: read every
+        // successor's first slot, then the node it names (clamped, without branches), then
+        // look every one up (now mostly in cache), then evaluate the heuristic of those not
+        // seen. The handling below is the same as one successor at a time (it looks each
+        // up again).
+        hashes.clear();
+        let mut guesses = std::mem::take(&mut self.guesses);
+        guesses.clear();
+        for c in &children {
+            let h = hash_of(c);
+            guesses.push(self.index.touch(h));
+            hashes.push(h);
+        }
+        let last = self.info.len().saturating_sub(1);
+        let mut touched = 0u8;
+        for &i in &guesses {
+            touched ^= u8::from(self.info[(i as usize).min(last)].closed);
+        }
+        std::hint::black_box(touched);
+        self.guesses = guesses;
+        fresh_h.clear();
+        for (c, &hash) in children.iter().zip(&hashes) {
+            let info = &self.info;
+            let seen = self
+                .index
+                .find(hash, |i| info[i as usize].node == *c)
+                .is_ok();
+            fresh_h.push((!seen).then_some(C::ZERO));
+        }
+        for (c, h) in children.iter().zip(fresh_h.iter_mut()) {
+            if h.is_some() {
+                *h = Some((self.heuristic)(c));
+            }
+        }
+        for ((child, hash), fresh) in children.drain(..).zip(hashes.iter().copied()).zip(&fresh_h) {
             stats.generated += 1;
             let (c1, exact1) = self.cost.estimate(&node, &child);
             let mut g1 = g.plus(c1);
-            let next = self.nodes.len() as u32;
-            match self.index.entry(child.clone()) {
-                Entry::Occupied(seen) => {
-                    let seen = *seen.get();
-                    let info = self.info[seen as usize];
-                    // The new way costs at least g1; the old one exactly info.g unless lazy.
-                    if info.closed || (!info.lazy && info.g <= g1) {
+            let info = &self.info;
+            let found = self.index.find(hash, |i| info[i as usize].node == child);
+            match found {
+                Ok(seen) => {
+                    let info = &self.info[seen as usize];
+                    let (closed, lazy, g_seen, h_seen, parent) =
+                        (info.closed, info.lazy, info.g, info.h, info.parent);
+                    // The new way costs at least g1; the old one exactly g_seen unless lazy.
+                    if closed || (!lazy && g_seen <= g1) {
                         stats.duplicates += 1;
                         continue;
                     }
-                    if !(exact1 && g1 < info.g) {
+                    if !(exact1 && g1 < g_seen) {
                         // Two ways, one only bounded: cost both exactly, keep the cheaper.
-                        let mut g0 = info.g;
-                        if info.lazy {
-                            let p = info.parent as usize;
-                            let e = (self.cost).exact(&self.nodes[p], &self.nodes[seen as usize]);
+                        let mut g0 = g_seen;
+                        if lazy {
+                            let p = parent as usize;
+                            let e = (self.cost)
+                                .exact(&self.info[p].node, &self.info[seen as usize].node);
                             g0 = self.info[p].g.plus(e);
                             let slot = &mut self.info[seen as usize];
                             slot.lazy = false;
                             if g0 != slot.g {
                                 slot.g = g0;
-                                let f = self.f(g0, info.h);
+                                let f = self.f(g0, h_seen);
                                 self.open.push(f, g0, seen);
                             }
                         }
@@ -534,13 +607,18 @@ where
                     info.g = g1;
                     info.parent = idx;
                     info.lazy = false;
+                    info.node = child;
                     let h = info.h;
-                    self.nodes[seen as usize] = child;
                     let f = self.f(g1, h);
                     self.open.push(f, g1, seen);
                 }
-                Entry::Vacant(slot) => {
-                    let h = (self.heuristic)(&child);
+                Err(_) => {
+                    // A successor listed twice is found above the second time; one not
+                    // looked up as fresh cannot be missing now.
+                    let h = match fresh {
+                        Some(h) => *h,
+                        None => (self.heuristic)(&child),
+                    };
                     if h == C::DEAD_END {
                         continue;
                     }
@@ -549,25 +627,15 @@ where
                         self.pruned = true;
                         continue;
                     }
-                    slot.insert(next);
-                    self.nodes.push(child);
-                    self.info.push(Info {
-                        parent: idx,
-                        g: g1,
-                        h,
-                        closed: false,
-                        lazy: !exact1,
-                    });
-                    let f = g1
-                        .to_u64()
-                        .saturating_mul(1000)
-                        .saturating_add(self.weight_milli.saturating_mul(h.to_u64()));
-                    self.open.push(f, g1, next);
+                    self.push(child, hash, idx, g1, h, !exact1);
                 }
             }
         }
-        stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
-        if self.nodes.len() >= u32::MAX as usize - GROWTH_SLACK {
+        self.children = children;
+        self.hashes = hashes;
+        self.fresh_h = fresh_h;
+        stats.peak_visited = stats.peak_visited.max(self.info.len() as u64);
+        if self.info.len() >= u32::MAX as usize - GROWTH_SLACK {
             // Node indices are u32; a memory budget stops searches long before.
             return Progress::Stopped(Limit::Memory);
         }
@@ -575,21 +643,10 @@ where
     }
 
     fn memory_bytes(&self) -> u64 {
-        let n = std::mem::size_of::<N>();
-        let len = self.nodes.len();
-        vec_bytes(len, self.nodes.capacity(), n, GROWTH_SLACK)
-            + vec_bytes(
-                len,
-                self.info.capacity(),
-                std::mem::size_of::<Info<C>>(),
-                GROWTH_SLACK,
-            )
-            + table_bytes(
-                self.index.len(),
-                self.index.capacity(),
-                std::mem::size_of::<(N, u32)>(),
-                GROWTH_SLACK,
-            )
+        let len = self.info.len();
+        let item = std::mem::size_of::<Info<N, C>>();
+        vec_bytes(len, self.info.capacity(), item, GROWTH_SLACK)
+            + self.index.bytes(GROWTH_SLACK)
             + self.open.bytes() * 2
     }
 

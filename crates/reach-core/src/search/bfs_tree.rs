@@ -123,7 +123,11 @@ where
                 stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
                 stats.depth = stats.depth.max(self.depth + 1);
                 let last = (self.nodes.len() - 1) as u32;
-                return Progress::Found(trace(&self.nodes, |i| self.parents[i as usize], last));
+                return Progress::Found(trace(
+                    |i| self.nodes[i as usize].clone(),
+                    |i| self.parents[i as usize],
+                    last,
+                ));
             }
         }
         stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);

@@ -25,6 +25,7 @@ pub(crate) mod astar;
 pub(crate) mod bfs;
 mod bfs_tree;
 mod iddfs;
+mod node_index;
 mod open_list;
 mod stats;
 mod termination;
@@ -150,12 +151,17 @@ pub(crate) fn table_bytes(len: usize, cap: usize, item: usize, slack: usize) -> 
 /// Most successors a kernel assumes one expansion adds, for the growth projection above.
 pub(crate) const GROWTH_SLACK: usize = 4096;
 
-/// Follows parent links from `idx` back to the root (whose parent is itself).
-pub(crate) fn trace<N: Clone>(nodes: &[N], parent: impl Fn(u32) -> u32, mut idx: u32) -> Vec<N> {
-    let mut path = vec![nodes[idx as usize].clone()];
+/// Follows parent links from `idx` back to the root (whose parent is itself), `node(i)`
+/// giving node `i`.
+pub(crate) fn trace<N>(
+    node: impl Fn(u32) -> N,
+    parent: impl Fn(u32) -> u32,
+    mut idx: u32,
+) -> Vec<N> {
+    let mut path = vec![node(idx)];
     while parent(idx) != idx {
         idx = parent(idx);
-        path.push(nodes[idx as usize].clone());
+        path.push(node(idx));
     }
     path.reverse();
     path
