@@ -428,8 +428,7 @@ where
     /// Makes room in the index for `more` nodes.
     fn reserve(&mut self, more: usize) {
         if !self.index.fits(more) {
-            let info = &self.info;
-            self.index.grow(more, info.iter().map(|i| hash_of(&i.node)));
+            self.index.grow(more);
         }
     }
 

@@ -4,21 +4,24 @@
 //! table of tens of millions of slots), one after another. This table's slot position is a
 //! function of the hash alone, so a search can read the slots of all of one expansion's
 //! successors first ([`NodeIndex::touch`]) and let the processor overlap those misses, and
-//! a slot is 8 bytes (a 32-bit hash tag and the node's index) where the map's entry of a
-//! packed configuration takes 17. The nodes themselves stay in the search's own array,
-//! which the caller's equality test reads.
+//! a slot is 8 bytes (the hash's top 32 bits and the node's index) where the map's entry
+//! of a packed configuration takes 17. The nodes themselves stay in the search's own
+//! array, which the caller's equality test reads. The slot of a hash is a function of its
+//! top 32 bits alone, so growing re-places the slots from the old table in one pass in
+//! order, without the nodes or their hashes.
 
 use std::hash::{Hash, Hasher};
 
-/// Slot value of an empty slot; a full one is `(tag << 32) | (idx + 1)`.
+/// Slot value of an empty slot; a full one is `(tag << 32) | (idx + 1)`, `tag` the top 32
+/// bits of the node's hash.
 const EMPTY: u64 = 0;
 /// The table grows beyond this load (linear probing stays short below it).
 const LOAD_NUM: usize = 3;
 const LOAD_DEN: usize = 4;
 
 /// The hash of a node: `rustc-hash`'s hasher (deterministic, no seed), then a
-/// 64-bit finaliser (splitmix64's) so that the top bits, which pick the slot, and the
-/// bottom 32, the tag, both depend on every bit of the key.
+/// 64-bit finaliser (splitmix64's) so that the top bits, which pick the slot and are kept
+/// as its tag, depend on every bit of the key.
 #[inline]
 pub(crate) fn hash_of<N: Hash>(node: &N) -> u64 {
     let mut h = rustc_hash::FxHasher::default();
@@ -36,7 +39,7 @@ pub(crate) fn hash_of<N: Hash>(node: &N) -> u64 {
 pub(crate) struct NodeIndex {
     slots: Vec<u64>,
     len: usize,
-    /// `64 - log2(slots.len())`: the slot of a hash is its top bits.
+    /// `32 - log2(slots.len())` (saturating): the slot of a tag is its top bits.
     shift: u32,
 }
 
@@ -45,15 +48,21 @@ impl Default for NodeIndex {
         Self {
             slots: vec![EMPTY; 16],
             len: 0,
-            shift: 60,
+            shift: 28,
         }
     }
 }
 
 impl NodeIndex {
+    /// The home slot of a tag.
+    #[inline]
+    fn home(&self, tag: u32) -> usize {
+        (tag >> self.shift) as usize
+    }
+
     #[inline]
     fn pos(&self, hash: u64) -> usize {
-        (hash >> self.shift) as usize
+        self.home((hash >> 32) as u32)
     }
 
     /// Number of indices held.
@@ -77,8 +86,8 @@ impl NodeIndex {
     #[inline]
     pub(crate) fn find(&self, hash: u64, mut is: impl FnMut(u32) -> bool) -> Result<u32, usize> {
         let mask = self.slots.len() - 1;
-        let tag = hash as u32;
-        let mut p = self.pos(hash);
+        let tag = (hash >> 32) as u32;
+        let mut p = self.home(tag);
         loop {
             let s = self.slots[p];
             if s == EMPTY {
@@ -99,7 +108,7 @@ impl NodeIndex {
     #[inline]
     pub(crate) fn insert_at(&mut self, pos: usize, hash: u64, idx: u32) {
         debug_assert_eq!(self.slots[pos], EMPTY);
-        self.slots[pos] = (u64::from(hash as u32) << 32) | u64::from(idx + 1);
+        self.slots[pos] = (hash & !0xffff_ffff) | u64::from(idx + 1);
         self.len += 1;
     }
 
@@ -109,24 +118,29 @@ impl NodeIndex {
         (self.len + more) * LOAD_DEN <= self.slots.len() * LOAD_NUM
     }
 
-    /// Grows until `more` insertions fit, re-inserting every index: `hashes` yields the
-    /// hash of node 0, 1, ... (all `len` of them, in index order).
-    pub(crate) fn grow(&mut self, more: usize, hashes: impl Iterator<Item = u64>) {
+    /// Grows until `more` insertions fit, moving every slot to the larger table.
+    pub(crate) fn grow(&mut self, more: usize) {
         let mut size = self.slots.len();
         while (self.len + more) * LOAD_DEN > size * LOAD_NUM {
             size *= 2;
         }
-        let len = self.len;
-        *self = Self {
-            slots: vec![EMPTY; size],
-            len: 0,
-            shift: 64 - size.trailing_zeros(),
-        };
-        for (idx, h) in hashes.enumerate().take(len) {
-            let Err(p) = self.find(h, |_| false) else {
-                unreachable!("find with a predicate that never holds finds nothing")
-            };
-            self.insert_at(p, h, idx as u32);
+        let old = std::mem::take(&mut self.slots);
+        self.slots = vec![EMPTY; size];
+        self.shift = 32u32.saturating_sub(size.trailing_zeros());
+        let mask = size - 1;
+        // Slots in old order land in nearly ascending new positions: the writes stream.
+        // A run that wraps around the old table's end is moved first from its start.
+        let start = old.iter().position(|&s| s == EMPTY).unwrap_or(0);
+        for k in 0..old.len() {
+            let s = old[(start + k) % old.len()];
+            if s == EMPTY {
+                continue;
+            }
+            let mut p = self.home((s >> 32) as u32);
+            while self.slots[p] != EMPTY {
+                p = (p + 1) & mask;
+            }
+            self.slots[p] = s;
         }
     }
 
@@ -153,7 +167,7 @@ mod tests {
         let mut t = NodeIndex::default();
         for (i, k) in keys.iter().enumerate() {
             if !t.fits(1) {
-                t.grow(1, keys.iter().map(hash_of));
+                t.grow(1);
             }
             let h = hash_of(k);
             let pos = t.find(h, |j| keys[j as usize] == *k).expect_err("new key");
