@@ -532,14 +532,12 @@ where
         // look every one up (now mostly in cache), then evaluate the heuristic of those not
         // seen. The handling below is the same as one successor at a time (it looks each
         // up again).
+        // (Each pass a loop of few instructions, so that many of its loads are in flight.)
         hashes.clear();
+        hashes.extend(children.iter().map(hash_of));
         let mut guesses = std::mem::take(&mut self.guesses);
         guesses.clear();
-        for c in &children {
-            let h = hash_of(c);
-            guesses.push(self.index.touch(h));
-            hashes.push(h);
-        }
+        guesses.extend(hashes.iter().map(|&h| self.index.touch(h)));
         let last = self.info.len().saturating_sub(1);
         let mut touched = 0u8;
         for &i in &guesses {
