@@ -124,13 +124,14 @@ fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
     );
 }
 
-/// `hybrid` with reach 7 (no pattern tables: the per-part bound) fills its segment searches
-/// up to the budget; hash tables growing (old and new held at once while rehashing) took
-/// it 21% over 1 GiB before.
+/// `hybrid` with reach 8 (no pattern tables above 256 offsets: the per-part bound) fills its
+/// segment searches up to the budget; hash tables growing (old and new held at once while
+/// rehashing) took it 21% over 1 GiB before (at reach 7, which has tables now: there it
+/// finds its plan within the budget).
 #[test]
 fn hybrid_segment_searches_stay_within_the_memory_budget() {
     let dir = tempfile::tempdir().unwrap();
-    let sc = generated(dir.path(), 9201, &["--max-reach", "7"]);
+    let sc = generated(dir.path(), 9201, &["--max-reach", "8"]);
     let run = reach_measured(&[
         "plan",
         &sc,
@@ -139,7 +140,7 @@ fn hybrid_segment_searches_stay_within_the_memory_budget() {
         "--max-memory-mb",
         "1024",
     ]);
-    assert_within(&run, 1024, "hybrid, reach 7");
+    assert_within(&run, 1024, "hybrid, reach 8");
     assert!(
         run.stdout.contains("budget exhausted (max_memory_mb)"),
         "{}",

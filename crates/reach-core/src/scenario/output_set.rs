@@ -359,14 +359,26 @@ fn room_for_locks(count: usize, first: &Path) -> Result<(), OutputError> {
 /// is removed when the set is done ([`OutputSet`]'s `Drop`), so a lock taken on a file
 /// just removed is retried on the new one: the lock held is always the one at `path`.
 fn lock(path: &Path, shown: &Path) -> Result<fs::File, OutputError> {
+    let mut remade = 0;
     loop {
-        let mut f = fs::OpenOptions::new()
+        let opened = fs::OpenOptions::new()
             .read(true)
             .write(true)
             .create(true)
             .truncate(false)
-            .open(path)
-            .map_err(|e| OutputError::io(path, e))?;
+            .open(path);
+        let mut f = match opened {
+            // Another run made the folder, found a lock held and was refused, and removed
+            // the folder again (empty: this set's lock was not in it yet): make it again.
+            Err(e) if e.kind() == io::ErrorKind::NotFound && remade < 8 => {
+                remade += 1;
+                if let Some(dir) = path.parent() {
+                    fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
+                }
+                continue;
+            }
+            r => r.map_err(|e| OutputError::io(path, e))?,
+        };
         #[cfg(unix)]
         {
             use rustix::fs::{flock, FlockOperation};
