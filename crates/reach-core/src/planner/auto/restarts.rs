@@ -29,12 +29,18 @@ impl Auto {
         let table_bytes = self.max_table_mb.min(memory_mb / 4) << 20;
         let goal = PatternGoal::Config(problem.goal);
         let window = whole_grid(problem);
-        // `Ok(None)` where no table fits (the per-part bound instead) or where the build
-        // did not finish in its share of the time; `Err` when the solve's own budget or the
-        // cancel flag stopped it: the solve ends there.
-        let build = |pairings: &[usize]| -> Result<Option<HeldTables>, Limit> {
+        // `Ok(None)` where no table fits (the per-part bound instead) or where the first
+        // build did not finish in its share of the time; `Err` when the solve's own budget
+        // or the cancel flag stopped it: the solve ends there.
+        let build = |pairings: &[usize], first: bool| -> Result<Option<HeldTables>, Limit> {
             let spec = TableSpec::new(goal, window, pairings);
-            let share = build_share(term);
+            // The first build only: the second, which proofs under `paper` at 1 s need,
+            // keeps the whole budget (a share there cost 6 of 18 proofs on 30 maps).
+            let share = if first {
+                build_share(term)
+            } else {
+                term.clone()
+            };
             match setup.pattern_tables(&self.tables, &spec, self.threads, Some(table_bytes), &share)
             {
                 Err(Limit::Expansions) => Ok(None),
@@ -44,7 +50,7 @@ impl Auto {
         };
         let mut rest = AUTO_PAIRINGS[1..].to_vec();
         let mut tables = Heuristic::fallback(goal);
-        match build(&AUTO_PAIRINGS[..1]) {
+        match build(&AUTO_PAIRINGS[..1], true) {
             Ok(Some(t)) => tables.add(t),
             Ok(None) => {}
             Err(limit) => return ControlFlow::Break(Some(limit)),
@@ -70,7 +76,7 @@ impl Auto {
             let wt = self.weights[k];
             k += 1;
             if !rest.is_empty() && (wt < self.full_below || force_full) && tables.has_tables() {
-                match build(&rest) {
+                match build(&rest, false) {
                     Ok(Some(more)) => {
                         tables.add(more);
                         let h1 = setup.h(&tables, setup.start);
@@ -189,7 +195,7 @@ impl Auto {
     }
 }
 
-/// The budget of one table build: two thirds of the time left, so that a build too slow for
+/// The budget of the first table build: two thirds of the time left, so that a build too slow for
 /// the budget (reach 7 on a 40x40 map with every cell graspable: 21 to 46 s on a loaded
 /// machine) leaves the rest to the windows instead of ending the solve with the first plan.
 fn build_share(term: &Termination) -> Termination {
