@@ -195,8 +195,8 @@ impl Auto {
     }
 }
 
-/// The budget of the first table build: two thirds of the time left, so that a build too slow for
-/// the budget (reach 7 on a 40x40 map with every cell graspable: 21 to 46 s on a loaded
+/// The budget of the first table build: two thirds of the time left, so that a build too slow
+/// for the budget (reach 7 on a 40x40 map with every cell graspable: 21 to 46 s on a loaded
 /// machine) leaves the rest to the windows instead of ending the solve with the first plan.
 fn build_share(term: &Termination) -> Termination {
     let Some(total) = term.budget().max_seconds else {
@@ -209,5 +209,5 @@ fn build_share(term: &Termination) -> Termination {
     })
 }
 
-/// The share of the time left that one table build may take.
+/// The share of the time left that the first table build may take.
 const BUILD_SHARE: f64 = 2.0 / 3.0;
