@@ -386,11 +386,14 @@ fn lock(path: &Path, shown: &Path) -> Result<fs::File, OutputError> {
             match flock(&f, FlockOperation::NonBlockingLockExclusive) {
                 Ok(()) => {}
                 Err(e) if e == rustix::io::Errno::WOULDBLOCK => {
+                    // The holder writes its line in one call, ending in a newline; a line
+                    // without one is caught half-written (seen once in CI: "pid").
                     let holder = fs::read_to_string(path).unwrap_or_default();
+                    let said = holder.ends_with('\n');
                     let holder = holder.trim();
                     return Err(OutputError::Busy {
                         path: shown.display().to_string(),
-                        holder: if holder.is_empty() {
+                        holder: if !said || holder.is_empty() {
                             "a process that has not said which".to_string()
                         } else {
                             holder.to_string()
@@ -407,8 +410,9 @@ fn lock(path: &Path, shown: &Path) -> Result<fs::File, OutputError> {
             }
         }
         let command: Vec<String> = std::env::args().collect();
+        let line = format!("pid {}: {}\n", std::process::id(), command.join(" "));
         f.set_len(0)
-            .and_then(|()| writeln!(f, "pid {}: {}", std::process::id(), command.join(" ")))
+            .and_then(|()| f.write_all(line.as_bytes()))
             .map_err(|e| OutputError::io(path, e))?;
         return Ok(f);
     }
@@ -1313,6 +1317,21 @@ mod tests {
             text.contains(&format!("(pid {}: ", std::process::id())),
             "{text}"
         );
+        // A holder caught between its truncation and its one write of a whole line (or with
+        // half a line: CI once read "pid") has not said which it is.
+        let lock = fs::read_dir(d.path())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|x| x == "lock"))
+            .unwrap();
+        for partial in ["", "pid"] {
+            fs::write(&lock, partial).unwrap();
+            let text = OutputSet::begin([&a]).unwrap_err().to_string();
+            assert!(
+                text.contains("(a process that has not said which)"),
+                "{partial:?}: {text}"
+            );
+        }
         drop(held);
         OutputSet::begin([&a]).unwrap();
     }
