@@ -336,4 +336,82 @@ mod tests {
             assert_eq!(ta.all_distances(), tb.all_distances(), "{t:?}");
         }
     }
+
+    /// The tables stay exactly what they were: a checksum of every distance of every table
+    /// (all pairings) under each tension rule, at reach 3 and 5, with an obstacle, toward a
+    /// configuration and a body cell, with a level cap and under time costs, against the
+    /// values recorded before the shapes were built lazily and in parallel.
+    #[test]
+    fn tables_keep_their_recorded_distances() {
+        use crate::Limits;
+        fn fnv(h: &mut u64, v: u64) {
+            for b in v.to_le_bytes() {
+                *h ^= u64::from(b);
+                *h = h.wrapping_mul(0x100_0000_01b3);
+            }
+        }
+        let world = World {
+            width: 12,
+            height: 11,
+            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
+            anchors: None,
+            stations: Vec::new(),
+            grasp: None,
+        };
+        let term = Termination::start(Budget::default());
+        let mut got = Vec::new();
+        for reach in [3.0, 5.0] {
+            let env = Env::new(world.clone(), Robot::new(reach));
+            let pk = Packing::new(&env).expect("packs");
+            let goal = Config::default_stance(Cell::new(3, 7));
+            let window = (Cell::new(0, 0), Cell::new(11, 10));
+            for t in [Tension::Box, Tension::Spanning, Tension::Free] {
+                let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+                let cells = CellMask::new(&MoveGen::new(
+                    &Problem::new(env.clone(), Profile::paper(), goal, goal),
+                    pk,
+                ));
+                let mut specs = vec![
+                    TableSpec::new(PatternGoal::Config(goal), window, ALL_PAIRINGS),
+                    TableSpec {
+                        cap: Some(6),
+                        ..TableSpec::new(PatternGoal::Body(Cell::new(9, 8)), window, &[1])
+                    },
+                ];
+                if reach == 3.0 {
+                    specs.push(TableSpec {
+                        cost: TableCost::time(Limits::defaults(env.robot()), &pk),
+                        ..TableSpec::new(PatternGoal::Config(goal), window, TIME_PAIRINGS)
+                    });
+                }
+                for spec in &specs {
+                    let (tab, _) = Patterns::build_spec(&pk, &shapes, &cells, spec, 2, &term)
+                        .expect("tables");
+                    let mut h = 0xcbf2_9ce4_8422_2325u64;
+                    for d in tab.all_distances().iter().flatten() {
+                        fnv(&mut h, d.map_or(u64::MAX, u64::from));
+                    }
+                    got.push(h);
+                }
+            }
+        }
+        let want: [u64; 15] = [
+            0x79e488cc71b0489e,
+            0xeef66c7f2d4839a2,
+            0xe68885788bef78bc,
+            0xb1b94ff8d8f77291,
+            0xf66d087637990442,
+            0xd8afb4718d0cdc47,
+            0x4306bcd245e0c0e1,
+            0xaefbb0b5aab68802,
+            0xfd737f08d59a64d4,
+            0x6c63d5896cf5ec6f,
+            0x63650d4b4759d902,
+            0x0bca80c2c7a0a6ee,
+            0xd8f3b39976ce1be4,
+            0x333b53e386379527,
+            0x59e707eb85103560,
+        ];
+        assert_eq!(got, want);
+    }
 }
