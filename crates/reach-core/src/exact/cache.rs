@@ -48,6 +48,8 @@ pub struct HeldTables {
     /// The tables.
     pub tables: Arc<Patterns>,
     _held: Reservation,
+    /// The shape projections this solve built for them (none when they were built).
+    _shapes: Reservation,
 }
 
 impl fmt::Debug for TableCache {
@@ -138,6 +140,9 @@ impl TableCache {
         max_bytes: Option<u64>,
         term: &Termination,
     ) -> Result<Option<HeldTables>, Limit> {
+        // The projections the spec uses, built at their first use (their pair counts size
+        // the tables).
+        let shapes_held = shapes.ensure(&spec.projections(), threads, term)?;
         if max_bytes.is_some_and(|m| spec.bytes(shapes) > m) {
             return Ok(None);
         }
@@ -161,6 +166,7 @@ impl TableCache {
             return Ok(Some(HeldTables {
                 tables,
                 _held: held,
+                _shapes: shapes_held,
             }));
         }
         let (t, held) =
@@ -178,6 +184,7 @@ impl TableCache {
         Ok(Some(HeldTables {
             tables,
             _held: held,
+            _shapes: shapes_held,
         }))
     }
 }
@@ -257,5 +264,44 @@ mod tests {
         // Over `max_bytes`: not built.
         let none = cache.tables(&moves, &shapes, &spec(Cell::new(3, 3)), 1, Some(1), &term);
         assert!(none.unwrap().is_none());
+    }
+
+    /// The cache builds only the shape projections a table uses (`astar`'s pairings: four
+    /// of six), the rest at their first use, and the tables are those of shapes built
+    /// whole, under both profiles.
+    #[test]
+    fn shapes_are_built_per_projection_as_tables_need_them() {
+        use crate::exact::patterns::ASTAR_PAIRINGS;
+        let env = Env::new(World::empty(9, 8), Robot::new(3.0));
+        let term = Termination::start(Budget::default());
+        let window = (Cell::new(0, 0), Cell::new(8, 7));
+        let goal = PatternGoal::Config(Config::default_stance(Cell::new(5, 4)));
+        for profile in [Profile::paper(), Profile::strict()] {
+            let cache = TableCache::new();
+            let p = Problem::new(
+                env.clone(),
+                profile,
+                Config::default_stance(Cell::new(3, 3)),
+                Config::default_stance(Cell::new(5, 4)),
+            );
+            let moves = MoveGen::new(&p, Packing::new(&env).unwrap());
+            let (shapes, _held) = cache.shapes(&moves, &term).unwrap().unwrap();
+            assert_eq!(shapes.pair_counts(), [0; 6]);
+            let whole = PatternShapes::new(&moves).unwrap();
+            let counts = whole.pair_counts();
+            for (pairings, built) in [(ASTAR_PAIRINGS, [1, 1, 0, 0, 1, 1]), (ALL_PAIRINGS, [1; 6])]
+            {
+                let spec = TableSpec::new(goal, window, pairings);
+                let lazy = cache
+                    .tables(&moves, &shapes, &spec, 2, None, &term)
+                    .unwrap()
+                    .unwrap();
+                let got = shapes.pair_counts();
+                assert_eq!(got, std::array::from_fn(|k| counts[k] * built[k]));
+                let eager = Patterns::build(&moves, &whole, goal, window, pairings, &term).unwrap();
+                assert_eq!(lazy.tables.all_distances(), eager.all_distances());
+            }
+            assert_eq!(shapes.bytes(), whole.bytes());
+        }
     }
 }

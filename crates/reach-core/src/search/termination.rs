@@ -204,6 +204,12 @@ impl Reservation {
         Ok(())
     }
 
+    /// Takes over the bytes of `other` (reservations made on several threads, kept as
+    /// one).
+    pub fn absorb(&mut self, mut other: Reservation) {
+        self.bytes += std::mem::take(&mut other.bytes);
+    }
+
     /// Bytes this reservation holds.
     pub fn bytes(&self) -> u64 {
         self.bytes

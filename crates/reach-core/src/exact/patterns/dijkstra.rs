@@ -81,7 +81,7 @@ pub(super) struct TimeCosts<'w> {
 impl<'w> TimeCosts<'w> {
     /// The costs of projection `which` of `f` under `w`.
     pub(super) fn new<M>(f: &Frame<'_, M>, which: usize, w: &'w TimeWeights) -> Self {
-        let sp = &f.shapes.pats[which];
+        let sp = f.shapes.pat(which);
         let mut body = vec![0u16; sp.moves.len()];
         for p in 0..sp.pairs.len() {
             let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
@@ -133,7 +133,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     term: &Termination,
 ) -> Result<(Vec<C::D>, BuildCounts), Limit> {
     let sh = f.shapes;
-    let sp = &sh.pats[which];
+    let sp = sh.pat(which);
     let (i, j, n) = (sp.i, sp.j, sh.n);
     let np = sp.pairs.len();
     let cells = (f.ww * f.wh) as usize;

@@ -309,7 +309,9 @@ mod tests {
                     let s = Shapes::<u128>::budgeted(&pk, env.reach_sq(), t, &term);
                     AnyShapes::Narrow(s.expect("in budget").expect("fits").0)
                 };
-                PatternShapes { of }
+                let s = PatternShapes { of };
+                s.ensure(&[0, 1, 2, 3, 4, 5], 2, &term).expect("in budget");
+                s
             };
             let (narrow, wide) = (build(false), build(true));
             let (AnyShapes::Narrow(a), AnyShapes::Wide(b)) = (&narrow.of, &wide.of) else {
@@ -317,7 +319,7 @@ mod tests {
             };
             assert_eq!(a.disc, b.disc);
             assert_eq!(bits_of(&[a.disc_mask]), bits_of(&[b.disc_mask]));
-            for (pa, pb) in a.pats.iter().zip(&b.pats) {
+            for (pa, pb) in (0..6).map(|k| (a.pat(k), b.pat(k))) {
                 assert_eq!((&pa.pid, &pa.pairs, &pa.moves_start), (&pb.pid, &pb.pairs, &pb.moves_start));
                 assert_eq!(bits_of(&pa.comp), bits_of(&pb.comp), "{t:?}");
                 assert_eq!(bits_of(&pa.nonempty), bits_of(&pb.nonempty), "{t:?}");

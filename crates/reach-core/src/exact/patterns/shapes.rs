@@ -8,6 +8,7 @@ use crate::exact::offset_tables::{ShapeTables, PAIRS};
 use crate::exact::packing::Packing;
 use crate::model::CORNER_OFFSETS;
 use crate::search::{Budget, Limit, Reservation, Termination};
+use std::sync::OnceLock;
 
 /// A doubled leg direction (exact).
 type Dir = [i128; 2];
@@ -151,7 +152,10 @@ pub(super) struct Shapes<M> {
     colmask: Vec<M>,
     pub(super) disc: Vec<u32>,
     pub(super) disc_mask: M,
-    pub(super) pats: Vec<ShapePattern<M>>,
+    /// The six projections in the order of `PAIRS`, each built at its first use
+    /// ([`Shapes::ensure`]): `astar` and `auto` never use the diagonal pairing's two.
+    pub(super) pats: Vec<OnceLock<ShapePattern<M>>>,
+    pk: Packing,
     tension: Tension,
 }
 
@@ -180,17 +184,19 @@ impl PatternShapes {
     /// above 7 cells.
     pub fn with_tension(pk: &Packing, reach_sq: i64, tension: Tension) -> Option<Self> {
         let unlimited = Termination::start(Budget::default());
-        Self::budgeted(pk, reach_sq, tension, &unlimited)
+        let s = Self::budgeted(pk, reach_sq, tension, &unlimited)
             .ok()
-            .flatten()
-            .map(|(s, _)| s)
+            .flatten()?
+            .0;
+        let all: Vec<usize> = (0..PAIRS.len()).collect();
+        s.ensure(&all, build_threads(), &unlimited).ok()?;
+        Some(s)
     }
 
-    /// [`with_tension`](Self::with_tension) within a solve's budget: the shared masks are
-    /// reserved in the memory ledger before they are built, and each projection's masks
-    /// before they are allocated (in steps of at most 1 MiB), so the build never holds
-    /// more than the ledger allows; the clock is checked between projections. The
-    /// reservation is returned with the shapes.
+    /// The shared masks of [`with_tension`](Self::with_tension) within a solve's budget,
+    /// reserved in the memory ledger before they are built and returned with the
+    /// reservation; the projections are built by [`ensure`](Self::ensure) when a table
+    /// first needs them.
     pub fn budgeted(
         pk: &Packing,
         reach_sq: i64,
@@ -216,7 +222,25 @@ impl PatternShapes {
         }
     }
 
-    /// Bytes the shapes hold.
+    /// Builds the projections among `projections` (indices into the six of `PAIRS`) not
+    /// built yet, on up to `threads` threads (the result does not depend on it): each
+    /// projection's masks are reserved in `term`'s ledger before they are allocated (in
+    /// steps of at most 1 MiB), so the build never holds more than the ledger allows, and
+    /// the clock is checked between projections. Returns the reservation of what it built
+    /// (empty when everything was built already).
+    pub fn ensure(
+        &self,
+        projections: &[usize],
+        threads: usize,
+        term: &Termination,
+    ) -> Result<Reservation, Limit> {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.ensure(projections, threads, term),
+            AnyShapes::Wide(s) => s.ensure(projections, threads, term),
+        }
+    }
+
+    /// Bytes the shapes hold (the projections built so far).
     pub fn bytes(&self) -> u64 {
         match &self.of {
             AnyShapes::Narrow(s) => s.bytes(),
@@ -237,11 +261,11 @@ impl PatternShapes {
     }
 
     /// Valid `(oi, oj)` pairs of each of the six projections (the size of a table is this
-    /// times the window's cells).
+    /// times the window's cells); 0 for a projection not built yet ([`Self::ensure`]).
     pub fn pair_counts(&self) -> [usize; 6] {
         let pats = |k: usize| match &self.of {
-            AnyShapes::Narrow(s) => s.pats[k].pairs.len(),
-            AnyShapes::Wide(s) => s.pats[k].pairs.len(),
+            AnyShapes::Narrow(s) => s.pats[k].get().map_or(0, |p| p.pairs.len()),
+            AnyShapes::Wide(s) => s.pats[k].get().map_or(0, |p| p.pairs.len()),
         };
         std::array::from_fn(pats)
     }
@@ -252,6 +276,16 @@ impl PatternShapes {
             AnyShapes::Narrow(s) => s.n,
             AnyShapes::Wide(s) => s.n,
         }
+    }
+}
+
+impl<M> Shapes<M> {
+    /// Projection `k` (of `PAIRS`); `ensure` has built it.
+    #[inline(always)]
+    pub(super) fn pat(&self, k: usize) -> &ShapePattern<M> {
+        self.pats[k]
+            .get()
+            .expect("the projections a table uses are ensured before it is built")
     }
 }
 
@@ -267,7 +301,7 @@ impl<M: Mask> Shapes<M> {
         if n > M::BITS {
             return Ok(None);
         }
-        let mut held = term.reserve((4 * n * 4 * M::bytes() + 2 * n * 4) as u64)?;
+        let held = term.reserve((4 * n * 4 * M::bytes() + 2 * n * 4) as u64)?;
         let Some(t) = ShapeTables::new(*pk, reach_sq) else {
             return Ok(None);
         };
@@ -294,7 +328,7 @@ impl<M: Mask> Shapes<M> {
             })
             .collect();
         let disc_mask = t.disc.iter().fold(M::ZERO, |m, &o| m | M::bit(o));
-        let mut s = Self {
+        let s = Self {
             n,
             r,
             side,
@@ -302,32 +336,98 @@ impl<M: Mask> Shapes<M> {
             colmask,
             disc: t.disc.clone(),
             disc_mask,
-            pats: Vec::with_capacity(6),
+            pats: PAIRS.iter().map(|_| OnceLock::new()).collect(),
+            pk: *pk,
             tension,
         };
-        let aux = TensionAux::new(pk, &s.disc);
-        for &(i, j) in &PAIRS {
-            if let Some(limit) = term.exceeded(0, 0) {
-                return Err(limit);
-            }
-            let before = held.bytes();
-            let p = s.shape_pattern(pk, &aux, i, j, &mut held)?;
-            // The rest of the projection (pairs, moves) beyond what was reserved while
-            // its masks grew.
-            held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
-            s.pats.push(p);
-        }
         Ok(Some((s, held)))
     }
 
+    /// See [`PatternShapes::ensure`].
+    pub(super) fn ensure(
+        &self,
+        projections: &[usize],
+        threads: usize,
+        term: &Termination,
+    ) -> Result<Reservation, Limit> {
+        let mut held = term.reserve(0)?;
+        let mut missing: Vec<usize> = projections
+            .iter()
+            .copied()
+            .filter(|&k| k < PAIRS.len() && self.pats[k].get().is_none())
+            .collect();
+        missing.sort_unstable();
+        missing.dedup();
+        if missing.is_empty() {
+            return Ok(held);
+        }
+        let aux = TensionAux::new(&self.pk, &self.disc);
+        // Projections `part` of `missing`, one after another, in one reservation.
+        let build = |part: &[usize]| -> Result<(Vec<(usize, ShapePattern<M>)>, Reservation), Limit> {
+            let mut held = term.reserve(0)?;
+            let mut out = Vec::with_capacity(part.len());
+            for &k in part {
+                if let Some(limit) = term.exceeded(0, 0) {
+                    return Err(limit);
+                }
+                let (i, j) = PAIRS[k];
+                let before = held.bytes();
+                let p = self.shape_pattern(&self.pk, &aux, i, j, &mut held)?;
+                // The rest of the projection (pairs, moves) beyond what was reserved while
+                // its masks grew.
+                held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
+                out.push((k, p));
+            }
+            Ok((out, held))
+        };
+        let threads = threads.clamp(1, missing.len());
+        let parts: Vec<Vec<usize>> = (0..threads)
+            .map(|t| missing.iter().copied().skip(t).step_by(threads).collect())
+            .collect();
+        let results: Vec<Result<_, Limit>> = if threads > 1 {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = parts
+                    .iter()
+                    .map(|part| scope.spawn(|| build(part)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or(Err(Limit::Memory)))
+                    .collect()
+            })
+        } else {
+            parts.iter().map(|part| build(part)).collect()
+        };
+        for r in results {
+            let (built, part_held) = r?;
+            for (k, p) in built {
+                // Another solve sharing these shapes may have built it meanwhile: the same
+                // masks, either copy serves.
+                let _ = self.pats[k].set(p);
+            }
+            held.absorb(part_held);
+        }
+        Ok(held)
+    }
+
+
     fn bytes(&self) -> u64 {
         ((self.cm.len() + self.colmask.len()) * M::bytes() + self.disc.len() * 4) as u64
-            + self.pats.iter().map(ShapePattern::bytes).sum::<u64>()
+            + self
+                .pats
+                .iter()
+                .filter_map(OnceLock::get)
+                .map(ShapePattern::bytes)
+                .sum::<u64>()
     }
 
     fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
         let (cells, pk) = (CellMask::new(moves), moves.packing());
-        let sp = &self.pats[0];
+        let unlimited = Termination::start(Budget::default());
+        if self.ensure(&[0], 1, &unlimited).is_err() {
+            return 0;
+        }
+        let sp = self.pat(0);
         let mut total = 0u64;
         for bi in 0..pk.cells() as u32 {
             let mb = cells.offsets_free(self, &pk, pk.cell(bi));
@@ -512,4 +612,9 @@ impl<M: Mask> Shapes<M> {
         sp.moves_start.push(sp.moves.len() as u32);
         Ok(sp)
     }
+}
+
+/// Threads a build uses when its caller does not say: up to two.
+pub(super) fn build_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
 }

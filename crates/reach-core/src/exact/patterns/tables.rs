@@ -110,7 +110,7 @@ impl TableSpec {
     }
 
     /// The six projections' indices the spec's pairings use, two per pairing.
-    fn projections(&self) -> Vec<usize> {
+    pub(crate) fn projections(&self) -> Vec<usize> {
         self.pairings
             .iter()
             .filter_map(|&p| PAIRINGS.get(p))
@@ -278,6 +278,9 @@ impl Patterns {
         kept: u64,
     ) -> Result<(Self, Reservation), Limit> {
         let which = spec.projections();
+        // A no-op where the caller ensured them (a `TableCache` does, and keeps their
+        // bytes in its solve's ledger); otherwise held for this build only.
+        let _shapes = shapes.ensure(&which, threads, term)?;
         let (lo, _) = spec.window;
         let (ww, wh) = spec.dims();
         let held = term.reserve(kept + (ww * wh) as u64 * (M::bytes() as u64 + 1))?;
@@ -365,7 +368,7 @@ impl Patterns {
 
     /// Every table's distances, state by state (for the tests).
     #[cfg(test)]
-    pub(super) fn all_distances(&self) -> Vec<Vec<Option<u32>>> {
+    pub(crate) fn all_distances(&self) -> Vec<Vec<Option<u32>>> {
         self.tables
             .iter()
             .map(|t| {
@@ -437,7 +440,7 @@ fn table<M: Mask>(
     cost: &TableCost,
     term: &Termination,
 ) -> Result<(Table, BuildCounts), Limit> {
-    let sp = &f.shapes.pats[which];
+    let sp = f.shapes.pat(which);
     let dist = match cost {
         TableCost::Actions => {
             build_table(f, which, &ActionCosts, term).map(|(d, c)| (Dist::Levels(d), c))?
