@@ -137,7 +137,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     let (i, j, n) = (sp.i, sp.j, sh.n);
     let np = sp.pairs.len();
     let cells = (f.ww * f.wh) as usize;
-    // Scratch: the clique flags, the interior flags and the move steps and weights now;
+    // Scratch: the clique flags, the move boxes and the move steps and weights now;
     // the bucket queues as they grow.
     let mut held = term.reserve((2 * cells * n + cells + sp.moves.len() * 10) as u64)?;
     let mut queued = 0usize;
@@ -214,11 +214,19 @@ pub(super) fn build_table<C: Costs, M: Mask>(
         costs,
         deltas: &deltas,
     };
+    // Per pair, the bounding box of its body steps: a cell whose box stays in the window
+    // walks its moves without testing each target's place.
     let reach2 = 2 * sh.r;
-    let interior: Vec<bool> = (0..cells)
-        .map(|l| {
-            let (x, y) = (l as i32 % f.ww, l as i32 / f.ww);
-            x >= reach2 && y >= reach2 && x < f.ww - reach2 && y < f.wh - reach2
+    let bbox: Vec<[i32; 4]> = (0..np)
+        .map(|p| {
+            let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
+            sp.moves[range].iter().fold(
+                [reach2, -reach2, reach2, -reach2],
+                |[x0, x1, y0, y1], m| {
+                    let (dx, dy) = (i32::from(m.dx), i32::from(m.dy));
+                    [x0.min(dx), x1.max(dx), y0.min(dy), y1.max(dy)]
+                },
+            )
         })
         .collect();
     let mut clique_i = vec![false; cells * n];
@@ -294,7 +302,9 @@ pub(super) fn build_table<C: Costs, M: Mask>(
         }
         let at = Settled { s, p, g, mb, full };
         // Each case its own loop (no per-move test of the cell's place).
-        if interior[cell] {
+        let [x0, x1, y0, y1] = bbox[p];
+        let (x, y) = ((cell % f.ww as usize) as i32, (cell / f.ww as usize) as i32);
+        if x + x0 >= 0 && y + y0 >= 0 && x + x1 < f.ww && y + y1 < f.wh {
             body_moves::<C, M, false>(&walk, &mut dist, &mut buckets, &mut counts, &at);
         } else {
             body_moves::<C, M, true>(&walk, &mut dist, &mut buckets, &mut counts, &at);

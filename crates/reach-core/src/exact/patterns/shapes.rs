@@ -54,8 +54,9 @@ impl<M: Mask> ShapePattern<M> {
 struct TensionAux<M> {
     /// Sides (bit 0 left, 1 right, 2 below, 3 above) of each offset.
     sides: Vec<u8>,
-    /// Offsets on each side.
-    side: [M; 4],
+    /// Per set of sides the other three feet cover (bits as in `sides`), the offsets of
+    /// the fourth that cover the rest (the box rule as one mask).
+    box_rest: [M; 16],
     /// `pos[(f * n + o) * 4 + l]`: offsets `ol` of foot `l` with `cross(u_f(o), u_l(ol)) > 0`.
     pos: Vec<M>,
     neg: Vec<M>,
@@ -83,6 +84,11 @@ impl<M: Mask> TensionAux<M> {
                 }
             }
         }
+        let box_rest = std::array::from_fn(|have: usize| {
+            (0..4)
+                .filter(|s| have >> s & 1 == 0)
+                .fold(M::ALL, |m, s| m & side[s])
+        });
         let dirs: Vec<Dir> = (0..4)
             .flat_map(|f| (0..n as u32).map(move |o| (f, o)))
             .map(|(f, o)| leg_dir(f, pk.offset(o)))
@@ -107,7 +113,7 @@ impl<M: Mask> TensionAux<M> {
         }
         Self {
             sides,
-            side,
+            box_rest,
             pos,
             neg,
             dirs,
@@ -475,7 +481,7 @@ impl<M: Mask> Shapes<M> {
 
     /// The `ol` completing `(oi, oj, ok)` (feet `i, j, k`; `l` the fourth) under the
     /// tension rule, given the pairwise-compatible candidates `ml`. Mask operations only:
-    /// `side[s]` holds the offsets on side `s` of the body (box rule); `pos`/`neg` the
+    /// `box_rest[have]` holds the offsets covering the sides `have` lacks (box rule); `pos`/`neg` the
     /// offsets of foot `l` whose leg turns left/right of a given leg (spanning rule).
     #[allow(clippy::too_many_arguments)]
     fn tension_filter(
@@ -491,12 +497,7 @@ impl<M: Mask> Shapes<M> {
             Tension::Free => ml,
             Tension::Box => {
                 let have = aux.sides[oi as usize] | aux.sides[oj as usize] | aux.sides[ok as usize];
-                for s in 0..4 {
-                    if have >> s & 1 == 0 {
-                        ml &= aux.side[s];
-                    }
-                }
-                ml
+                ml & aux.box_rest[usize::from(have)]
             }
             Tension::Spanning => {
                 let v = [(i, oi), (j, oj), (k, ok)];
@@ -588,12 +589,12 @@ impl<M: Mask> Shapes<M> {
             sp.moves_start.push(sp.moves.len() as u32);
             let (oi, oj) = sp.pairs[p1];
             let ((ix, iy), (jx, jy)) = (pk.offset(oi), pk.offset(oj));
-            for dy in -2 * self.r..=2 * self.r {
-                for dx in -2 * self.r..=2 * self.r {
-                    if (dx, dy) == (0, 0)
-                        || !pk.in_square(ix - dx, iy - dy)
-                        || !pk.in_square(jx - dx, jy - dy)
-                    {
+            // The body steps that keep both feet in the square: `|ix - dx| <= r` and
+            // `|jx - dx| <= r` (and the same in y).
+            let r = self.r;
+            for dy in iy.max(jy) - r..=iy.min(jy) + r {
+                for dx in ix.max(jx) - r..=ix.min(jx) + r {
+                    if (dx, dy) == (0, 0) {
                         continue;
                     }
                     let q = pk.offset_index(ix - dx, iy - dy) as usize * n
