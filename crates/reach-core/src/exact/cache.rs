@@ -7,8 +7,8 @@ use std::fmt;
 use std::sync::{Arc, Mutex};
 
 /// Pattern shapes (`PatternShapes`: the world-independent part of the pattern tables,
-/// about 50 ms and 29 MB to build at reach 5, 2 s and 358 MB at reach 7), built once per
-/// reach and tension rule, and
+/// 29 MB for all six projections at reach 5, 358 MB at reach 7), built once per reach and
+/// tension rule, each projection at the first table that uses it, and
 /// the pattern tables themselves (`Patterns`), shared by every solve that holds this cache.
 ///
 /// The caller owns it: create one, hand clones of it to the planners that should share it

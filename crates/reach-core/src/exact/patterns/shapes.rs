@@ -165,6 +165,9 @@ pub(super) struct Shapes<M> {
     tension: Tension,
 }
 
+/// Projections built on one thread (index into `PAIRS`, masks) and their reservation.
+type Built<M> = (Vec<(usize, ShapePattern<M>)>, Reservation);
+
 /// Doubled direction of foot `f`'s leg at offset `(dx, dy)` from the body.
 fn leg_dir(f: usize, (dx, dy): (i32, i32)) -> Dir {
     let (cx, cy) = CORNER_OFFSETS[f];
@@ -369,7 +372,7 @@ impl<M: Mask> Shapes<M> {
         }
         let aux = TensionAux::new(&self.pk, &self.disc);
         // Projections `part` of `missing`, one after another, in one reservation.
-        let build = |part: &[usize]| -> Result<(Vec<(usize, ShapePattern<M>)>, Reservation), Limit> {
+        let build = |part: &[usize]| -> Result<Built<M>, Limit> {
             let mut held = term.reserve(0)?;
             let mut out = Vec::with_capacity(part.len());
             for &k in part {
