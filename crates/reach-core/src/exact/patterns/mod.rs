@@ -276,6 +276,18 @@ mod tests {
         }
     }
 
+    /// A 12x11 world with a 3x3 obstacle.
+    fn obstacle_world() -> World {
+        World {
+            width: 12,
+            height: 11,
+            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
+            anchors: None,
+            stations: Vec::new(),
+            grasp: None,
+        }
+    }
+
     /// The wide masks are a representation only: at reach 5 (121 offsets, two words, so
     /// every shift crosses a word) they give the `u128` shapes bit for bit under each
     /// tension rule, and the same distances in every table of a world with an obstacle.
@@ -283,14 +295,7 @@ mod tests {
     fn wide_masks_build_the_narrow_shapes_and_tables() {
         use mask::{Mask, Wide};
         use shapes::{AnyShapes, Shapes};
-        let world = World {
-            width: 12,
-            height: 11,
-            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
-            anchors: None,
-            stations: Vec::new(),
-            grasp: None,
-        };
+        let world = obstacle_world();
         let env = Env::new(world, Robot::new(5.0));
         let goal = Config::default_stance(Cell::new(3, 7));
         let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
@@ -352,14 +357,7 @@ mod tests {
                 *h = h.wrapping_mul(0x100_0000_01b3);
             }
         }
-        let world = World {
-            width: 12,
-            height: 11,
-            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
-            anchors: None,
-            stations: Vec::new(),
-            grasp: None,
-        };
+        let world = obstacle_world();
         let term = Termination::start(Budget::default());
         let mut got = Vec::new();
         for reach in [3.0, 5.0] {
