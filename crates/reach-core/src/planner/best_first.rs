@@ -294,7 +294,7 @@ pub(crate) fn solve_best_first(
 
 /// Pattern tables weighted by action durations under `lim` for the whole grid, where they
 /// apply and fit; `None` otherwise (the time heuristic keeps its other terms).
-fn time_tables(
+pub(crate) fn time_tables(
     setup: &SearchSetup<'_>,
     cache: &TableCache,
     goal: PatternGoal,

@@ -143,8 +143,15 @@ fn false_claim(p: &Problem, o: &Outcome, best: Option<u64>, factor: f64) -> Opti
 /// objective is `a`), given the least time `best`: its time plan is never slower than its
 /// own plan under the action objective at the same budget, and its time bound
 /// (`lower_bound_us`, stated when the time search stopped early or finished) is never above
-/// the least time, at a budget that stops the time search early and at one that does not.
-fn auto_time_claims(p: &Problem, a: &Problem, best: Option<u64>) -> Option<String> {
+/// the least time, at budgets that stop the action phases, the weighted time searches or
+/// A* on time, and at one that does not. `beaten` counts the outcomes faster than the
+/// action plan yet not proven optimal (a weighted time search's plan with its bound).
+fn auto_time_claims(
+    p: &Problem,
+    a: &Problem,
+    best: Option<u64>,
+    beaten: &mut usize,
+) -> Option<String> {
     let Objective::Time(lim) = p.objective else {
         unreachable!()
     };
@@ -152,7 +159,7 @@ fn auto_time_claims(p: &Problem, a: &Problem, best: Option<u64>) -> Option<Strin
         inflate: 0,
         ..Auto::default()
     };
-    for max_expansions in [Some(40), Some(200_000)] {
+    for max_expansions in [Some(40), Some(120), Some(400), Some(1_500), Some(200_000)] {
         let budget = Budget {
             max_expansions,
             ..Budget::default()
@@ -188,6 +195,13 @@ fn auto_time_claims(p: &Problem, a: &Problem, best: Option<u64>) -> Option<Strin
                         "time plan {tt} us slower than the action plan {tf} us ({max_expansions:?})"
                     ));
                 }
+                *beaten += usize::from(
+                    tt < tf
+                        && timed.status
+                            != Status::Solved {
+                                quality: Quality::Optimal,
+                            },
+                );
             }
             _ => {}
         }
@@ -227,14 +241,14 @@ fn cases() -> Vec<Case> {
 
 /// Every planner on goals at every time scale up to 100 s from the start (an equal stride
 /// through them sorted by least time), under `profile`; returns the false claims, how many
-/// plans were optimal, and the goals where the fewest actions are slower than the fastest
-/// plan.
-fn check_all(profile: ProfileName) -> (Vec<String>, usize, Vec<String>) {
+/// plans were optimal, the goals where the fewest actions are slower than the fastest
+/// plan, and how often `auto` beat its action plan without a proof.
+fn check_all(profile: ProfileName) -> (Vec<String>, usize, Vec<String>, usize) {
     let budget = Budget {
         max_expansions: Some(200_000),
         ..Budget::default()
     };
-    let (mut wrong, mut optimal, mut slower) = (Vec::new(), 0, Vec::new());
+    let (mut wrong, mut optimal, mut slower, mut beaten) = (Vec::new(), 0, Vec::new(), 0);
     for case in cases() {
         let rules = Profile::new(profile);
         let lim = Limits::defaults(case.env.robot());
@@ -282,7 +296,7 @@ fn check_all(profile: ProfileName) -> (Vec<String>, usize, Vec<String>) {
             }
             // The fewest actions, timed.
             let a = Problem::new(case.env.clone(), Profile::new(profile), case.start, goal);
-            if let Some(why) = auto_time_claims(&p, &a, best) {
+            if let Some(why) = auto_time_claims(&p, &a, best, &mut beaten) {
                 wrong.push(format!("{profile} {} -> {goal}: auto: {why}", case.name));
             }
             let o = AStar {
@@ -302,12 +316,12 @@ fn check_all(profile: ProfileName) -> (Vec<String>, usize, Vec<String>) {
             }
         }
     }
-    (wrong, optimal, slower)
+    (wrong, optimal, slower, beaten)
 }
 
 #[test]
 fn time_claims_hold_under_paper() {
-    let (wrong, optimal, slower) = check_all(ProfileName::Paper);
+    let (wrong, optimal, slower, beaten) = check_all(ProfileName::Paper);
     assert!(
         wrong.is_empty(),
         "{} false claims:\n{}",
@@ -315,15 +329,18 @@ fn time_claims_hold_under_paper() {
         wrong.join("\n")
     );
     assert!(optimal >= 60, "{optimal}");
+    // Some budgets stop A* on time after a weighted time search beat the action plan, so
+    // the weighted searches' bounds are checked too.
+    assert!(beaten > 0);
     eprintln!(
-        "fewest actions slower than the fastest plan:\n{}",
+        "fewest actions slower than the fastest plan:\n{}\nauto faster than its action plan without a proof: {beaten}",
         slower.join("\n")
     );
 }
 
 #[test]
 fn time_claims_hold_under_strict() {
-    let (wrong, optimal, slower) = check_all(ProfileName::Strict);
+    let (wrong, optimal, slower, beaten) = check_all(ProfileName::Strict);
     assert!(
         wrong.is_empty(),
         "{} false claims:\n{}",
@@ -331,8 +348,11 @@ fn time_claims_hold_under_strict() {
         wrong.join("\n")
     );
     assert!(optimal >= 60, "{optimal}");
+    // Some budgets stop A* on time after a weighted time search beat the action plan, so
+    // the weighted searches' bounds are checked too.
+    assert!(beaten > 0);
     eprintln!(
-        "fewest actions slower than the fastest plan:\n{}",
+        "fewest actions slower than the fastest plan:\n{}\nauto faster than its action plan without a proof: {beaten}",
         slower.join("\n")
     );
 }

@@ -47,8 +47,14 @@ impl Anytime<'_> {
 /// `ceil(x / w)` for a bound that must stay a lower bound (`w` read as the search reads it,
 /// to 1/1000).
 pub(super) fn div_ceil_weight(x: u32, w: f64) -> u32 {
-    let milli = (w.clamp(1.0, 1000.0) * 1000.0).round() as u64;
-    (u64::from(x) * 1000).div_ceil(milli) as u32
+    // At most `x`: the weight is at least 1.
+    div_ceil_weight_u64(u64::from(x), w) as u32
+}
+
+/// [`div_ceil_weight`] on costs in microseconds (the time objective's).
+pub(super) fn div_ceil_weight_u64(x: u64, w: f64) -> u64 {
+    let milli = (w.clamp(1.0, 1000.0) * 1000.0).round() as u128;
+    (u128::from(x) * 1000).div_ceil(milli) as u64
 }
 
 impl Auto {
