@@ -199,12 +199,17 @@ impl Auto {
 /// for the budget (reach 7 on a 40x40 map with every cell graspable: 21 to 46 s on a loaded
 /// machine) leaves the rest to the windows instead of ending the solve with the first plan.
 fn build_share(term: &Termination) -> Termination {
+    share_of(term, BUILD_SHARE)
+}
+
+/// `term` narrowed to `share` of the seconds left (unchanged without a time limit).
+pub(super) fn share_of(term: &Termination, share: f64) -> Termination {
     let Some(total) = term.budget().max_seconds else {
         return term.clone();
     };
     let now = term.elapsed();
     term.narrowed(Budget {
-        max_seconds: Some(now + (total - now).max(0.0) * BUILD_SHARE),
+        max_seconds: Some(now + (total - now).max(0.0) * share),
         ..*term.budget()
     })
 }

@@ -3,6 +3,7 @@
 
 use super::cost_phase::CostEnd;
 use super::proof::div_ceil_weight_u64;
+use super::restarts::share_of;
 use super::Auto;
 use crate::exact::heuristic::HeuristicKind;
 use crate::exact::packing::Node;
@@ -11,7 +12,7 @@ use crate::motion::Limits;
 use crate::planner::best_first::{time_tables, BestFirstSearch, Estimate};
 use crate::planner::outcome::{finish, plan_micros, quality_of};
 use crate::planner::search_setup::{whole_grid, SearchSetup};
-use crate::planner::{Budget, Limit, Outcome, Problem, Stats, Status, Step, Termination};
+use crate::planner::{Limit, Outcome, Problem, Stats, Status, Step, Termination};
 use crate::search::{BestFirstOptions, SearchEnd};
 
 /// Weights of the time searches, falling, ending with 1 (A*: a plan it finds is
@@ -137,7 +138,7 @@ impl Auto {
                 return Some(limit);
             }
             // A weighted search gets a share of the time left; stopped there, A* follows.
-            let share = (wt > 1.0).then(|| share_of(term));
+            let share = (wt > 1.0).then(|| share_of(term, WEIGHTED_SHARE));
             let run_term = share.as_ref().unwrap_or(term);
             let before = stats.expanded;
             let mut s = Stats {
@@ -224,17 +225,4 @@ impl Auto {
         };
         finish(o, term)
     }
-}
-
-/// `term` narrowed to [`WEIGHTED_SHARE`] of the seconds left (unchanged without a time
-/// limit).
-fn share_of(term: &Termination) -> Termination {
-    let Some(total) = term.budget().max_seconds else {
-        return term.clone();
-    };
-    let now = term.elapsed();
-    term.narrowed(Budget {
-        max_seconds: Some(now + (total - now).max(0.0) * WEIGHTED_SHARE),
-        ..*term.budget()
-    })
 }
