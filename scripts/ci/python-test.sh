@@ -21,10 +21,12 @@ timed() {
   echo "-- $what: $((SECONDS - start)) s"
 }
 
-# Every cargo step below builds into the main workspace's target/, so that the dependencies
-# the module shares with the `reach` binary at the same features (most; serde, nalgebra and
-# a few others are built again with the module's features) are compiled once, for clippy
-# (checked by the main clippy stage) as for the wheel (built by the release stage).
+# Every cargo step below builds into the main workspace's target/, so that the crates.io
+# dependencies the module shares with the `reach` binary are compiled once, for clippy (by
+# the main clippy and doc stages) as for the wheel (by the release stage). That needs the
+# same features on both sides (checked below) and the same profiles (crates/reach-py's
+# Cargo.toml mirrors the root's). Our own crates are compiled again all the same: cargo
+# tells a path crate's builds apart by its path relative to the workspace root.
 export CARGO_TARGET_DIR=$root/target
 
 echo "== python: fmt and clippy of crates/reach-py (its own workspace)"
@@ -51,13 +53,56 @@ if drift:
           "crates/reach-py/Cargo.toml` to re-pin", file=sys.stderr)
     sys.exit(1)
 print(f"{sum(n in main for n in py)} shared crates at the same versions")
+
+# The same profiles (those of the root's package overrides that name a crate the module
+# builds), or nothing the root compiled is reused.
+def profiles(path, keep=lambda name: True):
+    out = tomllib.load(open(path, "rb")).get("profile", {})
+    for p in out.values():
+        p["package"] = {n: v for n, v in p.get("package", {}).items() if n == "*" or keep(n)}
+    return out
+if profiles("Cargo.toml", lambda n: n in py) != profiles("crates/reach-py/Cargo.toml"):
+    print("crates/reach-py/Cargo.toml's [profile.*] differ from Cargo.toml's: copy them",
+          file=sys.stderr)
+    sys.exit(1)
+PY
+
+echo "== python: the crates both workspaces build have the same features (compiled once)"
+# A crate whose features differ between the two builds is compiled twice, and with it every
+# crate above it (serde's or nalgebra's: 90 s of CI). The cure is a features-only dependency
+# in the root Cargo.toml or in crates/reach-py/Cargo.toml (both hold a list).
+tree() { cargo tree --locked -e normal,build --prefix none -f '{p} {f}' "$@"; }
+ROOT_TREE=$(tree) PY_TREE=$(tree --manifest-path "$manifest") python3 - <<'PY'
+import os, re, sys
+def features(var):
+    out = {}
+    for line in os.environ[var].splitlines():
+        line = re.sub(r" \(\*\)$", "", line.strip())  # (*): printed in full before
+        m = re.match(r"(\S+ v\S+)(?: \([^)]*\))*(?: (\S+))?$", line.strip())
+        if m:
+            out.setdefault(m[1], set()).add(m[2] or "")
+    return out
+root, py = features("ROOT_TREE"), features("PY_TREE")
+shared = sorted(set(root) & set(py))
+if not shared:
+    sys.exit("cargo tree printed no crate both workspaces build")
+drift = [n for n in shared if root[n] != py[n]]
+for n in drift:
+    print(f"{n}: the root builds it with {sorted(root[n])}, crates/reach-py with {sorted(py[n])}",
+          file=sys.stderr)
+if drift:
+    sys.exit(1)
+print(f"{len(shared)} crates both build, with the same features")
 PY
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
+sdist_pid=""
+# On any exit, the sdist's background install (its own process group: pip, maturin, cargo)
+# stops too.
+trap '[ -z "$sdist_pid" ] || kill -- -"$sdist_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
 
 # A fresh virtual environment at $1. Debian's own python3 has no venv module (nor
 # ensurepip) until python3-venv is installed.
@@ -100,19 +145,6 @@ for licence in LICENSE-MIT LICENSE-APACHE; do
 done
 echo "wheel: $(basename "$wheel")"
 
-echo "== python: the type stub matches the module"
-"$py" -m mypy.stubtest reachbot
-"$py" -m mypy --strict --no-incremental -p reachbot
-
-echo "== python: pytest"
-# From the folder of the tests, so that `import reachbot` finds the installed module only.
-export REACH_BIN=$root/target/release/reach
-(cd crates/reach-py && timed pytest "$py" -m pytest -p no:cacheprovider)
-
-echo "== python: examples/quickstart.ipynb"
-timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
-  --animations 2
-
 echo "== python: the source distribution builds and installs on its own"
 (cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist")
 sdist=$(echo "$tmp"/sdist/reachbot-*.tar.gz)
@@ -127,7 +159,37 @@ done
 new_venv "$tmp/venv-sdist"
 # Its crates are compiled from the sdist's own sources (their paths differ from the
 # checkout's, so nothing of ours is reused from target/); only crates.io dependencies are.
-timed "pip install the sdist" "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
+# That compile (one core most of the time: reach-core) runs beside pytest and the notebook
+# (one core: Python driving the module and the `reach` binary), niced so that they keep
+# their core; its output is printed when it is waited for.
+sdist_start=$SECONDS
+setsid nice -n 10 "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist" \
+  >"$tmp/sdist.log" 2>&1 &
+sdist_pid=$!
+
+echo "== python: the type stub matches the module"
+"$py" -m mypy.stubtest reachbot
+"$py" -m mypy --strict --no-incremental -p reachbot
+
+echo "== python: pytest"
+# From the folder of the tests, so that `import reachbot` finds the installed module only.
+export REACH_BIN=$root/target/release/reach
+(cd crates/reach-py && timed pytest "$py" -m pytest -p no:cacheprovider)
+
+echo "== python: examples/quickstart.ipynb"
+timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
+  --animations 2
+
+echo "== python: the source distribution's install (started before the type stub)"
+sdist_rc=0
+wait "$sdist_pid" || sdist_rc=$?
+sdist_pid=""
+cat "$tmp/sdist.log"
+echo "-- pip install the sdist: $((SECONDS - sdist_start)) s (beside the steps above)"
+[ "$sdist_rc" = 0 ] || {
+  echo "pip install of the sdist failed (exit $sdist_rc)"
+  exit 1
+}
 # Away from the checkout, so that nothing but the installed module is imported.
 (cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
 import sys, reachbot
