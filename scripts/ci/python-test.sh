@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The Python module's checks, as a user meets the module: a fresh virtual environment,
-# `pip install ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
-# reach-render in release), the pytest suite against the `reach` binary of this checkout, the
-# type stub against the built module, and examples/quickstart.ipynb executed (written
-# executed to out/quickstart.ipynb, a CI artifact); then the source distribution (`maturin
-# sdist`) holds everything a build needs: it installs into a second fresh environment.
+# `pip wheel ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
+# reach-render in release) and `pip install ./crates/reach-py`, the pytest suite against the
+# `reach` binary of this checkout, the type stub against the built module, and
+# examples/quickstart.ipynb executed (written executed to out/quickstart.ipynb, a CI
+# artifact); and the source distribution (`maturin sdist`) holds everything a build needs:
+# it installs into a second fresh environment (compiled beside pytest and the notebook).
 # Run from anywhere; needs python3 (3.9+; 3.11+ for the lock check's tomllib) with its venv
 # module, and installs Debian's python3-venv when that is missing.
 set -euo pipefail
@@ -54,14 +55,15 @@ if drift:
     sys.exit(1)
 print(f"{sum(n in main for n in py)} shared crates at the same versions")
 
-# The same profiles (those of the root's package overrides that name a crate the module
-# builds), or nothing the root compiled is reused.
-def profiles(path, keep=lambda name: True):
+# The same profiles (package overrides aside that name a crate only one side builds), or
+# nothing the root compiled is reused.
+def profiles(path):
     out = tomllib.load(open(path, "rb")).get("profile", {})
     for p in out.values():
-        p["package"] = {n: v for n, v in p.get("package", {}).items() if n == "*" or keep(n)}
+        p["package"] = {n: v for n, v in p.get("package", {}).items()
+                        if n == "*" or (n in main and n in py)}
     return out
-if profiles("Cargo.toml", lambda n: n in py) != profiles("crates/reach-py/Cargo.toml"):
+if profiles("Cargo.toml") != profiles("crates/reach-py/Cargo.toml"):
     print("crates/reach-py/Cargo.toml's [profile.*] differ from Cargo.toml's: copy them",
           file=sys.stderr)
     sys.exit(1)
@@ -99,10 +101,9 @@ echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
-sdist_pid=""
-# On any exit, the sdist's background install (its own process group: pip, maturin, cargo)
-# stops too.
-trap '[ -z "$sdist_pid" ] || kill -- -"$sdist_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
+tools_pid="" sdist_pid=""
+# On any exit, a background install (its own process group: pip, maturin, cargo) stops too.
+trap 'for p in $tools_pid $sdist_pid; do kill -- -"$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
 
 # A fresh virtual environment at $1. Debian's own python3 has no venv module (nor
 # ensurepip) until python3-venv is installed.
@@ -119,14 +120,25 @@ new_venv "$venv"
 py=$venv/bin/python
 "$py" --version
 
-echo "== python: pip install ./crates/reach-py"
-timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
-timed "test tools" "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt
-
-echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel"
-# What a user building a wheel to install elsewhere runs; the build reuses the target/ of
-# the install above, so it costs the packaging only.
+echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel (the test tools install beside it)"
+# What a user building a wheel to install elsewhere runs. maturin compiles the module here
+# (one core most of the time: reach-core), while pip downloads and unpacks the test tools
+# into the venv beside it (network and one core); `pip install ./crates/reach-py` below then
+# finds target/ up to date and costs the packaging only.
+tools_start=$SECONDS
+setsid "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt \
+  >"$tmp/tools.log" 2>&1 &
+tools_pid=$!
 timed "pip wheel ./crates/reach-py" "$py" -m pip wheel --no-deps --quiet -w "$tmp/wheel" ./crates/reach-py
+tools_rc=0
+wait "$tools_pid" || tools_rc=$?
+tools_pid=""
+cat "$tmp/tools.log"
+echo "-- test tools: $((SECONDS - tools_start)) s (beside pip wheel)"
+[ "$tools_rc" = 0 ] || {
+  echo "pip install of the test tools failed (exit $tools_rc)"
+  exit 1
+}
 wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
 [ -f "$wheel" ] || {
   echo "pip wheel wrote no abi3 wheel: $(ls "$tmp/wheel")"
@@ -144,6 +156,9 @@ for licence in LICENSE-MIT LICENSE-APACHE; do
   }
 done
 echo "wheel: $(basename "$wheel")"
+
+echo "== python: pip install ./crates/reach-py"
+timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
 
 echo "== python: the source distribution builds and installs on its own"
 (cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist")
