@@ -101,9 +101,27 @@ echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
-tools_pid="" sdist_pid=""
-# On any exit, a background install (its own process group: pip, maturin, cargo) stops too.
-trap 'for p in $tools_pid $sdist_pid; do kill -- -"$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
+# Steps run beside others: each in its own process group (pip, maturin and cargo stop
+# together on any exit), its output printed when it is waited for.
+declare -A bg_pid bg_start
+beside() { # NAME COMMAND...
+  local name=$1
+  shift
+  setsid "$@" >"$tmp/$name.log" 2>&1 &
+  bg_pid[$name]=$! bg_start[$name]=$SECONDS
+}
+await() { # NAME LABEL WHAT-IT-RAN-BESIDE
+  local rc=0
+  wait "${bg_pid[$1]}" || rc=$?
+  unset "bg_pid[$1]"
+  cat "$tmp/$1.log"
+  echo "-- $2: $((SECONDS - bg_start[$1])) s (beside $3)"
+  [ "$rc" = 0 ] || {
+    echo "$2 failed (exit $rc)"
+    exit 1
+  }
+}
+trap 'for p in "${bg_pid[@]}"; do kill -- -"$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
 
 # A fresh virtual environment at $1. Debian's own python3 has no venv module (nor
 # ensurepip) until python3-venv is installed.
@@ -125,20 +143,9 @@ echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel (the test too
 # (one core most of the time: reach-core), while pip downloads and unpacks the test tools
 # into the venv beside it (network and one core); `pip install ./crates/reach-py` below then
 # finds target/ up to date and costs the packaging only.
-tools_start=$SECONDS
-setsid "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt \
-  >"$tmp/tools.log" 2>&1 &
-tools_pid=$!
+beside tools "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt
 timed "pip wheel ./crates/reach-py" "$py" -m pip wheel --no-deps --quiet -w "$tmp/wheel" ./crates/reach-py
-tools_rc=0
-wait "$tools_pid" || tools_rc=$?
-tools_pid=""
-cat "$tmp/tools.log"
-echo "-- test tools: $((SECONDS - tools_start)) s (beside pip wheel)"
-[ "$tools_rc" = 0 ] || {
-  echo "pip install of the test tools failed (exit $tools_rc)"
-  exit 1
-}
+await tools "test tools" "pip wheel"
 wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
 [ -f "$wheel" ] || {
   echo "pip wheel wrote no abi3 wheel: $(ls "$tmp/wheel")"
@@ -177,10 +184,7 @@ new_venv "$tmp/venv-sdist"
 # That compile (one core most of the time: reach-core) runs beside pytest and the notebook
 # (one core: Python driving the module and the `reach` binary), niced so that they keep
 # their core; its output is printed when it is waited for.
-sdist_start=$SECONDS
-setsid nice -n 10 "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist" \
-  >"$tmp/sdist.log" 2>&1 &
-sdist_pid=$!
+beside sdist nice -n 10 "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
 
 echo "== python: the type stub matches the module"
 "$py" -m mypy.stubtest reachbot
@@ -196,15 +200,7 @@ timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb ou
   --animations 2
 
 echo "== python: the source distribution's install (started before the type stub)"
-sdist_rc=0
-wait "$sdist_pid" || sdist_rc=$?
-sdist_pid=""
-cat "$tmp/sdist.log"
-echo "-- pip install the sdist: $((SECONDS - sdist_start)) s (beside the steps above)"
-[ "$sdist_rc" = 0 ] || {
-  echo "pip install of the sdist failed (exit $sdist_rc)"
-  exit 1
-}
+await sdist "pip install the sdist" "the type stub, pytest and the notebook"
 # Away from the checkout, so that nothing but the installed module is imported.
 (cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
 import sys, reachbot
