@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The Python module's checks, as a user meets the module: a fresh virtual environment,
-# `pip install ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
-# reach-render in release), the pytest suite against the `reach` binary of this checkout, the
-# type stub against the built module, and examples/quickstart.ipynb executed (written
-# executed to out/quickstart.ipynb, a CI artifact); then the source distribution (`maturin
-# sdist`) holds everything a build needs: it installs into a second fresh environment.
+# `pip wheel ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
+# reach-render in release) and `pip install ./crates/reach-py`, the pytest suite against the
+# `reach` binary of this checkout, the type stub against the built module, and
+# examples/quickstart.ipynb executed (written executed to out/quickstart.ipynb, a CI
+# artifact); and the source distribution (`maturin sdist`) holds everything a build needs:
+# it installs into a second fresh environment (compiled beside pytest and the notebook).
 # Run from anywhere; needs python3 (3.9+; 3.11+ for the lock check's tomllib) with its venv
 # module, and installs Debian's python3-venv when that is missing.
 set -euo pipefail
@@ -21,10 +22,12 @@ timed() {
   echo "-- $what: $((SECONDS - start)) s"
 }
 
-# Every cargo step below builds into the main workspace's target/, so that the dependencies
-# the module shares with the `reach` binary at the same features (most; serde, nalgebra and
-# a few others are built again with the module's features) are compiled once, for clippy
-# (checked by the main clippy stage) as for the wheel (built by the release stage).
+# Every cargo step below builds into the main workspace's target/, so that the crates.io
+# dependencies the module shares with the `reach` binary are compiled once, for clippy (by
+# the main clippy and doc stages) as for the wheel (by the release stage). That needs the
+# same features on both sides (checked below) and the same profiles (crates/reach-py's
+# Cargo.toml mirrors the root's). Our own crates are compiled again all the same: cargo
+# tells a path crate's builds apart by its path relative to the workspace root.
 export CARGO_TARGET_DIR=$root/target
 
 echo "== python: fmt and clippy of crates/reach-py (its own workspace)"
@@ -51,13 +54,74 @@ if drift:
           "crates/reach-py/Cargo.toml` to re-pin", file=sys.stderr)
     sys.exit(1)
 print(f"{sum(n in main for n in py)} shared crates at the same versions")
+
+# The same profiles (package overrides aside that name a crate only one side builds), or
+# nothing the root compiled is reused.
+def profiles(path):
+    out = tomllib.load(open(path, "rb")).get("profile", {})
+    for p in out.values():
+        p["package"] = {n: v for n, v in p.get("package", {}).items()
+                        if n == "*" or (n in main and n in py)}
+    return out
+if profiles("Cargo.toml") != profiles("crates/reach-py/Cargo.toml"):
+    print("crates/reach-py/Cargo.toml's [profile.*] differ from Cargo.toml's: copy them",
+          file=sys.stderr)
+    sys.exit(1)
+PY
+
+echo "== python: the crates both workspaces build have the same features (compiled once)"
+# A crate whose features differ between the two builds is compiled twice, and with it every
+# crate above it (serde's or nalgebra's: 90 s of CI). The cure is a features-only dependency
+# in the root Cargo.toml or in crates/reach-py/Cargo.toml (both hold a list).
+tree() { cargo tree --locked -e normal,build --prefix none -f '{p} {f}' "$@"; }
+ROOT_TREE=$(tree) PY_TREE=$(tree --manifest-path "$manifest") python3 - <<'PY'
+import os, re, sys
+def features(var):
+    out = {}
+    for line in os.environ[var].splitlines():
+        line = re.sub(r" \(\*\)$", "", line.strip())  # (*): printed in full before
+        m = re.match(r"(\S+ v\S+)(?: \([^)]*\))*(?: (\S+))?$", line.strip())
+        if m:
+            out.setdefault(m[1], set()).add(m[2] or "")
+    return out
+root, py = features("ROOT_TREE"), features("PY_TREE")
+shared = sorted(set(root) & set(py))
+if not shared:
+    sys.exit("cargo tree printed no crate both workspaces build")
+drift = [n for n in shared if root[n] != py[n]]
+for n in drift:
+    print(f"{n}: the root builds it with {sorted(root[n])}, crates/reach-py with {sorted(py[n])}",
+          file=sys.stderr)
+if drift:
+    sys.exit(1)
+print(f"{len(shared)} crates both build, with the same features")
 PY
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
+# Steps run beside others: each in its own process group (pip, maturin and cargo stop
+# together on any exit), its output printed when it is waited for.
+declare -A bg_pid bg_start
+beside() { # NAME COMMAND...
+  local name=$1
+  shift
+  setsid "$@" >"$tmp/$name.log" 2>&1 &
+  bg_pid[$name]=$! bg_start[$name]=$SECONDS
+}
+await() { # NAME LABEL WHAT-IT-RAN-BESIDE
+  local rc=0
+  wait "${bg_pid[$1]}" || rc=$?
+  unset "bg_pid[$1]"
+  cat "$tmp/$1.log"
+  echo "-- $2: $((SECONDS - bg_start[$1])) s (beside $3)"
+  [ "$rc" = 0 ] || {
+    echo "$2 failed (exit $rc)"
+    exit 1
+  }
+}
+trap 'for p in "${bg_pid[@]}"; do kill -- -"$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
 
 # A fresh virtual environment at $1. Debian's own python3 has no venv module (nor
 # ensurepip) until python3-venv is installed.
@@ -74,14 +138,14 @@ new_venv "$venv"
 py=$venv/bin/python
 "$py" --version
 
-echo "== python: pip install ./crates/reach-py"
-timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
-timed "test tools" "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt
-
-echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel"
-# What a user building a wheel to install elsewhere runs; the build reuses the target/ of
-# the install above, so it costs the packaging only.
+echo "== python: pip wheel ./crates/reach-py builds one abi3 wheel (the test tools install beside it)"
+# What a user building a wheel to install elsewhere runs. maturin compiles the module here
+# (one core most of the time: reach-core), while pip downloads and unpacks the test tools
+# into the venv beside it (network and one core); `pip install ./crates/reach-py` below then
+# finds target/ up to date and costs the packaging only.
+beside tools "$py" -m pip install --quiet -r crates/reach-py/tests/requirements.txt
 timed "pip wheel ./crates/reach-py" "$py" -m pip wheel --no-deps --quiet -w "$tmp/wheel" ./crates/reach-py
+await tools "test tools" "pip wheel"
 wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
 [ -f "$wheel" ] || {
   echo "pip wheel wrote no abi3 wheel: $(ls "$tmp/wheel")"
@@ -100,18 +164,8 @@ for licence in LICENSE-MIT LICENSE-APACHE; do
 done
 echo "wheel: $(basename "$wheel")"
 
-echo "== python: the type stub matches the module"
-"$py" -m mypy.stubtest reachbot
-"$py" -m mypy --strict --no-incremental -p reachbot
-
-echo "== python: pytest"
-# From the folder of the tests, so that `import reachbot` finds the installed module only.
-export REACH_BIN=$root/target/release/reach
-(cd crates/reach-py && timed pytest "$py" -m pytest -p no:cacheprovider)
-
-echo "== python: examples/quickstart.ipynb"
-timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
-  --animations 2
+echo "== python: pip install ./crates/reach-py"
+timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
 
 echo "== python: the source distribution builds and installs on its own"
 (cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist")
@@ -127,7 +181,26 @@ done
 new_venv "$tmp/venv-sdist"
 # Its crates are compiled from the sdist's own sources (their paths differ from the
 # checkout's, so nothing of ours is reused from target/); only crates.io dependencies are.
-timed "pip install the sdist" "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
+# That compile (one core most of the time: reach-core) runs beside pytest and the notebook
+# (one core: Python driving the module and the `reach` binary), niced so that they keep
+# their core; its output is printed when it is waited for.
+beside sdist nice -n 10 "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
+
+echo "== python: the type stub matches the module"
+"$py" -m mypy.stubtest reachbot
+"$py" -m mypy --strict --no-incremental -p reachbot
+
+echo "== python: pytest"
+# From the folder of the tests, so that `import reachbot` finds the installed module only.
+export REACH_BIN=$root/target/release/reach
+(cd crates/reach-py && timed pytest "$py" -m pytest -p no:cacheprovider)
+
+echo "== python: examples/quickstart.ipynb"
+timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
+  --animations 2
+
+echo "== python: the source distribution's install (started before the type stub)"
+await sdist "pip install the sdist" "the type stub, pytest and the notebook"
 # Away from the checkout, so that nothing but the installed module is imported.
 (cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
 import sys, reachbot
