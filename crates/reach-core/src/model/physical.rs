@@ -10,6 +10,34 @@ use thiserror::Error;
 /// `sqrt(2)/2` cells to a cell corner.
 pub const SHORTEST_LEG: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
+/// Whether a leg gets shorter than `boom_min` (cells) strictly inside a body move, with
+/// the quadratic's coefficients `(|D|^2, w.D, |w|^2)` when it does: the one decision the
+/// strict rule (`body_translation`) and the motion model (`motion::BodyPath`) share, so
+/// that a move the rule accepts is one the model accepts (a leg exactly `boom_min` long is
+/// within the limits). In doubled cells, integers: the shoulder moves `a0 + t D`, `t` in
+/// `[0, 1]`, and `w = a0 - f` from the foot's centre `f`. The squared distance is the
+/// quadratic `|w|^2 + 2 t (w.D) + t^2 |D|^2`, least at `t* = -(w.D) / |D|^2` with value
+/// `(|w|^2 |D|^2 - (w.D)^2) / |D|^2`. The ends are legal stances, whose legs are at least
+/// [`SHORTEST_LEG`] `>= boom_min` long, so the leg is too short somewhere exactly when `t*`
+/// lies in (0, 1) and that minimum is below `4 boom_min^2` (doubled): decided with the
+/// exact integers on the left and one rounded product on the right.
+pub(crate) fn leg_below_boom_min(
+    w: [i128; 2],
+    d: [i128; 2],
+    boom_min: f64,
+) -> Option<(i128, i128, i128)> {
+    let dd = d[0] * d[0] + d[1] * d[1];
+    let wd = w[0] * d[0] + w[1] * d[1];
+    let ww = w[0] * w[0] + w[1] * w[1];
+    if dd == 0 || !(0 < -wd && -wd < dd) {
+        return None;
+    }
+    // Magnitudes below 2^52 on grids of the model's size: exact in f64.
+    let gap = (ww * dd - wd * wd) as f64;
+    let limit = 4.0 * boom_min * boom_min;
+    (gap < limit * dd as f64).then_some((dd, wd, ww))
+}
+
 /// The default fully retracted boom length (cells).
 pub const DEFAULT_BOOM_MIN: f64 = 0.5;
 

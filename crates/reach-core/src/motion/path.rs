@@ -28,7 +28,9 @@
 //! al. 1985); `docs/motion.md` quotes how far it is from the limit.
 
 use super::kinematics::{body_point, foot_point, shoulder, V2};
+use crate::model::physical::leg_below_boom_min;
 use crate::model::physical::Limits;
+use crate::model::CORNER_OFFSETS;
 use crate::Cell;
 
 /// Coefficient ranges of one constraint on one interval: `g` multiplies `x`, `h`
@@ -161,7 +163,15 @@ impl BodyPath {
             // Closest approach along the segment.
             let sc = alpha.clamp(0.0, length);
             let lmin = ((alpha - sc).powi(2) + beta * beta).sqrt();
-            let b = if lmin < lim.boom_min {
+            // Too short by the exact decision the strict rule makes (a leg exactly
+            // boom_min long is within the limits, whatever the rounding of `lmin`).
+            let (ox, oy) = CORNER_OFFSETS[i];
+            let w = [
+                2 * i128::from(from.x + ox) - 2 * i128::from(feet[i].x) - 1,
+                2 * i128::from(from.y + oy) - 2 * i128::from(feet[i].y) - 1,
+            ];
+            let dd = [2 * i128::from(to.x - from.x), 2 * i128::from(to.y - from.y)];
+            let b = if leg_below_boom_min(w, dd, lim.boom_min).is_some() {
                 if too_short.is_none_or(|(_, _, l)| lmin < l) {
                     too_short = Some((i, sc, lmin));
                 }
@@ -411,5 +421,33 @@ mod tests {
         assert_eq!(p.too_short, None);
         let (s, v, _) = p.at(p.duration());
         assert_eq!((s, v), (1.0, 0.0));
+    }
+
+    /// The body move of step 21 of a strict reach-7 plan (`reach gen --seed 7300
+    /// --constraints strict --max-reach 7 --anchor-density 0.3`): foot4's shoulder runs
+    /// from (24, 22) to (21, 18) and passes (23.5, 20.5), the foot's centre, at exactly
+    /// 0.5 cells, 0.3 of the way. The rule accepts it; the model, from the rounded
+    /// distance 0.4999999999999999, said "shorter than boom_min".
+    #[test]
+    fn a_leg_exactly_boom_min_long_mid_move_is_within_the_limit() {
+        let mut lim = Limits::defaults(&Robot::new(7.0));
+        assert_eq!(lim.boom_min, 0.5);
+        let feet = [
+            Cell::new(17, 19),
+            Cell::new(24, 23),
+            Cell::new(23, 15),
+            Cell::new(23, 20),
+        ];
+        let (from, to) = (Cell::new(23, 22), Cell::new(20, 18));
+        assert_eq!(BodyPath::new(&lim, &feet, from, to).too_short, None);
+        // A hair longer boom_min and the leg is too short, at the closest approach.
+        lim.boom_min = 0.5 + 1e-12;
+        let p = BodyPath::new(&lim, &feet, from, to);
+        let (i, s, l) = p.too_short.expect("too short");
+        assert_eq!(i, 3);
+        assert!(
+            (s - 1.5).abs() < 1e-12 && (l - 0.5).abs() < 1e-12,
+            "{s} {l}"
+        );
     }
 }

@@ -197,6 +197,21 @@ mod tests {
     }
 
     #[test]
+    fn a_leg_exactly_boom_min_long_mid_move_is_legal() {
+        // Foot4's shoulder passes its foot's centre at exactly 0.5 cells, 0.3 of the way
+        // (a strict reach-7 plan's step; the model agrees, `motion::path`'s test).
+        let from = cfg([(17, 19), (24, 23), (23, 15), (23, 20)], (23, 22));
+        let e = env_with_boom(40, 7.0, 0.5);
+        assert!(verdict(&e, from, (20, 18)).is_ok());
+        let e = env_with_boom(40, 7.0, 0.5 + 1e-12);
+        let short = MotionCause::BoomTooShort { foot: Limb::Foot4 };
+        assert_eq!(
+            cause(verdict(&e, from, (20, 18)).unwrap_err()),
+            (short, 300)
+        );
+    }
+
+    #[test]
     fn boom_too_short_is_exact_against_dense_sampling() {
         // Every body move of one cell or a diagonal from a stance around (6, 6) with feet
         // within reach 3: the rule says a leg gets shorter than boom_min exactly when dense

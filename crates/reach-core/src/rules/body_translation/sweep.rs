@@ -42,6 +42,7 @@ use crate::model::geometry::{
     centre, corner, orient, rect_corners, segment_enters_open_rect, segments_intersect, Exact,
     Segment, P2, V2,
 };
+use crate::model::physical::leg_below_boom_min;
 use crate::model::statics::positively_span;
 use crate::model::CORNER_OFFSETS;
 use crate::{Cell, Config, Env, Limb, MotionCause};
@@ -489,28 +490,14 @@ const SHORT_DENOM: i64 = 1 << 20;
 
 impl<T: SweepInt> BodyMove<T> {
     /// `(|D|^2, w.D, |w|^2)` of leg `i` when it gets shorter than `boom_min` (cells)
-    /// inside the move. The squared distance from the moving shoulder `a0 + t D` to the
-    /// foot `f` is the quadratic `|w|^2 + 2 t (w.D) + t^2 |D|^2` with `w = a0 - f`; its
-    /// minimum over the line is at `t* = -(w.D) / |D|^2`, with value `(|w|^2 |D|^2 -
-    /// (w.D)^2) / |D|^2`. The ends are legal stances, whose legs are at least `sqrt(2)/2 >=
-    /// boom_min` long, so the leg is too short somewhere exactly when `t*` lies in (0, 1)
-    /// and that minimum is below `boom_min^2` (in doubled coordinates, `4 boom_min^2`):
-    /// decided with the exact integers on the left and one rounded product on the right.
+    /// inside the move, in doubled coordinates (`leg_below_boom_min`, the decision the
+    /// motion model shares).
     fn too_short(&self, i: usize, boom_min: f64) -> Option<(i128, i128, i128)> {
         let (ox, oy) = CORNER_OFFSETS[i];
         let a0 = V2::new(T::from(2 * i64::from(ox)), T::from(2 * i64::from(oy)));
         let w = (a0 - self.feet[i]).map(Into::<i128>::into);
         let d = self.delta.map(Into::<i128>::into);
-        let dd = d[0] * d[0] + d[1] * d[1];
-        let wd = w[0] * d[0] + w[1] * d[1];
-        let ww = w[0] * w[0] + w[1] * w[1];
-        if dd == 0 || !(0 < -wd && -wd < dd) {
-            return None;
-        }
-        // Magnitudes below 2^52: exact in f64.
-        let gap = (ww * dd - wd * wd) as f64;
-        let limit = 4.0 * boom_min * boom_min;
-        (gap < limit * dd as f64).then_some((dd, wd, ww))
+        leg_below_boom_min([w[0], w[1]], [d[0], d[1]], boom_min)
     }
 
     /// Where leg `i` first gets shorter than `boom_min` (cells), if it does inside the
