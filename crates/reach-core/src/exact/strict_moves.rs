@@ -54,6 +54,9 @@ pub struct StrictMoves<'a> {
     /// The load on the body, when there is one: then the tension rules are the load's
     /// (`rules::load`), decided on the configuration itself, not force closure.
     load: Option<Loading>,
+    /// What four gripping booms must hold (stances, body moves): the load, or zero within
+    /// the tension limits ([`Loading::four_booms`]).
+    four: Option<Loading>,
 }
 
 fn strict_profile(problem: &Problem) -> bool {
@@ -133,16 +136,15 @@ impl<'a> StrictMoves<'a> {
             words: n.div_ceil(64),
             window: None,
             load: Loading::of(env),
+            four: Loading::four_booms(env),
         })
     }
 
     /// The `tension_equilibrium` rule on the stance `key` whose doubled leg directions are
     /// `v`: positive spanning without a load, the load held with one.
-    fn stance_holds(&self, v: &[P2; 4], key: u64) -> bool {
-        match &self.load {
-            None => positively_span(v),
-            Some(ld) => ld.hold_stance(&self.pk.decode(key)).is_ok(),
-        }
+    fn stance_holds(&self, v: &[P2; 4]) -> bool {
+        (self.load.is_some() || positively_span(v))
+            && self.four.is_none_or(|ld| ld.hold_directions(v).is_ok())
     }
 
     /// Keeps the body inside the closed rectangle `lo..=hi`.
@@ -224,7 +226,7 @@ impl<'a> StrictMoves<'a> {
                 next[i] = o;
                 let mut v = u;
                 v[i] = self.dir[i][o as usize];
-                if !self.stance_holds(&v, pk.pack(body, next)) {
+                if !self.stance_holds(&v) {
                     continue;
                 }
                 out.push(Node::new(pk.pack(body, next), Some(limb)));
@@ -260,7 +262,7 @@ impl<'a> StrictMoves<'a> {
             }
             let to = pk.pack(pk.cell_index(nb), next);
             let v: [P2; 4] = std::array::from_fn(|f| self.dir[f][next[f] as usize]);
-            if !self.stance_holds(&v, to) {
+            if !self.stance_holds(&v) {
                 continue;
             }
             let lc = self.leg_clear(nb);
@@ -270,8 +272,9 @@ impl<'a> StrictMoves<'a> {
             if !self.sweep_ok(b, &offs, nb) {
                 continue;
             }
-            // Under a load the legs must also hold it (and the body's inertia) all along.
-            if let Some(ld) = &self.load {
+            // The legs must also hold the load (and the body's inertia) all along, or
+            // with none, balance within the tension limits.
+            if let Some(ld) = &self.four {
                 if ld.body_move_failure(&pk.decode(key), nb).is_some() {
                     continue;
                 }
@@ -329,14 +332,17 @@ mod tests {
         // The default boom_min, and the longest the legal stances allow (sqrt(2)/2 cells),
         // which refuses many more body moves whose legs shorten half-way.
         let booms = [None, Some(0.7)];
-        // No load; 10.4 kg at 1 m/s^2 downwards with the body's inertia; and a sideways
-        // external load the booms hold only at some stances.
-        let loads: [(f64, [f64; 2], Option<[f64; 2]>); 3] = [
-            (0.0, [0.0, 0.0], None),
-            (10.4, [0.0, -1.0], None),
-            (0.0, [0.0, 0.0], Some([6.0, -2.0])),
+        // No load; no load with booms of 4 N (a tension ratio of 10, which many stances
+        // and body moves need more than); 10.4 kg at 1 m/s^2 downwards with the body's
+        // inertia; and a sideways external load the booms hold only at some stances.
+        type Loads = (f64, [f64; 2], Option<[f64; 2]>, Option<f64>);
+        let loads: [Loads; 4] = [
+            (0.0, [0.0, 0.0], None, None),
+            (0.0, [0.0, 0.0], None, Some(4.0)),
+            (10.4, [0.0, -1.0], None, None),
+            (0.0, [0.0, 0.0], Some([6.0, -2.0]), None),
         ];
-        for (((size, reach, rects), boom_min), (mass, gravity, load)) in booms
+        for (((size, reach, rects), boom_min), (mass, gravity, load, tension_max)) in booms
             .iter()
             .flat_map(|&m| worlds.iter().map(move |&w| (w, m)))
             .flat_map(|wm| loads.iter().map(move |&l| (wm, l)))
@@ -351,7 +357,9 @@ mod tests {
             robot.motion.mass = Some(mass).filter(|&m| m > 0.0);
             robot.motion.gravity = Some(gravity).filter(|g| *g != [0.0, 0.0]);
             robot.motion.load = load;
+            robot.motion.tension_max = tension_max;
             let env = Env::new(w, robot);
+            assert!(Loading::four_booms(&env).is_some(), "a valid model");
             let start = (1..size - 1)
                 .flat_map(|x| (1..size - 1).map(move |y| Cell::new(x, y)))
                 .map(Config::default_stance)

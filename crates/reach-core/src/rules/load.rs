@@ -7,8 +7,10 @@
 //! forces) can only make the rule refuse, never accept, a stance the model cannot hold.
 //! `docs/strict.md` ("Holding a load") gives the proofs.
 //!
-//! Without a load (no external load, no mass) nothing here runs: the strict rules are
-//! then exactly the force-closure rules of [`crate::model::statics`].
+//! Without a load (no external load, no mass) the strict rules are the force-closure rules
+//! of [`crate::model::statics`], plus one question from here: four booms, at a stance and
+//! along a body move, must balance zero with tensions within their limits
+//! ([`Loading::unloaded`]); a foot in the air needs nothing more (docs/motion.md).
 
 use crate::model::statics::{leg_direction, Dir};
 use crate::{Cell, Config, Env};
@@ -191,6 +193,33 @@ impl Loading {
         })
     }
 
+    /// The four-boom question with nothing loading the body (no external load, no mass):
+    /// tensions within `[tension_min, tension_max]` that balance zero. Force closure alone
+    /// is scale-free: it does not bound the ratio `max t_i / min t_i` a stance needs, which
+    /// exceeds `tension_max / tension_min` at some stances from `max_reach` 6 on
+    /// (docs/motion.md). `None` under a load (then [`Self::of`] decides everything) or
+    /// without a valid physical model.
+    pub(crate) fn unloaded(env: &Env) -> Option<Self> {
+        if Self::of(env).is_some() {
+            return None;
+        }
+        let l = env.limits()?;
+        Some(Self {
+            need: [0.0, 0.0],
+            inertia: 0.0,
+            lo: l.tension_min,
+            lo_stepping: l.tension_min_stepping,
+            hi: l.tension_max,
+            preload: l.tension_min,
+        })
+    }
+
+    /// The loading four gripping booms must hold (stances and body moves): the load with
+    /// one ([`Self::of`]), zero within the tension limits without ([`Self::unloaded`]).
+    pub(crate) fn four_booms(env: &Env) -> Option<Self> {
+        Self::of(env).or_else(|| Self::unloaded(env))
+    }
+
     /// The force the booms must produce together with the body at rest (N).
     pub(crate) fn need(&self) -> F2 {
         self.need
@@ -235,8 +264,12 @@ impl Loading {
 
     /// Whether the four legs of a stance hold the static load.
     pub(crate) fn hold_stance(&self, cfg: &Config) -> Result<(), HoldLimit> {
-        let u = [0, 1, 2, 3].map(|i| unit(leg_direction(cfg, i)));
-        self.hold4(&u, self.need)
+        self.hold_directions(&[0, 1, 2, 3].map(|i| leg_direction(cfg, i)))
+    }
+
+    /// [`Self::hold_stance`] from the stance's doubled leg directions.
+    pub(crate) fn hold_directions(&self, dirs: &[Dir; 4]) -> Result<(), HoldLimit> {
+        self.hold4(&dirs.map(unit), self.need)
     }
 
     /// Whether the three legs other than foot `lifted` (0..4) of `cfg` hold the static
@@ -750,27 +783,47 @@ mod tests {
     }
 
     #[test]
-    fn without_a_load_the_rules_are_force_closure() {
-        // No load and no mass (the default, or a load of zero written out): nothing here
-        // runs, and the tension rules give exactly the force-closure verdicts.
+    fn without_a_load_the_rules_are_force_closure_within_the_tension_limits() {
+        // No load and no mass (the default, or a load of zero written out): a foot move
+        // needs exactly force closure of the three holding legs; a stance, force closure
+        // and a least tension ratio `max t / min t` of at most tension_max / tension_min
+        // (30 / 0.4 = 75 by default, 6 / 0.4 = 15 with `tight`), against the motion
+        // layer's exact `least_ratio`.
         use super::super::{Constraint, MotionConstraint, SupportWhileLifted, TensionEquilibrium};
         use crate::model::statics::{admit_equilibrium, leg_directions, positively_span};
-        let free = Env::new(World::empty(20, 20), Robot::new(5.0));
-        let zero = {
+        let with = |load: Option<F2>, tension_max: Option<f64>| {
             let mut robot = Robot::new(5.0);
-            robot.motion.load = Some([0.0, 0.0]);
+            robot.motion.load = load;
+            robot.motion.tension_max = tension_max;
             Env::new(World::empty(20, 20), robot)
         };
-        assert!(Loading::of(&free).is_none() && Loading::of(&zero).is_none());
+        let envs = [
+            (with(None, None), 75.0),
+            (with(Some([0.0, 0.0]), None), 75.0),
+            (with(None, Some(6.0)), 15.0),
+        ];
+        assert!(envs.iter().all(|(e, _)| Loading::of(e).is_none()));
         let mut g = Lcg(3);
+        let mut over = [0; 3];
         for _ in 0..2000 {
             let c = random_stance(&mut g);
             let dirs = leg_directions(&c);
-            for e in [&free, &zero] {
-                assert_eq!(
-                    TensionEquilibrium.check(e, &c).is_ok(),
-                    positively_span(&dirs)
-                );
+            let span = positively_span(&dirs);
+            let ratio = crate::motion::least_ratio(&dirs.map(unit));
+            for (k, (e, limit)) in envs.iter().enumerate() {
+                if span && ratio.is_some_and(|r| (r / limit - 1.0).abs() < 1e-6) {
+                    continue;
+                }
+                let held = span && ratio.is_some_and(|r| r <= *limit);
+                over[k] += usize::from(span && !held);
+                let got = TensionEquilibrium.check(e, &c);
+                assert_eq!(got.is_ok(), held, "{c}: ratio {ratio:?}");
+                if span && !held {
+                    assert_eq!(
+                        got.unwrap_err().to_string(),
+                        "rule `tension_equilibrium`: the four legs cannot hold the load of 0.00 N within the tension limits: it needs a boom above tension_max (limit `tension_max`)"
+                    );
+                }
                 for (k, foot) in Limb::FEET.into_iter().enumerate() {
                     let three: Vec<Dir> = (0..4).filter(|&i| i != k).map(|i| dirs[i]).collect();
                     let to = c.get(foot).offset(0, 1);
@@ -781,5 +834,9 @@ mod tests {
                 }
             }
         }
+        assert!(
+            over[2] >= 20,
+            "only {over:?} spanning stances above the ratio"
+        );
     }
 }

@@ -36,13 +36,24 @@ impl Constraint for TensionEquilibrium {
                 Violation::new(self.name(), kind)
             });
         }
-        if positively_span(&leg_directions(cfg)) {
-            Ok(())
-        } else {
-            Err(Violation::new(
+        let dirs = leg_directions(cfg);
+        if !positively_span(&dirs) {
+            return Err(Violation::new(
                 self.name(),
                 ViolationKind::NoTensionEquilibrium,
-            ))
+            ));
+        }
+        // Force closure is scale-free: the tension limits bound the ratio it may need.
+        match Loading::unloaded(env) {
+            Some(ld) => ld.hold_directions(&dirs).map_err(|limit| {
+                let kind = ViolationKind::LoadNotHeld {
+                    lifted: None,
+                    limit,
+                    load_cn: 0,
+                };
+                Violation::new(self.name(), kind)
+            }),
+            None => Ok(()),
         }
     }
 }

@@ -61,7 +61,7 @@ impl MotionConstraint for BodyTranslation {
             // n / d lies in (0, 1): the permille fits.
             return blocked(u32::try_from(n * 1000 / d).unwrap_or(999), cause);
         }
-        if let Some(ld) = Loading::of(env) {
+        if let Some(ld) = Loading::four_booms(env) {
             if let Some((s, limit)) = ld.body_move_failure(from, to) {
                 // s lies in [0, 1]: the permille fits.
                 let at = ((s * 1000.0).floor() as u32).min(999);
@@ -194,6 +194,26 @@ mod tests {
         assert_eq!(cause(verdict(&e, from, (5, 7)).unwrap_err()), (short, 146));
         let e = env_with_boom(14, 4.0, 0.1);
         assert_eq!(cause(verdict(&e, from, (5, 7)).unwrap_err()), (short, 429));
+    }
+
+    #[test]
+    fn with_no_load_the_tension_ratio_is_bounded_all_along() {
+        // Both ends need a tension ratio max t / min t of at least 2.80 and 3.15 (with no
+        // load); the middle of the move about 3.8. Booms of 0.4 N to 1.4 N (ratio 3.5)
+        // hold both ends but not the whole move; 30 N booms hold it all.
+        let from = cfg([(5, 9), (7, 7), (5, 4), (9, 3)], (6, 6));
+        let mut robot = Robot::new(5.0);
+        robot.motion.tension_max = Some(1.4);
+        let e = Env::new(World::empty(14, 14), robot);
+        let (c, at) = cause(verdict(&e, from, (6, 7)).unwrap_err());
+        assert_eq!(
+            c,
+            MotionCause::LoadNotHeld {
+                limit: crate::rules::HoldLimit::TensionMax
+            }
+        );
+        assert!((100..900).contains(&at), "{at}");
+        assert!(verdict(&env(14, 5.0, &[]), from, (6, 7)).is_ok());
     }
 
     #[test]
