@@ -269,70 +269,7 @@ impl Loading {
 
     /// [`Self::hold_stance`] from the stance's doubled leg directions.
     pub(crate) fn hold_directions(&self, dirs: &[Dir; 4]) -> Result<(), HoldLimit> {
-        if self.unloaded_proof(dirs, dirs) {
-            return Ok(());
-        }
         self.hold4(&dirs.map(unit), self.need)
-    }
-
-    /// With nothing loading the body, a cheap proof that four legs hold (zero, within the
-    /// tension limits) at every point of the motion from leg vectors `v0` to `v1`
-    /// (doubled coordinates; the same for a stance; for a body move, each moved by the same
-    /// displacement), or `false` when it proves nothing. Each facet condition of
-    /// [`zonotope_margin`] at zero force, scaled by the facet leg's length, reads
-    /// `sum_i support(c_ji) / |v_i| >= eps |v_j|` with the cross products `c_ji`, affine
-    /// along the move (hence between their integer end values) and exact; bounding every
-    /// length by the least over all legs and the move (the closest approach, exact up to
-    /// one division) and the greatest (an end value: the length is convex) gives a lower
-    /// bound with two square roots, whose rounding the factors `1 -+ 1e-12` cover. It
-    /// decides most stances and moves without a unit vector; the exact test decides the
-    /// rest.
-    fn unloaded_proof(&self, v0: &[Dir; 4], v1: &[Dir; 4]) -> bool {
-        if self.need != [0.0, 0.0] || self.inertia != 0.0 {
-            return false;
-        }
-        let sq = |v: &Dir| v.x * v.x + v.y * v.y;
-        let longest = (0..4)
-            .map(|i| sq(&v0[i]).max(sq(&v1[i])))
-            .max()
-            .unwrap_or(0);
-        // The least squared length over the motion, exact up to one division.
-        let shortest = (0..4)
-            .map(|i| {
-                let (w, d) = (v0[i], v1[i] - v0[i]);
-                let (ww, wd, dd) = (sq(&w), w.x * d.x + w.y * d.y, sq(&d));
-                if dd > 0 && 0 < -wd && -wd < dd {
-                    (ww * dd - wd * wd) as f64 / dd as f64 * (1.0 - 1e-12)
-                } else {
-                    ww.min(sq(&v1[i])) as f64
-                }
-            })
-            .fold(f64::INFINITY, f64::min);
-        if shortest <= 0.0 {
-            return false;
-        }
-        let l_max = (longest as f64).sqrt() * (1.0 + 1e-12);
-        let l_min = shortest.sqrt() * (1.0 - 1e-12);
-        let cr = |a: &Dir, b: &Dir| (a.x * b.y - a.y * b.x) as f64;
-        for j in 0..4 {
-            for sg in [1.0, -1.0] {
-                let (mut pos, mut neg) = (0.0, 0.0);
-                for i in (0..4).filter(|&i| i != j) {
-                    let c = (sg * cr(&v0[j], &v0[i])).min(sg * cr(&v1[j], &v1[i]));
-                    if c > 0.0 {
-                        pos += c;
-                    } else {
-                        neg -= c;
-                    }
-                }
-                let g =
-                    self.hi * pos / l_max * (1.0 - 1e-12) - self.lo * neg / l_min * (1.0 + 1e-12);
-                if g < self.eps() * l_max * (1.0 + 1e-12) {
-                    return false;
-                }
-            }
-        }
-        true
     }
 
     /// Whether the three legs other than foot `lifted` (0..4) of `cfg` hold the static
@@ -369,14 +306,6 @@ impl Loading {
     /// products, leg lengths between their least and greatest on the stretch), and the
     /// stretch halved until every bound is positive or a point fails.
     pub(crate) fn body_move_failure(&self, from: &Config, to: Cell) -> Option<(f64, HoldLimit)> {
-        let v0 = [0, 1, 2, 3].map(|i| leg_direction(from, i));
-        let d = Dir::new(
-            2 * i64::from(to.x - from.body.x),
-            2 * i64::from(to.y - from.body.y),
-        );
-        if self.unloaded_proof(&v0, &v0.map(|v| v - d)) {
-            return None;
-        }
         let sweep = Sweep::new(self, from, to);
         // At most this many stretches are examined and this deep halved: what they cannot
         // prove is refused (HoldLimit::Margin).
@@ -851,37 +780,6 @@ mod tests {
             ld.body_move_failure(&d, Cell::new(6, 7)),
             Some((0.5, HoldLimit::Equilibrium))
         );
-    }
-
-    #[test]
-    fn the_unloaded_proof_is_sound_and_decides_most() {
-        // Every stance and one-cell body move the cheap proof accepts, the exact test
-        // accepts (at the stance; at 65 points along the move); and it decides most of
-        // those the exact test accepts.
-        let ld =
-            Loading::unloaded(&Env::new(World::empty(20, 20), Robot::new(5.0))).expect("unloaded");
-        let mut g = Lcg(11);
-        let (mut held, mut proved, mut moves) = (0, 0, 0);
-        for _ in 0..3000 {
-            let c = random_stance(&mut g);
-            let v = [0, 1, 2, 3].map(|i| leg_direction(&c, i));
-            let exact = ld.hold4(&v.map(unit), [0.0, 0.0]).is_ok();
-            let proof = ld.unloaded_proof(&v, &v);
-            assert!(!proof || exact, "{c}");
-            held += usize::from(exact);
-            proved += usize::from(proof);
-            let (dx, dy) = (g.below(3) - 1, g.below(3) - 1);
-            let d = Dir::new(2 * i64::from(dx), 2 * i64::from(dy));
-            if ld.unloaded_proof(&v, &v.map(|w| w - d)) {
-                moves += 1;
-                let sw = Sweep::new(&ld, &c, c.body.offset(dx, dy));
-                for k in 0..=64 {
-                    assert!(sw.at(f64::from(k) / 64.0).is_ok(), "{c} by ({dx}, {dy})");
-                }
-            }
-        }
-        assert!(proved * 10 >= held * 8, "{proved} of {held}");
-        assert!(moves > 500, "{moves}");
     }
 
     #[test]
