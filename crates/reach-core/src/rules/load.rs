@@ -170,7 +170,16 @@ pub(crate) struct Loading {
     hi: f64,
     /// Least total tension.
     preload: f64,
+    /// With no load: every stance the other strict rules allow is held, by exhaustion
+    /// (`max_reach` at most 5, where no strict-legal stance needs a tension ratio above
+    /// 64.04, and `tension_max / tension_min` at least [`HELD_RATIO`]).
+    stances_held: bool,
 }
+
+/// A tension ratio `tension_max / tension_min` that holds every strict-legal stance at
+/// `max_reach` up to 5 with no load: the worst needs 64.03 (docs/motion.md, the exhaustive
+/// study `worst_tension_ratio_of_strict_stances`); the slack covers the rule's margin.
+const HELD_RATIO: f64 = 65.0;
 
 impl Loading {
     /// The loading of the env's robot, or `None` without any load or mass: then the
@@ -190,6 +199,7 @@ impl Loading {
             lo_stepping: l.tension_min_stepping,
             hi: l.tension_max,
             preload: l.tension_min,
+            stances_held: false,
         })
     }
 
@@ -211,6 +221,8 @@ impl Loading {
             lo_stepping: l.tension_min_stepping,
             hi: l.tension_max,
             preload: l.tension_min,
+            stances_held: env.robot().max_reach <= 5.0
+                && l.tension_max >= HELD_RATIO * l.tension_min,
         })
     }
 
@@ -268,7 +280,11 @@ impl Loading {
     }
 
     /// [`Self::hold_stance`] from the stance's doubled leg directions.
+    /// Only for stances the other strict rules allow (positively spanning, within reach).
     pub(crate) fn hold_directions(&self, dirs: &[Dir; 4]) -> Result<(), HoldLimit> {
+        if self.stances_held {
+            return Ok(());
+        }
         self.hold4(&dirs.map(unit), self.need)
     }
 
@@ -547,6 +563,7 @@ mod tests {
             lo_stepping: 0.0,
             hi,
             preload: 0.4,
+            stances_held: false,
         }
     }
 
@@ -814,7 +831,9 @@ mod tests {
                 if span && ratio.is_some_and(|r| (r / limit - 1.0).abs() < 1e-6) {
                     continue;
                 }
-                let held = span && ratio.is_some_and(|r| r <= *limit);
+                // Up to reach 5 with a ratio of 65 or more, every stance the other strict
+                // rules allow is held (by exhaustion), so the rule asks force closure only.
+                let held = span && (*limit >= HELD_RATIO || ratio.is_some_and(|r| r <= *limit));
                 over[k] += usize::from(span && !held);
                 let got = TensionEquilibrium.check(e, &c);
                 assert_eq!(got.is_ok(), held, "{c}: ratio {ratio:?}");

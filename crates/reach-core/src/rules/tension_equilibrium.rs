@@ -43,7 +43,9 @@ impl Constraint for TensionEquilibrium {
                 ViolationKind::NoTensionEquilibrium,
             ));
         }
-        // Force closure is scale-free: the tension limits bound the ratio it may need.
+        // Force closure is scale-free: the tension limits bound the ratio it may need
+        // (decided for the stances the other strict rules allow; up to reach 5 every such
+        // stance is held by exhaustion, `rules::load`).
         match Loading::unloaded(env) {
             Some(ld) => ld.hold_directions(&dirs).map_err(|limit| {
                 let kind = ViolationKind::LoadNotHeld {
