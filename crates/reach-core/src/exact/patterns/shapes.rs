@@ -8,6 +8,7 @@ use crate::exact::offset_tables::{ShapeTables, PAIRS};
 use crate::exact::packing::Packing;
 use crate::model::CORNER_OFFSETS;
 use crate::search::{Budget, Limit, Reservation, Termination};
+use std::sync::OnceLock;
 
 /// A doubled leg direction (exact).
 type Dir = [i128; 2];
@@ -53,8 +54,9 @@ impl<M: Mask> ShapePattern<M> {
 struct TensionAux<M> {
     /// Sides (bit 0 left, 1 right, 2 below, 3 above) of each offset.
     sides: Vec<u8>,
-    /// Offsets on each side.
-    side: [M; 4],
+    /// Per set of sides the other three feet cover (bits as in `sides`), the offsets of
+    /// the fourth that cover the rest (the box rule as one mask).
+    box_rest: [M; 16],
     /// `pos[(f * n + o) * 4 + l]`: offsets `ol` of foot `l` with `cross(u_f(o), u_l(ol)) > 0`.
     pos: Vec<M>,
     neg: Vec<M>,
@@ -82,6 +84,11 @@ impl<M: Mask> TensionAux<M> {
                 }
             }
         }
+        let box_rest = std::array::from_fn(|have: usize| {
+            (0..4)
+                .filter(|s| have >> s & 1 == 0)
+                .fold(M::ALL, |m, s| m & side[s])
+        });
         let dirs: Vec<Dir> = (0..4)
             .flat_map(|f| (0..n as u32).map(move |o| (f, o)))
             .map(|(f, o)| leg_dir(f, pk.offset(o)))
@@ -106,7 +113,7 @@ impl<M: Mask> TensionAux<M> {
         }
         Self {
             sides,
-            side,
+            box_rest,
             pos,
             neg,
             dirs,
@@ -151,9 +158,15 @@ pub(super) struct Shapes<M> {
     colmask: Vec<M>,
     pub(super) disc: Vec<u32>,
     pub(super) disc_mask: M,
-    pub(super) pats: Vec<ShapePattern<M>>,
+    /// The six projections in the order of `PAIRS`, each built at its first use
+    /// ([`Shapes::ensure`]): `astar` and `auto` never use the diagonal pairing's two.
+    pub(super) pats: Vec<OnceLock<ShapePattern<M>>>,
+    pk: Packing,
     tension: Tension,
 }
+
+/// Projections built on one thread (index into `PAIRS`, masks) and their reservation.
+type Built<M> = (Vec<(usize, ShapePattern<M>)>, Reservation);
 
 /// Doubled direction of foot `f`'s leg at offset `(dx, dy)` from the body.
 fn leg_dir(f: usize, (dx, dy): (i32, i32)) -> Dir {
@@ -180,17 +193,19 @@ impl PatternShapes {
     /// above 7 cells.
     pub fn with_tension(pk: &Packing, reach_sq: i64, tension: Tension) -> Option<Self> {
         let unlimited = Termination::start(Budget::default());
-        Self::budgeted(pk, reach_sq, tension, &unlimited)
+        let s = Self::budgeted(pk, reach_sq, tension, &unlimited)
             .ok()
-            .flatten()
-            .map(|(s, _)| s)
+            .flatten()?
+            .0;
+        let all: Vec<usize> = (0..PAIRS.len()).collect();
+        s.ensure(&all, build_threads(), &unlimited).ok()?;
+        Some(s)
     }
 
-    /// [`with_tension`](Self::with_tension) within a solve's budget: the shared masks are
-    /// reserved in the memory ledger before they are built, and each projection's masks
-    /// before they are allocated (in steps of at most 1 MiB), so the build never holds
-    /// more than the ledger allows; the clock is checked between projections. The
-    /// reservation is returned with the shapes.
+    /// The shared masks of [`with_tension`](Self::with_tension) within a solve's budget,
+    /// reserved in the memory ledger before they are built and returned with the
+    /// reservation; the projections are built by [`ensure`](Self::ensure) when a table
+    /// first needs them.
     pub fn budgeted(
         pk: &Packing,
         reach_sq: i64,
@@ -216,7 +231,25 @@ impl PatternShapes {
         }
     }
 
-    /// Bytes the shapes hold.
+    /// Builds the projections among `projections` (indices into the six of `PAIRS`) not
+    /// built yet, on up to `threads` threads (the result does not depend on it): each
+    /// projection's masks are reserved in `term`'s ledger before they are allocated (in
+    /// steps of at most 1 MiB), so the build never holds more than the ledger allows, and
+    /// the clock is checked between projections. Returns the reservation of what it built
+    /// (empty when everything was built already).
+    pub fn ensure(
+        &self,
+        projections: &[usize],
+        threads: usize,
+        term: &Termination,
+    ) -> Result<Reservation, Limit> {
+        match &self.of {
+            AnyShapes::Narrow(s) => s.ensure(projections, threads, term),
+            AnyShapes::Wide(s) => s.ensure(projections, threads, term),
+        }
+    }
+
+    /// Bytes the shapes hold (the projections built so far).
     pub fn bytes(&self) -> u64 {
         match &self.of {
             AnyShapes::Narrow(s) => s.bytes(),
@@ -237,11 +270,11 @@ impl PatternShapes {
     }
 
     /// Valid `(oi, oj)` pairs of each of the six projections (the size of a table is this
-    /// times the window's cells).
+    /// times the window's cells); 0 for a projection not built yet ([`Self::ensure`]).
     pub fn pair_counts(&self) -> [usize; 6] {
         let pats = |k: usize| match &self.of {
-            AnyShapes::Narrow(s) => s.pats[k].pairs.len(),
-            AnyShapes::Wide(s) => s.pats[k].pairs.len(),
+            AnyShapes::Narrow(s) => s.pats[k].get().map_or(0, |p| p.pairs.len()),
+            AnyShapes::Wide(s) => s.pats[k].get().map_or(0, |p| p.pairs.len()),
         };
         std::array::from_fn(pats)
     }
@@ -252,6 +285,16 @@ impl PatternShapes {
             AnyShapes::Narrow(s) => s.n,
             AnyShapes::Wide(s) => s.n,
         }
+    }
+}
+
+impl<M> Shapes<M> {
+    /// Projection `k` (of `PAIRS`); `ensure` has built it.
+    #[inline(always)]
+    pub(super) fn pat(&self, k: usize) -> &ShapePattern<M> {
+        self.pats[k]
+            .get()
+            .expect("the projections a table uses are ensured before it is built")
     }
 }
 
@@ -267,7 +310,7 @@ impl<M: Mask> Shapes<M> {
         if n > M::BITS {
             return Ok(None);
         }
-        let mut held = term.reserve((4 * n * 4 * M::bytes() + 2 * n * 4) as u64)?;
+        let held = term.reserve((4 * n * 4 * M::bytes() + 2 * n * 4) as u64)?;
         let Some(t) = ShapeTables::new(*pk, reach_sq) else {
             return Ok(None);
         };
@@ -294,7 +337,7 @@ impl<M: Mask> Shapes<M> {
             })
             .collect();
         let disc_mask = t.disc.iter().fold(M::ZERO, |m, &o| m | M::bit(o));
-        let mut s = Self {
+        let s = Self {
             n,
             r,
             side,
@@ -302,32 +345,98 @@ impl<M: Mask> Shapes<M> {
             colmask,
             disc: t.disc.clone(),
             disc_mask,
-            pats: Vec::with_capacity(6),
+            pats: PAIRS.iter().map(|_| OnceLock::new()).collect(),
+            pk: *pk,
             tension,
         };
-        let aux = TensionAux::new(pk, &s.disc);
-        for &(i, j) in &PAIRS {
-            if let Some(limit) = term.exceeded(0, 0) {
-                return Err(limit);
-            }
-            let before = held.bytes();
-            let p = s.shape_pattern(pk, &aux, i, j, &mut held)?;
-            // The rest of the projection (pairs, moves) beyond what was reserved while
-            // its masks grew.
-            held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
-            s.pats.push(p);
-        }
         Ok(Some((s, held)))
     }
 
+    /// See [`PatternShapes::ensure`].
+    pub(super) fn ensure(
+        &self,
+        projections: &[usize],
+        threads: usize,
+        term: &Termination,
+    ) -> Result<Reservation, Limit> {
+        let mut held = term.reserve(0)?;
+        let mut missing: Vec<usize> = projections
+            .iter()
+            .copied()
+            .filter(|&k| k < PAIRS.len() && self.pats[k].get().is_none())
+            .collect();
+        missing.sort_unstable();
+        missing.dedup();
+        if missing.is_empty() {
+            return Ok(held);
+        }
+        let aux = TensionAux::new(&self.pk, &self.disc);
+        // Projections `part` of `missing`, one after another, in one reservation.
+        let build = |part: &[usize]| -> Result<Built<M>, Limit> {
+            let mut held = term.reserve(0)?;
+            let mut out = Vec::with_capacity(part.len());
+            for &k in part {
+                if let Some(limit) = term.exceeded(0, 0) {
+                    return Err(limit);
+                }
+                let (i, j) = PAIRS[k];
+                let before = held.bytes();
+                let p = self.shape_pattern(&self.pk, &aux, i, j, &mut held)?;
+                // The rest of the projection (pairs, moves) beyond what was reserved while
+                // its masks grew.
+                held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
+                out.push((k, p));
+            }
+            Ok((out, held))
+        };
+        let threads = threads.clamp(1, missing.len());
+        let parts: Vec<Vec<usize>> = (0..threads)
+            .map(|t| missing.iter().copied().skip(t).step_by(threads).collect())
+            .collect();
+        let results: Vec<Result<_, Limit>> = if threads > 1 {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = parts
+                    .iter()
+                    .map(|part| scope.spawn(|| build(part)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or(Err(Limit::Memory)))
+                    .collect()
+            })
+        } else {
+            parts.iter().map(|part| build(part)).collect()
+        };
+        for r in results {
+            let (built, part_held) = r?;
+            for (k, p) in built {
+                // Another solve sharing these shapes may have built it meanwhile: the same
+                // masks, either copy serves.
+                let _ = self.pats[k].set(p);
+            }
+            held.absorb(part_held);
+        }
+        Ok(held)
+    }
+
+
     fn bytes(&self) -> u64 {
         ((self.cm.len() + self.colmask.len()) * M::bytes() + self.disc.len() * 4) as u64
-            + self.pats.iter().map(ShapePattern::bytes).sum::<u64>()
+            + self
+                .pats
+                .iter()
+                .filter_map(OnceLock::get)
+                .map(ShapePattern::bytes)
+                .sum::<u64>()
     }
 
     fn count_legal(&self, moves: &MoveGen<'_>) -> u64 {
         let (cells, pk) = (CellMask::new(moves), moves.packing());
-        let sp = &self.pats[0];
+        let unlimited = Termination::start(Budget::default());
+        if self.ensure(&[0], 1, &unlimited).is_err() {
+            return 0;
+        }
+        let sp = self.pat(0);
         let mut total = 0u64;
         for bi in 0..pk.cells() as u32 {
             let mb = cells.offsets_free(self, &pk, pk.cell(bi));
@@ -375,7 +484,7 @@ impl<M: Mask> Shapes<M> {
 
     /// The `ol` completing `(oi, oj, ok)` (feet `i, j, k`; `l` the fourth) under the
     /// tension rule, given the pairwise-compatible candidates `ml`. Mask operations only:
-    /// `side[s]` holds the offsets on side `s` of the body (box rule); `pos`/`neg` the
+    /// `box_rest[have]` holds the offsets covering the sides `have` lacks (box rule); `pos`/`neg` the
     /// offsets of foot `l` whose leg turns left/right of a given leg (spanning rule).
     #[allow(clippy::too_many_arguments)]
     fn tension_filter(
@@ -391,12 +500,7 @@ impl<M: Mask> Shapes<M> {
             Tension::Free => ml,
             Tension::Box => {
                 let have = aux.sides[oi as usize] | aux.sides[oj as usize] | aux.sides[ok as usize];
-                for s in 0..4 {
-                    if have >> s & 1 == 0 {
-                        ml &= aux.side[s];
-                    }
-                }
-                ml
+                ml & aux.box_rest[usize::from(have)]
             }
             Tension::Spanning => {
                 let v = [(i, oi), (j, oj), (k, ok)];
@@ -488,12 +592,12 @@ impl<M: Mask> Shapes<M> {
             sp.moves_start.push(sp.moves.len() as u32);
             let (oi, oj) = sp.pairs[p1];
             let ((ix, iy), (jx, jy)) = (pk.offset(oi), pk.offset(oj));
-            for dy in -2 * self.r..=2 * self.r {
-                for dx in -2 * self.r..=2 * self.r {
-                    if (dx, dy) == (0, 0)
-                        || !pk.in_square(ix - dx, iy - dy)
-                        || !pk.in_square(jx - dx, jy - dy)
-                    {
+            // The body steps that keep both feet in the square: `|ix - dx| <= r` and
+            // `|jx - dx| <= r` (and the same in y).
+            let r = self.r;
+            for dy in iy.max(jy) - r..=iy.min(jy) + r {
+                for dx in ix.max(jx) - r..=ix.min(jx) + r {
+                    if (dx, dy) == (0, 0) {
                         continue;
                     }
                     let q = pk.offset_index(ix - dx, iy - dy) as usize * n
@@ -512,4 +616,9 @@ impl<M: Mask> Shapes<M> {
         sp.moves_start.push(sp.moves.len() as u32);
         Ok(sp)
     }
+}
+
+/// Threads a build uses when its caller does not say: up to two.
+pub(super) fn build_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
 }
