@@ -8,6 +8,7 @@ use super::Auto;
 use crate::exact::heuristic::HeuristicKind;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, ASTAR_PAIRINGS};
+use crate::exact::time::TimeHeuristic;
 use crate::motion::Limits;
 use crate::planner::best_first::{time_tables, BestFirstSearch, Estimate};
 use crate::planner::outcome::{finish, plan_micros, quality_of};
@@ -109,18 +110,11 @@ impl Auto {
             Ok(h) => h,
             Err(limit) => return Some(limit),
         };
-        let est = match setup.estimate(h, goal) {
-            Estimate::Time(t) => {
-                let (th, lim) = *t;
-                let timed = time_tables(setup, &self.tables, goal, lim, term);
-                Estimate::Time(Box::new((th.with_tables(timed), lim)))
-            }
-            est => est,
-        };
-        let Estimate::Time(t) = &est else {
-            unreachable!("the time objective's estimate")
-        };
-        let h_start = t.0.h(&problem.env, &setup.pk, setup.start);
+        // The time estimate of `SearchSetup::estimate`, with the time-weighted tables.
+        let timed = time_tables(setup, &self.tables, goal, lim, term);
+        let th = TimeHeuristic::new(h, goal, lim, &problem.env).with_tables(timed);
+        let h_start = th.h(&problem.env, &setup.pk, setup.start);
+        let est: Estimate = Estimate::Time(Box::new((th, lim)));
         if h_start == u64::MAX {
             // The seed reaches the goal, so the heuristic cannot call the start a dead end;
             // claim nothing rather than a false bound.
