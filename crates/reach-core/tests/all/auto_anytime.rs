@@ -11,14 +11,15 @@ use reach_core::planner::{
     Auto, Budget, Clock, GreedyRecover, Outcome, Planner, Problem, Quality, Status, Termination,
 };
 use reach_core::{Config, Env, Limb, Profile, ProfileName};
-use std::collections::{HashMap, VecDeque};
+use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// The fewest actions from `start` to `goal` (`None`: unreachable), by a breadth-first
 /// search that asks the profile about every candidate move and skips nothing.
 fn optimum(e: &Env, profile: &Profile, start: Config, goal: Config) -> Option<u32> {
-    let mut d = HashMap::from([(start, 0u32)]);
+    let mut d = FxHashMap::from_iter([(start, 0u32)]);
     let mut queue = VecDeque::from([start]);
     while let Some(c) = queue.pop_front() {
         let dc = d[&c];
@@ -47,7 +48,20 @@ fn optimum(e: &Env, profile: &Profile, start: Config, goal: Config) -> Option<u3
 }
 
 /// Worlds large enough that `auto` improves on its first plan, small enough for the BFS.
-fn problems(profile: ProfileName) -> Vec<(String, Problem, Option<u32>)> {
+/// Built once per profile and shared by the tests: the BFS over every configuration is
+/// most of this file's time (three tests use each profile's worlds).
+fn problems(profile: ProfileName) -> &'static [(String, Problem, Option<u32>)] {
+    static PAPER: OnceLock<Vec<(String, Problem, Option<u32>)>> = OnceLock::new();
+    static STRICT: OnceLock<Vec<(String, Problem, Option<u32>)>> = OnceLock::new();
+    let cell = match profile {
+        ProfileName::Paper => &PAPER,
+        ProfileName::Strict => &STRICT,
+        other => panic!("no worlds for {other}"),
+    };
+    cell.get_or_init(|| build_problems(profile))
+}
+
+fn build_problems(profile: ProfileName) -> Vec<(String, Problem, Option<u32>)> {
     let mut out = Vec::new();
     for (size, reach, obstacles, a, b) in [
         (7, 2.5, &[][..], (2, 2), (4, 4)),
@@ -111,7 +125,7 @@ fn contract_holds(profile: ProfileName, auto: &Auto) {
     let started = std::time::Instant::now();
     let mut improved = 0;
     let mut proved = 0;
-    for (name, p, opt) in &ps {
+    for (name, p, opt) in ps {
         let opt_len = opt.expect("every problem here has a plan");
         for max_expansions in [Some(30), Some(300), Some(3_000), None] {
             let term = Termination::start(Budget {
@@ -220,11 +234,11 @@ fn auto_is_the_registry_default_and_proves_small_optima() {
     assert_eq!(settings.name, "auto");
     let planner = reach_core::planner::planner_by_name(&settings).expect("auto is registered");
     assert_eq!(planner.name(), "auto");
-    let (_, p, opt) = problems(ProfileName::Paper).remove(0);
-    let o = planner.solve(&p, &Budget::default());
+    let (_, p, opt) = &problems(ProfileName::Paper)[0];
+    let o = planner.solve(p, &Budget::default());
     assert_eq!(o.status.code(), "optimal", "{}", o.status);
     assert_eq!(o.steps.len() as u32, opt.unwrap());
-    assert_eq!(o.lower_bound, opt);
+    assert_eq!(o.lower_bound, *opt);
 }
 
 /// A termination on a clock that advances a microsecond at every reading, so that a budget
