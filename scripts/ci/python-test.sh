@@ -167,13 +167,16 @@ wheel=$(echo "$tmp"/wheel/reachbot-*-abi3-*.whl)
   echo "pip wheel wrote no abi3 wheel: $(ls "$tmp/wheel")"
   exit 1
 }
-"$py" -m zipfile -l "$wheel" | grep -q "reachbot/_native" || {
+# Listed once into a file: `zipfile -l | grep -q` fails under pipefail whenever grep stops
+# reading before the listing is written (a broken pipe; seen with the machine loaded).
+"$py" -m zipfile -l "$wheel" >"$tmp/wheel.txt"
+grep -q "reachbot/_native" "$tmp/wheel.txt" || {
   echo "$wheel lacks the native module"
   exit 1
 }
 # The licence texts the manifests declare ("MIT OR Apache-2.0"), in the wheel's .dist-info.
 for licence in LICENSE-MIT LICENSE-APACHE; do
-  "$py" -m zipfile -l "$wheel" | grep -q "\.dist-info/licenses/$licence " || {
+  grep -q "\.dist-info/licenses/$licence " "$tmp/wheel.txt" || {
     echo "$wheel lacks $licence"
     exit 1
   }
