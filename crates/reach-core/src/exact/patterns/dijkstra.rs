@@ -144,6 +144,10 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     let mut counts = BuildCounts::default();
     // Valid states start FAR, invalid ones 0 (nothing relaxes them).
     let mut dist = vec![C::D::at(0); cells * np];
+    let (k, l) = {
+        let mut rest = (0..4).filter(|&f| f != i && f != j);
+        (rest.next().unwrap_or(0), rest.next().unwrap_or(0))
+    };
     for (cell, &mb) in f.free.iter().enumerate() {
         if let Some(limit) = term.exceeded(0, 0) {
             return Err(limit);
@@ -156,13 +160,15 @@ pub(super) fn build_table<C: Costs, M: Mask>(
             row.fill(C::D::FAR);
             continue;
         }
+        // Each foot on its own free offsets (its leg clear of obstacles under `strict`).
+        let fm = &f.feet[cell];
         for (p, &(oi, oj)) in sp.pairs.iter().enumerate() {
-            if !mb.has(oi) || !mb.has(oj) {
+            if !fm[i].has(oi) || !fm[j].has(oj) {
                 continue;
             }
-            if (sp.nonempty[p] & mb)
+            if (sp.nonempty[p] & fm[k])
                 .bits()
-                .any(|ok| !(sp.comp[p * n + ok as usize] & mb).is_zero())
+                .any(|ok| !(sp.comp[p * n + ok as usize] & fm[l]).is_zero())
             {
                 row[p] = C::D::FAR;
             }

@@ -118,6 +118,37 @@ mod tests {
     use crate::{Limb, Robot, World};
     use std::collections::{HashMap, VecDeque};
 
+    /// Exact `strict` distances to `goal` of every configuration that reaches it, and every
+    /// strict move between them: breadth-first from the goal over `Profile::check_move`
+    /// (strict moves are reversible), independent of the move generator.
+    fn strict_distances(env: &Env, goal: Config) -> (HashMap<Config, u32>, Vec<(Config, Config)>) {
+        let strict = Profile::strict();
+        let mut dist = HashMap::from([(goal, 0u32)]);
+        let mut edges = Vec::new();
+        let mut q = VecDeque::from([goal]);
+        while let Some(c) = q.pop_front() {
+            let d = dist[&c];
+            for limb in Limb::ALL {
+                let around = if limb == Limb::Body {
+                    c.feet[0]
+                } else {
+                    c.body
+                };
+                for to in env.cells_within_reach(around) {
+                    if to != c.get(limb) && strict.check_move(env, &c, limb, to).is_ok() {
+                        let n = c.with(limb, to);
+                        edges.push((c, n));
+                        dist.entry(n).or_insert_with(|| {
+                            q.push_back(n);
+                            d + 1
+                        });
+                    }
+                }
+            }
+        }
+        (dist, edges)
+    }
+
     /// Exact `strict` distances to the goal (breadth-first from the goal over
     /// `Profile::check_move`; strict moves are reversible) on every configuration that
     /// reaches it, against the tables of each tension rule: the spanning tables (what
@@ -136,29 +167,7 @@ mod tests {
         let moves = MoveGen::new(&problem, pk);
         assert_eq!(Tension::of(&strict, &env), Some(Tension::Spanning));
         let window = (Cell::new(0, 0), Cell::new(6, 6));
-        let mut dist = HashMap::from([(goal, 0u32)]);
-        let mut edges = Vec::new();
-        let mut q = VecDeque::from([goal]);
-        while let Some(c) = q.pop_front() {
-            let d = dist[&c];
-            for limb in Limb::ALL {
-                let around = if limb == Limb::Body {
-                    c.feet[0]
-                } else {
-                    c.body
-                };
-                for to in env.cells_within_reach(around) {
-                    if to != c.get(limb) && strict.check_move(&env, &c, limb, to).is_ok() {
-                        let n = c.with(limb, to);
-                        edges.push((c, n));
-                        dist.entry(n).or_insert_with(|| {
-                            q.push_back(n);
-                            d + 1
-                        });
-                    }
-                }
-            }
-        }
+        let (dist, edges) = strict_distances(&env, goal);
         assert!(dist.len() > 10_000, "{} states", dist.len());
         let mut box_dead = 0;
         for (t, expect_admissible) in [
@@ -198,6 +207,56 @@ mod tests {
             box_dead > 0,
             "the box tables claim no dead end under strict"
         );
+    }
+
+    /// Under `strict` the completions keep every leg out of the obstacles
+    /// (`CellMask::feet_free`): on a world with a wall, against exact strict distances, the
+    /// tables never exceed them, claim no dead end, are consistent along every strict move,
+    /// are never below the tables that only keep the feet off blocked cells (the paper's
+    /// cells with the same spanning shapes), and above them somewhere.
+    #[test]
+    fn leg_clear_tables_are_admissible_and_tighter_under_strict() {
+        let world = World {
+            width: 8,
+            height: 7,
+            obstacles: vec![crate::Rect::new(Cell::new(4, 2), Cell::new(4, 4))],
+            anchors: None,
+            stations: Vec::new(),
+            grasp: None,
+        };
+        let env = Env::new(world, Robot::new(2.5));
+        let goal = Config::default_stance(Cell::new(2, 3));
+        assert!(Profile::strict().is_legal(&env, &goal));
+        let pk = Packing::new(&env).expect("packs");
+        let term = Termination::start(Budget::default());
+        let strict = Problem::new(env.clone(), Profile::strict(), goal, goal);
+        let paper = Problem::new(env.clone(), Profile::paper(), goal, goal);
+        let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), Tension::Spanning)
+            .expect("shapes");
+        let spec = TableSpec::new(PatternGoal::Config(goal), (Cell::new(0, 0), Cell::new(7, 6)), ALL_PAIRINGS);
+        let build = |p: &Problem| {
+            let cells = CellMask::new(&MoveGen::new(p, pk));
+            Patterns::build_spec(&pk, &shapes, &cells, &spec, 2, &term)
+                .expect("tables")
+                .0
+        };
+        let (legs, cells) = (build(&strict), build(&paper));
+        let (dist, edges) = strict_distances(&env, goal);
+        assert!(dist.len() > 10_000, "{} states", dist.len());
+        let h = |t: &Patterns, c: &Config| t.h(&pk, pk.encode(c).expect("packs"));
+        let mut tighter = 0;
+        for (c, &d) in &dist {
+            let hl = h(&legs, c).unwrap_or_else(|| panic!("false dead end at {c}"));
+            let hc = h(&cells, c).expect("finite");
+            assert!(hl <= d, "h {hl} > {d} at {c}");
+            assert!(hl >= hc, "leg-clear {hl} below cells-only {hc} at {c}");
+            tighter += usize::from(hl > hc);
+        }
+        for (a, b) in &edges {
+            let (ha, hb) = (h(&legs, a).expect("finite"), h(&legs, b).expect("finite"));
+            assert!(ha <= hb + 1, "not consistent {a} -> {b}: {ha} > {hb} + 1");
+        }
+        assert!(tighter > 0, "the leg rule tightened no state");
     }
 
     /// Breadth-first distances to `goal` over the problem's moves (strict moves are

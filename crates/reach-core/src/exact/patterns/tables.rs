@@ -8,18 +8,23 @@ use super::weights::TableCost;
 use super::{PatternGoal, NONE, PAIRINGS};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Packing;
+use crate::model::geometry::{centre, segment_enters_open_rect, shoulder, Segment, P2};
 use crate::search::{Limit, Reservation, Termination};
 use crate::Cell;
 
 /// Which cells a body and a foot may occupy: the world's free cells, feet only on anchors
 /// where the profile holds them there, or every cell of the grid (`ignore_obstacles`, the
-/// world-independent relaxation: obstacles only remove configurations and moves).
+/// world-independent relaxation: obstacles only remove configurations and moves). Where
+/// the profile keeps legs out of obstacles (`strict`), also which feet's legs clear them.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct CellMask {
     width: i32,
     height: i32,
     body: Vec<bool>,
     foot: Vec<bool>,
+    /// Doubled corners `[x0, y0, x1, y1]` of the obstacles no leg may pass through (the
+    /// profile's `legs_clear_of_obstacles`); empty when the profile lets legs cross them.
+    legs: Vec<[i64; 4]>,
 }
 
 impl CellMask {
@@ -27,11 +32,30 @@ impl CellMask {
     pub fn new(moves: &MoveGen<'_>) -> Self {
         let (w, h) = moves.world_size();
         let n = (w * h) as u32;
+        let problem = moves.problem();
+        let legs = if problem
+            .profile
+            .state_rules()
+            .any(|r| r.name() == "legs_clear_of_obstacles")
+        {
+            let world = problem.env.world();
+            world
+                .obstacles
+                .iter()
+                .map(|o| {
+                    let (lo, hi) = (o.lo2(), o.hi2());
+                    [lo.x, lo.y, hi.x, hi.y]
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Self {
             width: w,
             height: h,
             body: (0..n).map(|i| moves.free_index(i)).collect(),
             foot: (0..n).map(|i| moves.foot_free_index(i)).collect(),
+            legs,
         }
     }
 
@@ -43,6 +67,7 @@ impl CellMask {
             height,
             body: vec![true; n],
             foot: vec![true; n],
+            legs: Vec::new(),
         }
     }
 
@@ -72,6 +97,39 @@ impl CellMask {
                 self.foot_ok(b.offset(dx, dy))
             })
             .fold(M::ZERO, |m, &o| m | M::bit(o))
+    }
+
+    /// Per foot, the in-reach offsets around body cell `b` it may stand on with its leg
+    /// clear of every obstacle (each [`Self::offsets_free`] where legs may cross them).
+    /// Every legal configuration has each foot in its set, so the sets keep the tables
+    /// admissible.
+    pub(super) fn feet_free<M: Mask>(&self, shapes: &Shapes<M>, pk: &Packing, b: Cell) -> [M; 4] {
+        let m = self.offsets_free(shapes, pk, b);
+        // Only obstacles a leg from `b` can reach (doubled: reach and a half cell).
+        let r2 = 2 * i64::from(shapes.r) + 2;
+        let (bx, by) = (2 * i64::from(b.x) + 1, 2 * i64::from(b.y) + 1);
+        let near: Vec<(P2, P2)> = self
+            .legs
+            .iter()
+            .filter(|&&[x0, y0, x1, y1]| {
+                x0 < bx + r2 && x1 > bx - r2 && y0 < by + r2 && y1 > by - r2
+            })
+            .map(|&[x0, y0, x1, y1]| (P2::new(x0, y0), P2::new(x1, y1)))
+            .collect();
+        if m.is_zero() || near.is_empty() {
+            return [m; 4];
+        }
+        std::array::from_fn(|f| {
+            m.bits()
+                .filter(|&o| {
+                    let (dx, dy) = pk.offset(o);
+                    let seg = Segment::new(shoulder(b, f), centre(b.offset(dx, dy)));
+                    !near
+                        .iter()
+                        .any(|&(lo, hi)| segment_enters_open_rect(seg, lo, hi))
+                })
+                .fold(M::ZERO, |acc, o| acc | M::bit(o))
+        })
     }
 
     /// Width and height of the grid.
@@ -206,9 +264,13 @@ pub struct Patterns {
 pub(super) struct Frame<'a, M> {
     pub(super) shapes: &'a Shapes<M>,
     pub(super) pk: Packing,
-    /// Free, in-reach offsets per window cell (0 when the cell itself is not free).
+    /// Free, in-reach offsets per window cell (0 when the cell itself is not free): the
+    /// union of `feet`, which the foot and body moves read (a relaxation: a state's
+    /// validity holds the feet to their own sets).
     pub(super) free: Vec<M>,
-    /// Whether every in-reach offset of the cell is free.
+    /// Per window cell, per foot, its free offsets ([`CellMask::feet_free`]).
+    pub(super) feet: Vec<[M; 4]>,
+    /// Whether every in-reach offset of the cell is free for every foot.
     pub(super) full: Vec<bool>,
     pub(super) lo: Cell,
     pub(super) ww: i32,
@@ -283,18 +345,21 @@ impl Patterns {
         let _shapes = shapes.ensure(&which, threads, term)?;
         let (lo, _) = spec.window;
         let (ww, wh) = spec.dims();
-        let held = term.reserve(kept + (ww * wh) as u64 * (M::bytes() as u64 + 1))?;
+        let held = term.reserve(kept + (ww * wh) as u64 * (5 * M::bytes() as u64 + 1))?;
         let mut free = Vec::with_capacity((ww * wh) as usize);
+        let mut feet = Vec::with_capacity((ww * wh) as usize);
         let mut full = Vec::with_capacity((ww * wh) as usize);
         for l in 0..(ww * wh) {
-            let m = cells.offsets_free(shapes, pk, Cell::new(lo.x + l % ww, lo.y + l / ww));
-            full.push(m == shapes.disc_mask);
-            free.push(m);
+            let fm = cells.feet_free(shapes, pk, Cell::new(lo.x + l % ww, lo.y + l / ww));
+            full.push(fm.iter().all(|&m| m == shapes.disc_mask));
+            free.push(fm[0] | fm[1] | fm[2] | fm[3]);
+            feet.push(fm);
         }
         let frame = Frame {
             shapes,
             pk: *pk,
             free,
+            feet,
             full,
             lo,
             ww,
