@@ -5,7 +5,8 @@
 //!
 //! A projected state `(b, fi, fj)` is valid when some placement of the other two feet
 //! completes it to a shape that obeys the pairwise rules (reach, distinct cells, legs clear
-//! of the body and of each other) and the profile's [`Tension`] rule. Projected moves: foot
+//! of the body and of each other; under `strict` each leg clear of the obstacles, from its
+//! own body corner: [`CellMask`]) and the profile's [`Tension`] rule. Projected moves: foot
 //! i (or j) to any cell that keeps the state valid, cost 2; the body to `b'` when one
 //! completion is valid at both `b` and `b'` (the feet stay put), cost 1. `D_ij` is the exact
 //! distance to the goal's projection. Every real action costs exactly 2 across the two
