@@ -217,14 +217,7 @@ mod tests {
     /// cells with the same spanning shapes), and above them somewhere.
     #[test]
     fn leg_clear_tables_are_admissible_and_tighter_under_strict() {
-        let world = World {
-            width: 8,
-            height: 7,
-            obstacles: vec![crate::Rect::new(Cell::new(4, 2), Cell::new(4, 4))],
-            anchors: None,
-            stations: Vec::new(),
-            grasp: None,
-        };
+        let world = one_obstacle(8, 7, (4, 2), (4, 4));
         let env = Env::new(world, Robot::new(2.5));
         let goal = Config::default_stance(Cell::new(2, 3));
         assert!(Profile::strict().is_legal(&env, &goal));
@@ -295,14 +288,7 @@ mod tests {
     /// tight somewhere.
     #[test]
     fn wide_tables_at_reach_6_and_7_are_admissible_and_consistent_under_strict() {
-        let world = World {
-            width: 8,
-            height: 6,
-            obstacles: vec![crate::Rect::new(Cell::new(5, 0), Cell::new(6, 1))],
-            anchors: None,
-            stations: Vec::new(),
-            grasp: None,
-        };
+        let world = one_obstacle(8, 6, (5, 0), (6, 1));
         for (reach, depth) in [(6.0, 5), (7.0, 4)] {
             let env = Env::new(world.clone(), Robot::new(reach));
             let goal = Config::default_stance(Cell::new(3, 3));
@@ -336,16 +322,21 @@ mod tests {
         }
     }
 
-    /// A 12x11 world with a 3x3 obstacle.
-    fn obstacle_world() -> World {
+    /// A `width` x `height` world with one obstacle, cells `lo..=hi`.
+    fn one_obstacle(width: i32, height: i32, lo: (i32, i32), hi: (i32, i32)) -> World {
         World {
-            width: 12,
-            height: 11,
-            obstacles: vec![crate::Rect::new(Cell::new(6, 2), Cell::new(8, 4))],
+            width,
+            height,
+            obstacles: vec![crate::Rect::new(Cell::new(lo.0, lo.1), Cell::new(hi.0, hi.1))],
             anchors: None,
             stations: Vec::new(),
             grasp: None,
         }
+    }
+
+    /// A 12x11 world with a 3x3 obstacle.
+    fn obstacle_world() -> World {
+        one_obstacle(12, 11, (6, 2), (8, 4))
     }
 
     /// The wide masks are a representation only: at reach 5 (121 offsets, two words, so
