@@ -22,6 +22,7 @@ macro_rules! internal {
 }
 
 mod cache;
+mod foot_masks;
 internal! {
     heuristic;
     moves;

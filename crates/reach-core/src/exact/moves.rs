@@ -13,6 +13,7 @@
 //! - the generic path for any other profile: candidate cells within reach, then
 //!   `Profile::check_move`.
 
+use super::foot_masks::{FootMasks, MAX_WORDS};
 use super::offset_tables::{ShapeTables, MAX_OFFSETS, PAIRS};
 use super::packing::{Node, Packing};
 use super::strict_moves::StrictMoves;
@@ -37,6 +38,8 @@ pub struct MoveGen<'a> {
     problem: &'a Problem,
     pk: Packing,
     shapes: Option<ShapeTables>,
+    /// The fast path's foot moves as offset sets (with `shapes`).
+    masks: Option<FootMasks>,
     free: Vec<bool>,
     /// Cells a foot may stand on: free, and an anchor when the profile asks for anchors.
     foot_free: Vec<bool>,
@@ -45,8 +48,6 @@ pub struct MoveGen<'a> {
     /// fast path looks a foot's or body's cell up without bounds checks.
     padded: Vec<bool>,
     pad_w: i32,
-    /// Per offset index, its step in `padded`.
-    lin: Vec<isize>,
     window: Option<(Cell, Cell)>,
     /// The strict back end, where it applies.
     strict: Option<Box<StrictMoves<'a>>>,
@@ -125,6 +126,7 @@ impl<'a> MoveGen<'a> {
         let grids = 2 * pk.cells() + 2 * (w + 2 * r) * (h + 2 * r) + 8 * pk.offsets();
         let tables = if paper.is_some() && pk.offsets() <= MAX_OFFSETS {
             ShapeTables::bytes_for(pk.offsets())
+                + FootMasks::bytes_for(pk.offsets(), w + 2 * r, h + 2 * r)
         } else {
             0
         };
@@ -135,6 +137,10 @@ impl<'a> MoveGen<'a> {
                 let mut m = Self::with_tables(problem, pk, shapes);
                 if anchors {
                     m.hold_feet_to_anchors();
+                }
+                if let Some(t) = &m.shapes {
+                    let pad_w = m.pad_w as usize;
+                    m.masks = Some(FootMasks::new(t, &pk, &m.padded_foot, pad_w, term)?);
                 }
                 m
             }
@@ -201,22 +207,16 @@ impl<'a> MoveGen<'a> {
                 padded[((y + p) * pad_w + x + p) as usize] = free[(y * w + x) as usize];
             }
         }
-        let lin = (0..pk.offsets() as u32)
-            .map(|o| {
-                let (dx, dy) = pk.offset(o);
-                (dy * pad_w + dx) as isize
-            })
-            .collect();
         Self {
             problem,
             pk,
             shapes,
+            masks: None,
             foot_free: free.clone(),
             free,
             padded_foot: padded.clone(),
             padded,
             pad_w,
-            lin,
             window: None,
             strict: None,
             _held: None,
@@ -291,19 +291,28 @@ impl<'a> MoveGen<'a> {
         if let Some(s) = &self.strict {
             return s.successors(key, skip, out);
         }
-        match &self.shapes {
-            Some(t) => self.fast(t, key, skip, out),
-            None => self.slow(key, skip, out),
+        match (&self.shapes, &self.masks) {
+            (Some(t), Some(m)) => self.fast(t, m, key, skip, out),
+            _ => self.slow(key, skip, out),
         }
     }
 
-    fn fast(&self, t: &ShapeTables, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+    fn fast(
+        &self,
+        t: &ShapeTables,
+        masks: &FootMasks,
+        key: u64,
+        skip: Option<Limb>,
+        out: &mut Vec<Node>,
+    ) {
         let pk = &self.pk;
         let (body, offs) = pk.unpack(key);
         let b = pk.cell(body);
-        let p = 2 * pk.reach_cells();
+        let r = pk.reach_cells();
+        let p = 2 * r;
         let base = ((b.y + p) * self.pad_w + b.x + p) as isize;
-        let free_at = |o: u32| self.padded_foot[(base + self.lin[o as usize]) as usize];
+        let mut free = [0u64; MAX_WORDS];
+        masks.free_around((b.x + p - r) as usize, (b.y + p - r) as usize, &mut free);
         for i in 0..4 {
             let limb = Limb::foot(i);
             if skip == Some(limb) {
@@ -314,16 +323,16 @@ impl<'a> MoveGen<'a> {
                 .filter(|&j| j != i)
                 .fold(0u8, |m, j| m | t.dirs[offs[j] as usize]);
             let need = 0b1111 & !have;
-            for &o in &t.foot_cands[i] {
-                if t.dirs[o as usize] & need != need || offs.contains(&o) || !free_at(o) {
-                    continue;
+            // In ascending offset order, as the candidates are listed.
+            for w in 0..masks.words() {
+                let mut m = masks.targets(i, need, &offs, &free, w);
+                while m != 0 {
+                    let o = (w * 64) as u32 + m.trailing_zeros();
+                    m &= m - 1;
+                    let mut next = offs;
+                    next[i] = o;
+                    out.push(Node::new(pk.pack(body, next), Some(limb)));
                 }
-                if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
-                    continue;
-                }
-                let mut next = offs;
-                next[i] = o;
-                out.push(Node::new(pk.pack(body, next), Some(limb)));
             }
         }
         if skip == Some(Limb::Body) {

@@ -16,7 +16,7 @@ pub const DEAD_END: u32 = u32::MAX;
 /// machine (floating-point sums of the same costs in another order may differ in the last
 /// bit). `u32` counts edges; `u64` holds larger costs such as microseconds of execution
 /// time.
-pub trait Cost: Copy + Ord + Eq + std::fmt::Debug {
+pub trait Cost: Copy + Ord + Eq + Hash + std::fmt::Debug {
     /// No cost.
     const ZERO: Self;
     /// The heuristic value that marks a dead end (the type's maximum).
@@ -296,7 +296,8 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
     children: Vec<N>,
     hashes: Vec<u64>,
     guesses: Vec<u32>,
-    fresh_h: Vec<Option<C>>,
+    found: Vec<Result<u32, usize>>,
+    fresh_h: Vec<C>,
     open: OpenList<C>,
     weight_milli: u64,
     upper_bound: Option<C>,
@@ -371,6 +372,7 @@ where
             children: Vec::new(),
             hashes: Vec::new(),
             guesses: Vec::new(),
+            found: Vec::new(),
             fresh_h: Vec::new(),
             open: OpenList::default(),
             weight_milli,
@@ -447,11 +449,18 @@ where
 
     /// Adds a node not seen before, with its hash, and queues it.
     fn push(&mut self, node: N, hash: u64, parent: u32, g: C, h: C, lazy: bool) {
-        let idx = self.info.len() as u32;
         let info = &self.info;
         let Err(pos) = self.index.find(hash, |i| info[i as usize].node == node) else {
             unreachable!("pushed nodes are new")
         };
+        self.push_at(pos, node, hash, parent, g, h, lazy);
+    }
+
+    /// [`push`](Self::push) at the empty slot `pos` the index's lookup of `node` gave.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn push_at(&mut self, pos: usize, node: N, hash: u64, parent: u32, g: C, h: C, lazy: bool) {
+        let idx = self.info.len() as u32;
         self.index.insert_at(pos, hash, idx);
         self.info.push(Info {
             node,
@@ -543,8 +552,7 @@ where
         // misses of the large visited set overlap instead of queueing: read every
         // successor's first slot, then the node it names (clamped, without branches), then
         // look every one up (now mostly in cache), then evaluate the heuristic of those not
-        // seen. The handling below is the same as one successor at a time (it looks each
-        // up again).
+        // seen. The handling below is the same as one successor at a time.
         // (Each pass a loop of few instructions, so that many of its loads are in flight.)
         hashes.clear();
         hashes.extend(children.iter().map(hash_of));
@@ -558,26 +566,35 @@ where
         }
         std::hint::black_box(touched);
         self.guesses = guesses;
-        fresh_h.clear();
+        // Each successor is looked up once: a node seen stays at its index, and the empty
+        // slot where a new one would go stays right unless an earlier successor of this
+        // expansion took it (only that slot can change: the probe before it was full).
+        let mut found = std::mem::take(&mut self.found);
+        found.clear();
         for (c, &hash) in children.iter().zip(&hashes) {
             let info = &self.info;
-            let seen = self
-                .index
-                .find(hash, |i| info[i as usize].node == *c)
-                .is_ok();
-            fresh_h.push((!seen).then_some(C::ZERO));
+            found.push(self.index.find(hash, |i| info[i as usize].node == *c));
         }
-        for (c, h) in children.iter().zip(fresh_h.iter_mut()) {
-            if h.is_some() {
-                *h = Some((self.heuristic)(c));
-            }
+        fresh_h.clear();
+        for (c, f) in children.iter().zip(&found) {
+            fresh_h.push(if f.is_err() {
+                (self.heuristic)(c)
+            } else {
+                C::ZERO
+            });
         }
-        for ((child, hash), fresh) in children.drain(..).zip(hashes.iter().copied()).zip(&fresh_h) {
+        for (k, child) in children.drain(..).enumerate() {
+            let hash = hashes[k];
             stats.generated += 1;
             let (c1, exact1) = self.cost.estimate(&node, &child);
             let mut g1 = g.plus(c1);
-            let info = &self.info;
-            let found = self.index.find(hash, |i| info[i as usize].node == child);
+            let found = match found[k] {
+                Err(pos) if !self.index.vacant(pos) => {
+                    let info = &self.info;
+                    self.index.find(hash, |i| info[i as usize].node == child)
+                }
+                f => f,
+            };
             match found {
                 Ok(seen) => {
                     let info = &self.info[seen as usize];
@@ -624,13 +641,10 @@ where
                     let f = self.f(g1, h);
                     self.open.push(f, g1, seen);
                 }
-                Err(_) => {
-                    // A successor listed twice is found above the second time; one not
-                    // looked up as fresh cannot be missing now.
-                    let h = match fresh {
-                        Some(h) => *h,
-                        None => (self.heuristic)(&child),
-                    };
+                Err(pos) => {
+                    // Looked up as fresh above (a successor listed twice is found the
+                    // second time), so its heuristic is known.
+                    let h = fresh_h[k];
                     if h == C::DEAD_END {
                         continue;
                     }
@@ -639,12 +653,13 @@ where
                         self.pruned = true;
                         continue;
                     }
-                    self.push(child, hash, idx, g1, h, !exact1);
+                    self.push_at(pos, child, hash, idx, g1, h, !exact1);
                 }
             }
         }
         self.children = children;
         self.hashes = hashes;
+        self.found = found;
         self.fresh_h = fresh_h;
         stats.peak_visited = stats.peak_visited.max(self.info.len() as u64);
         if self.info.len() >= u32::MAX as usize - GROWTH_SLACK {

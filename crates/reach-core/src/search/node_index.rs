@@ -103,6 +103,12 @@ impl NodeIndex {
         }
     }
 
+    /// Whether slot `pos` is still empty.
+    #[inline]
+    pub(crate) fn vacant(&self, pos: usize) -> bool {
+        self.slots[pos] == EMPTY
+    }
+
     /// Stores `idx` (below `u32::MAX`) under `hash` at the empty slot `pos` that
     /// [`find`](Self::find) returned.
     #[inline]

@@ -2,6 +2,7 @@
 
 use std::cmp::Reverse;
 use std::collections::BTreeMap;
+use std::hash::Hash;
 
 /// Node indices bucketed by priority `f` (smallest first), then `g` (largest first), last
 /// in first out within a bucket. Searches here have few distinct `(f, g)` pairs and
@@ -9,9 +10,19 @@ use std::collections::BTreeMap;
 /// binary heap (16 bytes an entry, `log n` cache misses a pop). `G` is the cost type of
 /// `g`: `u32` edges for unit costs, `u64` microseconds for execution time (many more
 /// distinct values, so more buckets, each still a stack).
+///
+/// The ordered map is walked only when a bucket is opened or emptied; a push finds its
+/// bucket by one hash lookup (a search pushes a few dozen nodes an expansion into a handful
+/// of buckets, and a walk of the ordered map cost about 180 instructions a push).
 #[derive(Clone, Debug)]
 pub struct OpenList<G = u32> {
-    buckets: BTreeMap<(u64, Reverse<G>), Vec<u32>>,
+    /// The non-empty buckets in pop order, each with its slot in `stacks`.
+    order: BTreeMap<(u64, Reverse<G>), usize>,
+    /// The slot of each non-empty bucket.
+    slots: rustc_hash::FxHashMap<(u64, G), usize>,
+    stacks: Vec<Vec<u32>>,
+    /// Slots of emptied buckets, reused first.
+    spare: Vec<usize>,
     len: usize,
     cap: usize,
 }
@@ -19,31 +30,55 @@ pub struct OpenList<G = u32> {
 impl<G> Default for OpenList<G> {
     fn default() -> Self {
         Self {
-            buckets: BTreeMap::new(),
+            order: BTreeMap::new(),
+            slots: Default::default(),
+            stacks: Vec::new(),
+            spare: Vec::new(),
             len: 0,
             cap: 0,
         }
     }
 }
 
-impl<G: Ord + Copy> OpenList<G> {
+impl<G: Ord + Copy + Hash> OpenList<G> {
     /// Queues node `idx` with priority `f` and path cost `g`.
+    #[inline]
     pub fn push(&mut self, f: u64, g: G, idx: u32) {
-        let b = self.buckets.entry((f, Reverse(g))).or_default();
+        let slot = match self.slots.get(&(f, g)) {
+            Some(&s) => s,
+            None => self.open_bucket(f, g),
+        };
+        let b = &mut self.stacks[slot];
         let before = b.capacity();
         b.push(idx);
         self.cap += b.capacity() - before;
         self.len += 1;
     }
 
+    /// A new, empty bucket for `(f, g)`: its slot.
+    fn open_bucket(&mut self, f: u64, g: G) -> usize {
+        let slot = self.spare.pop().unwrap_or_else(|| {
+            self.stacks.push(Vec::new());
+            self.stacks.len() - 1
+        });
+        self.order.insert((f, Reverse(g)), slot);
+        self.slots.insert((f, g), slot);
+        slot
+    }
+
     /// The first entry: `(g, idx)`.
     pub fn pop(&mut self) -> Option<(G, u32)> {
-        let mut first = self.buckets.first_entry()?;
-        let g = first.key().1 .0;
-        let idx = first.get_mut().pop().expect("buckets are never left empty");
-        if first.get().is_empty() {
-            self.cap -= first.get().capacity();
+        let first = self.order.first_entry()?;
+        let ((f, Reverse(g)), slot) = (*first.key(), *first.get());
+        let b = &mut self.stacks[slot];
+        let idx = b.pop().expect("buckets are never left empty");
+        if b.is_empty() {
+            // Freed, as a map of stacks frees an emptied one.
+            self.cap -= b.capacity();
+            *b = Vec::new();
             first.remove();
+            self.slots.remove(&(f, g));
+            self.spare.push(slot);
         }
         self.len -= 1;
         Some((g, idx))
@@ -57,7 +92,7 @@ impl<G: Ord + Copy> OpenList<G> {
 
     /// Bytes held (entry slots plus bucket overhead).
     pub fn bytes(&self) -> u64 {
-        (self.cap * 4 + self.buckets.len() * 64) as u64
+        (self.cap * 4 + self.order.len() * 64) as u64
     }
 }
 
