@@ -8,19 +8,7 @@
 # it installs into a second fresh environment (compiled beside pytest and the notebook).
 # Run from anywhere; needs python3 (3.9+; 3.11+ for the lock check's tomllib) with its venv
 # module, and installs Debian's python3-venv when that is missing.
-# `python-test.sh lint` runs the checks of the crate only (fmt, clippy, lock and features:
-# they build into target/debug), `python-test.sh module` the rest (release builds only, in
-# target/release, so that .ci/run can run it beside `cargo test`, whose build directory is
-# target/debug: cargo locks each profile's directory on its own); no argument runs both.
 set -euo pipefail
-part=${1:-all}
-case $part in
-  all | lint | module) ;;
-  *)
-    echo "usage: python-test.sh [lint|module]" >&2
-    exit 2
-    ;;
-esac
 cd "$(dirname "$0")/../.."
 root=$PWD
 export CARGO_TERM_COLOR=never PIP_DISABLE_PIP_VERSION_CHECK=1
@@ -42,7 +30,6 @@ timed() {
 # tells a path crate's builds apart by its path relative to the workspace root.
 export CARGO_TARGET_DIR=$root/target
 
-if [ "$part" != module ]; then
 echo "== python: fmt and clippy of crates/reach-py (its own workspace)"
 cargo fmt --manifest-path "$manifest" --check
 timed clippy cargo clippy --manifest-path "$manifest" --all-targets --locked -- -D warnings
@@ -109,9 +96,6 @@ if drift:
     sys.exit(1)
 print(f"{len(shared)} crates both build, with the same features")
 PY
-
-fi
-[ "$part" != lint ] || exit 0
 
 echo "== python: the reach binary the tests compare with"
 cargo build --release --locked

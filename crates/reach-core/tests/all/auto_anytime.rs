@@ -19,7 +19,7 @@ use std::sync::{Arc, OnceLock};
 /// The fewest actions from `start` to `goal` (`None`: unreachable), by a breadth-first
 /// search that asks the profile about every candidate move and skips nothing.
 fn optimum(e: &Env, profile: &Profile, start: Config, goal: Config) -> Option<u32> {
-    let mut d: FxHashMap<Config, u32> = [(start, 0)].into_iter().collect();
+    let mut d = FxHashMap::from_iter([(start, 0u32)]);
     let mut queue = VecDeque::from([start]);
     while let Some(c) = queue.pop_front() {
         let dc = d[&c];
