@@ -80,6 +80,10 @@ def features(var):
     out = {}
     for line in os.environ[var].splitlines():
         line = re.sub(r" \(\*\)$", "", line.strip())  # (*): printed in full before
+        # Our own crates (a path source) compile again for the module whatever their
+        # features (the root's reach-core has `testing`, for its test build).
+        if " (/" in line:
+            continue
         m = re.match(r"(\S+ v\S+)(?: \([^)]*\))*(?: (\S+))?$", line.strip())
         if m:
             out.setdefault(m[1], set()).add(m[2] or "")
@@ -97,8 +101,13 @@ if drift:
 print(f"{len(shared)} crates both build, with the same features")
 PY
 
-echo "== python: the reach binary the tests compare with"
-cargo build --release --locked
+# The reach binary the tests compare with: REACH_BIN when set (.ci/run's, built by its test
+# stage), else the release build of this checkout.
+if [ -z "${REACH_BIN:-}" ]; then
+  echo "== python: the reach binary the tests compare with"
+  cargo build --release --locked
+  REACH_BIN=$root/target/release/reach
+fi
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachbot-ci.XXXXXX")
 # Steps run beside others: each in its own process group (pip, maturin and cargo stop
@@ -195,7 +204,7 @@ echo "== python: the type stub matches the module"
 
 echo "== python: pytest"
 # From the folder of the tests, so that `import reachbot` finds the installed module only.
-export REACH_BIN=$root/target/release/reach
+export REACH_BIN
 (cd crates/reach-py && timed pytest "$py" -m pytest -p no:cacheprovider)
 
 echo "== python: examples/quickstart.ipynb"

@@ -127,20 +127,14 @@ fn wastar_tables_and_their_scratch_stay_within_the_memory_budget() {
 /// `hybrid` with reach 8 (no pattern tables above 256 offsets: the per-part bound) fills its
 /// segment searches up to the budget; hash tables growing (old and new held at once while
 /// rehashing) took it 21% over 1 GiB before (at reach 7, which has tables now: there it
-/// finds its plan within the budget).
+/// finds its plan within the budget). At 256 MiB the same overshoot (54 MiB) is still above
+/// the slack, and filling the budget takes a quarter of the work.
 #[test]
 fn hybrid_segment_searches_stay_within_the_memory_budget() {
     let dir = tempfile::tempdir().unwrap();
     let sc = generated(dir.path(), 9201, &["--max-reach", "8"]);
-    let run = reach_measured(&[
-        "plan",
-        &sc,
-        "--planner",
-        "hybrid",
-        "--max-memory-mb",
-        "1024",
-    ]);
-    assert_within(&run, 1024, "hybrid, reach 8");
+    let run = reach_measured(&["plan", &sc, "--planner", "hybrid", "--max-memory-mb", "256"]);
+    assert_within(&run, 256, "hybrid, reach 8");
     assert!(
         run.stdout.contains("budget exhausted (max_memory_mb)"),
         "{}",

@@ -402,3 +402,24 @@ fn a_closed_stdout_is_a_write_error_not_a_bug() {
         "reach: error: stdout was closed before the output was written\n"
     );
 }
+
+/// A user's binary (`cargo install --path .`, `cargo build --release`) never obeys
+/// `REACH_DEBUG_FAULT`: the feature that lets it (crates/reach-cli/fault.rs) is no default
+/// one. CI checks the released binary ignores the variable, too (.ci/run).
+#[test]
+fn fault_injection_is_not_a_default_feature() {
+    let manifest =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml")).unwrap();
+    let features = manifest
+        .split("\n[features]\n")
+        .nth(1)
+        .expect("Cargo.toml has [features]");
+    let features = features.split("\n[").next().unwrap();
+    assert!(features.contains("\nfault-injection = []"), "{features}");
+    assert!(
+        !features
+            .lines()
+            .any(|l| l.trim_start().starts_with("default")),
+        "{features}"
+    );
+}

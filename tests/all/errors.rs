@@ -29,7 +29,7 @@ impl Case {
         self
     }
 
-    /// A fault injected on purpose (`crates/reach-cli/fault.rs`; debug builds only), to
+    /// A fault injected on purpose (`crates/reach-cli/fault.rs`; `fault-injection` builds only), to
     /// show what a bug looks like to a user.
     fn fault(mut self, name: &'static str) -> Self {
         self.env.push(("REACH_DEBUG_FAULT", name));
@@ -1493,7 +1493,7 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
          checker rejects, or a panic), 5 the machine refused (disk or quota full, permission\n\
          denied, a read-only folder, the output set locked by another run: the outputs under their\n\
          final names are left as they were; `tests/all/faults.rs`). The internal errors below are injected on purpose with\n\
-         `REACH_DEBUG_FAULT`, which only debug builds obey. Ctrl-C (SIGINT) while planning is not\n\
+         `REACH_DEBUG_FAULT`, which only builds with the `fault-injection` feature obey. Ctrl-C (SIGINT) while planning is not\n\
          an error: the search stops and the best plan so far is written; the exit code is the one\n\
          a budget gives (`auto` with its plan 0, a planner with none 3, limit `cancelled`, and\n\
          then `-o` writes nothing and leaves an earlier plan as it was); a second\n\
@@ -1515,10 +1515,10 @@ fn render(rows: &[(usize, &Case, i32, String)]) -> String {
     s
 }
 
-// The catalogue shows injected faults, which only debug builds of the binary obey.
+// The catalogue shows injected faults, which only `fault-injection` builds of the binary obey.
 #[cfg_attr(
-    not(debug_assertions),
-    ignore = "the internal-error cases need a debug build"
+    not(feature = "fault-injection"),
+    ignore = "the internal-error cases need --features fault-injection"
 )]
 #[cfg(unix)]
 #[test]

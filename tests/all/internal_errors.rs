@@ -1,9 +1,8 @@
 //! A bug (a panic, or a plan the independent checker rejects) exits 4 in every command, with
 //! one paragraph asking for a report and never a backtrace. The faults are injected with
-//! `REACH_DEBUG_FAULT` (see `crates/reach-cli/fault.rs`), which only debug builds of the
-//! binary obey, so these tests exist in debug builds only.
-
-#![cfg(debug_assertions)]
+//! `REACH_DEBUG_FAULT` (see `crates/reach-cli/fault.rs`), which only a binary built with the
+//! `fault-injection` feature obeys (the README's test command turns it on); without it these
+//! tests are reported ignored, and under CI=true they fail.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -48,6 +47,10 @@ fn assert_reported_bug(o: &Output, what: &str) {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "fault-injection"),
+    ignore = "needs --features fault-injection"
+)]
 fn a_panic_exits_4_with_one_paragraph_and_no_backtrace() {
     let d = tempfile::tempdir().unwrap();
     let sc = scenario("empty10.ron");
@@ -62,6 +65,10 @@ fn a_panic_exits_4_with_one_paragraph_and_no_backtrace() {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "fault-injection"),
+    ignore = "needs --features fault-injection"
+)]
 fn a_panic_in_a_bench_worker_exits_4_once() {
     let d = tempfile::tempdir().unwrap();
     let o = reach_with_fault(
@@ -81,6 +88,10 @@ fn a_panic_in_a_bench_worker_exits_4_once() {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "fault-injection"),
+    ignore = "needs --features fault-injection"
+)]
 fn a_plan_the_checker_rejects_exits_4_in_plan_run_render_and_bench() {
     let d = tempfile::tempdir().unwrap();
     let sc = scenario("empty10.ron");
@@ -113,4 +124,15 @@ fn a_plan_the_checker_rejects_exits_4_in_plan_run_render_and_bench() {
     assert_reported_bug(&o, "bench");
     let csv = std::fs::read_to_string(d.path().join("b/bench.csv")).unwrap();
     assert!(csv.lines().nth(1).unwrap().contains(",FAILED,"), "{csv}");
+}
+
+/// CI runs the tests above: its test command (the README's) must turn the feature on, so
+/// under CI=true a build without it fails here.
+#[cfg(not(feature = "fault-injection"))]
+#[test]
+fn ci_builds_the_binary_with_fault_injection() {
+    assert!(
+        std::env::var_os("CI").is_none_or(|v| v != "true"),
+        "CI=true: the internal-error tests need `--features fault-injection`"
+    );
 }

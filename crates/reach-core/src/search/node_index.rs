@@ -113,7 +113,9 @@ impl NodeIndex {
     /// [`find`](Self::find) returned.
     #[inline]
     pub(crate) fn insert_at(&mut self, pos: usize, hash: u64, idx: u32) {
-        debug_assert_eq!(self.slots[pos], EMPTY);
+        // Checked in this crate's unit tests too, which CI builds in release.
+        #[cfg(any(test, debug_assertions))]
+        assert_eq!(self.slots[pos], EMPTY);
         self.slots[pos] = (hash & !0xffff_ffff) | u64::from(idx + 1);
         self.len += 1;
     }

@@ -17,15 +17,18 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// The fewest actions from `start` to `goal` (`None`: unreachable), by a breadth-first
-/// search that asks the profile about every candidate move and skips nothing.
+/// search that asks the profile about every candidate move to a configuration not yet
+/// reached (one already reached has its distance) and skips nothing else. It stops when it
+/// first generates the goal, whose distance is then final: a breadth-first search reaches
+/// each configuration first at its fewest actions.
 fn optimum(e: &Env, profile: &Profile, start: Config, goal: Config) -> Option<u32> {
+    if start == goal {
+        return Some(0);
+    }
     let mut d = FxHashMap::from_iter([(start, 0u32)]);
     let mut queue = VecDeque::from([start]);
     while let Some(c) = queue.pop_front() {
         let dc = d[&c];
-        if c == goal {
-            return Some(dc);
-        }
         for limb in Limb::ALL {
             let around = if limb == Limb::Body {
                 c.feet[0]
@@ -33,14 +36,18 @@ fn optimum(e: &Env, profile: &Profile, start: Config, goal: Config) -> Option<u3
                 c.body
             };
             for to in e.cells_within_reach(around) {
-                if to == c.get(limb) || profile.check_move(e, &c, limb, to).is_err() {
+                if to == c.get(limb) {
                     continue;
                 }
                 let next = c.with(limb, to);
-                d.entry(next).or_insert_with(|| {
-                    queue.push_back(next);
-                    dc + 1
-                });
+                if d.contains_key(&next) || profile.check_move(e, &c, limb, to).is_err() {
+                    continue;
+                }
+                if next == goal {
+                    return Some(dc + 1);
+                }
+                d.insert(next, dc + 1);
+                queue.push_back(next);
             }
         }
     }
@@ -318,7 +325,15 @@ fn auto_counts_its_window_searches_in_every_statistic() {
         weights: Vec::new(),
         ..Auto::default()
     };
-    let o = auto.solve(&p, &budget);
+    // Bounded by work, not by the clock (the time budget ran out on every machine): a few
+    // window searches' worth of expansions (20,000 each at most) are enough to count.
+    let o = auto.solve(
+        &p,
+        &Budget {
+            max_expansions: Some(100_000),
+            ..budget
+        },
+    );
     assert!(o.stats.expanded > alone.stats.expanded, "{:?}", o.stats);
     let window_expansions = o.stats.expanded - alone.stats.expanded;
     assert!(
