@@ -5,7 +5,7 @@
 
 use reach_core::exact::moves::MoveGen;
 use reach_core::exact::packing::Packing;
-use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, ALL_PAIRINGS};
+use reach_core::exact::patterns::{PatternGoal, PatternShapes, Patterns, Tension, ALL_PAIRINGS};
 use reach_core::plan::check_plan;
 use reach_core::plan::PlanFile;
 use reach_core::planner::{
@@ -131,6 +131,44 @@ fn table_building_reads_the_clock_often_and_stops_when_it_fires() {
         assert!(
             b.reads() - fire_at <= 2,
             "{} reads after firing",
+            b.reads() - fire_at
+        );
+    }
+}
+
+/// The pattern shapes read the clock for every offset of a projection's first foot and
+/// every 64 pairs' body moves, so a time limit stops a projection part-way: at reach 7 one
+/// projection takes some 0.3 s, and `auto` at `--max-seconds 0.2` ran to 0.57 s (a fresh
+/// `reach gen` map, strict, reach 7) when the clock was read between projections only.
+#[test]
+fn pattern_shapes_read_the_clock_within_a_projection_and_stop_when_it_fires() {
+    let p = support::scenario("empty10.ron").problem();
+    let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
+    let tension = Tension::of(&p.profile, &p.env).expect("paper has admissible tables");
+    let all: Vec<usize> = (0..6).collect();
+    let build = |term: &Termination| -> Result<(), Limit> {
+        let (shapes, _held) =
+            PatternShapes::budgeted(&moves.packing(), moves.reach_sq(), tension, term)?
+                .expect("reach 5 fits the masks");
+        shapes.ensure(&all, 2, term).map(|_| ())
+    };
+    let (a, term) = alarm(u64::MAX);
+    build(&term).expect("the alarm never fires");
+    // Six projections, each reading it once per offset of its first foot (the offsets
+    // within reach: more than half of the (2 * 5 + 1)^2 of the square).
+    let offsets = moves.packing().offsets() as u64;
+    assert!(
+        a.reads() >= 6 * offsets / 2,
+        "{} reads for 6 projections of {offsets} offsets",
+        a.reads()
+    );
+    for fire_at in [1, 2, 50, a.reads() / 2, a.reads() - 1] {
+        let (b, term) = alarm(fire_at);
+        assert_eq!(build(&term), Err(Limit::Seconds), "fired at {fire_at}");
+        // The thread that saw it stops; the other stops at its next check.
+        assert!(
+            b.reads() - fire_at <= 2,
+            "{} reads after firing at {fire_at}",
             b.reads() - fire_at
         );
     }

@@ -251,3 +251,24 @@ fn architecture_names_only_modules_that_exist() {
         missing.join("\n")
     );
 }
+
+/// A planner builds its move generators within the solve's budget
+/// (`MoveGen::budgeted`): `MoveGen::new` builds its tables on a termination of its own,
+/// which no time limit stops (`auto`'s windows built one after a 0.2 s budget had run out
+/// and ran on to 0.57 s, at reach 7 under strict).
+#[test]
+fn planners_build_their_generators_within_the_budget() {
+    let mut files = Vec::new();
+    rust_files(&src().join("planner"), &mut files);
+    assert!(files.len() > 10, "{} planner files", files.len());
+    let mut found = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("read source");
+        // The library code only: a test module may build whatever it likes.
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        if code.contains("MoveGen::new(") {
+            found.push(f.display().to_string());
+        }
+    }
+    assert!(found.is_empty(), "MoveGen::new in {found:?}");
+}

@@ -235,7 +235,10 @@ impl PatternShapes {
     /// built yet, on up to `threads` threads (the result does not depend on it): each
     /// projection's masks are reserved in `term`'s ledger before they are allocated (in
     /// steps of at most 1 MiB), so the build never holds more than the ledger allows, and
-    /// the clock is checked between projections. Returns the reservation of what it built
+    /// the clock is checked for every offset of a projection's first foot and every 64 of
+    /// its pairs' body moves (a projection at reach 7 takes some 0.3 s, which ran a 0.2 s
+    /// budget past its end when the clock was read between projections only). Returns the
+    /// reservation of what it built
     /// (empty when everything was built already).
     pub fn ensure(
         &self,
@@ -376,12 +379,9 @@ impl<M: Mask> Shapes<M> {
             let mut held = term.reserve(0)?;
             let mut out = Vec::with_capacity(part.len());
             for &k in part {
-                if let Some(limit) = term.exceeded(0, 0) {
-                    return Err(limit);
-                }
                 let (i, j) = PAIRS[k];
                 let before = held.bytes();
-                let p = self.shape_pattern(&self.pk, &aux, i, j, &mut held)?;
+                let p = self.shape_pattern(&self.pk, &aux, i, j, &mut held, term)?;
                 // The rest of the projection (pairs, moves) beyond what was reserved while
                 // its masks grew.
                 held.grow(p.bytes().saturating_sub(held.bytes() - before))?;
@@ -534,7 +534,8 @@ impl<M: Mask> Shapes<M> {
     }
 
     /// Projection `(i, j)`; its completion masks are reserved in `held` before they are
-    /// allocated.
+    /// allocated, and `term` is asked for every offset of foot `i` and every 64 pairs'
+    /// body moves.
     fn shape_pattern(
         &self,
         pk: &Packing,
@@ -542,7 +543,9 @@ impl<M: Mask> Shapes<M> {
         i: usize,
         j: usize,
         held: &mut Reservation,
+        term: &Termination,
     ) -> Result<ShapePattern<M>, Limit> {
+        let check = || term.exceeded(0, 0).map_or(Ok(()), Err);
         const STEP: u64 = 1 << 20;
         let n = self.n;
         let mut rest = (0..4).filter(|&f| f != i && f != j);
@@ -564,6 +567,7 @@ impl<M: Mask> Shapes<M> {
         let mut ahead = 0u64;
         let mut row = vec![M::ZERO; n];
         for &oi in &self.disc {
+            check()?;
             for oj in self.cm(i, oi, j).bits() {
                 let mut ne = M::ZERO;
                 row.fill(M::ZERO);
@@ -589,6 +593,9 @@ impl<M: Mask> Shapes<M> {
             }
         }
         for p1 in 0..sp.pairs.len() {
+            if p1 % 64 == 0 {
+                check()?;
+            }
             sp.moves_start.push(sp.moves.len() as u32);
             let (oi, oj) = sp.pairs[p1];
             let ((ix, iy), (jx, jy)) = (pk.offset(oi), pk.offset(oj));

@@ -33,7 +33,16 @@ impl Auto {
         let Some(mut plan) = any.best.clone() else {
             return stopped.or_else(|| term.exceeded(0, 0));
         };
-        let mut wm = MoveGen::new(problem, pk);
+        // The windows' own generator (its window moves), built within the budget: at reach 7
+        // under strict its tables take some 0.3 s, which an unbudgeted build spent after a
+        // 0.2 s budget had run out.
+        if let Some(limit) = term.exceeded(0, 0) {
+            return Some(limit);
+        }
+        let mut wm = match MoveGen::budgeted(problem, pk, term) {
+            Ok(wm) => wm,
+            Err(limit) => return Some(limit),
+        };
         let mut k = self.windows.k;
         let mut cap = self.windows.max_expansions;
         // Whether a window of the sweeps since the last reset stopped at its cap.
