@@ -144,6 +144,15 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     let mut counts = BuildCounts::default();
     // Valid states start FAR, invalid ones 0 (nothing relaxes them).
     let mut dist = vec![C::D::at(0); cells * np];
+    // Under uniform costs the body moves run on per-class sets ([`Classes`]); under time
+    // on the listed moves.
+    let mut classes = if C::UNIFORM {
+        let c = Classes::new(f, sp);
+        held.grow(c.bytes())?;
+        Some(c)
+    } else {
+        None
+    };
     let (k, l) = {
         let mut rest = (0..4).filter(|&f| f != i && f != j);
         (rest.next().unwrap_or(0), rest.next().unwrap_or(0))
@@ -158,6 +167,9 @@ pub(super) fn build_table<C: Costs, M: Mask>(
         let row = &mut dist[cell * np..(cell + 1) * np];
         if f.full[cell] {
             row.fill(C::D::FAR);
+            if let Some(c) = &mut classes {
+                (0..np).for_each(|p| c.unreach(cell, p));
+            }
             continue;
         }
         // Each foot on its own free offsets (its leg clear of obstacles under `strict`).
@@ -171,6 +183,9 @@ pub(super) fn build_table<C: Costs, M: Mask>(
                 .any(|ok| !(sp.comp[p * n + ok as usize] & fm[l]).is_zero())
             {
                 row[p] = C::D::FAR;
+                if let Some(c) = &mut classes {
+                    c.unreach(cell, p);
+                }
             }
         }
     }
@@ -204,10 +219,15 @@ pub(super) fn build_table<C: Costs, M: Mask>(
             }
         }
     }
+    if let Some(c) = &mut classes {
+        for &s in &buckets[0] {
+            c.mark(s as usize);
+        }
+    }
     // Per listed move, the step in `dist` from its source state to its target (for cells
     // far enough from the window's edge that no move leaves it).
-    let mut deltas = vec![0isize; sp.moves.len()];
-    for p in 0..np {
+    let mut deltas = vec![0isize; if C::UNIFORM { 0 } else { sp.moves.len() }];
+    for p in 0..if C::UNIFORM { 0 } else { np } {
         let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
         for (m, d) in sp.moves[range.clone()].iter().zip(&mut deltas[range]) {
             let step = i64::from(m.dy) * i64::from(f.ww) + i64::from(m.dx);
@@ -223,7 +243,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     // Per pair, the bounding box of its body steps: a cell whose box stays in the window
     // walks its moves without testing each target's place.
     let reach2 = 2 * sh.r;
-    let bbox: Vec<[i32; 4]> = (0..np)
+    let bbox: Vec<[i32; 4]> = (0..if C::UNIFORM { 0 } else { np })
         .map(|p| {
             let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
             sp.moves[range].iter().fold(
@@ -252,6 +272,16 @@ pub(super) fn build_table<C: Costs, M: Mask>(
             // together hold every push of the build, several times the kept table).
             buckets[g] = Vec::new();
             g += 1;
+            if let (Some(c), Some(next)) = (&mut classes, buckets.get(g + 1)) {
+                // The foot moves' targets at the new level's `g + 1`.
+                for &s2 in next {
+                    let s2 = s2 as usize;
+                    let at: u32 = dist[s2].into();
+                    if at as usize == g + 1 {
+                        c.mark(s2);
+                    }
+                }
+            }
             continue;
         };
         let s = s as usize;
@@ -283,8 +313,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
         // clique per (cell, other offset). Under action levels every member costs 2, so
         // the first member settled is the nearest and each clique is relaxed once; under
         // time each move has its own cost.
-        for (flags, moved, fixed, om, of) in
-            [(&mut clique_i, i, j, oi, oj), (&mut clique_j, j, i, oj, oi)]
+        for (flags, moved, om, of) in [(&mut clique_i, i, oi, oj), (&mut clique_j, j, oj, oi)]
         {
             if C::UNIFORM {
                 if flags[cell * n + of as usize] {
@@ -292,19 +321,21 @@ pub(super) fn build_table<C: Costs, M: Mask>(
                 }
                 flags[cell * n + of as usize] = true;
             }
-            for o2 in (sh.cm(fixed, of, moved) & mb).bits() {
+            let set = sp.foot_sets[usize::from(moved != i) * n + of as usize];
+            for o2 in (set & mb).bits() {
                 let q = if moved == i {
                     o2 as usize * n + of as usize
                 } else {
                     of as usize * n + o2 as usize
                 };
                 let p2 = sp.pid[q];
-                if p2 == NONE {
-                    continue;
-                }
                 let w = costs.foot(n, moved, o2, om);
                 relax::<C>(&mut dist, &mut buckets, cell * np + p2 as usize, g + w);
             }
+        }
+        if let Some(c) = &mut classes {
+            class_moves::<C, M>(f, sp, c, &mut dist, &mut buckets, &mut counts, (cell, p), g);
+            continue;
         }
         let at = Settled { s, p, g, mb, full };
         // Each case its own loop (no per-move test of the cell's place).
@@ -380,5 +411,146 @@ fn body_moves<C: Costs, M: Mask, const EDGE: bool>(
             }
         }
         relax::<C>(dist, buckets, s2, nd);
+    }
+}
+
+/// The body moves under uniform costs, as sets. A body move keeps both feet's cells, so
+/// the states of one class (foot `i`'s cell, the vector from foot `i` to foot `j`) are
+/// those the body moves of each other may reach, each named by its offset of foot `i`.
+/// Each class keeps one set: the offsets where it has no state still above the next level
+/// (a state reached at most one level above the one settling, or no state at all: out of
+/// the window, not valid). A settled state's moves are its pair's listed targets
+/// (`move_mask`) outside that set, so a target reached before costs nothing, where the
+/// list tested each.
+pub(super) struct Classes<M> {
+    /// Per class, the offsets of foot `i` it has no unreached state at.
+    reached: Vec<M>,
+    /// Per window cell, its class base (`(y * cw + x) * nr`, `cw` the window's width
+    /// and twice the reach, `nr` the number of vectors).
+    base: Vec<u32>,
+    /// Per pair, its offset of foot `i` and its class's offset from its body cell's base.
+    of_pair: Vec<(u32, u32)>,
+    /// Per offset, its step in window cells (`dy * ww + dx`).
+    step: Vec<isize>,
+    np: usize,
+}
+
+impl<M: Mask> Classes<M> {
+    /// Every class reached; the classification makes each valid state unreached.
+    fn new(f: &Frame<'_, M>, sp: &ShapePattern<M>) -> Self {
+        let (r, np) = (f.shapes.r, sp.pairs.len());
+        let (cw, ch) = (f.ww + 2 * r, f.wh + 2 * r);
+        // The vectors from foot i to foot j, numbered densely.
+        let span = 4 * r + 1;
+        let vec_of = |(oi, oj): (u32, u32)| {
+            let ((ix, iy), (jx, jy)) = (f.pk.offset(oi), f.pk.offset(oj));
+            ((jy - iy + 2 * r) * span + jx - ix + 2 * r) as usize
+        };
+        let mut vec_id = vec![NONE; (span * span) as usize];
+        let mut nr = 0u32;
+        for &q in &sp.pairs {
+            let v = vec_of(q);
+            if vec_id[v] == NONE {
+                vec_id[v] = nr;
+                nr += 1;
+            }
+        }
+        let of_pair = sp
+            .pairs
+            .iter()
+            .map(|&(oi, oj)| {
+                let (ix, iy) = f.pk.offset(oi);
+                let foot = ((iy + r) * cw + ix + r) as u32;
+                (oi, foot * nr + vec_id[vec_of((oi, oj))])
+            })
+            .collect();
+        let base = (0..f.wh)
+            .flat_map(|y| (0..f.ww).map(move |x| (y * cw + x) as u32 * nr))
+            .collect();
+        let step = (0..f.shapes.n as u32)
+            .map(|o| {
+                let (dx, dy) = f.pk.offset(o);
+                (dy * f.ww + dx) as isize
+            })
+            .collect();
+        Self {
+            reached: vec![M::ALL; (cw * ch) as usize * nr as usize],
+            base,
+            of_pair,
+            step,
+            np,
+        }
+    }
+
+    /// State `(cell, p)` is valid and not reached yet.
+    #[inline(always)]
+    fn unreach(&mut self, cell: usize, p: usize) {
+        let (oi, k) = self.of_pair[p];
+        let k = (self.base[cell] + k) as usize;
+        self.reached[k] = self.reached[k].and_not(M::bit(oi));
+    }
+
+    /// Bytes held.
+    fn bytes(&self) -> u64 {
+        (self.reached.len() * M::bytes()
+            + self.base.len() * 4
+            + self.of_pair.len() * 8
+            + self.step.len() * 8) as u64
+    }
+
+    /// The class of state `s` and its offset of foot `i`.
+    #[inline(always)]
+    fn class(&self, s: usize) -> (usize, u32) {
+        let (oi, k) = self.of_pair[s % self.np];
+        ((self.base[s / self.np] + k) as usize, oi)
+    }
+
+    /// State `s` is reached.
+    #[inline(always)]
+    fn mark(&mut self, s: usize) {
+        let (k, oi) = self.class(s);
+        self.reached[k] |= M::bit(oi);
+    }
+}
+
+/// The body moves of settled state `(cell, p)` (level `g`) under uniform costs: every target of
+/// its pair not reached yet whose edge holds goes to level `g + 1`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn class_moves<C: Costs, M: Mask>(
+    f: &Frame<'_, M>,
+    sp: &ShapePattern<M>,
+    c: &mut Classes<M>,
+    dist: &mut [C::D],
+    buckets: &mut Vec<Vec<u32>>,
+    counts: &mut BuildCounts,
+    (cell, p): (usize, usize),
+    g: usize,
+) {
+    let n = f.shapes.n;
+    let (oi, k) = c.of_pair[p];
+    let k = (c.base[cell] + k) as usize;
+    let targets = sp.move_mask[p].and_not(c.reached[k]);
+    if targets.is_zero() {
+        return;
+    }
+    let (mb, full) = (f.free[cell], f.full[cell]);
+    let oj = sp.pairs[p].1;
+    for oi2 in targets.bits() {
+        // The body moves by `d = offset(oi) - offset(oi2)`: both offsets shift by its
+        // index step, the cell by its window step.
+        let oj2 = oj + oi2 - oi;
+        let p2 = sp.pid[oi2 as usize * n + oj2 as usize] as usize;
+        if !full {
+            counts.edge_tests += 1;
+            let ((x1, y1), (x2, y2)) = (f.pk.offset(oi), f.pk.offset(oi2));
+            if !f.shapes.edge(sp, p, p2, x1 - x2, y1 - y2, mb) {
+                continue;
+            }
+        }
+        let cell2 = (cell as isize + c.step[oi as usize] - c.step[oi2 as usize]) as usize;
+        let s2 = cell2 * c.np + p2;
+        c.reached[k] |= M::bit(oi2);
+        relax::<C>(dist, buckets, s2, g + 1);
     }
 }

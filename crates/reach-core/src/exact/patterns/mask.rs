@@ -30,6 +30,8 @@ pub(super) trait Mask:
     fn has(self, o: u32) -> bool;
     /// Whether the set is empty.
     fn is_zero(self) -> bool;
+    /// The bits of `self` not in `o`.
+    fn and_not(self, o: Self) -> Self;
     /// The set's size.
     fn count(self) -> u32;
     /// Every index moved up by `k` (down for negative `k`); bits moved out are lost.
@@ -57,6 +59,10 @@ impl Mask for u128 {
     #[inline(always)]
     fn is_zero(self) -> bool {
         self == 0
+    }
+    #[inline(always)]
+    fn and_not(self, o: u128) -> u128 {
+        self & !o
     }
     #[inline(always)]
     fn count(self) -> u32 {
@@ -136,6 +142,10 @@ impl<const W: usize> Mask for Wide<W> {
         self.0.iter().all(|&w| w == 0)
     }
     #[inline(always)]
+    fn and_not(self, o: Self) -> Self {
+        Self(std::array::from_fn(|k| self.0[k] & !o.0[k]))
+    }
+    #[inline(always)]
     fn count(self) -> u32 {
         self.0.iter().map(|w| w.count_ones()).sum()
     }
@@ -207,6 +217,10 @@ mod tests {
             for o in 0..128 {
                 assert_eq!(w.has(o), x.has(o));
             }
+            let y = u128::from(next()) << 64 | u128::from(next());
+            let v = y.bits().fold(Wide::<4>::ZERO, |m, o| m | Wide::bit(o));
+            let got: Vec<u32> = w.and_not(v).bits().collect();
+            assert_eq!(got, x.and_not(y).bits().collect::<Vec<_>>());
         }
         let top = Wide::<4>::bit(255);
         assert_eq!(top.shifted(-255), Wide::bit(0));

@@ -38,13 +38,20 @@ pub(super) struct ShapePattern<M> {
     pub(super) nonempty: Vec<M>,
     pub(super) moves_start: Vec<u32>,
     pub(super) moves: Vec<BodyMove>,
+    /// Per pair, its listed body moves as one set: the target's offset of foot `i`
+    /// (`oi - d`). A body move keeps both feet's cells, so the target is named by it.
+    pub(super) move_mask: Vec<M>,
+    /// The foot moves' targets: `[of]`, the `oi` with `(oi, of)` a pair (foot `i`
+    /// moving), and `[n + of]`, the `oj` with `(of, oj)` a pair (foot `j` moving).
+    pub(super) foot_sets: Vec<M>,
 }
 
 impl<M: Mask> ShapePattern<M> {
     fn bytes(&self) -> u64 {
         (self.pid.len() * 4
             + self.pairs.len() * 8
-            + (self.comp.len() + self.nonempty.len()) * M::bytes()
+            + (self.comp.len() + self.nonempty.len() + self.move_mask.len() + self.foot_sets.len())
+                * M::bytes()
             + self.moves_start.len() * 4
             + self.moves.len() * std::mem::size_of::<BodyMove>()) as u64
     }
@@ -559,6 +566,8 @@ impl<M: Mask> Shapes<M> {
             nonempty: Vec::new(),
             moves_start: Vec::new(),
             moves: Vec::new(),
+            move_mask: Vec::new(),
+            foot_sets: vec![M::ZERO; 2 * n],
         };
         let row_bytes = (n * M::bytes()) as u64;
         let mut ahead = 0u64;
@@ -588,6 +597,10 @@ impl<M: Mask> Shapes<M> {
                 }
             }
         }
+        for &(oi, oj) in &sp.pairs {
+            sp.foot_sets[oj as usize] |= M::bit(oi);
+            sp.foot_sets[n + oi as usize] |= M::bit(oj);
+        }
         for p1 in 0..sp.pairs.len() {
             sp.moves_start.push(sp.moves.len() as u32);
             let (oi, oj) = sp.pairs[p1];
@@ -595,6 +608,7 @@ impl<M: Mask> Shapes<M> {
             // The body steps that keep both feet in the square: `|ix - dx| <= r` and
             // `|jx - dx| <= r` (and the same in y).
             let r = self.r;
+            let mut targets = M::ZERO;
             for dy in iy.max(jy) - r..=iy.min(jy) + r {
                 for dx in ix.max(jx) - r..=ix.min(jx) + r {
                     if (dx, dy) == (0, 0) {
@@ -609,9 +623,11 @@ impl<M: Mask> Shapes<M> {
                             dy: dy as i8,
                             pid2: p2,
                         });
+                        targets |= M::bit(pk.offset_index(ix - dx, iy - dy));
                     }
                 }
             }
+            sp.move_mask.push(targets);
         }
         sp.moves_start.push(sp.moves.len() as u32);
         Ok(sp)
