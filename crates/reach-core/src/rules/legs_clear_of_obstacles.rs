@@ -17,6 +17,9 @@ impl Constraint for LegsClearOfObstacles {
     fn rule(&self) -> &'static str {
         "no leg passes through the interior of an obstacle (touching an edge or corner is fine)"
     }
+    fn keeps_legs_clear_of_obstacles(&self) -> bool {
+        true
+    }
     fn check(&self, env: &Env, cfg: &Config) -> Result<(), Violation> {
         for i in 0..4 {
             let l = leg(cfg, i);

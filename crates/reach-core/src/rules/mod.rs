@@ -64,6 +64,12 @@ pub trait Constraint: Send + Sync {
     fn rule(&self) -> &'static str;
     /// `Ok` when the configuration obeys the rule, otherwise why it does not.
     fn check(&self, env: &Env, cfg: &Config) -> Result<(), Violation>;
+    /// Whether the rule refuses every leg (body corner to foot-cell centre) that enters an
+    /// obstacle's open interior, so that bounds may assume it. `false`, the default, is
+    /// always safe.
+    fn keeps_legs_clear_of_obstacles(&self) -> bool {
+        false
+    }
 }
 
 /// A rule on one action: `limb` moves, taking `from` to `to` (a motion validator).

@@ -212,6 +212,14 @@ impl Profile {
             .try_for_each(|m| m.check_motion(env, from, limb, to))
     }
 
+    /// Whether some state rule keeps every leg out of the obstacles' interiors
+    /// ([`Constraint::keeps_legs_clear_of_obstacles`]; `strict`'s `legs_clear_of_obstacles`).
+    pub fn keeps_legs_clear_of_obstacles(&self) -> bool {
+        self.states
+            .iter()
+            .any(|r| r.keeps_legs_clear_of_obstacles())
+    }
+
     /// Whether the profile has motion rules (planners may skip motion checks otherwise).
     pub fn has_motion_rules(&self) -> bool {
         !self.motions.is_empty()

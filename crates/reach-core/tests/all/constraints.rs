@@ -51,6 +51,19 @@ fn paper_profile_lists_the_seven_rules_in_checking_order() {
 }
 
 #[test]
+fn only_strict_keeps_legs_clear_of_obstacles() {
+    // The typed query the pattern tables' leg clearance reads (not the rule's name).
+    assert!(!Profile::paper().keeps_legs_clear_of_obstacles());
+    assert!(Profile::strict().keeps_legs_clear_of_obstacles());
+    let only: Vec<_> = Profile::strict()
+        .state_rules()
+        .filter(|r| r.keeps_legs_clear_of_obstacles())
+        .map(|r| r.name())
+        .collect();
+    assert_eq!(only, ["legs_clear_of_obstacles"]);
+}
+
+#[test]
 fn in_grid() {
     let e = env(6, 6, 5.0);
     assert!(InGrid

@@ -54,7 +54,9 @@ impl Mask for u128 {
     }
     #[inline(always)]
     fn has(self, o: u32) -> bool {
-        self >> o & 1 == 1
+        // One 64-bit word and a shift, not a 128-bit shift.
+        let w = if o < 64 { self as u64 } else { (self >> 64) as u64 };
+        w >> (o & 63) & 1 == 1
     }
     #[inline(always)]
     fn is_zero(self) -> bool {
@@ -78,13 +80,21 @@ impl Mask for u128 {
     }
     #[inline(always)]
     fn bits(self) -> impl Iterator<Item = u32> {
-        let mut m = self;
+        // Word by word: a 64-bit count and clear per bit (the hottest loop of a table
+        // build), not their 128-bit forms.
+        let (mut lo, mut hi) = (self as u64, (self >> 64) as u64);
         std::iter::from_fn(move || {
-            (m != 0).then(|| {
-                let b = m.trailing_zeros();
-                m &= m - 1;
-                b
-            })
+            if lo != 0 {
+                let b = lo.trailing_zeros();
+                lo &= lo - 1;
+                Some(b)
+            } else if hi != 0 {
+                let b = hi.trailing_zeros();
+                hi &= hi - 1;
+                Some(64 + b)
+            } else {
+                None
+            }
         })
     }
 }

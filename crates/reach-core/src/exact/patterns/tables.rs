@@ -33,11 +33,7 @@ impl CellMask {
         let (w, h) = moves.world_size();
         let n = (w * h) as u32;
         let problem = moves.problem();
-        let legs = if problem
-            .profile
-            .state_rules()
-            .any(|r| r.name() == "legs_clear_of_obstacles")
-        {
+        let legs = if problem.profile.keeps_legs_clear_of_obstacles() {
             let world = problem.env.world();
             world
                 .obstacles
