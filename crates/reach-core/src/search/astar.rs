@@ -273,23 +273,57 @@ where
     }
 }
 
-/// Per-node bookkeeping: the node, parent index, path cost so far, heuristic, expanded
-/// flag, and whether `g` is only a lower bound (the last edge's cost not yet exact). The
-/// node sits beside its bookkeeping so that a duplicate costs one cache miss, not two:
-/// with `u32` costs and a packed configuration 24 bytes.
+/// Per-node bookkeeping read when a node is met again: the node, its parent index with
+/// the expanded flag and whether `g` is only a lower bound (the last edge's cost not yet
+/// exact), and the path cost so far. The node sits beside its bookkeeping so that a
+/// duplicate costs one cache miss, not two; with `u32` costs and a packed configuration
+/// 16 bytes, four to a cache line and never across two (24 bytes with the heuristic
+/// inside, a quarter of them straddling a line). The heuristic, read when a node is
+/// expanded or re-parented, not when it is met again, is kept apart.
 #[derive(Clone, Copy, Debug)]
 struct Info<N, C> {
     node: N,
-    parent: u32,
+    /// The parent's index times 4, plus [`CLOSED`] and [`LAZY`].
+    link: u32,
     g: C,
-    h: C,
-    closed: bool,
-    lazy: bool,
+}
+
+/// Flag of [`Info::link`]: the node was expanded.
+const CLOSED: u32 = 1;
+/// Flag of [`Info::link`]: `g` is only a lower bound.
+const LAZY: u32 = 2;
+/// Node indices stay below this, so that a parent index fits [`Info::link`] beside its
+/// flags.
+const MAX_NODES: usize = 1 << 30;
+
+impl<N, C> Info<N, C> {
+    #[inline]
+    fn new(node: N, parent: u32, g: C, lazy: bool) -> Self {
+        let link = parent << 2 | if lazy { LAZY } else { 0 };
+        Self { node, link, g }
+    }
+
+    #[inline]
+    fn parent(&self) -> u32 {
+        self.link >> 2
+    }
+
+    #[inline]
+    fn closed(&self) -> bool {
+        self.link & CLOSED != 0
+    }
+
+    #[inline]
+    fn lazy(&self) -> bool {
+        self.link & LAZY != 0
+    }
 }
 
 /// The state machine behind [`best_first`] and [`best_first_costed`].
 pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
     info: Vec<Info<N, C>>,
+    /// Each node's heuristic, by node index.
+    hs: Vec<C>,
     index: NodeIndex,
     /// One expansion's successors, their hashes, the nodes their first slots name, and
     /// the heuristic of those not yet seen (buffers kept from one expansion to the next).
@@ -368,6 +402,7 @@ where
         let weight_milli = (weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
         Self {
             info: Vec::new(),
+            hs: Vec::new(),
             index: NodeIndex::default(),
             children: Vec::new(),
             hashes: Vec::new(),
@@ -462,14 +497,8 @@ where
     fn push_at(&mut self, pos: usize, node: N, hash: u64, parent: u32, g: C, h: C, lazy: bool) {
         let idx = self.info.len() as u32;
         self.index.insert_at(pos, hash, idx);
-        self.info.push(Info {
-            node,
-            parent,
-            g,
-            h,
-            closed: false,
-            lazy,
-        });
+        self.info.push(Info::new(node, parent, g, lazy));
+        self.hs.push(h);
         self.open.push(self.f(g, h), g, idx);
     }
 }
@@ -502,14 +531,14 @@ where
                 };
             };
             let info = &mut self.info[top_idx as usize];
-            if info.closed || info.g != top_g {
+            if info.closed() || info.g != top_g {
                 continue; // stale entry: the node was reached more cheaply since
             }
-            if info.lazy {
+            if info.lazy() {
                 // Cost the last edge exactly; if it costs more, queue the node again.
-                info.lazy = false;
-                let p = info.parent as usize;
-                let (gp, h) = (self.info[p].g, self.info[top_idx as usize].h);
+                info.link &= !LAZY;
+                let p = info.parent() as usize;
+                let (gp, h) = (self.info[p].g, self.hs[top_idx as usize]);
                 let e = (self.cost).exact(&self.info[p].node, &self.info[top_idx as usize].node);
                 let g = gp.plus(e);
                 if g != top_g {
@@ -520,21 +549,22 @@ where
                 }
             }
             let info = &mut self.info[top_idx as usize];
-            if self.upper_bound.is_some_and(|b| info.g.plus(info.h) >= b) {
+            let h = self.hs[top_idx as usize];
+            if self.upper_bound.is_some_and(|b| info.g.plus(h) >= b) {
                 // Admitted on an estimate, over the bound at its exact cost: dropped (not
                 // closed, so a cheaper way to it is still taken).
                 self.pruned = true;
                 continue;
             }
-            info.closed = true;
-            self.best_f = self.best_f.max(info.g.plus(info.h));
+            info.link |= CLOSED;
+            self.best_f = self.best_f.max(info.g.plus(h));
             break (top_idx, info.g);
         };
         let node = self.info[idx as usize].node.clone();
         if (self.success)(&node) {
             return Progress::Found(trace(
                 |i| self.info[i as usize].node.clone(),
-                |i| self.info[i as usize].parent,
+                |i| self.info[i as usize].parent(),
                 idx,
             ));
         }
@@ -562,7 +592,7 @@ where
         let last = self.info.len().saturating_sub(1);
         let mut touched = 0u8;
         for &i in &guesses {
-            touched ^= u8::from(self.info[(i as usize).min(last)].closed);
+            touched ^= self.info[(i as usize).min(last)].link as u8;
         }
         std::hint::black_box(touched);
         self.guesses = guesses;
@@ -598,8 +628,8 @@ where
             match found {
                 Ok(seen) => {
                     let info = &self.info[seen as usize];
-                    let (closed, lazy, g_seen, h_seen, parent) =
-                        (info.closed, info.lazy, info.g, info.h, info.parent);
+                    let (closed, lazy, g_seen, parent) =
+                        (info.closed(), info.lazy(), info.g, info.parent());
                     // The new way costs at least g1; the old one exactly g_seen unless lazy.
                     if closed || (!lazy && g_seen <= g1) {
                         // `g1` is at most the new way's cost: below `g`, it may be cheaper.
@@ -616,10 +646,10 @@ where
                                 .exact(&self.info[p].node, &self.info[seen as usize].node);
                             g0 = self.info[p].g.plus(e);
                             let slot = &mut self.info[seen as usize];
-                            slot.lazy = false;
+                            slot.link &= !LAZY;
                             if g0 != slot.g {
                                 slot.g = g0;
-                                let f = self.f(g0, h_seen);
+                                let f = self.f(g0, self.hs[seen as usize]);
                                 self.open.push(f, g0, seen);
                             }
                         }
@@ -632,13 +662,8 @@ where
                         }
                     }
                     // A cheaper way to a node still open: re-parent it and queue it again.
-                    let info = &mut self.info[seen as usize];
-                    info.g = g1;
-                    info.parent = idx;
-                    info.lazy = false;
-                    info.node = child;
-                    let h = info.h;
-                    let f = self.f(g1, h);
+                    self.info[seen as usize] = Info::new(child, idx, g1, false);
+                    let f = self.f(g1, self.hs[seen as usize]);
                     self.open.push(f, g1, seen);
                 }
                 Err(pos) => {
@@ -662,8 +687,8 @@ where
         self.found = found;
         self.fresh_h = fresh_h;
         stats.peak_visited = stats.peak_visited.max(self.info.len() as u64);
-        if self.info.len() >= u32::MAX as usize - GROWTH_SLACK {
-            // Node indices are u32; a memory budget stops searches long before.
+        if self.info.len() >= MAX_NODES - GROWTH_SLACK {
+            // Node indices fit 30 bits; a memory budget stops searches long before.
             return Progress::Stopped(Limit::Memory);
         }
         Progress::Running
@@ -673,6 +698,12 @@ where
         let len = self.info.len();
         let item = std::mem::size_of::<Info<N, C>>();
         vec_bytes(len, self.info.capacity(), item, GROWTH_SLACK)
+            + vec_bytes(
+                len,
+                self.hs.capacity(),
+                std::mem::size_of::<C>(),
+                GROWTH_SLACK,
+            )
             + self.index.bytes(GROWTH_SLACK)
             + self.open.bytes() * 2
     }

@@ -71,13 +71,16 @@ impl NodeIndex {
         self.len
     }
 
-    /// The index in the slot where a lookup of `hash` starts (`u32::MAX` for an empty
-    /// slot), read without a branch: a batch of these before the batch's lookups lets
-    /// their cache misses overlap (a mispredicted branch would cancel the loads after
-    /// it). The index is only a guess of the node's.
+    /// The index in the slot where a lookup of `hash` starts if that slot's tag is the
+    /// hash's (`u32::MAX` otherwise, and for an empty slot), read without a branch: a batch
+    /// of these before the batch's lookups lets their cache misses overlap (a mispredicted
+    /// branch would cancel the loads after it). The index is only a guess of the node's; a
+    /// slot of another tag names a node the lookup will not read, so it is not guessed.
     #[inline]
     pub(crate) fn touch(&self, hash: u64) -> u32 {
-        (self.slots[self.pos(hash)] as u32).wrapping_sub(1)
+        let s = self.slots[self.pos(hash)];
+        let other = u32::from((s >> 32) as u32 != (hash >> 32) as u32);
+        (s as u32).wrapping_sub(1) | other.wrapping_neg()
     }
 
     /// The index stored under `hash` for which `is(idx)` holds, or the position of the
