@@ -9,6 +9,11 @@
 //! offsets whose cells are free around the body (cut from bit rows of the padded grid once
 //! per expansion). Tested against the candidate-by-candidate tests through the successor
 //! generator's equivalence with `Profile::check_move`.
+//!
+//! A body move's translation-invariant reach rules are sets too ([`FootMasks::body_targets`]):
+//! over foot 1's offset `e` after the move, foot `k` lands at `e` plus its offset from foot
+//! 1, so "foot k stays within reach with its leg clear" is foot k's candidate set shifted by
+//! that vector (a shift of the bit set, cut to the columns that stay in the square).
 
 use super::offset_tables::ShapeTables;
 use super::packing::Packing;
@@ -33,6 +38,9 @@ pub(crate) struct FootMasks {
     /// Per foot `i`, other foot `j` and offset `oj` of `j`: the offsets of `i` whose leg does
     /// not cross `j`'s.
     clear: Vec<u64>,
+    /// Per column shift `dx` in `-2R..=2R` (at `dx + 2R`), the offsets whose column shifted
+    /// by `dx` stays inside the offset square.
+    cols: Vec<u64>,
     /// The cells a foot may stand on, one bit row per row of the padded grid (a spare
     /// word at the end of each, so that a cut never reads past it).
     rows: Vec<u64>,
@@ -43,7 +51,8 @@ impl FootMasks {
     /// Bytes of the sets for `n` offsets on a padded grid of `pad_w` x `pad_h` cells.
     pub(crate) fn bytes_for(n: usize, pad_w: usize, pad_h: usize) -> u64 {
         let words = n.div_ceil(64);
-        ((4 + 16 + 16 * n) * words + pad_h * (pad_w / 64 + 2)) as u64 * 8
+        let shifts = 2 * (n as f64).sqrt().round() as usize - 1;
+        ((4 + 16 + 16 * n + shifts) * words + pad_h * (pad_w / 64 + 2)) as u64 * 8
     }
 
     /// The sets of `t` (for the offsets of `pk`), over the padded grid `padded_foot`
@@ -89,6 +98,16 @@ impl FootMasks {
                 }
             }
         }
+        let r = (side - 1) / 2;
+        let mut cols = vec![0u64; (4 * r + 1) * words];
+        for (k, dx) in (-2 * r as isize..=2 * r as isize).enumerate() {
+            for o in 0..n {
+                let x = (o % side) as isize + dx;
+                if (0..side as isize).contains(&x) {
+                    set(&mut cols[k * words..], o);
+                }
+            }
+        }
         let row_words = pad_w / 64 + 2;
         let pad_h = padded_foot.len() / pad_w.max(1);
         let mut rows = vec![0u64; pad_h * row_words];
@@ -104,6 +123,7 @@ impl FootMasks {
             cands,
             covers,
             clear,
+            cols,
             rows,
             row_words,
         })
@@ -163,6 +183,48 @@ impl FootMasks {
             }
         }
         m
+    }
+}
+
+impl FootMasks {
+    /// The offsets `e` that foot 1 may take in a body move from feet at offsets `offs`
+    /// (`rel` their `(dx, dy)`), as far as the translation-invariant reach rules go: every
+    /// foot within reach of the new body with its leg clear of the body's centre lines
+    /// (foot `k` lands at offset `e + offs[k] - offs[0]`), the body moving (`e` is not
+    /// `offs[0]`). Into `out`'s first [`words`](Self::words).
+    #[inline]
+    pub(crate) fn body_targets(&self, offs: &[u32; 4], rel: &[(i32, i32); 4], out: &mut OffsetSet) {
+        let words = self.words;
+        let r = (self.side - 1) / 2;
+        out[..words].copy_from_slice(&self.cands[..words]);
+        for k in 1..4 {
+            let dx = rel[k].0 - rel[0].0;
+            let shift = offs[k] as isize - offs[0] as isize;
+            let cols = &self.cols[(dx + 2 * r as i32) as usize * words..];
+            let cands = &self.cands[k * words..(k + 1) * words];
+            for (w, o) in out[..words].iter_mut().enumerate() {
+                *o &= bits_at(cands, (w * 64) as isize + shift) & cols[w];
+            }
+        }
+        out[offs[0] as usize / 64] &= !(1u64 << (offs[0] % 64));
+    }
+}
+
+/// The 64 bits of `words` from bit `start` on (zeros outside).
+#[inline]
+fn bits_at(words: &[u64], start: isize) -> u64 {
+    let word = |i: isize| {
+        usize::try_from(i)
+            .ok()
+            .and_then(|i| words.get(i))
+            .copied()
+            .unwrap_or(0)
+    };
+    let (w, b) = (start.div_euclid(64), start.rem_euclid(64) as u32);
+    if b == 0 {
+        word(w)
+    } else {
+        (word(w) >> b) | (word(w + 1) << (64 - b))
     }
 }
 

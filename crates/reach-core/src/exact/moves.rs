@@ -340,36 +340,41 @@ impl<'a> MoveGen<'a> {
         }
         let (f0x, f0y) = t.dxy(offs[0]);
         let rel = offs.map(|o| t.dxy(o));
-        for &e in &t.disc {
-            // New body at foot1's cell minus e, so foot1's new offset is e and the body moves
-            // by d = offset(foot1) - e.
-            let (ex, ey) = t.dxy(e);
-            let (ddx, ddy) = (f0x - ex, f0y - ey);
-            if (ddx, ddy) == (0, 0) {
-                continue;
+        // Foot1's offsets after the move that keep every foot within reach and clear of the
+        // body (what `moved_offsets` decides one translation at a time), ascending.
+        let mut moves = [0u64; MAX_WORDS];
+        masks.body_targets(&offs, &rel, &mut moves);
+        for (w, &word) in moves[..masks.words()].iter().enumerate() {
+            let mut m = word;
+            while m != 0 {
+                let e = (w * 64) as u32 + m.trailing_zeros();
+                m &= m - 1;
+                // New body at foot1's cell minus e, so foot1's new offset is e and the body
+                // moves by d = offset(foot1) - e.
+                let (ex, ey) = t.dxy(e);
+                let (ddx, ddy) = (f0x - ex, f0y - ey);
+                let nb = b.offset(ddx, ddy);
+                if !self.padded[(base + (ddy * self.pad_w + ddx) as isize) as usize]
+                    || !self.in_window(nb)
+                {
+                    continue;
+                }
+                // Foot k keeps its offset from foot1 (all inside the square).
+                let next = offs.map(|o| (o + e).wrapping_sub(offs[0]));
+                if !t.tension_ok(&next) {
+                    continue;
+                }
+                if PAIRS
+                    .iter()
+                    .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
+                {
+                    continue;
+                }
+                out.push(Node::new(
+                    pk.pack(pk.cell_index(nb), next),
+                    Some(Limb::Body),
+                ));
             }
-            let nb = b.offset(ddx, ddy);
-            if !self.padded[(base + (ddy * self.pad_w + ddx) as isize) as usize]
-                || !self.in_window(nb)
-            {
-                continue;
-            }
-            let Some(next) = moved_offsets(pk, t, &rel, e, (ddx, ddy)) else {
-                continue;
-            };
-            if !t.tension_ok(&next) {
-                continue;
-            }
-            if PAIRS
-                .iter()
-                .any(|&(i, j)| t.crosses(i, next[i], j, next[j]))
-            {
-                continue;
-            }
-            out.push(Node::new(
-                pk.pack(pk.cell_index(nb), next),
-                Some(Limb::Body),
-            ));
         }
     }
 
