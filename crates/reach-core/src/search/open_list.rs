@@ -13,7 +13,9 @@ use std::hash::Hash;
 ///
 /// The ordered map is walked only when a bucket is opened or emptied; a push finds its
 /// bucket by one hash lookup (a search pushes a few dozen nodes an expansion into a handful
-/// of buckets, and a walk of the ordered map cost about 180 instructions a push).
+/// of buckets, and a walk of the ordered map cost about 180 instructions a push), or none
+/// when it goes where the push before it went (most of one expansion's successors share
+/// their `(f, g)`).
 #[derive(Clone, Debug)]
 pub struct OpenList<G = u32> {
     /// The non-empty buckets in pop order, each with its slot in `stacks`.
@@ -23,6 +25,8 @@ pub struct OpenList<G = u32> {
     stacks: Vec<Vec<u32>>,
     /// Slots of emptied buckets, reused first.
     spare: Vec<usize>,
+    /// The key and slot of the last push, while that bucket is open.
+    last: Option<(u64, G, usize)>,
     len: usize,
     cap: usize,
 }
@@ -34,6 +38,7 @@ impl<G> Default for OpenList<G> {
             slots: Default::default(),
             stacks: Vec::new(),
             spare: Vec::new(),
+            last: None,
             len: 0,
             cap: 0,
         }
@@ -44,9 +49,16 @@ impl<G: Ord + Copy + Hash> OpenList<G> {
     /// Queues node `idx` with priority `f` and path cost `g`.
     #[inline]
     pub fn push(&mut self, f: u64, g: G, idx: u32) {
-        let slot = match self.slots.get(&(f, g)) {
-            Some(&s) => s,
-            None => self.open_bucket(f, g),
+        let slot = match self.last {
+            Some((lf, lg, s)) if lf == f && lg == g => s,
+            _ => {
+                let s = match self.slots.get(&(f, g)) {
+                    Some(&s) => s,
+                    None => self.open_bucket(f, g),
+                };
+                self.last = Some((f, g, s));
+                s
+            }
         };
         let b = &mut self.stacks[slot];
         let before = b.capacity();
@@ -79,6 +91,9 @@ impl<G: Ord + Copy + Hash> OpenList<G> {
             first.remove();
             self.slots.remove(&(f, g));
             self.spare.push(slot);
+            if self.last.is_some_and(|(_, _, s)| s == slot) {
+                self.last = None;
+            }
         }
         self.len -= 1;
         Some((g, idx))
@@ -110,5 +125,17 @@ mod tests {
         let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.1)).collect();
         assert_eq!(order, [13, 12, 11, 10]);
         assert!(o.is_empty());
+    }
+
+    #[test]
+    fn a_push_after_its_bucket_was_emptied_and_reused_opens_it_again() {
+        let mut o: OpenList = OpenList::default();
+        o.push(5, 1, 10);
+        assert_eq!(o.pop(), Some((1, 10)));
+        // The emptied bucket's slot now holds (3, 1); the next (5, 1) must not land in it.
+        o.push(3, 1, 11);
+        o.push(5, 1, 12);
+        let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.1)).collect();
+        assert_eq!(order, [11, 12]);
     }
 }
