@@ -231,3 +231,56 @@ fn bits_at(words: &[u64], start: isize) -> u64 {
 fn set(words: &mut [u64], bit: usize) {
     words[bit / 64] |= 1 << (bit % 64);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::moves::moved_offsets;
+    use crate::search::Budget;
+    use crate::{Env, Robot, World};
+
+    /// The body-move sets are exactly the translations `moved_offsets` accepts one at a
+    /// time, at reaches whose offset sets take one word, two, and several (shifts across
+    /// word boundaries in both directions).
+    #[test]
+    fn body_targets_are_the_translations_moved_offsets_accepts() {
+        let term = Termination::start(Budget::default());
+        for reach in [2.5, 5.0, 7.0, 12.0] {
+            let env = Env::new(World::empty(40, 40), Robot::new(reach));
+            let pk = Packing::new(&env).expect("packs");
+            let t = ShapeTables::budgeted(pk, env.reach_sq(), &term)
+                .expect("fits")
+                .expect("small enough");
+            let pad = 40 + 4 * pk.reach_cells() as usize;
+            let masks = FootMasks::new(&t, &pk, &vec![true; pad * pad], pad, &term).expect("fits");
+            let mut seed = 12345u64;
+            let mut pick = || {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                t.disc[(seed >> 33) as usize % t.disc.len()]
+            };
+            let mut accepted = 0;
+            for _ in 0..300 {
+                let offs = [pick(), pick(), pick(), pick()];
+                let rel = offs.map(|o| t.dxy(o));
+                let mut got = [0u64; MAX_WORDS];
+                masks.body_targets(&offs, &rel, &mut got);
+                for o in 0..masks.n {
+                    let (ex, ey) = t.dxy(o as u32);
+                    let d = (rel[0].0 - ex, rel[0].1 - ey);
+                    let want = t.in_reach(o as u32)
+                        && d != (0, 0)
+                        && moved_offsets(&pk, &t, &rel, o as u32, d).is_some();
+                    assert_eq!(
+                        got[o / 64] >> (o % 64) & 1 == 1,
+                        want,
+                        "reach {reach} {offs:?} {o}"
+                    );
+                    accepted += usize::from(want);
+                }
+            }
+            assert!(accepted > 0, "reach {reach}: some translations pass");
+        }
+    }
+}
