@@ -480,13 +480,22 @@ impl Patterns {
     /// window); `None` when one is unreachable.
     fn distances(&self, pk: &Packing, key: u64) -> Option<[u32; 6]> {
         let (body, offs) = pk.unpack(key);
-        let b = pk.cell(body);
-        let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
         let mut d = [0u32; 6];
-        if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-            return Some(d);
-        }
-        let l = (y * self.ww + x) as usize;
+        // A window that is the whole grid (astar's, wastar's) is indexed by the body's
+        // cell index, without the division that finds its row.
+        let whole = self.lo == Cell::new(0, 0)
+            && pk.cell_index(Cell::new(0, 1)) == self.ww as u32
+            && (self.ww * self.wh) as usize == pk.cells();
+        let l = if whole {
+            body as usize
+        } else {
+            let b = pk.cell(body);
+            let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
+            if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
+                return Some(d);
+            }
+            (y * self.ww + x) as usize
+        };
         for (k, t) in self.tables.iter().enumerate() {
             let pid = t.pid[offs[t.i] as usize * self.n + offs[t.j] as usize];
             if pid == NONE {
