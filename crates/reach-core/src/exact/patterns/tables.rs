@@ -456,16 +456,14 @@ impl Patterns {
     /// action-level tables, in whole microseconds of execution time for time tables.
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
         let d = self.distances(pk, key)?;
-        let best = |sum: fn(u32, u32) -> u32| {
-            self.pairings
-                .iter()
-                .map(|&(a, b)| sum(d[a], d[b]))
-                .max()
-                .unwrap_or(0)
-        };
+        let mut best = 0;
+        for &(a, b) in &self.pairings {
+            best = best.max(d[a] + d[b]);
+        }
+        // Halving (rounded up) is monotone, so it may follow the max.
         Some(match self.unit_us {
-            None => best(|a, b| (a + b).div_ceil(2)),
-            Some(_) => best(|a, b| a + b),
+            None => best.div_ceil(2),
+            Some(_) => best,
         })
     }
 
