@@ -452,16 +452,14 @@ impl Patterns {
     /// action-level tables, in whole microseconds of execution time for time tables.
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
         let d = self.distances(pk, key)?;
-        let best = |sum: fn(u32, u32) -> u32| {
-            self.pairings
-                .iter()
-                .map(|&(a, b)| sum(d[a], d[b]))
-                .max()
-                .unwrap_or(0)
-        };
+        let mut best = 0;
+        for &(a, b) in &self.pairings {
+            best = best.max(d[a] + d[b]);
+        }
+        // Halving (rounded up) is monotone, so it may follow the max.
         Some(match self.unit_us {
-            None => best(|a, b| (a + b).div_ceil(2)),
-            Some(_) => best(|a, b| a + b),
+            None => best.div_ceil(2),
+            Some(_) => best,
         })
     }
 
@@ -476,13 +474,22 @@ impl Patterns {
     /// window); `None` when one is unreachable.
     fn distances(&self, pk: &Packing, key: u64) -> Option<[u32; 6]> {
         let (body, offs) = pk.unpack(key);
-        let b = pk.cell(body);
-        let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
         let mut d = [0u32; 6];
-        if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-            return Some(d);
-        }
-        let l = (y * self.ww + x) as usize;
+        // A window that is the whole grid (astar's, wastar's) is indexed by the body's
+        // cell index, without the division that finds its row.
+        let whole = self.lo == Cell::new(0, 0)
+            && pk.cell_index(Cell::new(0, 1)) == self.ww as u32
+            && (self.ww * self.wh) as usize == pk.cells();
+        let l = if whole {
+            body as usize
+        } else {
+            let b = pk.cell(body);
+            let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
+            if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
+                return Some(d);
+            }
+            (y * self.ww + x) as usize
+        };
         for (k, t) in self.tables.iter().enumerate() {
             let pid = t.pid[offs[t.i] as usize * self.n + offs[t.j] as usize];
             if pid == NONE {
