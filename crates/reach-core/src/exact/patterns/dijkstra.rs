@@ -107,6 +107,21 @@ impl Costs for TimeCosts<'_> {
     }
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Tests only: action-level builds on this thread walk the listed body moves, as
+    /// before the class sets, to compare the two.
+    pub(super) static LISTED_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether this build walks the listed body moves under action levels too (tests only).
+fn listed_only() -> bool {
+    #[cfg(test)]
+    return LISTED_ONLY.with(std::cell::Cell::get);
+    #[cfg(not(test))]
+    false
+}
+
 /// Sets `dist[s2]` to level `nd` and queues it when that is shorter. Under uniform costs
 /// the caller has made the queue long enough.
 #[inline(always)]
@@ -146,7 +161,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     let mut dist = vec![C::D::at(0); cells * np];
     // Under uniform costs the body moves run on per-class sets ([`Classes`]); under time
     // on the listed moves.
-    let mut classes = if C::UNIFORM {
+    let mut classes = if C::UNIFORM && !listed_only() {
         let c = Classes::new(f, sp);
         held.grow(c.bytes())?;
         Some(c)
@@ -226,8 +241,9 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     }
     // Per listed move, the step in `dist` from its source state to its target (for cells
     // far enough from the window's edge that no move leaves it).
-    let mut deltas = vec![0isize; if C::UNIFORM { 0 } else { sp.moves.len() }];
-    for p in 0..if C::UNIFORM { 0 } else { np } {
+    let listed = classes.is_none();
+    let mut deltas = vec![0isize; if listed { sp.moves.len() } else { 0 }];
+    for p in 0..if listed { np } else { 0 } {
         let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
         for (m, d) in sp.moves[range.clone()].iter().zip(&mut deltas[range]) {
             let step = i64::from(m.dy) * i64::from(f.ww) + i64::from(m.dx);
@@ -243,7 +259,7 @@ pub(super) fn build_table<C: Costs, M: Mask>(
     // Per pair, the bounding box of its body steps: a cell whose box stays in the window
     // walks its moves without testing each target's place.
     let reach2 = 2 * sh.r;
-    let bbox: Vec<[i32; 4]> = (0..if C::UNIFORM { 0 } else { np })
+    let bbox: Vec<[i32; 4]> = (0..if listed { np } else { 0 })
         .map(|p| {
             let range = sp.moves_start[p] as usize..sp.moves_start[p + 1] as usize;
             sp.moves[range].iter().fold(

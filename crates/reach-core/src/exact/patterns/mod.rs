@@ -253,6 +253,58 @@ mod tests {
         assert!(tighter > 0, "the leg rule tightened no state");
     }
 
+    /// The class sets of the action-level build give the distances the listed body moves
+    /// give, state by state: under `strict` cells (legs clear of the obstacle) and the
+    /// paper's, each tension rule, reach 3 and 5, toward a configuration and a body cell,
+    /// with and without a level cap, in a window smaller than the world.
+    #[test]
+    fn class_sets_give_the_listed_moves_distances() {
+        let term = Termination::start(Budget::default());
+        let world = obstacle_world();
+        for reach in [3.0, 5.0] {
+            let env = Env::new(world.clone(), Robot::new(reach));
+            let pk = Packing::new(&env).expect("packs");
+            let goal = Config::default_stance(Cell::new(3, 7));
+            for t in [Tension::Box, Tension::Spanning, Tension::Free] {
+                let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+                for profile in [Profile::strict(), Profile::paper()] {
+                    let cells = CellMask::new(&MoveGen::new(
+                        &Problem::new(env.clone(), profile, goal, goal),
+                        pk,
+                    ));
+                    let specs = [
+                        TableSpec::new(
+                            PatternGoal::Config(goal),
+                            (Cell::new(0, 0), Cell::new(11, 10)),
+                            ALL_PAIRINGS,
+                        ),
+                        TableSpec {
+                            cap: Some(6),
+                            ..TableSpec::new(
+                                PatternGoal::Body(Cell::new(9, 8)),
+                                (Cell::new(1, 2), Cell::new(10, 9)),
+                                &[1],
+                            )
+                        },
+                    ];
+                    for spec in &specs {
+                        let build = |listed: bool| {
+                            dijkstra::LISTED_ONLY.with(|l| l.set(listed));
+                            let (tab, _) =
+                                Patterns::build_spec(&pk, &shapes, &cells, spec, 1, &term)
+                                    .expect("tables");
+                            dijkstra::LISTED_ONLY.with(|l| l.set(false));
+                            tab.all_distances()
+                        };
+                        let (sets, listed) = (build(false), build(true));
+                        assert!(listed.iter().flatten().any(Option::is_some));
+                        assert_eq!(sets, listed, "reach {reach}, {t:?}, {spec:?}");
+                    }
+                }
+            }
+        }
+    }
+
     /// Breadth-first distances to `goal` over the problem's moves (strict moves are
     /// reversible: searched from the goal) of every state within `depth` moves of it, with
     /// the moves between them; exact for each (a breadth-first layer is its distance).
