@@ -30,6 +30,8 @@ pub(super) trait Mask:
     fn has(self, o: u32) -> bool;
     /// Whether the set is empty.
     fn is_zero(self) -> bool;
+    /// The bits of `self` not in `o`.
+    fn and_not(self, o: Self) -> Self;
     /// The set's size.
     fn count(self) -> u32;
     /// Every index moved up by `k` (down for negative `k`); bits moved out are lost.
@@ -52,11 +54,17 @@ impl Mask for u128 {
     }
     #[inline(always)]
     fn has(self, o: u32) -> bool {
-        self >> o & 1 == 1
+        // One 64-bit word and a shift, not a 128-bit shift.
+        let w = if o < 64 { self as u64 } else { (self >> 64) as u64 };
+        w >> (o & 63) & 1 == 1
     }
     #[inline(always)]
     fn is_zero(self) -> bool {
         self == 0
+    }
+    #[inline(always)]
+    fn and_not(self, o: u128) -> u128 {
+        self & !o
     }
     #[inline(always)]
     fn count(self) -> u32 {
@@ -72,13 +80,21 @@ impl Mask for u128 {
     }
     #[inline(always)]
     fn bits(self) -> impl Iterator<Item = u32> {
-        let mut m = self;
+        // Word by word: a 64-bit count and clear per bit (the hottest loop of a table
+        // build), not their 128-bit forms.
+        let (mut lo, mut hi) = (self as u64, (self >> 64) as u64);
         std::iter::from_fn(move || {
-            (m != 0).then(|| {
-                let b = m.trailing_zeros();
-                m &= m - 1;
-                b
-            })
+            if lo != 0 {
+                let b = lo.trailing_zeros();
+                lo &= lo - 1;
+                Some(b)
+            } else if hi != 0 {
+                let b = hi.trailing_zeros();
+                hi &= hi - 1;
+                Some(64 + b)
+            } else {
+                None
+            }
         })
     }
 }
@@ -134,6 +150,10 @@ impl<const W: usize> Mask for Wide<W> {
     #[inline(always)]
     fn is_zero(self) -> bool {
         self.0.iter().all(|&w| w == 0)
+    }
+    #[inline(always)]
+    fn and_not(self, o: Self) -> Self {
+        Self(std::array::from_fn(|k| self.0[k] & !o.0[k]))
     }
     #[inline(always)]
     fn count(self) -> u32 {
@@ -207,6 +227,10 @@ mod tests {
             for o in 0..128 {
                 assert_eq!(w.has(o), x.has(o));
             }
+            let y = u128::from(next()) << 64 | u128::from(next());
+            let v = y.bits().fold(Wide::<4>::ZERO, |m, o| m | Wide::bit(o));
+            let got: Vec<u32> = w.and_not(v).bits().collect();
+            assert_eq!(got, x.and_not(y).bits().collect::<Vec<_>>());
         }
         let top = Wide::<4>::bit(255);
         assert_eq!(top.shifted(-255), Wide::bit(0));
