@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The Python module's checks, as a user meets the module: a fresh virtual environment,
-# `pip wheel ./crates/reach-py` (maturin builds the wheel, compiling reach-core and
-# reach-render in release) and `pip install ./crates/reach-py`, the pytest suite against the
-# `reach` binary of this checkout, the type stub against the built module, and
-# examples/quickstart.ipynb executed (written executed to out/quickstart.ipynb, a CI
-# artifact); and the source distribution (`maturin sdist`) holds everything a build needs:
-# it installs into a second fresh environment (compiled beside pytest and the notebook).
-# Run from anywhere; needs python3 (3.9+; 3.11+ for the lock check's tomllib) with its venv
-# module, and installs Debian's python3-venv when that is missing.
+# `pip wheel ./crates/reach-py` (maturin builds the wheel: PyO3, rust-numpy and the module,
+# on the crates the root's release build compiled) and `pip install ./crates/reach-py`, the
+# pytest suite against the `reach` binary of this checkout, the type stub against the built
+# module, and examples/quickstart.ipynb executed (written executed to out/quickstart.ipynb, a
+# CI artifact); and the source distribution (`maturin sdist`) holds everything a build
+# reads: it installs into a second fresh environment.
+# Run from anywhere; needs python3 (3.9+) with its venv module, and installs Debian's
+# python3-venv when that is missing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -22,57 +22,17 @@ timed() {
   echo "-- $what: $((SECONDS - start)) s"
 }
 
-# Every cargo step below builds into the main workspace's target/, so that the crates.io
-# dependencies the module shares with the `reach` binary are compiled once, for clippy (by
-# the main clippy and doc stages) as for the wheel (by the release stage). That needs the
-# same features on both sides (checked below) and the same profiles (crates/reach-py's
-# Cargo.toml mirrors the root's). Our own crates are compiled again all the same: cargo
-# tells a path crate's builds apart by its path relative to the workspace root.
-export CARGO_TARGET_DIR=$root/target
+# crates/reach-py is a member of the root workspace (one Cargo.lock, one set of profiles,
+# one target/): the wheel's build reuses the crates the root's release build compiled,
+# reach-core, reach-render and reach-bench among them, when their features are the same on
+# both sides (checked below), and compiles only PyO3, rust-numpy and the module itself. Its
+# fmt and clippy are the root's (`cargo fmt --all`, `cargo clippy --workspace` in .ci/run).
 
-echo "== python: fmt and clippy of crates/reach-py (its own workspace)"
-cargo fmt --manifest-path "$manifest" --check
-timed clippy cargo clippy --manifest-path "$manifest" --all-targets --locked -- -D warnings
-
-echo "== python: crates/reach-py/Cargo.lock pins what Cargo.lock pins"
-python3 - <<'PY'
-import sys, tomllib
-def versions(path):
-    out = {}
-    for p in tomllib.load(open(path, "rb"))["package"]:
-        out.setdefault(p["name"], set()).add(p["version"])
-    return out
-main, py = versions("Cargo.lock"), versions("crates/reach-py/Cargo.lock")
-# Each version the module locks must be one the workspace locks (the workspace may lock more
-# versions of a crate for dependencies the module lacks, e.g. windows-sys).
-drift = sorted(n for n in py if n in main and not py[n] <= main[n])
-for n in drift:
-    print(f"crates/reach-py/Cargo.lock: {n} {sorted(py[n])} but Cargo.lock has {sorted(main[n])}",
-          file=sys.stderr)
-if drift:
-    print("copy Cargo.lock to crates/reach-py/ and run `cargo metadata --manifest-path "
-          "crates/reach-py/Cargo.toml` to re-pin", file=sys.stderr)
-    sys.exit(1)
-print(f"{sum(n in main for n in py)} shared crates at the same versions")
-
-# The same profiles (package overrides aside that name a crate only one side builds), or
-# nothing the root compiled is reused.
-def profiles(path):
-    out = tomllib.load(open(path, "rb")).get("profile", {})
-    for p in out.values():
-        p["package"] = {n: v for n, v in p.get("package", {}).items()
-                        if n == "*" or (n in main and n in py)}
-    return out
-if profiles("Cargo.toml") != profiles("crates/reach-py/Cargo.toml"):
-    print("crates/reach-py/Cargo.toml's [profile.*] differ from Cargo.toml's: copy them",
-          file=sys.stderr)
-    sys.exit(1)
-PY
-
-echo "== python: the crates both workspaces build have the same features (compiled once)"
+echo "== python: the crates the binary and the module both build have the same features (compiled once)"
 # A crate whose features differ between the two builds is compiled twice, and with it every
-# crate above it (serde's or nalgebra's: 90 s of CI). The cure is a features-only dependency
-# in the root Cargo.toml or in crates/reach-py/Cargo.toml (both hold a list).
+# crate above it (serde's or nalgebra's: 90 s of CI; reach-core's: our crates again). The
+# cure is a features-only dependency in the root Cargo.toml or in crates/reach-py/Cargo.toml
+# (both hold a list).
 tree() { cargo tree --locked -e normal,build --prefix none -f '{p} {f}' "$@"; }
 ROOT_TREE=$(tree) PY_TREE=$(tree --manifest-path "$manifest") python3 - <<'PY'
 import os, re, sys
@@ -80,10 +40,6 @@ def features(var):
     out = {}
     for line in os.environ[var].splitlines():
         line = re.sub(r" \(\*\)$", "", line.strip())  # (*): printed in full before
-        # Our own crates (a path source) compile again for the module whatever their
-        # features (the root's reach-core has `testing`, for its test build).
-        if " (/" in line:
-            continue
         m = re.match(r"(\S+ v\S+)(?: \([^)]*\))*(?: (\S+))?$", line.strip())
         if m:
             out.setdefault(m[1], set()).add(m[2] or "")
@@ -91,7 +47,7 @@ def features(var):
 root, py = features("ROOT_TREE"), features("PY_TREE")
 shared = sorted(set(root) & set(py))
 if not shared:
-    sys.exit("cargo tree printed no crate both workspaces build")
+    sys.exit("cargo tree printed no crate both builds compile")
 drift = [n for n in shared if root[n] != py[n]]
 for n in drift:
     print(f"{n}: the root builds it with {sorted(root[n])}, crates/reach-py with {sorted(py[n])}",
@@ -182,21 +138,23 @@ timed "pip install ./crates/reach-py" "$py" -m pip install ./crates/reach-py
 echo "== python: the source distribution builds and installs on its own"
 (cd crates/reach-py && "$venv/bin/maturin" sdist --out "$tmp/sdist")
 sdist=$(echo "$tmp"/sdist/reachbot-*.tar.gz)
-# What the build reads outside Rust sources: the bundled font (include_bytes!), the locks.
+# What the build reads outside Rust sources: the bundled font (include_bytes!), the lock.
 tar tzf "$sdist" >"$tmp/sdist.txt"
-for needed in reach-render/fonts/DejaVuSans.ttf reach-py/Cargo.lock Cargo.lock; do
+for needed in crates/reach-render/fonts/DejaVuSans.ttf crates/reach-py/Cargo.toml Cargo.lock; do
   grep -qx "reachbot-[^/]*/$needed" "$tmp/sdist.txt" || {
     echo "$sdist lacks $needed"
     exit 1
   }
 done
 new_venv "$tmp/venv-sdist"
-# Its crates are compiled from the sdist's own sources (their paths differ from the
-# checkout's, so nothing of ours is reused from target/); only crates.io dependencies are.
-# That compile (one core most of the time: reach-core) runs beside pytest and the notebook
-# (one core: Python driving the module and the `reach` binary), niced so that they keep
-# their core; its output is printed when it is waited for.
-beside sdist nice -n 10 "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
+# Built in a temporary folder from the sdist's own files, into this checkout's target/: its
+# crates sit at the same paths relative to its workspace root as here, so cargo takes them
+# for the crates the wheel's build compiled and compiles nothing, once it has found every
+# file each crate's build read (rustc's dep-info: sources, include_bytes! data such as the
+# bundled font, build scripts' inputs) in the sdist, with its manifests and lock accepted.
+# A file missing from it makes cargo compile that crate from the sdist, and fail.
+timed "pip install the sdist" env CARGO_TARGET_DIR="$root/target" \
+  "$tmp/venv-sdist/bin/python" -m pip install --quiet "$sdist"
 
 echo "== python: the type stub matches the module"
 "$py" -m mypy.stubtest reachbot
@@ -211,8 +169,7 @@ echo "== python: examples/quickstart.ipynb"
 timed notebook "$py" scripts/ci/execute_notebook.py examples/quickstart.ipynb out/quickstart.ipynb \
   --animations 2
 
-echo "== python: the source distribution's install (started before the type stub)"
-await sdist "pip install the sdist" "the type stub, pytest and the notebook"
+echo "== python: the module from the source distribution"
 # Away from the checkout, so that nothing but the installed module is imported.
 (cd "$tmp" && "$tmp/venv-sdist/bin/python" - "$root/scenarios/cluttered.ron" <<'PY'
 import sys, reachbot
