@@ -310,6 +310,60 @@ impl<T: SweepInt> BodyMove<T> {
             .chain(std::iter::once(Condition::Tension))
     }
 
+    /// The conditions that may fail somewhere along the move ([`Self::may_fail`]): the
+    /// sweeps decide only these.
+    fn pruned(&self) -> impl Iterator<Item = Condition> + '_ {
+        let boxes = self.swept_boxes();
+        self.conditions().filter(move |&c| self.may_fail(c, &boxes))
+    }
+
+    /// The closed bounding boxes (scale 1) of what each leg sweeps, the triangle of its
+    /// shoulder's two ends and its foot, and (last) of the body square's two ends: every
+    /// intermediate leg and body lies inside its box.
+    fn swept_boxes(&self) -> [(V2<T>, V2<T>); 5] {
+        let two = T::from(2);
+        let hull = |pts: &[V2<T>]| {
+            let mut lo = pts[0];
+            let mut hi = pts[0];
+            for p in &pts[1..] {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            (lo, hi)
+        };
+        let zero = V2::new(T::zero(), T::zero());
+        let mut out = [(zero, zero); 5];
+        for (i, (ox, oy)) in CORNER_OFFSETS.into_iter().enumerate() {
+            let a0 = V2::new(T::from(2 * i64::from(ox)), T::from(2 * i64::from(oy)));
+            out[i] = hull(&[a0, a0 + self.delta, self.feet[i]]);
+        }
+        let corner = V2::new(two, two);
+        out[4] = hull(&[zero, corner, self.delta, self.delta + corner]);
+        out
+    }
+
+    /// Whether condition `c` can fail anywhere along the move: `false` only where the
+    /// swept boxes prove it cannot (two legs whose boxes are apart never touch; a leg or
+    /// the body whose box stays off an obstacle's open interior never enters it), which
+    /// skips its roots without changing any verdict or failure.
+    fn may_fail(&self, c: Condition, boxes: &[(V2<T>, V2<T>); 5]) -> bool {
+        let apart = |(alo, ahi): (V2<T>, V2<T>), (blo, bhi): (V2<T>, V2<T>)| {
+            (0..2).any(|k| ahi[k] < blo[k] || bhi[k] < alo[k])
+        };
+        let off_open = |(alo, ahi): (V2<T>, V2<T>), k: usize| {
+            let (_, lo, hi) = self.obstacles[k];
+            (0..2).any(|d| ahi[d] <= lo[d] || alo[d] >= hi[d])
+        };
+        match c {
+            Condition::LegsCross(i, j) => !apart(boxes[i], boxes[j]),
+            Condition::BodyThroughObstacle(k) => !off_open(boxes[4], k),
+            Condition::LegThroughObstacle(k, i) => !off_open(boxes[i], k),
+            Condition::LegThroughBody(_) | Condition::Tension => true,
+        }
+    }
+
     /// The earliest parameter in (0, 1) at which condition `c` fails, as the start of the
     /// first bad stretch: a root where it fails there, or the root (or 0) opening an open
     /// interval on which it fails. `ends` are the scenes at 0, 1 and 1/2.
@@ -400,16 +454,25 @@ impl<T: SweepInt> BodyMove<T> {
         }
         let ends = self.ends();
         let mut w = Self::work();
-        self.conditions()
+        self.pruned()
             .all(|c| self.first_bad(c, &ends, &mut w).is_none())
     }
 
     /// The first failure and where its illegal stretch begins.
     fn failure_along(&self, boom_min: f64) -> Option<(Param<T>, MotionCause)> {
+        self.failure_over(boom_min, self.pruned())
+    }
+
+    /// [`Self::failure_along`] among `conditions` (and the legs' lengths).
+    fn failure_over(
+        &self,
+        boom_min: f64,
+        conditions: impl Iterator<Item = Condition>,
+    ) -> Option<(Param<T>, MotionCause)> {
         let ends = self.ends();
         let mut w = Self::work();
         let mut best: Option<(Param<T>, MotionCause)> = None;
-        for c in self.conditions() {
+        for c in conditions {
             if let Some(t) = self.first_bad(c, &ends, &mut w) {
                 if best.is_none_or(|(b, _)| t.less(b)) {
                     best = Some((t, c.cause(self)));
@@ -659,5 +722,63 @@ mod tests {
         }
         // Pinned: 679 moves with legal ends, 20 of them blocked (sampling finds all 20 here).
         assert_eq!((legal, sampled_fail, exact_fail), (679, 20, 20));
+    }
+
+    #[test]
+    fn skipping_conditions_the_swept_boxes_rule_out_changes_no_failure() {
+        // 20,000 random body moves (SplitMix64, seed 9), ends legal or not, feet stretched
+        // outwards from the default stance or anywhere within 5 cells (half each), one to
+        // three obstacles near the body: the earliest failure over
+        // the conditions the boxes leave equals the one over every condition, and a skipped
+        // condition is bad at none of 64 samples of the move.
+        let mut r = reach_bench::rng::SplitMix64::new(9);
+        let (mut kept, mut all, mut failing) = (0usize, 0usize, 0usize);
+        for _ in 0..20_000 {
+            let mut w = crate::World::empty(20, 20);
+            let body = Cell::new(r.range(6, 13) as i32, r.range(6, 13) as i32);
+            for _ in 0..r.range(1, 3) {
+                let x = body.x + r.range(-6, 5) as i32;
+                let y = body.y + r.range(-6, 5) as i32;
+                let (sx, sy) = (r.range(0, 3) as i32, r.range(0, 3) as i32);
+                w.obstacles
+                    .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
+            }
+            let env = Env::new(w, crate::Robot::new(5.0));
+            let mut from = Config::default_stance(body);
+            let stretched = r.range(0, 1) == 0;
+            for (i, foot) in from.feet.iter_mut().enumerate() {
+                let (ox, oy) = crate::model::STANCE_OFFSETS[i];
+                *foot = if stretched {
+                    foot.offset(ox * r.range(0, 3) as i32, oy * r.range(0, 3) as i32)
+                } else {
+                    body.offset(r.range(-5, 5) as i32, r.range(-5, 5) as i32)
+                };
+            }
+            let to = body.offset(r.range(-5, 5) as i32, r.range(-5, 5) as i32);
+            if to == body {
+                continue;
+            }
+            let mv = BodyMove::<i128>::new(&env, &from, to);
+            kept += mv.pruned().count();
+            all += mv.conditions().count();
+            let pruned = mv.failure_along(0.5);
+            failing += usize::from(pruned.is_some());
+            assert_eq!(
+                pruned,
+                mv.failure_over(0.5, mv.conditions()),
+                "{from} -> {to}"
+            );
+            let boxes = mv.swept_boxes();
+            for c in mv.conditions().filter(|&c| !mv.may_fail(c, &boxes)) {
+                for k in 0..=64 {
+                    assert!(
+                        !c.bad(&mv, &mv.scene(Param { n: k, d: 64 })),
+                        "{from} -> {to}"
+                    );
+                }
+            }
+        }
+        // Pinned: the boxes leave 77% of the conditions here; 18,938 moves fail somewhere.
+        assert_eq!((kept, all, failing), (233_096, 303_341, 18_938));
     }
 }
