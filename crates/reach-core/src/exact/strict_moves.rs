@@ -45,8 +45,9 @@ pub struct StrictMoves<'a> {
     foot_free: Vec<bool>,
     /// Doubled obstacle corners.
     obstacles: Vec<(P2, P2)>,
-    /// Per body cell, the offsets whose leg clears every obstacle (lazy): a bit set over
-    /// the offsets per foot, foot `f`'s in words `f * words..(f + 1) * words`.
+    /// Per body cell, the offsets a foot may stand on (lazy): its cell in the grid and
+    /// graspable, its leg clear of the body and of every obstacle. A bit set over the
+    /// offsets per foot, foot `f`'s in words `f * words..(f + 1) * words`.
     leg_clear: Vec<OnceCell<Box<[u64]>>>,
     /// Words of one foot's bit set over the offsets.
     words: usize,
@@ -164,9 +165,13 @@ impl<'a> StrictMoves<'a> {
         self.leg_clear[self.idx(b)].get_or_init(|| {
             let mut m = vec![0u64; 4 * self.words];
             for f in 0..4 {
-                for &o in &self.t.disc {
+                for &o in &self.cands[f] {
                     let (dx, dy) = self.pk.offset(o);
-                    let seg = Segment::new(shoulder(b, f), centre(b.offset(dx, dy)));
+                    let c = b.offset(dx, dy);
+                    if !self.inside(c) || !self.foot_free[self.idx(c)] {
+                        continue;
+                    }
+                    let seg = Segment::new(shoulder(b, f), centre(c));
                     let hit = self
                         .obstacles
                         .iter()
@@ -180,7 +185,7 @@ impl<'a> StrictMoves<'a> {
         })
     }
 
-    /// Whether leg `f` at offset `o` clears every obstacle, in a body cell's [`Self::leg_clear`].
+    /// Whether foot `f` may stand on offset `o`, in a body cell's [`Self::leg_clear`].
     fn clears(&self, clear: &[u64], f: usize, o: u32) -> bool {
         clear[f * self.words + (o / 64) as usize] >> (o % 64) & 1 == 1
     }
@@ -210,26 +215,30 @@ impl<'a> StrictMoves<'a> {
             if !holds {
                 continue;
             }
-            for &o in &self.cands[i] {
-                if offs.contains(&o) || !self.clears(clear, i, o) {
-                    continue;
+            // The offsets foot `i` may stand on, but no foot's own, lowest first.
+            let set = &clear[i * self.words..(i + 1) * self.words];
+            for (k, &word) in set.iter().enumerate() {
+                let mut w = word;
+                for &o in &offs {
+                    if (o / 64) as usize == k {
+                        w &= !(1u64 << (o % 64));
+                    }
                 }
-                let (dx, dy) = pk.offset(o);
-                let c = b.offset(dx, dy);
-                if !self.inside(c) || !self.foot_free[self.idx(c)] {
-                    continue;
+                while w != 0 {
+                    let o = k as u32 * 64 + w.trailing_zeros();
+                    w &= w - 1;
+                    if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
+                        continue;
+                    }
+                    let mut next = offs;
+                    next[i] = o;
+                    let mut v = u;
+                    v[i] = self.dir[i][o as usize];
+                    if !self.stance_holds(&v) {
+                        continue;
+                    }
+                    out.push(Node::new(pk.pack(body, next), Some(limb)));
                 }
-                if (0..4).any(|j| j != i && t.crosses(i, o, j, offs[j])) {
-                    continue;
-                }
-                let mut next = offs;
-                next[i] = o;
-                let mut v = u;
-                v[i] = self.dir[i][o as usize];
-                if !self.stance_holds(&v) {
-                    continue;
-                }
-                out.push(Node::new(pk.pack(body, next), Some(limb)));
             }
         }
         if skip == Some(Limb::Body) {
