@@ -680,13 +680,7 @@ mod tests {
             let mut w = crate::World::empty(16, 16);
             let body = Cell::new(r.range(4, 11) as i32, r.range(4, 11) as i32);
             // Small obstacles close to the body, where moves go wrong.
-            for _ in 0..r.range(1, 2) {
-                let x = body.x + r.range(-3, 3) as i32;
-                let y = body.y + r.range(-3, 3) as i32;
-                let (sx, sy) = (r.range(1, 2) as i32, r.range(1, 2) as i32);
-                w.obstacles
-                    .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
-            }
+            add_obstacles(&mut r, &mut w, body, (1, 2), (-3, 3), (1, 2));
             let env = Env::new(w, crate::Robot::new(reach));
             let mut from = Config::default_stance(body);
             for (i, foot) in from.feet.iter_mut().enumerate() {
@@ -724,25 +718,41 @@ mod tests {
         assert_eq!((legal, sampled_fail, exact_fail), (679, 20, 20));
     }
 
+    /// Adds `count` random obstacles (a range) to `w`, each with its lower-left corner
+    /// within `spread` of `body` in x and y and sides `sides` cells more.
+    fn add_obstacles(
+        r: &mut reach_bench::rng::SplitMix64,
+        w: &mut crate::World,
+        body: Cell,
+        count: (i64, i64),
+        spread: (i64, i64),
+        sides: (i64, i64),
+    ) {
+        for _ in 0..r.range(count.0, count.1) {
+            let x = body.x + r.range(spread.0, spread.1) as i32;
+            let y = body.y + r.range(spread.0, spread.1) as i32;
+            let (sx, sy) = (
+                r.range(sides.0, sides.1) as i32,
+                r.range(sides.0, sides.1) as i32,
+            );
+            w.obstacles
+                .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
+        }
+    }
+
     #[test]
     fn skipping_conditions_the_swept_boxes_rule_out_changes_no_failure() {
         // 20,000 random body moves (SplitMix64, seed 9), ends legal or not, feet stretched
         // outwards from the default stance or anywhere within 5 cells (half each), one to
-        // three obstacles near the body: the earliest failure over
-        // the conditions the boxes leave equals the one over every condition, and a skipped
-        // condition is bad at none of 64 samples of the move.
+        // three obstacles near the body: the earliest failure over the conditions the
+        // boxes leave equals the one over every condition, and a skipped condition is bad
+        // at none of 65 points of the move (its ends included).
         let mut r = reach_bench::rng::SplitMix64::new(9);
         let (mut kept, mut all, mut failing) = (0usize, 0usize, 0usize);
         for _ in 0..20_000 {
             let mut w = crate::World::empty(20, 20);
             let body = Cell::new(r.range(6, 13) as i32, r.range(6, 13) as i32);
-            for _ in 0..r.range(1, 3) {
-                let x = body.x + r.range(-6, 5) as i32;
-                let y = body.y + r.range(-6, 5) as i32;
-                let (sx, sy) = (r.range(0, 3) as i32, r.range(0, 3) as i32);
-                w.obstacles
-                    .push(crate::Rect::new(Cell::new(x, y), Cell::new(x + sx, y + sy)));
-            }
+            add_obstacles(&mut r, &mut w, body, (1, 3), (-6, 5), (0, 3));
             let env = Env::new(w, crate::Robot::new(5.0));
             let mut from = Config::default_stance(body);
             let stretched = r.range(0, 1) == 0;
