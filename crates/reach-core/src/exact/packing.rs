@@ -1,6 +1,7 @@
 //! A configuration packed in one `u64`: the body's cell index and the four feet as offsets
 //! from the body.
 
+use crate::search::Keys;
 use crate::{Cell, Config, Env, Limb};
 use std::hash::{Hash, Hasher};
 
@@ -48,6 +49,11 @@ impl Packing {
             body_bits,
             off_bits,
         })
+    }
+
+    /// Bits of a key: the body's, then four feet's.
+    pub fn key_bits(&self) -> u32 {
+        self.body_bits + 4 * self.off_bits
     }
 
     /// Whole cells of reach `R`.
@@ -172,6 +178,24 @@ impl Node {
     }
 }
 
+/// The search's visited set keys a node by its packed configuration, which is the node's
+/// identity: a slot there decides a duplicate without reading the node.
+impl Keys<Node> for Packing {
+    #[inline]
+    fn key(&self, node: &Node) -> u64 {
+        debug_assert!(node.key() >> self.key_bits() == 0, "a key of another packing");
+        node.key()
+    }
+
+    fn bits(&self) -> u32 {
+        self.key_bits()
+    }
+
+    fn identity(&self) -> bool {
+        true
+    }
+}
+
 impl PartialEq for Node {
     fn eq(&self, o: &Self) -> bool {
         self.key() == o.key()
@@ -195,7 +219,7 @@ mod tests {
     fn round_trip_and_width() {
         let env = Env::new(World::empty(40, 40), Robot::new(5.0));
         let p = Packing::new(&env).expect("fits");
-        assert_eq!((p.body_bits, p.off_bits), (11, 7));
+        assert_eq!((p.body_bits, p.off_bits, p.key_bits()), (11, 7, 39));
         let cfg = Config::new(
             [
                 Cell::new(0, 9),

@@ -141,6 +141,7 @@ impl SearchSetup<'_> {
                     |n: &Node| h.h(env, &self.pk, n.key()),
                     success,
                     opts,
+                    self.pk,
                 );
                 let end = drive(&mut search, term, stats);
                 return Searched {
@@ -165,6 +166,7 @@ impl SearchSetup<'_> {
             success,
             opts.weight,
             time_upper_bound,
+            self.pk,
         );
         let end = drive(&mut search, term, stats);
         let time_bound = match end {

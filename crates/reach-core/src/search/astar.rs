@@ -1,7 +1,7 @@
 //! Best-first search: A* and weighted A*, on unit-cost edges ([`astar`], [`best_first`]) or
 //! on whole-number edge costs from a closure ([`best_first_costed`]); one kernel for both.
 
-use super::node_index::{hash_of, NodeIndex};
+use super::node_index::{slot_g, Hashed, Keys, NodeIndex};
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
 use super::{drive, trace, vec_bytes, Progress, Search, SearchEnd};
@@ -23,7 +23,8 @@ pub trait Cost: Copy + Ord + Eq + Hash + std::fmt::Debug {
     const DEAD_END: Self;
     /// `self + other`, saturating at the maximum.
     fn plus(self, other: Self) -> Self;
-    /// The value as `u64`.
+    /// The value as `u64`, in the same order (`a < b` exactly when `a.to_u64() <
+    /// b.to_u64()`: the visited set compares costs in this form).
     fn to_u64(self) -> u64;
 }
 
@@ -149,7 +150,7 @@ where
     FH: FnMut(&N) -> u32,
     FS: FnMut(&N) -> bool,
 {
-    let mut search = BestFirst::new(start, successors, heuristic, success, opts);
+    let mut search = BestFirst::new(start, successors, heuristic, success, opts, Hashed);
     drive(&mut search, term, stats)
 }
 
@@ -205,6 +206,7 @@ where
         success,
         weight,
         upper_bound,
+        Hashed,
     );
     drive(&mut search, term, stats)
 }
@@ -273,7 +275,8 @@ where
     }
 }
 
-/// Per-node bookkeeping read when a node is met again: the node, its parent index with
+/// Per-node bookkeeping read when a node is met again and its index slot cannot decide
+/// alone (see `search/node_index.rs`): the node, its parent index with
 /// the expanded flag and whether `g` is only a lower bound (the last edge's cost not yet
 /// exact), and the path cost so far. The node sits beside its bookkeeping so that a
 /// duplicate costs one cache miss, not two; with `u32` costs and a packed configuration
@@ -320,17 +323,20 @@ impl<N, C> Info<N, C> {
 }
 
 /// The state machine behind [`best_first`] and [`best_first_costed`].
-pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
+pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit, K = Hashed> {
     info: Vec<Info<N, C>>,
     /// Each node's heuristic, by node index.
     hs: Vec<C>,
+    /// The visited set, keyed by `keys`.
     index: NodeIndex,
+    keys: K,
     /// One expansion's successors, their hashes, the nodes their first slots name, and
     /// the heuristic of those not yet seen (buffers kept from one expansion to the next).
     children: Vec<N>,
     hashes: Vec<u64>,
     guesses: Vec<u32>,
-    found: Vec<Result<u32, usize>>,
+    /// Each successor's slot, or the empty slot where it would go.
+    found: Vec<Result<usize, usize>>,
     fresh_h: Vec<C>,
     open: OpenList<C>,
     weight_milli: u64,
@@ -350,20 +356,22 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit> {
     success: FS,
 }
 
-impl<N, FN, IN, FH, FS> BestFirst<N, FN, FH, FS>
+impl<N, FN, IN, FH, FS, K> BestFirst<N, FN, FH, FS, u32, Unit, K>
 where
     N: Eq + Hash + Clone,
     FN: FnMut(&N) -> IN,
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> u32,
+    K: Keys<N>,
 {
-    /// A search from `start`, every edge costing 1.
+    /// A search from `start`, every edge costing 1, its visited set keyed by `keys`.
     pub(crate) fn new(
         start: N,
         successors: FN,
         heuristic: FH,
         success: FS,
         opts: BestFirstOptions,
+        keys: K,
     ) -> Self {
         let mut s = BestFirst::with_costs(
             start,
@@ -373,13 +381,14 @@ where
             success,
             opts.weight,
             opts.upper_bound,
+            keys,
         );
         s.unit = true;
         s
     }
 }
 
-impl<N, FN, IN, FH, FS, C, FC> BestFirst<N, FN, FH, FS, C, FC>
+impl<N, FN, IN, FH, FS, C, FC, K> BestFirst<N, FN, FH, FS, C, FC, K>
 where
     N: Eq + Hash + Clone,
     FN: FnMut(&N) -> IN,
@@ -387,8 +396,10 @@ where
     FH: FnMut(&N) -> C,
     FC: EdgeCost<N, C>,
     C: Cost,
+    K: Keys<N>,
 {
-    /// A search from `start` with edge costs from `cost`.
+    /// A search from `start` with edge costs from `cost`, its visited set keyed by `keys`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn with_costs(
         start: N,
         successors: FN,
@@ -397,13 +408,15 @@ where
         success: FS,
         weight: f64,
         upper_bound: Option<C>,
+        keys: K,
     ) -> Self {
         let h_start = heuristic(&start);
         let weight_milli = (weight.clamp(1.0, 1000.0) * 1000.0).round() as u64;
         Self {
             info: Vec::new(),
             hs: Vec::new(),
-            index: NodeIndex::default(),
+            index: NodeIndex::new(keys.bits(), keys.identity()),
+            keys,
             children: Vec::new(),
             hashes: Vec::new(),
             guesses: Vec::new(),
@@ -478,7 +491,8 @@ where
     /// Makes room in the index for `more` nodes.
     fn reserve(&mut self, more: usize) {
         if !self.index.fits(more) {
-            self.index.grow(more);
+            let (info, keys) = (&self.info, &self.keys);
+            self.index.grow(more, |i| keys.key(&info[i as usize].node));
         }
     }
 
@@ -493,17 +507,18 @@ where
 
     /// [`push`](Self::push) at the empty slot `pos` the index's lookup of `node` gave.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn push_at(&mut self, pos: usize, node: N, hash: u64, parent: u32, g: C, h: C, lazy: bool) {
         let idx = self.info.len() as u32;
-        self.index.insert_at(pos, hash, idx);
+        self.index
+            .insert_at(pos, hash, idx, slot_g(g.to_u64(), lazy));
         self.info.push(Info::new(node, parent, g, lazy));
         self.hs.push(h);
         self.open.push(self.f(g, h), g, idx);
     }
 }
 
-impl<N, FN, IN, FH, FS, C, FC> Search for BestFirst<N, FN, FH, FS, C, FC>
+impl<N, FN, IN, FH, FS, C, FC, K> Search for BestFirst<N, FN, FH, FS, C, FC, K>
 where
     N: Eq + Hash + Clone,
     FN: FnMut(&N) -> IN,
@@ -512,6 +527,7 @@ where
     FS: FnMut(&N) -> bool,
     FC: EdgeCost<N, C>,
     C: Cost,
+    K: Keys<N>,
 {
     type Node = N;
 
@@ -520,7 +536,7 @@ where
             let h = self.h_start;
             if self.admit(C::ZERO, h) {
                 self.reserve(1);
-                let hash = hash_of(&start);
+                let hash = self.index.mix(self.keys.key(&start));
                 self.push(start, hash, 0, C::ZERO, h, false);
             }
         }
@@ -580,22 +596,40 @@ where
         self.reserve(children.len());
         // Passes over all successors before they are handled one by one, so that the cache
         // misses of the large visited set overlap instead of queueing: read every
-        // successor's first slot, then the node it names (clamped, without branches), then
-        // look every one up (now mostly in cache), then evaluate the heuristic of those not
-        // seen. The handling below is the same as one successor at a time.
-        // (Each pass a loop of few instructions, so that many of its loads are in flight.)
+        // successor's first slot, then (only where slots cannot decide duplicates alone)
+        // the node it names (clamped, without branches), then look every one up (now
+        // mostly in cache), then evaluate the heuristic of those not seen. The handling
+        // below is the same as one successor at a time. (Each pass a loop of few
+        // instructions, so that many of its loads are in flight: the reorder buffer holds
+        // a few hundred instructions, so a long loop body keeps few misses in flight.)
         hashes.clear();
-        hashes.extend(children.iter().map(hash_of));
-        let mut guesses = std::mem::take(&mut self.guesses);
-        guesses.clear();
-        guesses.extend(hashes.iter().map(|&h| self.index.touch(h)));
-        let last = self.info.len().saturating_sub(1);
-        let mut touched = 0u8;
-        for &i in &guesses {
-            touched ^= self.info[(i as usize).min(last)].link as u8;
+        let (index, keys) = (&self.index, &self.keys);
+        // The expanded node's slot too, marked expanded below (its duplicates are decided
+        // there); its miss overlaps the successors'.
+        let own = index.mix(keys.key(&node));
+        let mut touched = index.first(own);
+        for c in &children {
+            let h = index.mix(keys.key(c));
+            touched ^= index.first(h);
+            hashes.push(h);
+        }
+        // Where the slots decide duplicates alone (complete slots, small `g`), the records
+        // are not read.
+        if !(self.index.exact() && self.unit) {
+            let mut guesses = std::mem::take(&mut self.guesses);
+            guesses.clear();
+            guesses.extend(hashes.iter().map(|&h| self.index.touch(h)));
+            let last = self.info.len().saturating_sub(1);
+            for &i in &guesses {
+                touched ^= u64::from(self.info[(i as usize).min(last)].link);
+            }
+            self.guesses = guesses;
         }
         std::hint::black_box(touched);
-        self.guesses = guesses;
+        let Some(slot) = self.index.locate(own, idx) else {
+            unreachable!("every stored node has a slot")
+        };
+        self.index.set_state(slot, true, slot_g(g.to_u64(), false));
         // Each successor is looked up once: a node seen stays at its index, and the empty
         // slot where a new one would go stays right unless an earlier successor of this
         // expansion took it (only that slot can change: the probe before it was full).
@@ -626,7 +660,19 @@ where
                 f => f,
             };
             match found {
-                Ok(seen) => {
+                Ok(pos) => {
+                    let hit = self.index.hit(pos);
+                    let seen = hit.idx();
+                    if let Some(g_seen) = hit.g() {
+                        // The slot decides most duplicates alone, as the record would below
+                        // (the slot's `g` is exact and not lazy), without reading it.
+                        let (closed, g1) = (hit.closed(), g1.to_u64());
+                        if closed || g_seen <= g1 {
+                            self.undercut |= closed && g1 < g_seen;
+                            stats.duplicates += 1;
+                            continue;
+                        }
+                    }
                     let info = &self.info[seen as usize];
                     let (closed, lazy, g_seen, parent) =
                         (info.closed(), info.lazy(), info.g, info.parent());
@@ -645,6 +691,7 @@ where
                             let e = (self.cost)
                                 .exact(&self.info[p].node, &self.info[seen as usize].node);
                             g0 = self.info[p].g.plus(e);
+                            self.index.set_state(pos, false, slot_g(g0.to_u64(), false));
                             let slot = &mut self.info[seen as usize];
                             slot.link &= !LAZY;
                             if g0 != slot.g {
@@ -663,6 +710,7 @@ where
                     }
                     // A cheaper way to a node still open: re-parent it and queue it again.
                     self.info[seen as usize] = Info::new(child, idx, g1, false);
+                    self.index.set_state(pos, false, slot_g(g1.to_u64(), false));
                     let f = self.f(g1, self.hs[seen as usize]);
                     self.open.push(f, g1, seen);
                 }
@@ -741,7 +789,7 @@ mod tests {
             weight,
             upper_bound: Some(upper_bound),
         };
-        let mut s = BestFirst::new(0u32, succ, h, |&n: &u32| n == 4, opts);
+        let mut s = BestFirst::new(0u32, succ, h, |&n: &u32| n == 4, opts, Hashed);
         let term = Termination::start(Budget::default());
         let end = drive(&mut s, &term, &mut Stats::default());
         (end, s.exhaustion_proves_bound())
@@ -758,6 +806,77 @@ mod tests {
         let (end, proves) = search(1.0, 4);
         assert_eq!(end, SearchEnd::Exhausted { complete: false });
         assert!(!proves);
+    }
+
+    /// Nodes keyed by themselves: the index decides duplicates in its slots.
+    struct Ids;
+
+    impl Keys<u64> for Ids {
+        fn key(&self, n: &u64) -> u64 {
+            *n
+        }
+        fn bits(&self) -> u32 {
+            18
+        }
+        fn identity(&self) -> bool {
+            true
+        }
+    }
+
+    /// The end and counts of a search of a scrambled graph on `2^18` nodes, keyed by
+    /// `keys`: unit costs, or costs 1 to 200 estimated lazily as 1 (so that `g` outgrows
+    /// the slot and lazy nodes are re-costed), at weight 1 or 3 (nodes reached more
+    /// cheaply after their expansion).
+    fn scrambled<K: Keys<u64>>(keys: K, costed: bool, weight: f64) -> (SearchEnd<u64>, Stats) {
+        const M: u64 = 1 << 18;
+        let succ = |&n: &u64| {
+            [
+                (n * 3 + 1) % M,
+                (n * 7 + 5) % M,
+                n ^ 1,
+                (n + 1000) % M,
+                n / 2,
+            ]
+        };
+        let h = |&n: &u64| u32::from(n % 3 == 0);
+        let goal = |&n: &u64| n == 200_001;
+        let term = Termination::start(Budget::default());
+        let mut stats = Stats::default();
+        let end = if costed {
+            let cost = |a: &u64, b: &u64| 1 + (a ^ b) % 200;
+            let costs = Lazy {
+                estimate: |a: &u64, b: &u64| {
+                    if (a + b).is_multiple_of(2) {
+                        (1, false)
+                    } else {
+                        (cost(a, b), true)
+                    }
+                },
+                exact: cost,
+            };
+            let h = |n: &u64| u64::from(h(n));
+            let mut s = BestFirst::with_costs(1u64, succ, costs, h, goal, weight, None, keys);
+            drive(&mut s, &term, &mut stats)
+        } else {
+            let opts = BestFirstOptions {
+                weight,
+                upper_bound: None,
+            };
+            let mut s = BestFirst::new(1u64, succ, h, goal, opts, keys);
+            drive(&mut s, &term, &mut stats)
+        };
+        stats.seconds = 0.0;
+        (end, stats)
+    }
+
+    #[test]
+    fn slots_that_decide_duplicates_alone_change_no_step() {
+        for (costed, weight) in [(false, 1.0), (false, 3.0), (true, 1.0), (true, 3.0)] {
+            let (end, stats) = scrambled(Ids, costed, weight);
+            assert!(matches!(end, SearchEnd::Found(_)));
+            assert!(stats.duplicates > stats.expanded, "{stats:?}");
+            assert_eq!((end, stats), scrambled(Hashed, costed, weight));
+        }
     }
 
     #[test]

@@ -40,6 +40,7 @@ pub(crate) type KeyMap<K, V> = rustc_hash::FxHashMap<K, V>;
 /// The search's hash set (see [`KeyMap`]).
 pub(crate) type KeySet<K> = rustc_hash::FxHashSet<K>;
 pub use iddfs::iddfs;
+pub(crate) use node_index::Keys;
 pub use stats::Stats;
 pub use termination::{Budget, Clock, Limit, Reservation, Termination};
 
