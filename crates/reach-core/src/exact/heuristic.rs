@@ -4,7 +4,7 @@
 
 use super::cache::HeldTables;
 use super::packing::Packing;
-use super::patterns::PatternGoal;
+use super::patterns::{PatternGoal, Recall};
 use crate::search::Limit;
 use crate::search::DEAD_END;
 use crate::{Cell, Config, Env, Limb};
@@ -78,6 +78,13 @@ impl Heuristic {
 
     /// `h` of a key; [`DEAD_END`] where no plan exists.
     pub fn h(&self, env: &Env, pk: &Packing, key: u64) -> u32 {
+        self.h_near(env, pk, key, &mut Recalls::default())
+    }
+
+    /// [`Self::h`], reading again only the pattern tables whose parts differ from the key
+    /// `recalls` was last given (see [`Recall`]); a search keeps one `Recalls` for its
+    /// heuristic calls.
+    pub(crate) fn h_near(&self, env: &Env, pk: &Packing, key: u64, recalls: &mut Recalls) -> u32 {
         match self {
             Heuristic::Parts(g) => parts(env, &pk.decode(key), g),
             Heuristic::Body(b) => body_only(env, &pk.decode(key), *b),
@@ -85,8 +92,10 @@ impl Heuristic {
             // a decode per node, so it is left out.
             Heuristic::Patterns(sets) => {
                 let mut best = 0;
-                for t in sets {
-                    match t.tables.h(pk, key) {
+                for (k, t) in sets.iter().enumerate() {
+                    let mut spare = Recall::default();
+                    let recall = recalls.0.get_mut(k).unwrap_or(&mut spare);
+                    match t.tables.h_recalled(pk, key, recall) {
                         Some(v) => best = best.max(v),
                         None => return DEAD_END,
                     }
@@ -96,6 +105,11 @@ impl Heuristic {
         }
     }
 }
+
+/// What [`Heuristic::h_near`] remembers between calls: the last configuration each of the
+/// first sets of tables was asked about (a staged build holds up to three sets).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Recalls([Recall; 3]);
 
 /// Fewest actions that move one part by squared distance `dsq`: a foot moves at most
 /// `2 * max_reach` per action (from one cell within reach of the body to another; the body

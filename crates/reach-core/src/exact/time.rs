@@ -25,9 +25,9 @@
 //! the last bits of floating point can never make it exceed a true duration.
 
 use super::cache::HeldTables;
-use super::heuristic::{actions_for, Heuristic};
+use super::heuristic::{actions_for, Heuristic, Recalls};
 use super::packing::Packing;
-use super::patterns::PatternGoal;
+use super::patterns::{PatternGoal, Recall};
 use crate::motion::{action_duration, body_lower_bound, foot_move_lower_bound, Limits};
 use crate::search::KeyMap;
 use crate::{Cell, Config, Env, Limb};
@@ -214,6 +214,13 @@ pub fn action_cost(lim: &Limits, from: &Config, limb: Limb, to: Cell) -> u64 {
 }
 
 /// The execution-time heuristic in whole microseconds (see the module notes).
+/// What [`TimeHeuristic::h_near`] remembers between calls.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct TimeRecalls {
+    actions: Recalls,
+    timed: Recall,
+}
+
 pub(crate) struct TimeHeuristic {
     actions: Heuristic,
     /// Pattern tables weighted by action durations toward the same goal, when built.
@@ -282,13 +289,19 @@ impl TimeHeuristic {
 
     /// `h` of a key in microseconds; `u64::MAX` where no plan exists.
     pub(crate) fn h(&self, env: &Env, pk: &Packing, key: u64) -> u64 {
-        let a = self.actions.h(env, pk, key);
+        self.h_near(env, pk, key, &mut TimeRecalls::default())
+    }
+
+    /// [`Self::h`], reading again only the pattern tables whose parts differ from the key
+    /// `recalls` was last given (see [`Heuristic::h_near`]).
+    pub(crate) fn h_near(&self, env: &Env, pk: &Packing, key: u64, recalls: &mut TimeRecalls) -> u64 {
+        let a = self.actions.h_near(env, pk, key, &mut recalls.actions);
         if a == crate::search::DEAD_END {
             return u64::MAX;
         }
         let by_actions = u64::from(a) * self.min_action;
         let timed = match &self.timed {
-            Some(t) => match t.tables.time_us(pk, key) {
+            Some(t) => match t.tables.time_us_recalled(pk, key, &mut recalls.timed) {
                 Some(v) => v,
                 None => return u64::MAX,
             },

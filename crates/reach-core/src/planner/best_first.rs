@@ -6,12 +6,12 @@
 use super::outcome::finish;
 use super::search_setup::{outcome, whole_grid, SearchSetup};
 use super::{Outcome, Problem, Quality, Stats, Status, Termination};
-use crate::exact::heuristic::{self, Heuristic, HeuristicKind};
+use crate::exact::heuristic::{self, Heuristic, HeuristicKind, Recalls};
 use crate::exact::moves::MoveGen;
 use crate::exact::packing::Node;
 use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, TIME_PAIRINGS};
 use crate::exact::risk::RiskCosts;
-use crate::exact::time::{TimeCosts, TimeHeuristic};
+use crate::exact::time::{TimeCosts, TimeHeuristic, TimeRecalls};
 use crate::exact::{HeldTables, TableCache};
 use crate::motion::Limits;
 use crate::search::astar::{BestFirst, Lazy};
@@ -83,9 +83,9 @@ impl Costed<'_> {
         }
     }
 
-    fn h(&self, setup: &SearchSetup<'_>, key: u64) -> u64 {
+    fn h(&self, setup: &SearchSetup<'_>, key: u64, recalls: &mut TimeRecalls) -> u64 {
         match self {
-            Costed::Time(_, th) => th.h(&setup.problem.env, &setup.pk, key),
+            Costed::Time(_, th) => th.h_near(&setup.problem.env, &setup.pk, key, recalls),
             Costed::Risk(c, h) => c.h(setup.h(h, key)),
         }
     }
@@ -135,10 +135,11 @@ impl SearchSetup<'_> {
         let costed = match est {
             Estimate::Actions(h) => {
                 let h = h.borrow();
+                let mut recalls = Recalls::default();
                 let mut search = BestFirst::new(
                     Node::new(from, None),
                     successors,
-                    |n: &Node| h.h(env, &self.pk, n.key()),
+                    |n: &Node| h.h_near(env, &self.pk, n.key(), &mut recalls),
                     success,
                     opts,
                     self.pk,
@@ -155,6 +156,7 @@ impl SearchSetup<'_> {
         };
         // The same kernel with costs; the bound is on the cost, so the upper bound on
         // actions does not apply.
+        let mut recalls = TimeRecalls::default();
         let mut search = BestFirst::with_costs(
             Node::new(from, None),
             successors,
@@ -162,7 +164,7 @@ impl SearchSetup<'_> {
                 estimate: |a: &Node, b: &Node| costed.estimate(a.key(), b.key()),
                 exact: |a: &Node, b: &Node| costed.cost(a.key(), b.key()),
             },
-            |n: &Node| costed.h(self, n.key()),
+            |n: &Node| costed.h(self, n.key(), &mut recalls),
             success,
             opts.weight,
             time_upper_bound,

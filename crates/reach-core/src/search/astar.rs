@@ -608,11 +608,14 @@ where
         // there); its miss overlaps the successors'.
         let own = index.mix(keys.key(&node));
         let mut touched = index.first(own);
-        for c in &children {
+        // (`extend` over a zip or map of slices reserves once, so the index's fields stay
+        // in registers: a `push` per item may reallocate and makes the compiler reload
+        // them.)
+        hashes.extend(children.iter().map(|c| {
             let h = index.mix(keys.key(c));
             touched ^= index.first(h);
-            hashes.push(h);
-        }
+            h
+        }));
         // Where the slots decide duplicates alone (complete slots, small `g`), the records
         // are not read.
         if !(self.index.exact() && self.unit) {
@@ -635,21 +638,25 @@ where
         // expansion took it (only that slot can change: the probe before it was full).
         let mut found = std::mem::take(&mut self.found);
         found.clear();
-        for (c, &hash) in children.iter().zip(&hashes) {
-            let info = &self.info;
-            found.push(self.index.find(hash, |i| info[i as usize].node == *c));
-        }
+        let (index, info) = (&self.index, &self.info);
+        found.extend(
+            children
+                .iter()
+                .zip(&hashes)
+                .map(|(c, &hash)| index.find(hash, |i| info[i as usize].node == *c)),
+        );
         fresh_h.clear();
-        for (c, f) in children.iter().zip(&found) {
-            fresh_h.push(if f.is_err() {
-                (self.heuristic)(c)
+        let heuristic = &mut self.heuristic;
+        fresh_h.extend(children.iter().zip(&found).map(|(c, f)| {
+            if f.is_err() {
+                heuristic(c)
             } else {
                 C::ZERO
-            });
-        }
+            }
+        }));
+        stats.generated += children.len() as u64;
         for (k, child) in children.drain(..).enumerate() {
             let hash = hashes[k];
-            stats.generated += 1;
             let (c1, exact1) = self.cost.estimate(&node, &child);
             let mut g1 = g.plus(c1);
             let found = match found[k] {

@@ -36,6 +36,7 @@ mod weights;
 
 pub use shapes::{PatternShapes, MAX_OFFSETS};
 pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
+pub(crate) use tables::Recall;
 pub use weights::{TableCost, TimeWeights, TIME_UNIT_US};
 
 use crate::rules::Profile;

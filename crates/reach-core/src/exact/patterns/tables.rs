@@ -210,6 +210,8 @@ pub struct BuildCounts {
 pub(super) struct Table {
     pub(super) i: usize,
     pub(super) j: usize,
+    /// `1 << i | 1 << j`: the feet whose offsets the table reads.
+    pub(super) feet: u8,
     pub(super) pid: Vec<u32>,
     pub(super) npairs: usize,
     /// Distance per window cell and pair id; 0 for invalid states (never asked for: legal
@@ -246,6 +248,9 @@ pub struct Patterns {
     lo: Cell,
     ww: i32,
     wh: i32,
+    /// Whether the window is the whole grid (astar's, wastar's), so that a body's window
+    /// cell is its cell index (no division to find its row).
+    whole: bool,
     tables: Vec<Table>,
     /// Pairs of positions in `tables` that make a pairing.
     pairings: Vec<(usize, usize)>,
@@ -408,6 +413,9 @@ impl Patterns {
             lo,
             ww,
             wh,
+            whole: lo == Cell::new(0, 0)
+                && pk.cell_index(Cell::new(0, 1)) == ww as u32
+                && (ww * wh) as usize == pk.cells(),
             tables: Vec::with_capacity(which.len()),
             pairings: (0..which.len() / 2).map(|k| (2 * k, 2 * k + 1)).collect(),
             counts: BuildCounts::default(),
@@ -451,7 +459,15 @@ impl Patterns {
     /// when some projection cannot reach the goal (no plan from there): in actions for
     /// action-level tables, in whole microseconds of execution time for time tables.
     pub fn h(&self, pk: &Packing, key: u64) -> Option<u32> {
-        let d = self.distances(pk, key)?;
+        self.h_recalled(pk, key, &mut Recall::default())
+    }
+
+    /// [`Self::h`], reading only the tables whose feet (or body) differ from the
+    /// configuration `recall` holds (the last one asked about: a search asks about the
+    /// fresh successors of one node in a row, most of them one foot's moves, and a foot
+    /// move leaves the tables without that foot as they were); `recall` then holds `key`.
+    pub(crate) fn h_recalled(&self, pk: &Packing, key: u64, recall: &mut Recall) -> Option<u32> {
+        let d = self.distances(pk, key, recall)?;
         let mut best = 0;
         for &(a, b) in &self.pairings {
             best = best.max(d[a] + d[b]);
@@ -466,39 +482,66 @@ impl Patterns {
     /// The execution-time bound of a time table in microseconds (see [`Self::h`]); `Some(0)`
     /// for action-level tables.
     pub fn time_us(&self, pk: &Packing, key: u64) -> Option<u64> {
-        let units = self.h(pk, key)?;
+        self.time_us_recalled(pk, key, &mut Recall::default())
+    }
+
+    /// [`Self::time_us`] with a [`Recall`] (see [`Self::h_recalled`]).
+    pub(crate) fn time_us_recalled(&self, pk: &Packing, key: u64, recall: &mut Recall) -> Option<u64> {
+        let units = self.h_recalled(pk, key, recall)?;
         Some(self.unit_us.map_or(0, |u| u64::from(units) * u))
     }
 
     /// Each table's distance for a packed configuration (zeros for a body outside the
-    /// window); `None` when one is unreachable.
-    fn distances(&self, pk: &Packing, key: u64) -> Option<[u32; 6]> {
+    /// window); `None` when one is unreachable. Tables `recall` knows are not read again.
+    fn distances(&self, pk: &Packing, key: u64, recall: &mut Recall) -> Option<[u32; 6]> {
         let (body, offs) = pk.unpack(key);
-        let mut d = [0u32; 6];
-        // A window that is the whole grid (astar's, wastar's) is indexed by the body's
-        // cell index, without the division that finds its row.
-        let whole = self.lo == Cell::new(0, 0)
-            && pk.cell_index(Cell::new(0, 1)) == self.ww as u32
-            && (self.ww * self.wh) as usize == pk.cells();
-        let l = if whole {
+        let l = if self.whole {
             body as usize
         } else {
             let b = pk.cell(body);
             let (x, y) = (b.x - self.lo.x, b.y - self.lo.y);
             if x < 0 || y < 0 || x >= self.ww || y >= self.wh {
-                return Some(d);
+                return Some([0; 6]);
             }
             (y * self.ww + x) as usize
         };
+        // The feet whose offsets differ from the recalled configuration's (all of them
+        // when there is none or its body differs).
+        let moved = if recall.valid && recall.body == body {
+            (0..4).fold(0u8, |m, k| m | u8::from(offs[k] != recall.offs[k]) << k)
+        } else {
+            0b1111
+        };
+        let mut d = recall.d;
+        recall.valid = false;
         for (k, t) in self.tables.iter().enumerate() {
+            if t.feet & moved == 0 {
+                continue;
+            }
             let pid = t.pid[offs[t.i] as usize * self.n + offs[t.j] as usize];
             if pid == NONE {
                 return None;
             }
             d[k] = t.dist.get(l * t.npairs + pid as usize)?;
         }
+        *recall = Recall {
+            body,
+            offs,
+            d,
+            valid: true,
+        };
         Some(d)
     }
+}
+
+/// The last configuration a set of tables was asked about (its body and foot offsets) and
+/// its distances, table by table (see [`Patterns::h_recalled`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Recall {
+    body: u32,
+    offs: [u32; 4],
+    d: [u32; 6],
+    valid: bool,
 }
 
 /// One projection's table under `cost`.
@@ -522,6 +565,7 @@ fn table<M: Mask>(
         Table {
             i: sp.i,
             j: sp.j,
+            feet: 1 << sp.i | 1 << sp.j,
             pid: sp.pid.clone(),
             npairs: sp.pairs.len(),
             dist: dist.0,
