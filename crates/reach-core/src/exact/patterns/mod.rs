@@ -254,6 +254,43 @@ mod tests {
         assert!(tighter > 0, "the leg rule tightened no state");
     }
 
+    /// A lookup that recalls the last key's distances (`Patterns::h_recalled`, reading
+    /// only the tables whose feet or body changed) gives what a fresh lookup gives, along
+    /// every strict move (one part changed) and between unrelated configurations, in a
+    /// window that is the whole grid and in one smaller than it (bodies outside read 0).
+    #[test]
+    fn recalled_lookups_equal_fresh_ones() {
+        let world = one_obstacle(8, 7, (4, 2), (4, 4));
+        let env = Env::new(world, Robot::new(2.5));
+        let goal = Config::default_stance(Cell::new(2, 3));
+        let pk = Packing::new(&env).expect("packs");
+        let term = Termination::start(Budget::default());
+        let problem = Problem::new(env.clone(), Profile::paper(), goal, goal);
+        let moves = MoveGen::new(&problem, pk);
+        let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), Tension::Spanning)
+            .expect("shapes");
+        let (dist, edges) = strict_distances(&env, goal);
+        for window in [(Cell::new(0, 0), Cell::new(7, 6)), (Cell::new(1, 1), Cell::new(5, 4))] {
+            let g = PatternGoal::Config(goal);
+            let tab = Patterns::build(&moves, &shapes, g, window, ALL_PAIRINGS, &term)
+                .expect("tables");
+            let mut recall = tables::Recall::default();
+            let mut reused = 0;
+            let keys = edges
+                .iter()
+                .flat_map(|(a, b)| [a, b])
+                .chain(dist.keys())
+                .map(|c| pk.encode(c).expect("packs"));
+            let mut last = None;
+            for k in keys {
+                assert_eq!(tab.h_recalled(&pk, k, &mut recall), tab.h(&pk, k), "{k:#x}");
+                reused += usize::from(last.is_some_and(|l: u64| (l ^ k).count_ones() < 8));
+                last = Some(k);
+            }
+            assert!(reused > 1000, "{reused} lookups after a near key");
+        }
+    }
+
     /// The class sets of the action-level build give the distances the listed body moves
     /// give, state by state: under `strict` cells (legs clear of the obstacle) and the
     /// paper's, each tension rule, reach 3 and 5, toward a configuration and a body cell,
