@@ -213,7 +213,6 @@ pub fn action_cost(lim: &Limits, from: &Config, limb: Limb, to: Cell) -> u64 {
     micros_up(action_duration(lim, &local, limb, rel(to)))
 }
 
-/// The execution-time heuristic in whole microseconds (see the module notes).
 /// What [`TimeHeuristic::h_near`] remembers between calls.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct TimeRecalls {
@@ -221,6 +220,7 @@ pub(crate) struct TimeRecalls {
     timed: Recall,
 }
 
+/// The execution-time heuristic in whole microseconds (see the module notes).
 pub(crate) struct TimeHeuristic {
     actions: Heuristic,
     /// Pattern tables weighted by action durations toward the same goal, when built.
