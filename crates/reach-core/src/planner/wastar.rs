@@ -4,7 +4,7 @@ use super::best_first::{solve_best_first, BestFirstRun};
 use super::outcome::{finish, round_up};
 use super::search_setup::defaults;
 use super::{Budget, Greedy, Outcome, Planner, Problem, Quality, Status, Termination};
-use crate::exact::patterns::ALL_PAIRINGS;
+use crate::exact::patterns::{ALL_PAIRINGS, ASTAR_PAIRINGS};
 use crate::exact::{HeuristicKind, TableCache};
 use crate::search::BestFirstOptions;
 
@@ -39,9 +39,9 @@ pub struct WAStar {
     /// The heuristic.
     pub heuristic: HeuristicKind,
     /// Pattern tables of all three pairings of the feet, rather than only the top and
-    /// bottom pairs (the default: a third of the tables' cost for a weaker bound, which the
-    /// weighted search hardly needs; on cluttered 52 actions in a third of the time of all
-    /// three's 51).
+    /// bottom pairs (the default above weight 1: a third of the tables' cost for a weaker
+    /// bound, which the weighted search hardly needs; on cluttered 52 actions in a third of
+    /// the time of all three's 51) or, at weight 1, `astar`'s two.
     pub all_pairings: bool,
     /// Where the pattern shapes come from (and stay for later solves).
     pub tables: TableCache,
@@ -55,6 +55,24 @@ impl Default for WAStar {
             heuristic: HeuristicKind::Patterns,
             all_pairings: false,
             tables: TableCache::default(),
+        }
+    }
+}
+
+impl WAStar {
+    /// The pairings of the tables at weight `w`: all three when asked; at weight 1 (A*
+    /// seeded by greedy) `astar`'s two, whose stronger bound pays there; otherwise the top
+    /// and bottom pairs. Measured under `strict` (docs/strict.md, "wastar's tables"): at
+    /// 1.5 the second pairing cut expansions but cost more in its build than it saved, and
+    /// plans were no shorter; at 1 it proved rand-7305 in 217,112 expansions against
+    /// 608,704.
+    fn pairings(&self, w: f64) -> &'static [usize] {
+        if self.all_pairings {
+            ALL_PAIRINGS
+        } else if w == 1.0 {
+            ASTAR_PAIRINGS
+        } else {
+            &[0]
         }
     }
 }
@@ -82,11 +100,7 @@ impl Planner for WAStar {
             let run = BestFirstRun {
                 kind: self.heuristic,
                 tables: &self.tables,
-                pairings: if self.all_pairings {
-                    ALL_PAIRINGS
-                } else {
-                    &[0]
-                },
+                pairings: self.pairings(w),
                 opts: BestFirstOptions {
                     weight: w,
                     upper_bound: None,
@@ -106,12 +120,7 @@ impl Planner for WAStar {
         });
         let seed = greedy.solve_with(problem, &seed_term);
         let bound = seed.status.is_solved().then_some(seed.steps.len() as u32);
-        let one = [0];
-        let pairings = if self.all_pairings {
-            ALL_PAIRINGS
-        } else {
-            &one[..]
-        };
+        let pairings = self.pairings(w);
         let opts = BestFirstOptions {
             weight: w,
             upper_bound: bound,

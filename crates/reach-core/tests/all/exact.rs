@@ -575,6 +575,19 @@ fn astar_on_empty10_pins_its_counts() {
     assert!(
         matches!(w.status, Status::Solved { quality: Quality::Bounded { factor } } if factor <= 1.5)
     );
+    // At weight 1 wastar is A* seeded by greedy: astar's tables, and the seed's bound only
+    // prunes (52,668 expansions when it read the top and bottom pairs alone).
+    let w1 = WAStar {
+        weight: 1.0,
+        ..WAStar::default()
+    };
+    let w1 = solve_checked(&w1, &p, &Budget::default());
+    assert_eq!(w1.steps.len(), 13);
+    assert!(
+        w1.stats.expanded <= o.stats.expanded,
+        "{}",
+        w1.stats.expanded
+    );
     let hybrid = Hybrid {
         inflate: 0,
         ..Hybrid::default()
