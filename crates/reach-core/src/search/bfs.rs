@@ -1,7 +1,8 @@
 //! Breadth-first search with duplicate detection.
 
+use super::layers::Layers;
 use super::GROWTH_SLACK;
-use super::{drive, table_bytes, trace, vec_bytes, KeySet, Progress, Search, SearchEnd};
+use super::{drive, table_bytes, KeySet, Progress, Search, SearchEnd};
 use super::{Limit, Stats, Termination};
 use std::hash::Hash;
 
@@ -42,13 +43,8 @@ where
 
 /// The state machine behind [`bfs`].
 pub(crate) struct Bfs<N, FN, FS> {
-    nodes: Vec<N>,
-    parents: Vec<u32>,
+    layers: Layers<N>,
     seen: KeySet<N>,
-    head: usize,
-    depth: u32,
-    layer_end: usize,
-    started: bool,
     successors: FN,
     success: FS,
 }
@@ -59,13 +55,8 @@ impl<N: Eq + Hash + Clone, FN, FS> Bfs<N, FN, FS> {
         let mut seen = KeySet::default();
         seen.insert(start.clone());
         Self {
-            nodes: vec![start],
-            parents: vec![0],
+            layers: Layers::new(start),
             seen,
-            head: 0,
-            depth: 0,
-            layer_end: 1,
-            started: false,
             successors,
             success,
         }
@@ -82,63 +73,37 @@ where
     type Node = N;
 
     fn step(&mut self, stats: &mut Stats) -> Progress<N> {
-        if !self.started {
-            self.started = true;
-            stats.peak_visited = stats.peak_visited.max(1);
-            if (self.success)(&self.nodes[0]) {
-                return Progress::Found(vec![self.nodes[0].clone()]);
-            }
+        if let Some(found) = self.layers.test_start(&mut self.success, stats) {
+            return found;
         }
-        if self.head == self.layer_end {
-            if self.head == self.nodes.len() {
-                return Progress::Exhausted { complete: true };
-            }
-            self.depth += 1;
-            self.layer_end = self.nodes.len();
+        if !self.layers.next_node_exists() {
+            return Progress::Exhausted { complete: true };
         }
-        if self.nodes.len() >= u32::MAX as usize - GROWTH_SLACK {
-            // The parent table is indexed by u32; a memory budget stops searches long before.
+        if self.layers.full() {
             return Progress::Stopped(Limit::Memory);
         }
-        let idx = self.head;
-        self.head += 1;
-        stats.expanded += 1;
-        stats.depth = stats.depth.max(self.depth);
-        let node = self.nodes[idx].clone();
-        for child in (self.successors)(&node) {
-            stats.generated += 1;
-            if !self.seen.insert(child.clone()) {
-                stats.duplicates += 1;
-                continue;
-            }
-            self.nodes.push(child);
-            self.parents.push(idx as u32);
-            if (self.success)(self.nodes.last().expect("just pushed")) {
-                stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
-                stats.depth = stats.depth.max(self.depth + 1);
-                let last = (self.nodes.len() - 1) as u32;
-                return Progress::Found(trace(
-                    |i| self.nodes[i as usize].clone(),
-                    |i| self.parents[i as usize],
-                    last,
-                ));
-            }
-        }
-        stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
-        Progress::Running
+        let seen = &mut self.seen;
+        self.layers.expand(
+            stats,
+            &mut self.successors,
+            &mut self.success,
+            |c, stats| {
+                let fresh = seen.insert(c.clone());
+                if !fresh {
+                    stats.duplicates += 1;
+                }
+                fresh
+            },
+        )
     }
 
     fn memory_bytes(&self) -> u64 {
         let n = std::mem::size_of::<N>();
-        let len = self.nodes.len();
-        vec_bytes(len, self.nodes.capacity(), n, GROWTH_SLACK)
-            + vec_bytes(len, self.parents.capacity(), 4, GROWTH_SLACK)
+        self.layers.memory_bytes()
             + table_bytes(self.seen.len(), self.seen.capacity(), n, GROWTH_SLACK)
     }
 
-    /// Every node of depth `d` (the depth of the next node to expand) has been generated and
-    /// tested, so a goal is at least `d + 1` edges away.
     fn lower_bound(&self) -> Option<u32> {
-        Some(if self.started { self.depth + 1 } else { 0 })
+        self.layers.lower_bound()
     }
 }

@@ -1,6 +1,7 @@
 //! Breadth-first tree search: no duplicate detection, a depth limit.
 
-use super::{drive, trace, vec_bytes, Progress, Search, SearchEnd, GROWTH_SLACK};
+use super::layers::Layers;
+use super::{drive, Progress, Search, SearchEnd};
 use super::{Limit, Stats, Termination};
 
 /// Breadth-first search of the tree of paths from `start` (the paper's STRIPS decision
@@ -45,30 +46,20 @@ where
 
 /// The state machine behind [`bfs_tree`].
 pub(crate) struct BfsTree<N, FN, FS> {
-    nodes: Vec<N>,
-    parents: Vec<u32>,
-    head: usize,
-    depth: u32,
-    layer_end: usize,
+    layers: Layers<N>,
     max_depth: u32,
     cut: bool,
-    started: bool,
     successors: FN,
     success: FS,
 }
 
-impl<N, FN, FS> BfsTree<N, FN, FS> {
+impl<N: Clone, FN, FS> BfsTree<N, FN, FS> {
     /// A search from `start` to at most `max_depth` edges.
     pub(crate) fn new(start: N, successors: FN, success: FS, max_depth: u32) -> Self {
         Self {
-            nodes: vec![start],
-            parents: vec![0],
-            head: 0,
-            depth: 0,
-            layer_end: 1,
+            layers: Layers::new(start),
             max_depth,
             cut: false,
-            started: false,
             successors,
             success,
         }
@@ -85,66 +76,31 @@ where
     type Node = N;
 
     fn step(&mut self, stats: &mut Stats) -> Progress<N> {
-        if !self.started {
-            self.started = true;
-            stats.peak_visited = stats.peak_visited.max(1);
-            if (self.success)(&self.nodes[0]) {
-                return Progress::Found(vec![self.nodes[0].clone()]);
-            }
+        if let Some(found) = self.layers.test_start(&mut self.success, stats) {
+            return found;
         }
-        if self.head == self.layer_end {
-            if self.head == self.nodes.len() {
-                return Progress::Exhausted {
-                    complete: !self.cut,
-                };
-            }
-            self.depth += 1;
-            self.layer_end = self.nodes.len();
+        if !self.layers.next_node_exists() {
+            return Progress::Exhausted {
+                complete: !self.cut,
+            };
         }
-        if self.depth >= self.max_depth {
+        if self.layers.depth() >= self.max_depth {
             // Every node left is at the depth limit: none is expanded.
             self.cut = true;
             return Progress::Exhausted { complete: false };
         }
-        if self.nodes.len() >= u32::MAX as usize - GROWTH_SLACK {
-            // Parents are indexed by u32; a memory budget stops the tree long before.
+        if self.layers.full() {
             return Progress::Stopped(Limit::Memory);
         }
-        let idx = self.head;
-        self.head += 1;
-        stats.expanded += 1;
-        stats.depth = stats.depth.max(self.depth);
-        let node = self.nodes[idx].clone();
-        for child in (self.successors)(&node) {
-            stats.generated += 1;
-            self.nodes.push(child);
-            self.parents.push(idx as u32);
-            if (self.success)(self.nodes.last().expect("just pushed")) {
-                stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
-                stats.depth = stats.depth.max(self.depth + 1);
-                let last = (self.nodes.len() - 1) as u32;
-                return Progress::Found(trace(
-                    |i| self.nodes[i as usize].clone(),
-                    |i| self.parents[i as usize],
-                    last,
-                ));
-            }
-        }
-        stats.peak_visited = stats.peak_visited.max(self.nodes.len() as u64);
-        Progress::Running
+        self.layers
+            .expand(stats, &mut self.successors, &mut self.success, |_, _| true)
     }
 
     fn memory_bytes(&self) -> u64 {
-        let len = self.nodes.len();
-        vec_bytes(
-            len,
-            self.nodes.capacity(),
-            std::mem::size_of::<N>(),
-            GROWTH_SLACK,
-        ) + vec_bytes(len, self.parents.capacity(), 4, GROWTH_SLACK)
+        self.layers.memory_bytes()
     }
 
     fn lower_bound(&self) -> Option<u32> {
-        Some(if self.started { self.depth + 1 } else { 0 })
+        self.layers.lower_bound()
     }
 }

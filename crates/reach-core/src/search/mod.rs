@@ -25,6 +25,7 @@ pub(crate) mod astar;
 pub(crate) mod bfs;
 mod bfs_tree;
 mod iddfs;
+mod layers;
 mod node_index;
 mod open_list;
 mod stats;
