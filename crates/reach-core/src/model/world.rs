@@ -301,119 +301,63 @@ pub struct Robot {
 }
 
 /// The flat table of a robot in files, strict (scenario files) or lenient (plan files,
-/// which skip keys they do not know). Written once so both readers name every field.
+/// which skip keys they do not know). The physical model's fields are listed once, so both
+/// readers name every field, and the conversions destructure [`MotionModel`] whole, so a
+/// field added there and not here does not compile.
 macro_rules! robot_fields {
-    ($name:ident $(, $meta:meta)*) => {
+    (@one $name:ident [$($meta:meta),*] { $($field:ident: $ty:ty),* $(,)? }) => {
         #[derive(Serialize, Deserialize)]
         #[serde(rename = "Robot" $(, $meta)*)]
         pub(crate) struct $name {
             max_reach: f64,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            boom_min: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            boom_max: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            extend_speed: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            extend_accel: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            swivel_rate: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            swivel_accel: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            body_speed: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            body_accel: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            grasp_s: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            release_s: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            tension_min: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            tension_min_stepping: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            tension_max: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            load: Option<[f64; 2]>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            mass: Option<f64>,
-            #[serde(default, skip_serializing_if = "Option::is_none")]
-            gravity: Option<[f64; 2]>,
+            $(
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                $field: Option<$ty>,
+            )*
         }
 
         impl From<$name> for Robot {
             fn from(r: $name) -> Self {
                 Robot {
                     max_reach: r.max_reach,
-                    motion: MotionModel {
-                        boom_min: r.boom_min,
-                        boom_max: r.boom_max,
-                        extend_speed: r.extend_speed,
-                        extend_accel: r.extend_accel,
-                        swivel_rate: r.swivel_rate,
-                        swivel_accel: r.swivel_accel,
-                        body_speed: r.body_speed,
-                        body_accel: r.body_accel,
-                        grasp_s: r.grasp_s,
-                        release_s: r.release_s,
-                        tension_min: r.tension_min,
-                        tension_min_stepping: r.tension_min_stepping,
-                        tension_max: r.tension_max,
-                        load: r.load,
-                        mass: r.mass,
-                        gravity: r.gravity,
-                    },
+                    motion: MotionModel { $($field: r.$field),* },
                 }
             }
         }
 
         impl From<Robot> for $name {
             fn from(r: Robot) -> Self {
-                let MotionModel {
-                    boom_min,
-                    boom_max,
-                    extend_speed,
-                    extend_accel,
-                    swivel_rate,
-                    swivel_accel,
-                    body_speed,
-                    body_accel,
-                    grasp_s,
-                    release_s,
-                    tension_min,
-                    tension_min_stepping,
-                    tension_max,
-                    load,
-                    mass,
-                    gravity,
-                } = r.motion;
-                $name {
-                    max_reach: r.max_reach,
-                    boom_min,
-                    boom_max,
-                    extend_speed,
-                    extend_accel,
-                    swivel_rate,
-                    swivel_accel,
-                    body_speed,
-                    body_accel,
-                    grasp_s,
-                    release_s,
-                    tension_min,
-                    tension_min_stepping,
-                    tension_max,
-                    load,
-                    mass,
-                    gravity,
-                }
+                let MotionModel { $($field),* } = r.motion;
+                $name { max_reach: r.max_reach, $($field),* }
             }
         }
     };
+    ($($name:ident [$($meta:meta),*]),+ ; $fields:tt) => {
+        $(robot_fields!(@one $name [$($meta),*] $fields);)+
+    };
 }
 
-robot_fields!(RobotFields, deny_unknown_fields);
-robot_fields!(RobotFieldsLenient);
+robot_fields!(
+    RobotFields [deny_unknown_fields], RobotFieldsLenient [];
+    {
+        boom_min: f64,
+        boom_max: f64,
+        extend_speed: f64,
+        extend_accel: f64,
+        swivel_rate: f64,
+        swivel_accel: f64,
+        body_speed: f64,
+        body_accel: f64,
+        grasp_s: f64,
+        release_s: f64,
+        tension_min: f64,
+        tension_min_stepping: f64,
+        tension_max: f64,
+        load: [f64; 2],
+        mass: f64,
+        gravity: [f64; 2],
+    }
+);
 
 impl Robot {
     /// A robot of reach `max_reach` with the default physical model.
