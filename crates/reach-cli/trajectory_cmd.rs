@@ -73,7 +73,10 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         args.rate,
         // Under a load or declared grasp strengths, how likely every grasp is to hold.
         if traj.most_likely() {
-            format!("success {:.6}, ", traj.success())
+            format!(
+                "success {}, ",
+                reach_core::motion::probability_text(traj.success())
+            )
         } else {
             String::new()
         },

@@ -176,7 +176,7 @@ impl Solved {
         let success = self
             .plan
             .success
-            .map(|s| format!(", success {s:.6}"))
+            .map(|s| format!(", success {}", crate::motion::probability_text(s)))
             .unwrap_or_default();
         format!(
             "{}: {} {}: {}: {}{time}{success}, {} subgoals, {} expanded, {:.3} ms{route}",

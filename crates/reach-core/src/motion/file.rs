@@ -160,9 +160,26 @@ pub enum TrajectoryFileError {
     },
 }
 
-/// A probability rounded to 1e-12: fine enough to tell one failure in a million apart.
+/// A probability rounded to 12 significant digits: to 1e-12 from 0.1 on (fine enough to
+/// tell one failure in a million apart; the formula files always had), and relatively
+/// below, so that the tiny successes of plans under a load or on weak rock stay apart
+/// instead of all becoming 0 (a success of 2e-29 was written 0). Below 0.1 through Rust's
+/// exact decimal formatting and correctly rounded parsing: the same bits everywhere.
 pub fn q12(v: f64) -> f64 {
-    (v * 1e12).round() / 1e12
+    if !(v > 0.0 && v < 0.1) {
+        return (v * 1e12).round() / 1e12;
+    }
+    format!("{v:.11e}").parse().unwrap_or(v)
+}
+
+/// A probability as the summaries print it: six decimals from 0.001 on (and for 0), and
+/// five significant digits below, where six decimals would print a rare success as 0.
+pub fn probability_text(p: f64) -> String {
+    if p == 0.0 || p >= 1e-3 {
+        format!("{p:.6}")
+    } else {
+        format!("{p:.4e}")
+    }
 }
 
 /// `v` rounded to 1e-6, with -0 made 0.
@@ -407,5 +424,35 @@ impl TrajectoryFile {
             });
         }
         Ok(f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{probability_text, q12};
+
+    #[test]
+    fn probabilities_keep_twelve_significant_digits() {
+        // From 0.1 on, the rounding to 1e-12 that files always had (the same bits).
+        for k in 0..2000 {
+            let v = 0.1 + 0.9 * f64::from(k) / 1999.0 + 1.234_567_891_234_5e-14;
+            assert_eq!(q12(v), (v * 1e12).round() / 1e12, "{v}");
+        }
+        // Below, relative: a rare success is not written as 0.
+        let tiny = 2.054_612_345_678_9e-29;
+        assert_eq!(q12(tiny), 2.054_612_345_68e-29);
+        assert_eq!(q12(0.012_345_678_901_234_5), 0.012_345_678_901_2);
+        assert_eq!(q12(0.0), 0.0);
+        assert_eq!(q12(1.234_567_890_123_4e-300), 1.234_567_890_12e-300);
+        assert_eq!(q12(5e-324), 5e-324);
+    }
+
+    #[test]
+    fn summaries_print_a_rare_success_with_its_digits() {
+        assert_eq!(probability_text(0.987_654_321), "0.987654");
+        assert_eq!(probability_text(0.001), "0.001000");
+        assert_eq!(probability_text(2.054_61e-29), "2.0546e-29");
+        assert_eq!(probability_text(5.1e-6), "5.1000e-6");
+        assert_eq!(probability_text(0.0), "0.000000");
     }
 }

@@ -35,8 +35,8 @@ pub use action::{
     Kinematics, NotOneMove, Phase, PhaseSpan,
 };
 pub use file::{
-    check_rate, q12, q6, BoomSample, Sample, StepTiming, TrajectoryFile, TrajectoryFileError,
-    ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
+    check_rate, probability_text, q12, q6, BoomSample, Sample, StepTiming, TrajectoryFile,
+    TrajectoryFileError, ViolationRecord, MAX_RATE_HZ, MAX_SAMPLES, TRAJECTORY_FORMAT,
 };
 pub use kinematics::{boom, foot_point, shoulder, swivel, Polar};
 // The physical model is data of the robot (model/physical.rs); the motion layer times
