@@ -105,6 +105,17 @@ pub enum GenError {
     /// The settings do not fit together, or the scenario they make is refused.
     #[error("{0}")]
     Invalid(String),
+    /// Not even the empty map of this size holds a legal stance (a reach too short for four
+    /// feet around the body, or a map too small): no seed could give a scenario.
+    #[error("no stance is legal with max_reach {max_reach} under `{profile}`, even on an empty {size}x{size} map: four feet around the body need a longer reach (or a larger map)")]
+    NoStanceAtAll {
+        /// The robot's reach.
+        max_reach: f64,
+        /// The profile's name.
+        profile: &'static str,
+        /// The map's side.
+        size: i32,
+    },
     /// No map drawn for this seed had a legal start and a legal, distant goal.
     #[error("seed {seed}: no legal start and goal {MAP_TRIES} maps in a row (too many obstacles, or too few anchors?)")]
     NoLegalStances {
@@ -241,6 +252,15 @@ pub fn generate(settings: &GenSettings, seed: u64) -> Result<Scenario, GenError>
     let profile = Profile::new(settings.constraints);
     let robot = Robot::new(settings.max_reach);
     let size = settings.size;
+    let empty = Env::new(World::empty(size, size), robot);
+    let centre = Cell::new(size / 2, size / 2);
+    if stance_around(&empty, &profile, centre).is_none() {
+        return Err(GenError::NoStanceAtAll {
+            max_reach: settings.max_reach,
+            profile: settings.constraints.as_str(),
+            size,
+        });
+    }
     // (0.4 d)^2 with d^2 = 2 size^2, kept exact: dist^2 >= 8 size^2 / 25.
     let far = |a: Cell, b: Cell| 25 * a.dist_sq(b) >= 8 * i64::from(size) * i64::from(size);
     for _ in 0..MAP_TRIES {
@@ -468,6 +488,16 @@ mod tests {
         assert_eq!(
             generate(&tiny, 5).unwrap_err(),
             GenError::NoLegalStances { seed: 5 }
+        );
+        // Within reach 0.5 no cell but the body's own is: said before any map is drawn.
+        let short = GenSettings {
+            max_reach: 0.5,
+            ..GenSettings::default()
+        };
+        assert_eq!(
+            generate(&short, 5).unwrap_err().to_string(),
+            "no stance is legal with max_reach 0.5 under `paper`, even on an empty 40x40 map: \
+             four feet around the body need a longer reach (or a larger map)"
         );
     }
 
