@@ -25,6 +25,7 @@ use crate::model::geometry::{centre, corner, segment_enters_open_rect, shoulder,
 use crate::model::statics::{admit_equilibrium, positively_span};
 use crate::model::CORNER_OFFSETS;
 use crate::problem::Problem;
+use crate::rules::load::{unit, F2};
 use crate::rules::{translation_legal, Loading};
 use crate::{Cell, Limb};
 use std::cell::OnceCell;
@@ -37,6 +38,9 @@ pub struct StrictMoves<'a> {
     t: ShapeTables,
     /// Doubled leg direction per foot and offset index.
     dir: [Vec<P2>; 4],
+    /// Its unit vector, for the four-boom tension check (`rules::load`): tabulated, the
+    /// check at reach 7 spent 40% of its time in `hypot`.
+    unit: [Vec<F2>; 4],
     /// Per foot, the offsets within reach whose leg clears the body.
     cands: [Vec<u32>; 4],
     width: i32,
@@ -87,7 +91,7 @@ impl<'a> StrictMoves<'a> {
         let env = &problem.env;
         let t = ShapeTables::new(pk, env.reach_sq())?;
         let n = pk.offsets();
-        let dir = std::array::from_fn(|f| {
+        let dir: [Vec<P2>; 4] = std::array::from_fn(|f| {
             let (cx, cy) = CORNER_OFFSETS[f];
             (0..n as u32)
                 .map(|o| {
@@ -99,6 +103,7 @@ impl<'a> StrictMoves<'a> {
                 })
                 .collect()
         });
+        let unit = std::array::from_fn(|f| dir[f].iter().map(|&d| unit(d)).collect());
         let cands = std::array::from_fn(|f| {
             t.disc
                 .iter()
@@ -127,6 +132,7 @@ impl<'a> StrictMoves<'a> {
             pk,
             t,
             dir,
+            unit,
             cands,
             width: w,
             height: h,
@@ -141,11 +147,14 @@ impl<'a> StrictMoves<'a> {
         })
     }
 
-    /// The `tension_equilibrium` rule on the stance `key` whose doubled leg directions are
-    /// `v`: positive spanning without a load, the load held with one.
-    fn stance_holds(&self, v: &[P2; 4]) -> bool {
+    /// The `tension_equilibrium` rule on the stance with feet at offsets `o`, whose doubled
+    /// leg directions are `v`: positive spanning without a load, the load held with one.
+    fn stance_holds(&self, v: &[P2; 4], o: &[u32; 4]) -> bool {
         (self.load.is_some() || positively_span(v))
-            && self.four.is_none_or(|ld| ld.hold_directions(v).is_ok())
+            && self.four.is_none_or(|ld| {
+                let u = std::array::from_fn(|f| self.unit[f][o[f] as usize]);
+                ld.holds_units(&u)
+            })
     }
 
     /// Keeps the body inside the closed rectangle `lo..=hi`.
@@ -234,7 +243,7 @@ impl<'a> StrictMoves<'a> {
                     next[i] = o;
                     let mut v = u;
                     v[i] = self.dir[i][o as usize];
-                    if !self.stance_holds(&v) {
+                    if !self.stance_holds(&v, &next) {
                         continue;
                     }
                     out.push(Node::new(pk.pack(body, next), Some(limb)));
@@ -271,7 +280,7 @@ impl<'a> StrictMoves<'a> {
             }
             let to = pk.pack(pk.cell_index(nb), next);
             let v: [P2; 4] = std::array::from_fn(|f| self.dir[f][next[f] as usize]);
-            if !self.stance_holds(&v) {
+            if !self.stance_holds(&v, &next) {
                 continue;
             }
             let lc = self.leg_clear(nb);

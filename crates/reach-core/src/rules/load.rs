@@ -57,13 +57,15 @@ impl fmt::Display for HoldLimit {
 }
 
 /// A force in the plane (N, or any unit).
-type F2 = [f64; 2];
+pub(crate) type F2 = [f64; 2];
 
 fn cross(a: F2, b: F2) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 
-fn unit(d: Dir) -> F2 {
+/// The unit vector along a doubled leg direction (what the four-boom checks take; the
+/// strict move generator tabulates it per offset).
+pub(crate) fn unit(d: Dir) -> F2 {
     let (x, y) = (d.x as f64, d.y as f64);
     let n = x.hypot(y);
     [x / n, y / n]
@@ -88,15 +90,23 @@ fn support(y: f64, lo: f64, hi: f64) -> f64 {
 /// `{sum t_i u_i : lo <= t_i <= hi}` of unit directions `u`, over its facets (normal to each
 /// direction, both sides), or minus infinity when the directions are all parallel (then the
 /// facets do not close the zonotope).
-fn zonotope_margin(u: &[F2], x: F2, lo: f64, hi: f64) -> f64 {
+fn zonotope_margin(u: &[F2; 4], x: F2, lo: f64, hi: f64) -> f64 {
+    // Each pair's cross product once: `cross(b, a)` is exactly `-cross(a, b)` (products
+    // commute and `y - x` rounds to `-(x - y)`), so the margin is the same to the bit.
+    let mut c = [[0.0; 4]; 4];
+    for j in 0..4 {
+        for i in j + 1..4 {
+            c[j][i] = cross(u[j], u[i]);
+            c[i][j] = -c[j][i];
+        }
+    }
     let mut spread = false;
     let mut m = f64::INFINITY;
     for (j, &uj) in u.iter().enumerate() {
         let b = cross(uj, x);
         let (mut plus, mut minus) = (-b, b);
-        for (i, &ui) in u.iter().enumerate() {
+        for (i, &a) in c[j].iter().enumerate() {
             if i != j {
-                let a = cross(uj, ui);
                 spread |= a.abs() > PARALLEL;
                 plus += support(a, lo, hi);
                 minus += support(-a, lo, hi);
@@ -286,6 +296,12 @@ impl Loading {
             return Ok(());
         }
         self.hold4(&dirs.map(unit), self.need)
+    }
+
+    /// Whether [`Self::hold_directions`] accepts the stance, from the legs' [`unit`]
+    /// directions: the verdict only (a refusal's limit takes up to three more margins).
+    pub(crate) fn holds_units(&self, u: &[F2; 4]) -> bool {
+        self.stances_held || zonotope_margin(u, self.need, self.lo, self.hi) >= self.eps()
     }
 
     /// Whether the three legs other than foot `lifted` (0..4) of `cfg` hold the static

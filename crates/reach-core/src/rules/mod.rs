@@ -21,7 +21,7 @@ mod tension_equilibrium;
 mod body_translation;
 pub(crate) use body_translation::translation_legal;
 // The load on the body, shared by the tension and motion rules.
-mod load;
+pub(crate) mod load;
 pub(crate) use load::Loading;
 // A quick proof that no plan exists under a load.
 mod support;
