@@ -62,6 +62,8 @@ pub struct StrictMoves<'a> {
     /// What four gripping booms must hold (stances, body moves): the load, or zero within
     /// the tension limits ([`Loading::four_booms`]).
     four: Option<Loading>,
+    /// Its safety margin ([`Loading::eps`]), kept.
+    four_eps: f64,
 }
 
 fn strict_profile(problem: &Problem) -> bool {
@@ -144,6 +146,7 @@ impl<'a> StrictMoves<'a> {
             window: None,
             load: Loading::of(env),
             four: Loading::four_booms(env),
+            four_eps: Loading::four_booms(env).map_or(0.0, |ld| ld.eps()),
         })
     }
 
@@ -153,7 +156,7 @@ impl<'a> StrictMoves<'a> {
         (self.load.is_some() || positively_span(v))
             && self.four.is_none_or(|ld| {
                 let u = std::array::from_fn(|f| self.unit[f][o[f] as usize]);
-                ld.holds_units(&u)
+                ld.holds_units(&u, self.four_eps)
             })
     }
 

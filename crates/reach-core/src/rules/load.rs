@@ -259,7 +259,7 @@ impl Loading {
 
     /// The safety margin (N): 1e-9 of the largest force involved, a million times the
     /// rounding error of the arithmetic.
-    fn eps(&self) -> f64 {
+    pub(crate) fn eps(&self) -> f64 {
         1e-9 * self
             .hi
             .max(self.need[0].hypot(self.need[1]) + self.inertia)
@@ -299,9 +299,10 @@ impl Loading {
     }
 
     /// Whether [`Self::hold_directions`] accepts the stance, from the legs' [`unit`]
-    /// directions: the verdict only (a refusal's limit takes up to three more margins).
-    pub(crate) fn holds_units(&self, u: &[F2; 4]) -> bool {
-        self.stances_held || zonotope_margin(u, self.need, self.lo, self.hi) >= self.eps()
+    /// directions and `eps`, [`Self::eps`] (which the caller may keep): the verdict only (a
+    /// refusal's limit takes up to three more margins).
+    pub(crate) fn holds_units(&self, u: &[F2; 4], eps: f64) -> bool {
+        self.stances_held || zonotope_margin(u, self.need, self.lo, self.hi) >= eps
     }
 
     /// Whether the three legs other than foot `lifted` (0..4) of `cfg` hold the static
