@@ -422,7 +422,8 @@ fn body_moves<C: Costs, M: Mask, const EDGE: bool>(
         // With every offset free the world-independent edge holds as listed.
         if !full {
             counts.edge_tests += 1;
-            if !f.shapes.edge(sp, p, m.pid2 as usize, dx, dy, mb) {
+            let oi2 = sp.pairs[m.pid2 as usize].0;
+            if !f.shapes.edge_to(sp, p, m.pid2 as usize, oi2, dx, dy, mb) {
                 continue;
             }
         }
@@ -560,7 +561,7 @@ fn class_moves<C: Costs, M: Mask>(
         if !full {
             counts.edge_tests += 1;
             let ((x1, y1), (x2, y2)) = (f.pk.offset(oi), f.pk.offset(oi2));
-            if !f.shapes.edge(sp, p, p2, x1 - x2, y1 - y2, mb) {
+            if !f.shapes.edge_to(sp, p, p2, oi2, x1 - x2, y1 - y2, mb) {
                 continue;
             }
         }

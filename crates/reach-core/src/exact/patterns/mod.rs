@@ -435,6 +435,7 @@ mod tests {
                 let ma: Vec<_> = pa.moves.iter().map(mv).collect();
                 let mb: Vec<_> = pb.moves.iter().map(mv).collect();
                 assert_eq!(ma, mb, "{t:?}");
+                assert_eq!(pa.witness, pb.witness, "{t:?}");
             }
             let window = (Cell::new(0, 0), Cell::new(11, 10));
             let tables = |s: &PatternShapes| {
@@ -444,6 +445,49 @@ mod tests {
             let (ta, tb) = (tables(&narrow), tables(&wide));
             assert!(ta.counts.edge_tests > 0);
             assert_eq!(ta.all_distances(), tb.all_distances(), "{t:?}");
+        }
+    }
+
+    /// Every listed body move's witness (what lets the build skip its edge scan) is a
+    /// completion legal at both ends: `(ok, ol)` completes the source pair and, moved with
+    /// the feet, the target pair; under each tension rule, at reach 3 and 5.
+    #[test]
+    fn witnesses_complete_both_ends_of_every_listed_move() {
+        use mask::Mask;
+        use shapes::AnyShapes;
+        for reach in [3.0, 5.0] {
+            let env = Env::new(World::empty(12, 12), Robot::new(reach));
+            let pk = Packing::new(&env).expect("packs");
+            for t in [Tension::Box, Tension::Spanning, Tension::Free] {
+                let s = PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+                let AnyShapes::Narrow(sh) = &s.of else {
+                    unreachable!("reach 5 fits u128")
+                };
+                let n = sh.n;
+                let mut checked = 0;
+                for k in 0..6 {
+                    let sp = sh.pat(k);
+                    for p1 in 0..sp.pairs.len() {
+                        let range = sp.moves_start[p1] as usize..sp.moves_start[p1 + 1] as usize;
+                        for m in &sp.moves[range] {
+                            let p2 = m.pid2 as usize;
+                            let [wk, wl] = sp.witness[p1 * n + sp.pairs[p2].0 as usize];
+                            let (wk, wl) = (u32::from(wk), u32::from(wl));
+                            assert!(sp.comp[p1 * n + wk as usize].has(wl), "{t:?} source");
+                            let moved = |o: u32| {
+                                let (x, y) = pk.offset(o);
+                                let (x, y) = (x - i32::from(m.dx), y - i32::from(m.dy));
+                                assert!(pk.in_square(x, y), "{t:?}: witness leaves the square");
+                                pk.offset_index(x, y)
+                            };
+                            let (k2, l2) = (moved(wk), moved(wl));
+                            assert!(sp.comp[p2 * n + k2 as usize].has(l2), "{t:?} target");
+                            checked += 1;
+                        }
+                    }
+                }
+                assert!(checked > 1000, "{checked}");
+            }
         }
     }
 

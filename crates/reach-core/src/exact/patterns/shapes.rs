@@ -41,6 +41,11 @@ pub(super) struct ShapePattern<M> {
     /// Per pair, its listed body moves as one set: the target's offset of foot `i`
     /// (`oi - d`). A body move keeps both feet's cells, so the target is named by it.
     pub(super) move_mask: Vec<M>,
+    /// Per pair and listed target (`p * n + oi2`, `oi2` as in `move_mask`), one completion
+    /// `[ok, ol]` legal at both ends of the move, the first the scan finds: in a cell
+    /// whose free offsets hold both, the move's edge holds without a scan
+    /// ([`Shapes::edge_to`]).
+    pub(super) witness: Vec<[u8; 2]>,
     /// The foot moves' targets: `[of]`, the `oi` with `(oi, of)` a pair (foot `i`
     /// moving), and `[n + of]`, the `oj` with `(of, oj)` a pair (foot `j` moving).
     pub(super) foot_sets: Vec<M>,
@@ -53,6 +58,7 @@ impl<M: Mask> ShapePattern<M> {
             + (self.comp.len() + self.nonempty.len() + self.move_mask.len() + self.foot_sets.len())
                 * M::bytes()
             + self.moves_start.len() * 4
+            + self.witness.len() * 2
             + self.moves.len() * std::mem::size_of::<BodyMove>()) as u64
     }
 }
@@ -489,6 +495,44 @@ impl<M: Mask> Shapes<M> {
         })
     }
 
+    /// [`Self::edge`] of the listed move of pair `p1` to pair `p2` whose target has foot
+    /// `i` at offset `oi2`: true at once when the move's witness lies in `mb` (it is a
+    /// completion legal at both ends), else the scan: the scan's verdict either way.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn edge_to(
+        &self,
+        sp: &ShapePattern<M>,
+        p1: usize,
+        p2: usize,
+        oi2: u32,
+        dx: i32,
+        dy: i32,
+        mb: M,
+    ) -> bool {
+        let [wk, wl] = sp.witness[p1 * self.n + oi2 as usize];
+        (mb.has(u32::from(wk)) && mb.has(u32::from(wl))) || self.edge(sp, p1, p2, dx, dy, mb)
+    }
+
+    /// [`Self::edge`] on an open world with the completion that makes it hold (the first
+    /// found, as the scan finds it: choosing the one nearest the body cost more in the
+    /// shapes than it saved in the tables, reach 7).
+    fn edge_witness(
+        &self,
+        sp: &ShapePattern<M>,
+        (p1, p2): (usize, usize),
+        (dx, dy): (i32, i32),
+    ) -> Option<[u32; 2]> {
+        let n = self.n;
+        let ks = sp.nonempty[p1] & self.shift(sp.nonempty[p2], dx, dy);
+        let didx = dy * self.side + dx;
+        ks.bits().find_map(|ok| {
+            let other = sp.comp[p2 * n + (ok as i32 - didx) as usize];
+            let m = sp.comp[p1 * n + ok as usize] & self.shift(other, dx, dy);
+            m.bits().next().map(|ol| [ok, ol])
+        })
+    }
+
     /// The `ol` completing `(oi, oj, ok)` (feet `i, j, k`; `l` the fourth) under the
     /// tension rule, given the pairwise-compatible candidates `ml`. Mask operations only:
     /// `box_rest[have]` holds the offsets covering the sides `have` lacks (box rule); `pos`/`neg` the
@@ -570,6 +614,7 @@ impl<M: Mask> Shapes<M> {
             moves_start: Vec::new(),
             moves: Vec::new(),
             move_mask: Vec::new(),
+            witness: Vec::new(),
             foot_sets: vec![M::ZERO; 2 * n],
         };
         let row_bytes = (n * M::bytes()) as u64;
@@ -605,6 +650,9 @@ impl<M: Mask> Shapes<M> {
             sp.foot_sets[oj as usize] |= M::bit(oi);
             sp.foot_sets[n + oi as usize] |= M::bit(oj);
         }
+        // The witnesses: a byte per offset, so at most 256 offsets (MAX_OFFSETS).
+        held.grow((sp.pairs.len() * n * 2) as u64)?;
+        sp.witness = vec![[0; 2]; sp.pairs.len() * n];
         for p1 in 0..sp.pairs.len() {
             if p1 % 64 == 0 {
                 check()?;
@@ -624,13 +672,20 @@ impl<M: Mask> Shapes<M> {
                     let q = pk.offset_index(ix - dx, iy - dy) as usize * n
                         + pk.offset_index(jx - dx, jy - dy) as usize;
                     let p2 = sp.pid[q];
-                    if p2 != NONE && self.edge(&sp, p1, p2 as usize, dx, dy, M::ALL) {
+                    if p2 == NONE {
+                        continue;
+                    }
+                    if let Some([ok, ol]) =
+                        self.edge_witness(&sp, (p1, p2 as usize), (dx, dy))
+                    {
                         sp.moves.push(BodyMove {
                             dx: dx as i8,
                             dy: dy as i8,
                             pid2: p2,
                         });
-                        targets |= M::bit(pk.offset_index(ix - dx, iy - dy));
+                        let oi2 = pk.offset_index(ix - dx, iy - dy);
+                        targets |= M::bit(oi2);
+                        sp.witness[p1 * n + oi2 as usize] = [ok as u8, ol as u8];
                     }
                 }
             }
