@@ -73,10 +73,7 @@ pub fn run(args: &TrajectoryArgs) -> Result<u8> {
         args.rate,
         // Under a load or declared grasp strengths, how likely every grasp is to hold.
         if traj.most_likely() {
-            format!(
-                "success {}, ",
-                reach_core::motion::probability_text(traj.success())
-            )
+            format!("success {}, ", reach_core::probability_text(traj.success()))
         } else {
             String::new()
         },

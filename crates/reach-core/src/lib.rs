@@ -97,8 +97,8 @@ pub use model::{
 pub use motion::angle::sin_cos;
 pub use motion::normal::ln;
 pub use motion::{
-    check_rate, verify_trajectory, ActionMotion, BoomSample, Limits, NotOneMove, Phase, RobotState,
-    Sample, Trajectory, TrajectoryFile, TrajectoryFileError,
+    check_rate, probability_text, verify_trajectory, ActionMotion, BoomSample, Limits, NotOneMove,
+    Phase, RobotState, Sample, Trajectory, TrajectoryFile, TrajectoryFileError,
 };
 pub use plan::{
     check_plan, CheckReport, PlanEncoding, PlanFile, PlanFileError, PlanTimingError, PlanViolation,
