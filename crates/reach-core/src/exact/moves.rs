@@ -21,6 +21,13 @@ use crate::problem::Problem;
 use crate::search::{Budget, Limit, Reservation, Termination};
 use crate::{Cell, Limb};
 
+/// The bit of `limb` in a set of parts whose moves [`MoveGen::successors_skipping`] skips
+/// (bit `i` for foot `i`, bit 4 for the body).
+#[inline]
+pub fn skip_bit(limb: Limb) -> u8 {
+    1 << limb as u8
+}
+
 /// The back end a [`MoveGen`] chose for its problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Backend {
@@ -288,6 +295,12 @@ impl<'a> MoveGen<'a> {
     /// Appends to `out` every configuration one legal move away from `key`, skipping moves
     /// of `skip`; each node carries the part moved. Order: foot1..foot4, then the body.
     pub fn successors(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+        self.successors_skipping(key, skip.map_or(0, skip_bit), out);
+    }
+
+    /// [`successors`](Self::successors) skipping the moves of every part whose bit
+    /// ([`skip_bit`]) is set in `skip`.
+    pub fn successors_skipping(&self, key: u64, skip: u8, out: &mut Vec<Node>) {
         if let Some(s) = &self.strict {
             return s.successors(key, skip, out);
         }
@@ -302,7 +315,7 @@ impl<'a> MoveGen<'a> {
         t: &ShapeTables,
         masks: &FootMasks,
         key: u64,
-        skip: Option<Limb>,
+        skip: u8,
         out: &mut Vec<Node>,
     ) {
         let pk = &self.pk;
@@ -315,7 +328,7 @@ impl<'a> MoveGen<'a> {
         masks.free_around((b.x + p - r) as usize, (b.y + p - r) as usize, &mut free);
         for i in 0..4 {
             let limb = Limb::foot(i);
-            if skip == Some(limb) {
+            if skip & skip_bit(limb) != 0 {
                 continue;
             }
             // Sides of the body the other three feet leave uncovered: foot i must cover them.
@@ -335,7 +348,7 @@ impl<'a> MoveGen<'a> {
                 }
             }
         }
-        if skip == Some(Limb::Body) {
+        if skip & skip_bit(Limb::Body) != 0 {
             return;
         }
         let (f0x, f0y) = t.dxy(offs[0]);
@@ -378,12 +391,12 @@ impl<'a> MoveGen<'a> {
         }
     }
 
-    fn slow(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+    fn slow(&self, key: u64, skip: u8, out: &mut Vec<Node>) {
         let env = &self.problem.env;
         let profile = &self.problem.profile;
         let cur = self.pk.decode(key);
         for limb in Limb::ALL {
-            if skip == Some(limb) {
+            if skip & skip_bit(limb) != 0 {
                 continue;
             }
             let here = cur.get(limb);

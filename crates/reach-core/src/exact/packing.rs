@@ -113,6 +113,11 @@ impl Packing {
         k
     }
 
+    /// The bits of foot `i`'s offset (0..4) in a key.
+    pub fn foot_mask(&self, i: usize) -> u64 {
+        ((1u64 << self.off_bits) - 1) << (self.body_bits + i as u32 * self.off_bits)
+    }
+
     /// Body index and foot offset indices of a key.
     pub fn unpack(&self, key: u64) -> (u32, [u32; 4]) {
         let key = key & KEY_MASK;
@@ -193,6 +198,44 @@ impl Keys<Node> for Packing {
 
     fn identity(&self) -> bool {
         true
+    }
+}
+
+/// The visited set's keys of [`Packing`] with the four feet as fibers (`search/fibers.rs`;
+/// bit `i` of the kernel's skip set is foot `i`), for searches whose foot moves do not
+/// depend on the foot's own cell (`Profile::moves_ignore_own_cell`), or without them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FootFibers {
+    pk: Packing,
+    masks: [u64; 4],
+    n: usize,
+}
+
+impl FootFibers {
+    /// The keys of `pk`, with the feet as fibers when `on`.
+    pub(crate) fn new(pk: Packing, on: bool) -> Self {
+        let masks = std::array::from_fn(|i| pk.foot_mask(i));
+        let n = if on { 4 } else { 0 };
+        Self { pk, masks, n }
+    }
+}
+
+impl Keys<Node> for FootFibers {
+    #[inline]
+    fn key(&self, node: &Node) -> u64 {
+        self.pk.key(node)
+    }
+
+    fn bits(&self) -> u32 {
+        self.pk.bits()
+    }
+
+    fn identity(&self) -> bool {
+        true
+    }
+
+    fn fibers(&self) -> &[u64] {
+        &self.masks[..self.n]
     }
 }
 

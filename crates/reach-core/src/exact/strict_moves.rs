@@ -18,7 +18,7 @@
 //!
 //! All of its geometry is the model's one exact geometry (`model::geometry`).
 
-use super::moves::{moved_offsets, MoveGen};
+use super::moves::{moved_offsets, skip_bit, MoveGen};
 use super::offset_tables::ShapeTables;
 use super::packing::{Node, Packing};
 use crate::model::geometry::{centre, corner, segment_enters_open_rect, shoulder, Segment, P2};
@@ -203,8 +203,9 @@ impl<'a> StrictMoves<'a> {
     }
 
     /// Appends every configuration one legal strict move away from `key`, skipping moves
-    /// of `skip`. Order: foot1..foot4, then the body (as `MoveGen`).
-    pub fn successors(&self, key: u64, skip: Option<Limb>, out: &mut Vec<Node>) {
+    /// of the parts set in `skip` (`moves::skip_bit`). Order: foot1..foot4, then the body (as
+    /// `MoveGen`).
+    pub fn successors(&self, key: u64, skip: u8, out: &mut Vec<Node>) {
         let pk = &self.pk;
         let t = &self.t;
         let (body, offs) = pk.unpack(key);
@@ -213,7 +214,7 @@ impl<'a> StrictMoves<'a> {
         let u: [P2; 4] = std::array::from_fn(|f| self.dir[f][offs[f] as usize]);
         for i in 0..4 {
             let limb = Limb::foot(i);
-            if skip == Some(limb) {
+            if skip & skip_bit(limb) != 0 {
                 continue;
             }
             let mut three = [P2::zeros(); 3];
@@ -253,7 +254,7 @@ impl<'a> StrictMoves<'a> {
                 }
             }
         }
-        if skip == Some(Limb::Body) {
+        if skip & skip_bit(Limb::Body) != 0 {
             return;
         }
         let rel = offs.map(|o| t.dxy(o));

@@ -8,7 +8,7 @@ use super::search_setup::{outcome, whole_grid, SearchSetup};
 use super::{Outcome, Problem, Quality, Stats, Status, Termination};
 use crate::exact::heuristic::{self, Heuristic, HeuristicKind, Recalls};
 use crate::exact::moves::MoveGen;
-use crate::exact::packing::Node;
+use crate::exact::packing::{FootFibers, Node};
 use crate::exact::patterns::{PatternGoal, TableCost, TableSpec, TIME_PAIRINGS};
 use crate::exact::risk::RiskCosts;
 use crate::exact::time::{TimeCosts, TimeHeuristic, TimeRecalls};
@@ -126,9 +126,10 @@ impl SearchSetup<'_> {
             time_upper_bound,
         } = run;
         let moves = moves.unwrap_or(&self.moves);
-        let successors = |n: &Node| {
+        // `fibers`: the feet (bit `i` foot `i`) the kernel found all duplicates.
+        let successors = |n: &Node, fibers: u8| {
             let mut out = Vec::with_capacity(128);
-            moves.successors(n.key(), self.skip(n), &mut out);
+            moves.successors_skipping(n.key(), self.skip_bits(n) | fibers, &mut out);
             out
         };
         let env = &self.problem.env;
@@ -142,7 +143,7 @@ impl SearchSetup<'_> {
                     |n: &Node| h.h_near(env, &self.pk, n.key(), &mut recalls),
                     success,
                     opts,
-                    self.pk,
+                    FootFibers::new(self.pk, self.foot_fibers),
                 );
                 let end = drive(&mut search, term, stats);
                 return Searched {
@@ -314,4 +315,117 @@ pub(crate) fn time_tables(
         .pattern_tables(cache, &spec, threads, None, term)
         .ok()
         .flatten()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::moves::skip_bit;
+    use crate::exact::packing::Packing;
+    use crate::exact::patterns::PatternGoal;
+    use crate::search::{Budget, Termination};
+    use crate::{Cell, Config, Env, Limb, Profile, Rect, Robot, World};
+    use std::cell::RefCell;
+
+    /// A small cluttered world under `profile`, from one corner to the other.
+    fn problem(profile: Profile) -> Problem {
+        let mut world = World::empty(9, 8);
+        world.obstacles = vec![
+            Rect::new(Cell::new(4, 0), Cell::new(4, 2)),
+            Rect::new(Cell::new(2, 5), Cell::new(3, 5)),
+        ];
+        Problem::new(
+            Env::new(world, Robot::new(3.0)),
+            profile,
+            Config::default_stance(Cell::new(1, 1)),
+            Config::default_stance(Cell::new(6, 5)),
+        )
+    }
+
+    /// What one search did: its path, statistics, the nodes expanded in order with the
+    /// feet the kernel let them skip, and every expanded node with its `g`.
+    type Run = (SearchEnd<Node>, Stats, Vec<(u64, u8)>, Vec<(u64, u32)>);
+
+    /// The search of [`SearchSetup::best_first`]'s fewest-actions branch, foot fibers on or
+    /// off, at `weight`, body moves kept to `window` when given.
+    fn run(p: &Problem, fibers: bool, weight: f64, window: Option<(Cell, Cell)>) -> Run {
+        let term = Termination::start(Budget::default());
+        let setup = SearchSetup::new(p, &term).expect("sets up");
+        assert!(
+            setup.foot_fibers,
+            "the profile's foot moves ignore the foot's cell"
+        );
+        let mut moves = MoveGen::new(p, setup.pk);
+        moves.set_window(window);
+        let h = Heuristic::fallback(PatternGoal::Config(p.goal));
+        let order = RefCell::new(Vec::new());
+        let successors = |n: &Node, skip: u8| {
+            order.borrow_mut().push((n.key(), skip));
+            let mut out = Vec::new();
+            moves.successors_skipping(n.key(), setup.skip_bits(n) | skip, &mut out);
+            out
+        };
+        let opts = BestFirstOptions {
+            weight,
+            upper_bound: None,
+        };
+        let mut search = BestFirst::new(
+            setup.start_node(),
+            successors,
+            |n: &Node| setup.h(&h, n.key()),
+            |n: &Node| setup.is_goal(n),
+            opts,
+            FootFibers::new(setup.pk, fibers),
+        );
+        let mut stats = Stats::default();
+        let end = drive(&mut search, &term, &mut stats);
+        let expanded = search.expanded().into_iter().map(|(n, g)| (n.key(), g));
+        let expanded = expanded.collect();
+        drop(search);
+        (end, stats, order.into_inner(), expanded)
+    }
+
+    #[test]
+    fn foot_fibers_skip_only_duplicates() {
+        let window = Some((Cell::new(1, 1), Cell::new(6, 5)));
+        for (profile, weight, window) in [
+            (Profile::paper(), 1.0, None),
+            (Profile::paper(), 2.5, None),
+            (Profile::paper(), 1.0, window),
+            (Profile::strict(), 1.0, None),
+            (Profile::strict(), 3.0, None),
+        ] {
+            let p = problem(profile);
+            let (end, stats, order, expanded) = run(&p, true, weight, window);
+            let (end0, stats0, order0, expanded0) = run(&p, false, weight, window);
+            assert!(matches!(end, SearchEnd::Found(_)));
+            // The same path, the same nodes expanded in the same order at the same g...
+            assert_eq!(end, end0);
+            assert_eq!(expanded, expanded0);
+            let keys = |o: &[(u64, u8)]| o.iter().map(|&(k, _)| k).collect::<Vec<_>>();
+            assert_eq!(keys(&order), keys(&order0));
+            assert!(order0.iter().all(|&(_, skip)| skip == 0));
+            // ... and the same successors that were not duplicates: only duplicates were
+            // left out, and many were.
+            let fresh = |s: &Stats| s.generated - s.duplicates;
+            assert_eq!(fresh(&stats), fresh(&stats0));
+            assert_eq!(stats.expanded, stats0.expanded);
+            assert!(
+                stats.generated * 10 < stats0.generated * 9,
+                "{stats:?} {stats0:?}"
+            );
+            // The body is never a fiber, and every skip follows an expansion of a node
+            // that differs only in that foot.
+            let pk = Packing::new(&p.env).expect("packs");
+            let mut seen = std::collections::HashSet::new();
+            for &(key, skip) in &order {
+                assert_eq!(skip & skip_bit(Limb::Body), 0);
+                for (i, foot) in Limb::FEET.into_iter().enumerate() {
+                    let fiber = (i, key & !pk.foot_mask(i));
+                    assert!(skip & skip_bit(foot) == 0 || seen.contains(&fiber));
+                    seen.insert(fiber);
+                }
+            }
+        }
+    }
 }

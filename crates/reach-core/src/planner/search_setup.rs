@@ -50,6 +50,11 @@ pub(crate) struct SearchSetup<'a> {
     /// is time, the merged move is never slower (a foot's, not the body's: see
     /// `docs/search.md`).
     skip_repeat: [bool; 5],
+    /// Whether best-first searches may skip a foot's moves from a node when a node that
+    /// differs from it only in that foot was expanded at no larger `g`: fewest actions
+    /// (every action costs 1), and foot moves that do not depend on the foot's own cell
+    /// (`search/fibers.rs`).
+    pub foot_fibers: bool,
     shapes: OnceCell<Option<(Arc<PatternShapes>, Reservation)>>,
     /// Execution-time costs, built at the first search on time and kept for the next
     /// (hybrid's segments, auto's phases).
@@ -90,6 +95,10 @@ impl<'a> SearchSetup<'a> {
                 let timed = !matches!(problem.objective, Objective::Actions);
                 problem.profile.merges_repeated_moves(l) && !(timed && l == Limb::Body)
             }),
+            foot_fibers: matches!(problem.objective, Objective::Actions)
+                && Limb::FEET
+                    .iter()
+                    .all(|&f| problem.profile.moves_ignore_own_cell(f)),
             shapes: OnceCell::new(),
             time_costs: OnceCell::new(),
         })
@@ -131,6 +140,11 @@ impl<'a> SearchSetup<'a> {
     /// for other successor generators of the same problem.
     pub fn skip(&self, n: &Node) -> Option<Limb> {
         n.last().filter(|&l| self.skip_repeat[l as usize])
+    }
+
+    /// [`skip`](Self::skip) as a set of parts ([`crate::exact::moves::skip_bit`]).
+    pub fn skip_bits(&self, n: &Node) -> u8 {
+        self.skip(n).map_or(0, crate::exact::moves::skip_bit)
     }
 
     /// The plan's steps along a path of nodes.

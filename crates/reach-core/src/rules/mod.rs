@@ -90,4 +90,14 @@ pub trait MotionConstraint: Send + Sync {
         let _ = limb;
         false
     }
+    /// Whether the verdict on a move of `limb` never depends on where `limb` stands before
+    /// it: when this rule accepts `limb` moving from `a` to `c`, it accepts `limb` moving
+    /// from any `b` (the rest of `a` kept) to `c`. Then the configurations that differ only
+    /// in `limb` share their `limb` moves, and searches may skip them after one was
+    /// expanded (docs/search.md, foot fibers). Implies [`merges_repeated_moves`](Self::merges_repeated_moves).
+    /// `false`, the default, is always safe.
+    fn moves_ignore_own_cell(&self, limb: Limb) -> bool {
+        let _ = limb;
+        false
+    }
 }

@@ -233,4 +233,110 @@ impl Profile {
     pub fn merges_repeated_moves(&self, limb: Limb) -> bool {
         self.motions.iter().all(|m| m.merges_repeated_moves(limb))
     }
+
+    /// Whether the moves of `limb` from a configuration never depend on `limb`'s own cell
+    /// there: true when every motion rule says so
+    /// ([`MotionConstraint::moves_ignore_own_cell`]), since the state rules judge only the
+    /// end configuration. Then two configurations that differ only in `limb` reach the same
+    /// configurations by a move of `limb` (each other, and the rest), and a search that has
+    /// expanded one of them may skip those moves of the other. Under `paper` for every
+    /// part; under `strict` for the feet but not the body.
+    pub fn moves_ignore_own_cell(&self, limb: Limb) -> bool {
+        self.motions.iter().all(|m| m.moves_ignore_own_cell(limb))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Rect, Robot, World};
+    use std::collections::BTreeSet;
+
+    /// A motion rule whose verdict depends on the moving foot's own cell: a foot moves at
+    /// most one cell (a step length).
+    struct ShortSteps;
+
+    impl MotionConstraint for ShortSteps {
+        fn name(&self) -> &'static str {
+            "short_steps"
+        }
+        fn rule(&self) -> &'static str {
+            "a foot moves at most one cell"
+        }
+        fn check_motion(
+            &self,
+            _: &Env,
+            from: &Config,
+            limb: Limb,
+            to: Cell,
+        ) -> Result<(), Violation> {
+            let here = from.get(limb);
+            if limb == Limb::Body || ((here.x - to.x).abs() <= 1 && (here.y - to.y).abs() <= 1) {
+                Ok(())
+            } else {
+                Err(Violation::new(
+                    self.name(),
+                    ViolationKind::NoSupport { lifted: limb },
+                ))
+            }
+        }
+    }
+
+    /// The cells `limb` of `cfg` may move to, with its own cell: the configurations that
+    /// differ from `cfg` only in `limb` and are reached from it by one move, and `cfg`.
+    fn reached(p: &Profile, env: &Env, cfg: &Config, limb: Limb) -> BTreeSet<(i32, i32)> {
+        let (w, h) = (env.world().width, env.world().height);
+        let cells = (0..h).flat_map(|y| (0..w).map(move |x| Cell::new(x, y)));
+        let ok = |&c: &Cell| c == cfg.get(limb) || p.check_move(env, cfg, limb, c).is_ok();
+        cells.filter(ok).map(|c| (c.x, c.y)).collect()
+    }
+
+    /// Whether some legal configuration and another that differs from it only in `limb`
+    /// reach different configurations by a move of `limb`, searched breadth first from the
+    /// default stance over the first 60 configurations.
+    fn own_cell_matters(p: &Profile, env: &Env, limb: Limb) -> bool {
+        let start = Config::default_stance(Cell::new(4, 4));
+        let (mut queue, mut seen) = (vec![start], BTreeSet::new());
+        let mut k = 0;
+        while k < queue.len().min(60) {
+            let cfg = queue[k];
+            k += 1;
+            let mine = reached(p, env, &cfg, limb);
+            for &(x, y) in &mine {
+                let other = cfg.with(limb, Cell::new(x, y));
+                if reached(p, env, &other, limb) != mine {
+                    return true;
+                }
+            }
+            for l in Limb::ALL {
+                for (x, y) in reached(p, env, &cfg, l) {
+                    let next = cfg.with(l, Cell::new(x, y));
+                    if seen.insert(format!("{next:?}")) {
+                        queue.push(next);
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    #[test]
+    fn foot_moves_that_ignore_the_feet_own_cells_say_so() {
+        let mut world = World::empty(9, 9);
+        world.obstacles = vec![Rect::new(Cell::new(6, 2), Cell::new(7, 3))];
+        let env = Env::new(world, Robot::new(3.0));
+        let mut short = Profile::paper();
+        short.push_motion(Box::new(ShortSteps));
+        for foot in [Limb::Foot1, Limb::Foot3] {
+            assert!(Profile::paper().moves_ignore_own_cell(foot));
+            assert!(Profile::strict().moves_ignore_own_cell(foot));
+            assert!(!own_cell_matters(&Profile::paper(), &env, foot));
+            assert!(!own_cell_matters(&Profile::strict(), &env, foot));
+            // Where the rule says otherwise, it is so.
+            assert!(!short.moves_ignore_own_cell(foot));
+            assert!(own_cell_matters(&short, &env, foot));
+        }
+        // A strict body move sweeps from where the body stands.
+        assert!(!Profile::strict().moves_ignore_own_cell(Limb::Body));
+    }
 }

@@ -72,6 +72,11 @@ impl MotionConstraint for SupportWhileLifted {
     fn merges_repeated_moves(&self, _limb: Limb) -> bool {
         true
     }
+    /// The same three legs (and, under a load, the same load) whatever the lifted foot's
+    /// cell; body moves always pass.
+    fn moves_ignore_own_cell(&self, _limb: Limb) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

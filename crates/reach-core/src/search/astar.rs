@@ -1,6 +1,7 @@
 //! Best-first search: A* and weighted A*, on unit-cost edges ([`astar`], [`best_first`]) or
 //! on whole-number edge costs from a closure ([`best_first_costed`]); one kernel for both.
 
+use super::fibers::Fibers;
 use super::node_index::{slot_g, Hashed, Keys, NodeIndex};
 use super::open_list::OpenList;
 use super::GROWTH_SLACK;
@@ -150,6 +151,8 @@ where
     FH: FnMut(&N) -> u32,
     FS: FnMut(&N) -> bool,
 {
+    let mut successors = successors;
+    let successors = move |n: &N, _: u8| successors(n);
     let mut search = BestFirst::new(start, successors, heuristic, success, opts, Hashed);
     drive(&mut search, term, stats)
 }
@@ -198,6 +201,8 @@ where
     FH: FnMut(&N) -> C,
     FS: FnMut(&N) -> bool,
 {
+    let mut successors = successors;
+    let successors = move |n: &N, _: u8| successors(n);
     let mut search = BestFirst::with_costs(
         start,
         successors,
@@ -339,6 +344,8 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit, K = Hashed> {
     found: Vec<Result<usize, usize>>,
     fresh_h: Vec<C>,
     open: OpenList<C>,
+    /// The least `g` expanded per fiber (with unit costs, where `keys` names fibers).
+    fibers: Fibers,
     weight_milli: u64,
     upper_bound: Option<C>,
     /// Whether every edge costs 1, so that costs are edge counts (depth, lower bounds).
@@ -359,12 +366,14 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit, K = Hashed> {
 impl<N, FN, IN, FH, FS, K> BestFirst<N, FN, FH, FS, u32, Unit, K>
 where
     N: Eq + Hash + Clone,
-    FN: FnMut(&N) -> IN,
+    FN: FnMut(&N, u8) -> IN,
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> u32,
     K: Keys<N>,
 {
-    /// A search from `start`, every edge costing 1, its visited set keyed by `keys`.
+    /// A search from `start`, every edge costing 1, its visited set keyed by `keys`;
+    /// `successors(n, skip)` may leave out the moves of the fibers set in `skip` (bit `i`
+    /// for `keys.fibers()[i]`), all duplicates then (`search/fibers.rs`).
     pub(crate) fn new(
         start: N,
         successors: FN,
@@ -384,6 +393,7 @@ where
             keys,
         );
         s.unit = true;
+        s.fibers = Fibers::new(s.keys.fibers());
         s
     }
 }
@@ -391,7 +401,7 @@ where
 impl<N, FN, IN, FH, FS, C, FC, K> BestFirst<N, FN, FH, FS, C, FC, K>
 where
     N: Eq + Hash + Clone,
-    FN: FnMut(&N) -> IN,
+    FN: FnMut(&N, u8) -> IN,
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> C,
     FC: EdgeCost<N, C>,
@@ -423,6 +433,7 @@ where
             found: Vec::new(),
             fresh_h: Vec::new(),
             open: OpenList::default(),
+            fibers: Fibers::default(),
             weight_milli,
             upper_bound,
             unit: false,
@@ -452,6 +463,14 @@ where
         } else {
             self.h_start
         })
+    }
+
+    /// Every expanded node with its `g`, in the order of their records (for tests that
+    /// compare two searches).
+    #[cfg(test)]
+    pub(crate) fn expanded(&self) -> Vec<(N, C)> {
+        let closed = self.info.iter().filter(|i| i.closed());
+        closed.map(|i| (i.node.clone(), i.g)).collect()
     }
 
     /// Whether an exhausted open list proves that no path to a goal costs less than the
@@ -521,7 +540,7 @@ where
 impl<N, FN, IN, FH, FS, C, FC, K> Search for BestFirst<N, FN, FH, FS, C, FC, K>
 where
     N: Eq + Hash + Clone,
-    FN: FnMut(&N) -> IN,
+    FN: FnMut(&N, u8) -> IN,
     IN: IntoIterator<Item = N>,
     FH: FnMut(&N) -> C,
     FS: FnMut(&N) -> bool,
@@ -592,7 +611,13 @@ where
         let mut hashes = std::mem::take(&mut self.hashes);
         let mut fresh_h = std::mem::take(&mut self.fresh_h);
         children.clear();
-        children.extend((self.successors)(&node));
+        // No fibers (skip 0) unless every edge costs 1 (`new`).
+        let skip = if self.fibers.is_empty() {
+            0
+        } else {
+            self.fibers.expand(self.keys.key(&node), g.to_u64())
+        };
+        children.extend((self.successors)(&node, skip));
         self.reserve(children.len());
         // Passes over all successors before they are handled one by one, so that the cache
         // misses of the large visited set overlap instead of queueing: read every
@@ -761,6 +786,7 @@ where
             )
             + self.index.bytes(GROWTH_SLACK)
             + self.open.bytes() * 2
+            + self.fibers.bytes()
     }
 
     /// With `w = 1` and a consistent heuristic, `f` never decreases along the expansion
@@ -783,7 +809,7 @@ mod tests {
     /// edges away. `h` is admissible (x is 2 from the goal), so at weight 5 the long branch
     /// closes c first (at g 3) and x reaches it more cheaply afterwards.
     fn search(weight: f64, upper_bound: u32) -> (SearchEnd<u32>, bool) {
-        let succ = |&n: &u32| match n {
+        let succ = |&n: &u32, _: u8| match n {
             0 => vec![1, 5],
             1 => vec![2],
             2 => vec![3],
@@ -836,7 +862,7 @@ mod tests {
     /// cheaply after their expansion).
     fn scrambled<K: Keys<u64>>(keys: K, costed: bool, weight: f64) -> (SearchEnd<u64>, Stats) {
         const M: u64 = 1 << 18;
-        let succ = |&n: &u64| {
+        let succ = |&n: &u64, _: u8| {
             [
                 (n * 3 + 1) % M,
                 (n * 7 + 5) % M,

@@ -24,6 +24,7 @@
 pub(crate) mod astar;
 pub(crate) mod bfs;
 mod bfs_tree;
+mod fibers;
 mod iddfs;
 mod layers;
 mod node_index;

@@ -27,6 +27,12 @@ pub(crate) trait Keys<N> {
     fn bits(&self) -> u32;
     /// Whether equal keys mean equal nodes (then the index decides duplicates alone).
     fn identity(&self) -> bool;
+    /// The key fields (as masks) of the parts whose moves from a node do not depend on the
+    /// part's own field there, when every edge costs 1: the kernel skips them where
+    /// `search/fibers.rs` says they are all duplicates. None by default.
+    fn fibers(&self) -> &[u64] {
+        &[]
+    }
 }
 
 /// Keys that are a hash of the node (`rustc-hash`'s, deterministic, no seed): any

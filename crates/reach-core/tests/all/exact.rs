@@ -568,7 +568,8 @@ fn astar_on_empty10_pins_its_counts() {
     assert_eq!(
         (o.stats.expanded, o.stats.generated, o.stats.duplicates),
         // Two pairings (the diagonal one left out): 5,617 expansions with all three.
-        (6_212, 466_736, 216_664)
+        // Foot fibers leave out 159,066 of the duplicates (466,736 generated without).
+        (6_212, 307_742, 57_670)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
     assert_eq!(w.steps.len(), 13);

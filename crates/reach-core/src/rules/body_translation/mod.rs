@@ -75,6 +75,10 @@ impl MotionConstraint for BodyTranslation {
     fn merges_repeated_moves(&self, limb: Limb) -> bool {
         limb != Limb::Body
     }
+    /// Foot moves always pass; a translation's sweep starts where the body stands.
+    fn moves_ignore_own_cell(&self, limb: Limb) -> bool {
+        limb != Limb::Body
+    }
 }
 
 #[cfg(test)]
