@@ -15,10 +15,12 @@
 //!   subgoal cells. The gait then resumes from there. Progress is strict, so a subproblem
 //!   recovers only finitely often. Each search starts capped at
 //!   [`recovery_expansions`](GreedyRecover::recovery_expansions) expansions; one that hits
-//!   its cap is run again with four times the cap, up to
+//!   its cap resumes with four times the cap, up to
 //!   [`RECOVERY_ESCALATION`] times the first (under `strict` a body move needs the feet
 //!   arranged first, so the nearest progress can lie beyond the first cap: cluttered with
-//!   the paper's subgoals needs more than the first cap in its fourth subproblem). When the search
+//!   the paper's subgoals needs more than the first cap in its fourth subproblem). Toward
+//!   the goal (a whole configuration) the search past the first cap is A* with the
+//!   per-part bound toward it. When the search
 //!   exhausts its reachable configurations, or the last cap finds nothing, the planner
 //!   reports `stuck` with its partial plan.
 //! - **Subgoal stances** ([`SubgoalStance`]): `tailored` unless the scenario says otherwise
@@ -26,15 +28,17 @@
 //!
 //! [`Greedy`]: super::Greedy
 
+use super::best_first::{BestFirstSearch, Estimate};
 use super::follow_guide::follow_guide;
 use super::gait::{prepare, run_gait, Cycles, GaitEnd, GaitTarget, HindDistance};
 use super::outcome::finish;
 use super::search_setup::SearchSetup;
 use super::{Budget, Limit, Outcome, Planner, Problem, Stats, Status, Step, Termination};
+use crate::exact::heuristic::Heuristic;
 use crate::exact::packing::Node;
 use crate::guide::{GivenGuide, SubgoalKind, SubgoalStance};
 use crate::search::bfs::Bfs;
-use crate::search::{drive, SearchEnd};
+use crate::search::{drive, BestFirstOptions, SearchEnd};
 use crate::Config;
 
 /// Expansions one recovery search may use unless set otherwise.
@@ -89,23 +93,32 @@ enum Recovery {
     Found(Vec<Step>),
     /// No configuration within reach completes the subproblem or makes progress.
     Failed,
-    /// Nothing within the recovery's own expansion cap.
-    Capped,
     /// The solve's budget ran out.
     OutOfBudget(Limit),
 }
 
 impl GreedyRecover {
-    /// Breadth-first search from `from` for the nearest configuration that completes the
-    /// subproblem or has a potential below `best`, within `cap` expansions.
-    #[allow(clippy::too_many_arguments)]
+    /// Searches from `from` for the nearest configuration that completes the subproblem or
+    /// has a potential below `best`.
+    ///
+    /// Breadth-first, capped at [`recovery_expansions`](Self::recovery_expansions)
+    /// expansions; while it finds nothing it resumes with four times the cap, up to
+    /// [`RECOVERY_ESCALATION`] times the first. A resumed search expands exactly what a
+    /// fresh one with the larger cap would, without expanding the first nodes again.
+    ///
+    /// Toward a whole configuration (the goal) the search past the first cap is A* with the
+    /// per-part bound toward it instead, within the same total cap. Near the goal the
+    /// nearest progress can lie several moves away, and breadth-first expands every
+    /// configuration within that depth: under the Stanford group's Mars load (38.6 N, 30 N
+    /// booms) a top foot can lift only once the lower feet pull up, and the last recovery
+    /// of rand-16001 took 97,572 expansions breadth-first for 5 moves, 132 by A* past the first
+    /// cap.
     fn recover(
         &self,
         setup: &SearchSetup<'_>,
         from: &Config,
         target: &GaitTarget,
         best: (i64, i64),
-        cap: u64,
         stats: &mut Stats,
         term: &Termination,
     ) -> Recovery {
@@ -113,47 +126,85 @@ impl GreedyRecover {
             return Recovery::Failed;
         };
         let outer = term.budget();
-        let remaining = outer
-            .max_expansions
-            .map_or(u64::MAX, |m| m.saturating_sub(stats.expanded));
-        let own = cap.min(remaining);
-        // The solve's clock, cancel flag and memory ledger, with the recovery's own caps.
-        let sub = term.narrowed(Budget {
-            max_expansions: Some(own),
-            max_seconds: outer.max_seconds,
-            max_memory_mb: Some(outer.max_memory_mb.unwrap_or(RECOVERY_MEMORY_MB)),
-        });
         let pk = setup.pk;
         let success = |n: &Node| {
             let c = pk.decode(n.key());
             target.done(&c) || potential(target, &c) < best
+        };
+        let base = stats.expanded;
+        let mut own = Stats::default();
+        let mut cap = self.recovery_expansions.max(1);
+        let max_cap = cap.saturating_mul(RECOVERY_ESCALATION);
+        // The solve's clock, cancel flag and memory ledger, with the recovery's own caps
+        // (`cap` expansions in all, or fewer when the solve's own cap comes first); whether
+        // an expansion stop is the recovery's own.
+        let narrow = |cap: u64, own: &Stats| {
+            let remaining = outer
+                .max_expansions
+                .map_or(u64::MAX, |m| m.saturating_sub(base + own.expanded));
+            let limit = cap.min(own.expanded.saturating_add(remaining));
+            let sub = term.narrowed(Budget {
+                max_expansions: Some(limit),
+                max_seconds: outer.max_seconds,
+                max_memory_mb: Some(outer.max_memory_mb.unwrap_or(RECOVERY_MEMORY_MB)),
+            });
+            (sub, limit == cap)
+        };
+        let own_cap = |end: &SearchEnd<Node>, ours: bool, own: &Stats| {
+            matches!(
+                end,
+                SearchEnd::Stopped {
+                    limit: Limit::Expansions,
+                    ..
+                }
+            ) && ours
+                && !outer
+                    .max_expansions
+                    .is_some_and(|m| base + own.expanded >= m)
         };
         // A part's second move in a row is skipped only where that loses nothing (as in
         // the exact planners: not the body's under motion rules).
         let mut search = Bfs::new(
             Node::new(start, None),
             |n: &Node| setup.successors(n),
-            success,
+            &success,
         );
-        let mut own_stats = Stats::default();
-        let end = drive(&mut search, &sub, &mut own_stats);
-        stats.absorb(&own_stats);
+        let (end, capped) = loop {
+            let (sub, ours) = narrow(cap, &own);
+            let end = drive(&mut search, &sub, &mut own);
+            let capped = own_cap(&end, ours, &own);
+            if !capped || cap >= max_cap {
+                break (end, capped);
+            }
+            if target.kind == SubgoalKind::Configuration && from.body == target.goal.body {
+                let (sub, ours) = narrow(max_cap, &own);
+                let run = BestFirstSearch {
+                    moves: None,
+                    from: start,
+                    success: &success,
+                    opts: BestFirstOptions::default(),
+                    time_upper_bound: None,
+                };
+                let h = Estimate::Actions(Heuristic::Parts(target.goal));
+                let end = setup.best_first(&h, run, &sub, &mut own).end;
+                let capped = own_cap(&end, ours, &own);
+                break (end, capped);
+            }
+            cap = cap.saturating_mul(4).min(max_cap);
+        };
+        stats.absorb(&own);
         match end {
             SearchEnd::Found(path) => Recovery::Found(setup.steps(&path)),
             SearchEnd::Exhausted { .. } => Recovery::Failed,
-            SearchEnd::Stopped { limit, .. } => {
-                // The recovery's own expansion cap is a failed recovery; anything else (or
-                // the solve's own cap) is the solve's budget running out.
-                let solve_cap = outer.max_expansions.is_some_and(|m| stats.expanded >= m);
-                if limit == Limit::Expansions && own == cap && !solve_cap {
-                    Recovery::Capped
-                } else if limit == Limit::Memory && outer.max_memory_mb.is_none() {
-                    // The recovery's own memory cap: as far as it can go.
-                    Recovery::Failed
-                } else {
-                    Recovery::OutOfBudget(limit)
-                }
-            }
+            // The recovery's own expansion cap at its largest: as far as it may go.
+            SearchEnd::Stopped { .. } if capped => Recovery::Failed,
+            // The recovery's own memory cap: as far as it can go.
+            SearchEnd::Stopped {
+                limit: Limit::Memory,
+                ..
+            } if outer.max_memory_mb.is_none() => Recovery::Failed,
+            // Anything else (or the solve's own cap) is the solve's budget running out.
+            SearchEnd::Stopped { limit, .. } => Recovery::OutOfBudget(limit),
         }
     }
 
@@ -204,15 +255,7 @@ impl GreedyRecover {
             };
             best = best.min(potential(target, cur));
             stats.recoveries += 1;
-            let mut cap = self.recovery_expansions.max(1);
-            let max_cap = cap.saturating_mul(RECOVERY_ESCALATION);
-            let found = loop {
-                match self.recover(setup, cur, target, best, cap, stats, term) {
-                    Recovery::Capped if cap < max_cap => cap = cap.saturating_mul(4).min(max_cap),
-                    Recovery::Capped => break Recovery::Failed,
-                    r => break r,
-                }
-            };
+            let found = self.recover(setup, cur, target, best, stats, term);
             match found {
                 Recovery::Found(moves) => {
                     if let Some(last) = moves.last() {
@@ -224,7 +267,7 @@ impl GreedyRecover {
                         return None;
                     }
                 }
-                Recovery::Failed | Recovery::Capped => return Some(stuck),
+                Recovery::Failed => return Some(stuck),
                 Recovery::OutOfBudget(limit) => {
                     return Some(Status::BudgetExhausted {
                         limit,
