@@ -19,8 +19,8 @@
 //!   [`RECOVERY_ESCALATION`] times the first (under `strict` a body move needs the feet
 //!   arranged first, so the nearest progress can lie beyond the first cap: cluttered with
 //!   the paper's subgoals needs more than the first cap in its fourth subproblem). Toward
-//!   the goal (a whole configuration) the search past the first cap is A* with the
-//!   per-part bound toward it. When the search
+//!   the goal (a whole configuration) with the body on its cell, the search past the first
+//!   cap is A* with the per-part bound toward it. When the search
 //!   exhausts its reachable configurations, or the last cap finds nothing, the planner
 //!   reports `stuck` with its partial plan.
 //! - **Subgoal stances** ([`SubgoalStance`]): `tailored` unless the scenario says otherwise
@@ -106,13 +106,16 @@ impl GreedyRecover {
     /// [`RECOVERY_ESCALATION`] times the first. A resumed search expands exactly what a
     /// fresh one with the larger cap would, without expanding the first nodes again.
     ///
-    /// Toward a whole configuration (the goal) the search past the first cap is A* with the
-    /// per-part bound toward it instead, within the same total cap. Near the goal the
-    /// nearest progress can lie several moves away, and breadth-first expands every
-    /// configuration within that depth: under the Stanford group's Mars load (38.6 N, 30 N
-    /// booms) a top foot can lift only once the lower feet pull up, and the last recovery
-    /// of rand-16001 took 97,572 expansions breadth-first for 5 moves, 132 by A* past the first
-    /// cap.
+    /// Toward a whole configuration (the goal) with the body on its cell already, the search
+    /// past the first cap is A* with the per-part bound toward it instead, within the same
+    /// total cap. There only the feet are left, the nearest progress can lie several moves
+    /// away, and breadth-first expands every configuration within that depth: under the
+    /// Stanford group's Mars load (38.6 N, 30 N booms) a top foot can lift only once the
+    /// lower feet pull up, and the last recovery of rand-16001 took 97,572 expansions
+    /// breadth-first for 5 moves, 132 by A* past the first cap. With the body still away,
+    /// progress is a body nearer, which the bound toward the whole goal does not lead to
+    /// (the last recovery of rand-7305 of `strict`: 9,258 expansions with A* past the cap,
+    /// 2,146 breadth-first).
     fn recover(
         &self,
         setup: &SearchSetup<'_>,
