@@ -161,9 +161,7 @@ impl GreedyRecover {
                     ..
                 }
             ) && ours
-                && !outer
-                    .max_expansions
-                    .is_some_and(|m| base + own.expanded >= m)
+                && outer.max_expansions.is_none_or(|m| base + own.expanded < m)
         };
         // A part's second move in a row is skipped only where that loses nothing (as in
         // the exact planners: not the body's under motion rules).
