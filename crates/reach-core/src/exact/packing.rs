@@ -218,6 +218,12 @@ impl FootFibers {
         let n = if on { 4 } else { 0 };
         Self { pk, masks, n }
     }
+
+    /// Whether the feet are fibers.
+    #[cfg(test)]
+    pub(crate) fn fibers_on(&self) -> bool {
+        self.n > 0
+    }
 }
 
 impl Keys<Node> for FootFibers {

@@ -7,7 +7,7 @@ use super::Termination;
 use super::{Budget, Limit, Outcome, Problem, Quality, Reservation, Stats, Status, Step};
 use crate::exact::heuristic::{Heuristic, HeuristicKind};
 use crate::exact::moves::MoveGen;
-use crate::exact::packing::{Node, Packing};
+use crate::exact::packing::{FootFibers, Node, Packing};
 use crate::exact::patterns::{PatternGoal, PatternShapes, TableSpec};
 use crate::exact::time::TimeCosts;
 use crate::exact::{HeldTables, TableCache};
@@ -131,9 +131,28 @@ impl<'a> SearchSetup<'a> {
     /// without motion rules; under `strict` for the feet, not for the body, whose straight
     /// translation may be blocked where two are not).
     pub fn successors(&self, n: &Node) -> Vec<Node> {
+        self.successors_skipping(n, 0)
+    }
+
+    /// [`successors`](Self::successors) leaving out, too, the moves of the feet set in
+    /// `fibers` (bit `i` foot `i`), which a kernel found to be duplicates.
+    pub fn successors_skipping(&self, n: &Node, fibers: u8) -> Vec<Node> {
         let mut out = Vec::with_capacity(128);
-        self.moves.successors(n.key(), self.skip(n), &mut out);
+        self.moves
+            .successors_skipping(n.key(), self.skip_bits(n) | fibers, &mut out);
         out
+    }
+
+    /// The visited set's keys of greedy-recover's breadth-first recoveries, with the feet as
+    /// fibers where the profile's foot moves ignore the foot's own cell: breadth first
+    /// counts edges whatever the objective, so only the profile decides
+    /// (`search/fibers.rs`). Not for the `bfs` planner: there the fiber maps cost half as
+    /// much memory again (rand-22104, 43 to 65 MiB) where memory is what limits it.
+    pub(crate) fn recovery_keys(&self) -> FootFibers {
+        let on = Limb::FEET
+            .iter()
+            .all(|&f| self.problem.profile.moves_ignore_own_cell(f));
+        FootFibers::new(self.pk, on)
     }
 
     /// The part whose move may be skipped after `n` (see [`successors`](Self::successors)),

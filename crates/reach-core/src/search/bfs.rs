@@ -1,6 +1,8 @@
 //! Breadth-first search with duplicate detection.
 
+use super::fibers::Fibers;
 use super::layers::Layers;
+use super::node_index::{Hashed, Keys};
 use super::GROWTH_SLACK;
 use super::{drive, table_bytes, KeySet, Progress, Search, SearchEnd};
 use super::{Limit, Stats, Termination};
@@ -37,38 +39,57 @@ where
     IN: IntoIterator<Item = N>,
     FS: FnMut(&N) -> bool,
 {
+    let mut successors = successors;
+    let successors = move |n: &N, _: u8| successors(n);
     let mut search = Bfs::new(start, successors, success);
     drive(&mut search, term, stats)
 }
 
-/// The state machine behind [`bfs`].
-pub(crate) struct Bfs<N, FN, FS> {
+/// The state machine behind [`bfs`]. `successors(n, skip)` may leave out the moves of the
+/// fibers set in `skip` (bit `i` for `keys.fibers()[i]`): a node of the same fiber was
+/// expanded no deeper, so they are all duplicates, and their goals were tested when that
+/// node generated them (`search/fibers.rs`).
+pub(crate) struct Bfs<N, FN, FS, K = Hashed> {
     layers: Layers<N>,
     seen: KeySet<N>,
     successors: FN,
     success: FS,
+    keys: K,
+    /// The least depth expanded per fiber (where `keys` names fibers).
+    fibers: Fibers,
 }
 
 impl<N: Eq + Hash + Clone, FN, FS> Bfs<N, FN, FS> {
-    /// A search from `start`.
+    /// A search from `start`, without fibers.
     pub(crate) fn new(start: N, successors: FN, success: FS) -> Self {
+        Self::with_keys(start, successors, success, Hashed)
+    }
+}
+
+impl<N: Eq + Hash + Clone, FN, FS, K: Keys<N>> Bfs<N, FN, FS, K> {
+    /// A search from `start` with the fibers that `keys` names.
+    pub(crate) fn with_keys(start: N, successors: FN, success: FS, keys: K) -> Self {
         let mut seen = KeySet::default();
         seen.insert(start.clone());
+        let fibers = Fibers::new(keys.fibers());
         Self {
             layers: Layers::new(start),
             seen,
             successors,
             success,
+            keys,
+            fibers,
         }
     }
 }
 
-impl<N, FN, IN, FS> Search for Bfs<N, FN, FS>
+impl<N, FN, IN, FS, K> Search for Bfs<N, FN, FS, K>
 where
     N: Eq + Hash + Clone,
-    FN: FnMut(&N) -> IN,
+    FN: FnMut(&N, u8) -> IN,
     IN: IntoIterator<Item = N>,
     FS: FnMut(&N) -> bool,
+    K: Keys<N>,
 {
     type Node = N;
 
@@ -82,10 +103,18 @@ where
         if self.layers.full() {
             return Progress::Stopped(Limit::Memory);
         }
+        // Layers are expanded in order, so the depth never falls.
+        let skip = if self.fibers.is_empty() {
+            0
+        } else {
+            let key = self.keys.key(self.layers.peek());
+            self.fibers.expand(key, u64::from(self.layers.depth()))
+        };
         let seen = &mut self.seen;
+        let successors = &mut self.successors;
         self.layers.expand(
             stats,
-            &mut self.successors,
+            |n: &N| successors(n, skip),
             &mut self.success,
             |c, stats| {
                 let fresh = seen.insert(c.clone());
@@ -101,6 +130,7 @@ where
         let n = std::mem::size_of::<N>();
         self.layers.memory_bytes()
             + table_bytes(self.seen.len(), self.seen.capacity(), n, GROWTH_SLACK)
+            + self.fibers.bytes()
     }
 
     fn lower_bound(&self) -> Option<u32> {

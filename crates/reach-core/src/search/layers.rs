@@ -54,6 +54,11 @@ impl<N: Clone> Layers<N> {
         true
     }
 
+    /// The next node to expand (after [`next_node_exists`](Self::next_node_exists)).
+    pub(crate) fn peek(&self) -> &N {
+        &self.nodes[self.head]
+    }
+
     /// The depth of the next node to expand.
     pub(crate) fn depth(&self) -> u32 {
         self.depth
