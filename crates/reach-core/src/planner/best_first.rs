@@ -347,8 +347,15 @@ mod tests {
     type Run = (SearchEnd<Node>, Stats, Vec<(u64, u8)>, Vec<(u64, u32)>);
 
     /// The search of [`SearchSetup::best_first`]'s fewest-actions branch, foot fibers on or
-    /// off, at `weight`, body moves kept to `window` when given.
-    fn run(p: &Problem, fibers: bool, weight: f64, window: Option<(Cell, Cell)>) -> Run {
+    /// off, at `weight`, body moves kept to `window` when given, every expansion whole
+    /// unless `partial`.
+    fn run(
+        p: &Problem,
+        fibers: bool,
+        weight: f64,
+        window: Option<(Cell, Cell)>,
+        partial: bool,
+    ) -> Run {
         let term = Termination::start(Budget::default());
         let setup = SearchSetup::new(p, &term).expect("sets up");
         assert!(
@@ -377,6 +384,9 @@ mod tests {
             opts,
             FootFibers::new(setup.pk, fibers),
         );
+        if !partial {
+            search = search.expand_fully();
+        }
         let mut stats = Stats::default();
         let end = drive(&mut search, &term, &mut stats);
         let expanded = search.expanded().into_iter().map(|(n, g)| (n.key(), g));
@@ -396,8 +406,8 @@ mod tests {
             (Profile::strict(), 3.0, None),
         ] {
             let p = problem(profile);
-            let (end, stats, order, expanded) = run(&p, true, weight, window);
-            let (end0, stats0, order0, expanded0) = run(&p, false, weight, window);
+            let (end, stats, order, expanded) = run(&p, true, weight, window, false);
+            let (end0, stats0, order0, expanded0) = run(&p, false, weight, window, false);
             assert!(matches!(end, SearchEnd::Found(_)));
             // The same path, the same nodes expanded in the same order at the same g...
             assert_eq!(end, end0);
@@ -425,6 +435,23 @@ mod tests {
                     assert!(skip & skip_bit(foot) == 0 || seen.contains(&fiber));
                     seen.insert(fiber);
                 }
+            }
+            // Under partial expansion (A*) a skipped successor may not be stored yet when
+            // it is skipped: a member of its fiber at the same `g`, expanded again later,
+            // stores it. So ties may go to another parent, but the cost, the bound and the
+            // fresh successors' savings stay.
+            if weight == 1.0 {
+                let (end1, stats1, ..) = run(&p, true, weight, window, true);
+                let (end2, stats2, ..) = run(&p, false, weight, window, true);
+                let (SearchEnd::Found(a), SearchEnd::Found(b)) = (&end1, &end2) else {
+                    panic!("{end1:?} {end2:?}")
+                };
+                let SearchEnd::Found(c) = &end else {
+                    unreachable!()
+                };
+                assert_eq!((a.len(), b.len()), (c.len(), c.len()));
+                assert!(stats1.generated * 10 < stats2.generated * 9);
+                assert!(stats1.peak_visited <= stats.peak_visited);
             }
         }
     }

@@ -27,6 +27,8 @@ pub trait Cost: Copy + Ord + Eq + Hash + std::fmt::Debug {
     /// The value as `u64`, in the same order (`a < b` exactly when `a.to_u64() <
     /// b.to_u64()`: the visited set compares costs in this form).
     fn to_u64(self) -> u64;
+    /// The cost of value `v`, saturating at the maximum.
+    fn from_u64(v: u64) -> Self;
 }
 
 impl Cost for u32 {
@@ -40,6 +42,10 @@ impl Cost for u32 {
     fn to_u64(self) -> u64 {
         u64::from(self)
     }
+    #[inline]
+    fn from_u64(v: u64) -> Self {
+        u32::try_from(v).unwrap_or(u32::MAX)
+    }
 }
 
 impl Cost for u64 {
@@ -52,6 +58,10 @@ impl Cost for u64 {
     #[inline]
     fn to_u64(self) -> u64 {
         self
+    }
+    #[inline]
+    fn from_u64(v: u64) -> Self {
+        v
     }
 }
 
@@ -346,6 +356,11 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit, K = Hashed> {
     open: OpenList<C>,
     /// The least `g` expanded per fiber (with unit costs, where `keys` names fibers).
     fibers: Fibers,
+    /// Whether expansions are partial (A* on unit costs, see [`BestFirst::step`]).
+    partial: bool,
+    /// Under partial expansion, each node's fiber skips of its first expansion, by node
+    /// index (its later expansions skip the same moves).
+    skips: Vec<u8>,
     weight_milli: u64,
     upper_bound: Option<C>,
     /// Whether every edge costs 1, so that costs are edge counts (depth, lower bounds).
@@ -394,6 +409,7 @@ where
         );
         s.unit = true;
         s.fibers = Fibers::new(s.keys.fibers());
+        s.partial = s.weight_milli == 1000;
         s
     }
 }
@@ -434,6 +450,8 @@ where
             fresh_h: Vec::new(),
             open: OpenList::default(),
             fibers: Fibers::default(),
+            partial: false,
+            skips: Vec::new(),
             weight_milli,
             upper_bound,
             unit: false,
@@ -463,6 +481,13 @@ where
         } else {
             self.h_start
         })
+    }
+
+    /// The same search with every expansion whole (for tests that compare the two).
+    #[cfg(test)]
+    pub(crate) fn expand_fully(mut self) -> Self {
+        self.partial = false;
+        self
     }
 
     /// Every expanded node with its `g`, in the order of their records (for tests that
@@ -533,6 +558,9 @@ where
             .insert_at(pos, hash, idx, slot_g(g.to_u64(), lazy));
         self.info.push(Info::new(node, parent, g, lazy));
         self.hs.push(h);
+        if self.partial {
+            self.skips.push(0);
+        }
         self.open.push(self.f(g, h), g, idx);
     }
 }
@@ -559,14 +587,24 @@ where
                 self.push(start, hash, 0, C::ZERO, h, false);
             }
         }
-        let (idx, g) = loop {
-            let Some((top_g, top_idx)) = self.open.pop() else {
+        let (idx, g, level, again) = loop {
+            let Some((top_f, top_g, top_idx)) = self.open.pop() else {
                 return Progress::Exhausted {
                     complete: !self.pruned,
                 };
             };
             let info = &mut self.info[top_idx as usize];
-            if info.closed() || info.g != top_g {
+            if info.closed() {
+                // Queued again by a partial expansion at the least `f` it left out (above
+                // its own `f`), or stale.
+                let h = self.hs[top_idx as usize];
+                if self.partial && info.g == top_g && top_f > self.f(top_g, h) {
+                    self.best_f = self.best_f.max(C::from_u64(top_f / 1000));
+                    break (top_idx, top_g, top_f, true);
+                }
+                continue;
+            }
+            if info.g != top_g {
                 continue; // stale entry: the node was reached more cheaply since
             }
             if info.lazy() {
@@ -593,10 +631,11 @@ where
             }
             info.link |= CLOSED;
             self.best_f = self.best_f.max(info.g.plus(h));
-            break (top_idx, info.g);
+            let g = info.g;
+            break (top_idx, g, self.f(g, h), false);
         };
         let node = self.info[idx as usize].node.clone();
-        if (self.success)(&node) {
+        if !again && (self.success)(&node) {
             return Progress::Found(trace(
                 |i| self.info[i as usize].node.clone(),
                 |i| self.info[i as usize].parent(),
@@ -611,12 +650,21 @@ where
         let mut hashes = std::mem::take(&mut self.hashes);
         let mut fresh_h = std::mem::take(&mut self.fresh_h);
         children.clear();
-        // No fibers (skip 0) unless every edge costs 1 (`new`).
-        let skip = if self.fibers.is_empty() {
+        // No fibers (skip 0) unless every edge costs 1 (`new`). A node expanded again
+        // skips what it skipped the first time: the members of its fibers it relied on
+        // then are still expanded (partially) at no larger `g`, and will be again.
+        let skip = if again {
+            self.skips[idx as usize]
+        } else if self.fibers.is_empty() {
             0
         } else {
             self.fibers.expand(self.keys.key(&node), g.to_u64())
         };
+        if self.partial {
+            self.skips[idx as usize] = skip;
+        }
+        // Under partial expansion the least `f` of the fresh successors left out.
+        let mut deferred = u64::MAX;
         children.extend((self.successors)(&node, skip));
         self.reserve(children.len());
         // Passes over all successors before they are handled one by one, so that the cache
@@ -758,9 +806,17 @@ where
                         self.pruned = true;
                         continue;
                     }
+                    let f1 = self.f(g1, h);
+                    if self.partial && f1 > level {
+                        deferred = deferred.min(f1);
+                        continue;
+                    }
                     self.push_at(pos, child, hash, idx, g1, h, !exact1);
                 }
             }
+        }
+        if deferred != u64::MAX {
+            self.open.push(deferred, g, idx);
         }
         self.children = children;
         self.hashes = hashes;
@@ -787,6 +843,7 @@ where
             + self.index.bytes(GROWTH_SLACK)
             + self.open.bytes() * 2
             + self.fibers.bytes()
+            + vec_bytes(len, self.skips.capacity(), 1, GROWTH_SLACK)
     }
 
     /// With `w = 1` and a consistent heuristic, `f` never decreases along the expansion
@@ -900,6 +957,55 @@ mod tests {
         };
         stats.seconds = 0.0;
         (end, stats)
+    }
+
+    #[test]
+    fn partial_expansion_keeps_the_cost_and_stores_fewer_nodes() {
+        const M: u64 = 1 << 14;
+        let succ = |&n: &u64, _: u8| [(n * 3 + 1) % M, (n * 7 + 5) % M, n ^ 1, n / 2];
+        // Consistent: 0 or 1, and every edge costs 1.
+        let h = |&n: &u64| u32::from(n % 3 == 0);
+        let opts = BestFirstOptions::default();
+        let term = Termination::start(Budget::default());
+        let mut stored = (0, 0);
+        for goal in [2_001u64, 9_999, 12_345, 16_000] {
+            let run = |partial: bool| {
+                let mut s = BestFirst::new(1u64, succ, h, |&n: &u64| n == goal, opts, Ids);
+                if !partial {
+                    s = s.expand_fully();
+                }
+                let mut stats = Stats::default();
+                let end = drive(&mut s, &term, &mut stats);
+                (end, stats, s.cost_lower_bound())
+            };
+            let (end, stats, bound) = run(true);
+            let (end0, stats0, bound0) = run(false);
+            let (SearchEnd::Found(p), SearchEnd::Found(p0)) = (&end, &end0) else {
+                panic!("{end:?} {end0:?}")
+            };
+            assert_eq!(p.len(), p0.len(), "goal {goal}");
+            assert_eq!(bound, bound0);
+            // Nodes may be expanded again, so expansions can only grow.
+            assert!(stats.expanded >= stats0.expanded);
+            assert!(stats.peak_visited <= stats0.peak_visited);
+            stored.0 += stats.peak_visited;
+            stored.1 += stats0.peak_visited;
+        }
+        assert!(stored.0 * 4 < stored.1 * 3, "{stored:?}");
+        // An upper bound with no path under it: both exhaust, neither complete.
+        let opts = BestFirstOptions {
+            weight: 1.0,
+            upper_bound: Some(3),
+        };
+        for partial in [true, false] {
+            let mut s = BestFirst::new(1u64, succ, h, |&n: &u64| n == 16_000, opts, Ids);
+            if !partial {
+                s = s.expand_fully();
+            }
+            let end = drive(&mut s, &term, &mut Stats::default());
+            assert_eq!(end, SearchEnd::Exhausted { complete: false });
+            assert!(s.exhaustion_proves_bound());
+        }
     }
 
     #[test]

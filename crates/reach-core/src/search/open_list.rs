@@ -78,8 +78,8 @@ impl<G: Ord + Copy + Hash> OpenList<G> {
         slot
     }
 
-    /// The first entry: `(g, idx)`.
-    pub fn pop(&mut self) -> Option<(G, u32)> {
+    /// The first entry: `(f, g, idx)`.
+    pub fn pop(&mut self) -> Option<(u64, G, u32)> {
         let first = self.order.first_entry()?;
         let ((f, Reverse(g)), slot) = (*first.key(), *first.get());
         let b = &mut self.stacks[slot];
@@ -96,7 +96,7 @@ impl<G: Ord + Copy + Hash> OpenList<G> {
             }
         }
         self.len -= 1;
-        Some((g, idx))
+        Some((f, g, idx))
     }
 
     /// Whether nothing is queued.
@@ -122,7 +122,7 @@ mod tests {
         o.push(4, 1, 11);
         o.push(4, 2, 12);
         o.push(4, 2, 13);
-        let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.1)).collect();
+        let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.2)).collect();
         assert_eq!(order, [13, 12, 11, 10]);
         assert!(o.is_empty());
     }
@@ -131,11 +131,11 @@ mod tests {
     fn a_push_after_its_bucket_was_emptied_and_reused_opens_it_again() {
         let mut o: OpenList = OpenList::default();
         o.push(5, 1, 10);
-        assert_eq!(o.pop(), Some((1, 10)));
+        assert_eq!(o.pop(), Some((5, 1, 10)));
         // The emptied bucket's slot now holds (3, 1); the next (5, 1) must not land in it.
         o.push(3, 1, 11);
         o.push(5, 1, 12);
-        let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.1)).collect();
+        let order: Vec<u32> = std::iter::from_fn(|| o.pop().map(|p| p.2)).collect();
         assert_eq!(order, [11, 12]);
     }
 }

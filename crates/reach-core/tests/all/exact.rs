@@ -569,7 +569,10 @@ fn astar_on_empty10_pins_its_counts() {
         (o.stats.expanded, o.stats.generated, o.stats.duplicates),
         // Two pairings (the diagonal one left out): 5,617 expansions with all three.
         // Foot fibers leave out 159,066 of the duplicates (466,736 generated without).
-        (6_212, 307_742, 57_670)
+        // Partial expansion: 2 nodes expanded twice, and the successors above the `f`
+        // being expanded are not stored, so are not met again as duplicates (6,212,
+        // 307,742 and 57,670 with whole expansions).
+        (6_214, 307_875, 7_747)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
     assert_eq!(w.steps.len(), 13);

@@ -101,7 +101,7 @@ fn under_a_mars_load_the_last_feet_are_found_by_a_star() {
     // feet a row above their goal cells. Under 38.6 N with 30 N booms a top foot can lift
     // only once the lower feet pull up. Breadth-first searches, restarted with growing caps,
     // took 139,848 expansions for a 6-action plan; A* toward the goal past the first cap
-    // finds 5 actions in 2,137 (2,000 of them the first breadth-first search).
+    // finds 5 actions in 2,140 (2,000 of them the first breadth-first search).
     let mut sc = support::scenario("empty10-strict.ron");
     sc.world = support::world(33, 33, &[]);
     sc.robot = Robot {
@@ -123,5 +123,6 @@ fn under_a_mars_load_the_last_feet_are_found_by_a_star() {
     let (r, plan) = solve(&sc, "greedy-recover", Budget::default());
     assert!(r.status.is_solved(), "{}", r.status);
     assert!(plan.reached_goal);
-    assert_eq!((r.steps.len(), r.stats.expanded), (5, 2_137));
+    // 2,137 expansions with whole expansions; partial expansion (A*) expands 3 again.
+    assert_eq!((r.steps.len(), r.stats.expanded), (5, 2_140));
 }
