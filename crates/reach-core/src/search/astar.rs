@@ -409,7 +409,7 @@ where
         );
         s.unit = true;
         s.fibers = Fibers::new(s.keys.fibers());
-        s.partial = s.weight_milli == 1000;
+        s.partial = true;
         s
     }
 }
