@@ -668,10 +668,38 @@ where
         if self.partial {
             self.skips[idx as usize] = skip;
         }
-        // Under partial expansion the least `f` of the fresh successors left out.
-        let mut deferred = u64::MAX;
         children.extend((self.successors)(&node, skip));
         self.reserve(children.len());
+        stats.generated += children.len() as u64;
+        // Under partial expansion, the heuristic first: a successor above the level is
+        // left out without looking it up (where it was stored before at a larger `g`, this
+        // node's next expansion, at or below its `f`, finds it and re-parents it before it
+        // is expanded). Kept: those at or below the level, and those over the upper bound
+        // while no node was dropped by it (so that `pruned` means what it did).
+        let mut deferred = u64::MAX;
+        fresh_h.clear();
+        if self.partial {
+            let mut kept = 0;
+            for k in 0..children.len() {
+                let h = (self.heuristic)(&children[k]);
+                if h == C::DEAD_END {
+                    continue;
+                }
+                let g1 = g.plus(C::from_u64(1));
+                let (f1, beyond) = (self.f(g1, h), self.beyond_bound(g1, h));
+                if beyond && self.pruned {
+                    continue;
+                }
+                if f1 > level && !beyond {
+                    deferred = deferred.min(f1);
+                    continue;
+                }
+                children.swap(kept, k);
+                fresh_h.push(h);
+                kept += 1;
+            }
+            children.truncate(kept);
+        }
         // Passes over all successors before they are handled one by one, so that the cache
         // misses of the large visited set overlap instead of queueing: read every
         // successor's first slot, then (only where slots cannot decide duplicates alone)
@@ -723,16 +751,16 @@ where
                 .zip(&hashes)
                 .map(|(c, &hash)| index.find(hash, |i| info[i as usize].node == *c)),
         );
-        fresh_h.clear();
-        let heuristic = &mut self.heuristic;
-        fresh_h.extend(children.iter().zip(&found).map(|(c, f)| {
-            if f.is_err() {
-                heuristic(c)
-            } else {
-                C::ZERO
-            }
-        }));
-        stats.generated += children.len() as u64;
+        if !self.partial {
+            let heuristic = &mut self.heuristic;
+            fresh_h.extend(children.iter().zip(&found).map(|(c, f)| {
+                if f.is_err() {
+                    heuristic(c)
+                } else {
+                    C::ZERO
+                }
+            }));
+        }
         for (k, child) in children.drain(..).enumerate() {
             let hash = hashes[k];
             let (c1, exact1) = self.cost.estimate(&node, &child);

@@ -570,9 +570,9 @@ fn astar_on_empty10_pins_its_counts() {
         // Two pairings (the diagonal one left out): 5,617 expansions with all three.
         // Foot fibers leave out 159,066 of the duplicates (466,736 generated without).
         // Partial expansion: 2 nodes expanded twice, and the successors above the `f`
-        // being expanded are not stored, so are not met again as duplicates (6,212,
-        // 307,742 and 57,670 with whole expansions).
-        (6_214, 307_875, 7_747)
+        // being expanded are neither stored nor looked up, so are not met as duplicates
+        // (6,212, 307,742 and 57,670 with whole expansions).
+        (6_214, 307_875, 4_337)
     );
     let w = solve_checked(&WAStar::default(), &p, &Budget::default());
     assert_eq!(w.steps.len(), 13);
