@@ -128,10 +128,10 @@ where
 
 /// Best-first search ordered by `f = g + w * h` (ties: larger `g` first, then the node
 /// generated last), every edge costing 1, goals tested when expanded, no reopening of
-/// expanded nodes. At `w = 1` expansions are partial: an expansion at level `F` stores
-/// only the new successors with `f <= F` and queues the node again at the least `f` of the
-/// others (partial expansion A*), so successors above the `f` where the search ends are
-/// never stored; `Stats::expanded` counts every expansion. With `w = 1` this is [`astar`]; with `w > 1` and a consistent heuristic
+/// expanded nodes. Up to `w = 1.2` expansions are partial: an expansion at level `F`
+/// stores only the new successors with `f <= F` and queues the node again at the least `f`
+/// of the others (partial expansion A*), so successors above the `f` where the search ends
+/// are never stored; `Stats::expanded` counts every expansion. With `w = 1` this is [`astar`]; with `w > 1` and a consistent heuristic
 /// the path has at most `w` times the fewest edges (weighted A* without reopening keeps the
 /// bound for consistent heuristics; Likhachev et al., ARA*, 2003). `upper_bound` drops
 /// every node that cannot lead to a shorter path than a known one (the planners seed it with
@@ -313,6 +313,9 @@ struct Info<N, C> {
 const CLOSED: u32 = 1;
 /// Flag of [`Info::link`]: `g` is only a lower bound.
 const LAZY: u32 = 2;
+/// The largest weight (in thousandths) at which unit-cost expansions are partial.
+const PARTIAL_MAX_WEIGHT_MILLI: u64 = 1200;
+
 /// Node indices stay below this, so that a parent index fits [`Info::link`] beside its
 /// flags.
 const MAX_NODES: usize = 1 << 30;
@@ -359,9 +362,9 @@ pub(crate) struct BestFirst<N, FN, FH, FS, C = u32, FC = Unit, K = Hashed> {
     open: OpenList<C>,
     /// The least `g` expanded per fiber (with unit costs, where `keys` names fibers).
     fibers: Fibers,
-    /// Whether expansions are partial (unit costs at weight 1, see [`best_first`]): an
-    /// expansion at level `F` stores the new successors with `f <= F` and queues the node
-    /// again at the least `f` of the others.
+    /// Whether expansions are partial (unit costs up to weight 1.2, see [`best_first`]):
+    /// an expansion at level `F` stores the new successors with `f <= F` and queues the
+    /// node again at the least `f` of the others.
     partial: bool,
     /// Under partial expansion, each node's fiber skips of its first expansion, by node
     /// index (its later expansions skip the same moves).
@@ -414,12 +417,13 @@ where
         );
         s.unit = true;
         s.fibers = Fibers::new(s.keys.fibers());
-        // A* only: its layers are steep, so the successors above the last one are most of
-        // the nodes and are never needed. Above weight 1 the levels are close and a node's
-        // successors left out are often needed soon: each then costs its parent another
-        // expansion (under the Mars load `auto` lost plans it found, rand-24005 41 to 75
-        // actions at 1 s).
-        s.partial = s.weight_milli == 1000;
+        // Up to weight 1.2 (A* and `auto`'s last restarts, where its proofs come from) the
+        // layers of `f` are steep, so the successors above the last one are most of the
+        // nodes and are never needed. The diving searches at 1.25 and above need the
+        // successors left out soon, and each then costs its parent another expansion:
+        // partial at every weight, `auto` under the Mars load lost plans it found
+        // (rand-24005 41 to 75 actions at 1 s; docs/search.md, the pea round).
+        s.partial = s.weight_milli <= PARTIAL_MAX_WEIGHT_MILLI;
         s
     }
 }
