@@ -131,11 +131,11 @@ where
 /// expanded nodes. Up to `w = 1.2` expansions are partial: an expansion at level `F`
 /// stores only the new successors with `f <= F` and queues the node again at the least `f`
 /// of the others (partial expansion A*), so successors above the `f` where the search ends
-/// are never stored; `Stats::expanded` counts every expansion. With `w = 1` this is [`astar`]; with `w > 1` and a consistent heuristic
-/// the path has at most `w` times the fewest edges (weighted A* without reopening keeps the
-/// bound for consistent heuristics; Likhachev et al., ARA*, 2003). `upper_bound` drops
-/// every node that cannot lead to a shorter path than a known one (the planners seed it with
-/// the greedy plan's length).
+/// are never stored; `Stats::expanded` counts every expansion. With `w = 1` this is
+/// [`astar`]; with `w > 1` and a consistent heuristic the path has at most `w` times the
+/// fewest edges (weighted A* without reopening keeps the bound for consistent heuristics;
+/// Likhachev et al., ARA*, 2003). `upper_bound` drops every node that cannot lead to a
+/// shorter path than a known one (the planners seed it with the greedy plan's length).
 ///
 /// ```
 /// use reach_core::search::{Budget, Stats, Termination};
@@ -613,7 +613,10 @@ where
                 // its own `f`), or stale.
                 let h = self.hs[top_idx as usize];
                 if self.partial && info.g == top_g && top_f > self.f(top_g, h) {
-                    self.best_f = self.best_f.max(C::from_u64(top_f / 1000));
+                    if self.weight_milli == 1000 {
+                        // Nothing below this level is left (`f` is `1000 (g + h)`).
+                        self.best_f = self.best_f.max(C::from_u64(top_f / 1000));
+                    }
                     break (top_idx, top_g, top_f, true);
                 }
                 continue;
