@@ -10,11 +10,14 @@ pub struct Stats {
     pub actions: usize,
     /// Subgoals the plan was split into (0 for planners that do not split).
     pub subgoals: usize,
-    /// Search nodes expanded (for greedy: gait actions evaluated).
+    /// Search nodes expanded, each expansion counted (a node that best-first search expands
+    /// partially, then again at a larger `f`, counts each time; for greedy: gait actions
+    /// evaluated).
     pub expanded: u64,
     /// Successors generated (for greedy: candidate cells checked against the rules).
     pub generated: u64,
-    /// Successors dropped as already seen.
+    /// Successors dropped as already seen (under partial expansion only those looked up:
+    /// successors left out above the level are not).
     pub duplicates: u64,
     /// Deepest search depth reached.
     pub depth: u32,
