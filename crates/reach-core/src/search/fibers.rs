@@ -10,7 +10,10 @@
 //! `s'` skipped `i` itself, a member expanded before it did), and a member `s` expanded at
 //! `g(s) >= g(s')` finds every `i`-successor a duplicate: skipping them changes no step
 //! but the `generated` and `duplicates` counts. Only with unit edge costs: with costs that
-//! depend on the move (execution time) a member's `i`-moves cost differently.
+//! depend on the move (execution time) a member's `i`-moves cost differently. Under
+//! partial expansion (`search/astar.rs`) `s'` may store such a successor only when it is
+//! expanded again, at that successor's `f`; the cost stays, but a tie between `s` and `s'`
+//! at the same `g` then goes to `s'`, so the parent may differ.
 //!
 //! Per fiber part one map from fiber to the least `g` at which a member was expanded.
 
