@@ -12,8 +12,9 @@
 //! - `triple+foot`: the largest over the dropped foot `l` of the projection onto the other
 //!   three (every move of theirs and of the body 1) plus that onto `l` alone (its moves 1).
 //!
-//! `cargo run --release -p reach-core --example projection_bounds -- [WIDTH [HEIGHT [REACH]]]`
-//! (defaults 14, 7, 2.5; the goal is the default stance with the body at (2, HEIGHT / 2)).
+//! `cargo run --release -p reach-core --example projection_bounds -- [WIDTH [HEIGHT [REACH [LOAD]]]]`
+//! (defaults 14, 7, 2.5, 0; the goal is the default stance with the body at (2, HEIGHT / 2);
+//! `LOAD` newtons pull the body down, as `robot.load: (0, -LOAD)`).
 //! Figures in `docs/strict.md`, "The bound with three feet".
 
 use reach_core::exact::moves::MoveGen;
@@ -38,7 +39,12 @@ fn main() {
             .map_or(default, |a| a.parse().expect("a number"))
     };
     let (w, h, reach) = (next(14.0) as i32, next(7.0) as i32, next(2.5));
-    let env = Env::new(World::empty(w, h), Robot::new(reach));
+    let load = next(0.0);
+    let mut robot = Robot::new(reach);
+    if load != 0.0 {
+        robot.motion.load = Some([0.0, -load]);
+    }
+    let env = Env::new(World::empty(w, h), robot);
     let goal = Config::default_stance(Cell::new(2, h / 2));
     let (dist, edges) = exact_distances(&env, goal);
     println!(

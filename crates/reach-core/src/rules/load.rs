@@ -186,6 +186,34 @@ pub(crate) struct Loading {
     stances_held: bool,
 }
 
+/// The stance half of a load (the rule `tension_equilibrium` under a load: four booms
+/// within `[tension_min, tension_max]` balance it), in the form the pattern tables keep
+/// their completions to and key their cache by: the same numbers and the same test as
+/// [`Loading::holds_units`], so every stance the rule accepts passes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct StanceLoad {
+    /// The bits of the force needed (x, y), the least and greatest tension and the margin.
+    bits: [u64; 5],
+}
+
+impl StanceLoad {
+    /// The stance condition of the env's load, or `None` without a load (or mass).
+    pub(crate) fn of(env: &Env) -> Option<Self> {
+        let l = Loading::of(env)?;
+        let eps = l.eps();
+        Some(Self {
+            bits: [l.need[0], l.need[1], l.lo, l.hi, eps].map(f64::to_bits),
+        })
+    }
+
+    /// Whether four booms along the unit vectors `u` hold the load at rest
+    /// ([`Loading::holds_units`] under this load).
+    pub(crate) fn holds_units(&self, u: &[F2; 4]) -> bool {
+        let [x, y, lo, hi, eps] = self.bits.map(f64::from_bits);
+        zonotope_margin(u, [x, y], lo, hi) >= eps
+    }
+}
+
 /// A tension ratio `tension_max / tension_min` that holds every strict-legal stance at
 /// `max_reach` up to 5 with no load: the worst needs 64.03 (docs/motion.md, the exhaustive
 /// study `worst_tension_ratio_of_strict_stances`); the slack covers the rule's margin.

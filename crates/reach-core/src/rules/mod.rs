@@ -36,7 +36,7 @@ pub use in_grid::InGrid;
 pub use legs_clear_of_body::LegsClearOfBody;
 pub use legs_clear_of_obstacles::LegsClearOfObstacles;
 pub use legs_do_not_cross::LegsDoNotCross;
-pub use load::HoldLimit;
+pub use load::{HoldLimit, StanceLoad};
 pub use not_blocked::NotBlocked;
 pub use on_anchors::OnAnchors;
 pub use profile::{Profile, ProfileName, UnknownProfile};

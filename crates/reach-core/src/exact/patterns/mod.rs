@@ -15,7 +15,8 @@
 //! changes by at most 2 along an action, so the bound is also consistent. A table is
 //! admissible for a profile when every configuration legal under it obeys the completions'
 //! rules: [`Tension::Box`] for `paper`, [`Tension::Spanning`] for `strict`,
-//! [`Tension::Free`] for both (the proof is in `docs/search.md`).
+//! [`Tension::Load`] for `strict` under a load, [`Tension::Free`] for all (the proof is in
+//! `docs/search.md`).
 //!
 //! The projection is translation invariant: completions are enumerated once over offsets
 //! from the body (bit masks over the `(2R+1)^2` offsets: `u128` up to `R = 5`, four words
@@ -39,7 +40,7 @@ pub use tables::{BuildCounts, CellMask, Patterns, TableSpec};
 pub(crate) use tables::Recall;
 pub use weights::{TableCost, TimeWeights, TIME_UNIT_US};
 
-use crate::rules::Profile;
+use crate::rules::{Profile, StanceLoad};
 use crate::{Cell, Config, Env};
 
 /// The goal the distances are measured to.
@@ -60,6 +61,9 @@ pub enum Tension {
     Spanning,
     /// No tension rule (a relaxation of both).
     Free,
+    /// The strict profile under a load: four booms within their tension limits hold the
+    /// load (the stance test of `tension_equilibrium`; force closure is not implied).
+    Load(StanceLoad),
 }
 
 impl Tension {
@@ -67,7 +71,7 @@ impl Tension {
     /// `None` when the profile lacks one of the pairwise rules the completions assume (no
     /// table is admissible for it then). Under a load the strict rules hold the load with
     /// bounded tensions instead of force closure, so positive spanning is not implied and
-    /// the tables drop the tension rule.
+    /// the completions hold the load instead ([`Tension::Load`]).
     pub fn of(profile: &Profile, env: &Env) -> Option<Tension> {
         let names: Vec<&str> = profile.state_rules().map(|r| r.name()).collect();
         let has = |n: &str| names.contains(&n);
@@ -82,8 +86,8 @@ impl Tension {
         }
         Some(if has("tension_box") {
             Tension::Box
-        } else if has("tension_equilibrium") && !crate::rules::under_load(env) {
-            Tension::Spanning
+        } else if has("tension_equilibrium") {
+            StanceLoad::of(env).map_or(Tension::Spanning, Tension::Load)
         } else {
             Tension::Free
         })

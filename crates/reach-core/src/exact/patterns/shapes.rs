@@ -6,7 +6,9 @@ use super::{Tension, NONE};
 use crate::exact::moves::MoveGen;
 use crate::exact::offset_tables::{ShapeTables, PAIRS};
 use crate::exact::packing::Packing;
+use crate::model::geometry::P2;
 use crate::model::CORNER_OFFSETS;
+use crate::rules::load::{unit, F2};
 use crate::search::{Budget, Limit, Reservation, Termination};
 use std::sync::OnceLock;
 
@@ -75,6 +77,8 @@ struct TensionAux<M> {
     neg: Vec<M>,
     /// Doubled leg directions per foot and offset.
     dirs: Vec<Dir>,
+    /// Their unit vectors (`rules::load::unit`, as the load rules compute them).
+    units: Vec<F2>,
 }
 
 impl<M: Mask> TensionAux<M> {
@@ -124,12 +128,17 @@ impl<M: Mask> TensionAux<M> {
                 }
             }
         }
+        let units = dirs
+            .iter()
+            .map(|&[x, y]| unit(P2::new(x as i64, y as i64)))
+            .collect();
         Self {
             sides,
             box_rest,
             pos,
             neg,
             dirs,
+            units,
         }
     }
 
@@ -580,6 +589,21 @@ impl<M: Mask> Shapes<M> {
                 }
                 // The fourth vector needs one of the three on each side of it too.
                 ml & any_pos & any_neg
+            }
+            Tension::Load(load) => {
+                let n = self.n;
+                let mut u = [[0.0; 2]; 4];
+                for (f, o) in [(i, oi), (j, oj), (k, ok)] {
+                    u[f] = aux.units[f * n + o as usize];
+                }
+                let mut held = M::ZERO;
+                for ol in ml.bits() {
+                    u[l] = aux.units[l * n + ol as usize];
+                    if load.holds_units(&u) {
+                        held |= M::bit(ol);
+                    }
+                }
+                held
             }
         }
     }
