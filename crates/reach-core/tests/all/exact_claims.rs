@@ -262,6 +262,16 @@ fn check_all(
     far: u32,
     per: usize,
 ) -> (Vec<String>, HashMap<&'static str, usize>) {
+    check_all_loaded(profile, far, per, None)
+}
+
+/// [`check_all`] with `load` (N) on the body of every case's robot.
+fn check_all_loaded(
+    profile: ProfileName,
+    far: u32,
+    per: usize,
+    load: Option<[f64; 2]>,
+) -> (Vec<String>, HashMap<&'static str, usize>) {
     let budget = Budget {
         max_expansions: Some(20_000),
         ..Budget::default()
@@ -272,7 +282,12 @@ fn check_all(
     };
     let mut wrong = Vec::new();
     let mut checked = HashMap::new();
-    for case in cases(far) {
+    for mut case in cases(far) {
+        if load.is_some() {
+            let mut robot = case.env.robot().clone();
+            robot.motion.load = load;
+            case.env = Env::new(case.env.world().clone(), robot);
+        }
         let rules = Profile::new(profile);
         for &start in &case.starts {
             if !rules.is_legal(&case.env, &start) {
@@ -369,10 +384,33 @@ fn every_claim_holds_under_strict() {
     }
 }
 
+/// Under the Mars load the Stanford group uses (38.6 N on the body, 30 N booms) the strict
+/// rules hold the load instead of demanding force closure, and the pattern tables keep
+/// their completions to it (`Tension::Load`): every claim still holds.
+#[test]
+fn every_claim_holds_under_strict_with_a_mars_load() {
+    let (wrong, checked) = check_all_loaded(ProfileName::Strict, 4, 3, Some([0.0, -38.6]));
+    assert!(
+        wrong.is_empty(),
+        "{} false claims:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+    for (code, at_least) in [
+        ("optimal", 500),
+        ("bounded", 1),
+        ("infeasible", 150),
+        ("budget_exhausted", 10),
+    ] {
+        assert!(checked.get(code) >= Some(&at_least), "{checked:?}");
+    }
+}
+
 /// The pattern tables take the tension rule of the problem's profile: `strict` allows
 /// configurations `paper` refuses (and the reverse), so the paper's box rule is never used
-/// for it; its tables keep positive spanning (admissible: see `docs/search.md` and the
-/// exhaustive checks in `tests/all/exact.rs`).
+/// for it; its tables keep positive spanning, or under a load the load held (admissible:
+/// see `docs/search.md` and the exhaustive checks in `tests/all/exact.rs` and
+/// `exact/patterns/mod.rs`).
 #[test]
 fn pattern_tables_take_the_profiles_tension_rule() {
     let e = env(6, 6, &[], 2.0);
@@ -384,6 +422,15 @@ fn pattern_tables_take_the_profiles_tension_rule() {
         let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
         assert_eq!(PatternShapes::new(&moves).map(|s| s.tension()), Some(rule));
     }
+    // Under a load: the load held, not force closure (a body hanging below its feet holds a
+    // downward load with every boom pulling up, which positive spanning would refuse).
+    let mut robot = e.robot().clone();
+    robot.motion.load = Some([0.0, -38.6]);
+    let loaded = Env::new(e.world().clone(), robot);
+    let p = Problem::new(loaded, Profile::strict(), stance(2, 2), stance(3, 3));
+    let moves = MoveGen::new(&p, Packing::new(&p.env).unwrap());
+    let tension = PatternShapes::new(&moves).map(|s| s.tension());
+    assert!(matches!(tension, Some(Tension::Load(_))), "{tension:?}");
 }
 
 /// The pinned world: under `strict` two body moves in a row are the only plan of two

@@ -215,6 +215,48 @@ mod tests {
         );
     }
 
+    /// Under a load (the Mars load, 38.6 N on the body with 30 N booms) the completions
+    /// hold it (`Tension::Load`): against exact strict distances under that load, the
+    /// tables never exceed them, claim no dead end, are consistent along every strict move,
+    /// are never below the tables without a tension rule, and above them somewhere.
+    #[test]
+    fn load_tables_are_admissible_and_tighter_under_a_load() {
+        let mut robot = Robot::new(2.5);
+        robot.motion.load = Some([0.0, -38.6]);
+        let env = Env::new(World::empty(9, 7), robot);
+        let goal = Config::default_stance(Cell::new(2, 3));
+        assert!(Profile::strict().is_legal(&env, &goal));
+        let load = StanceLoad::of(&env).expect("a load");
+        assert_eq!(Tension::of(&Profile::strict(), &env), Some(Tension::Load(load)));
+        let pk = Packing::new(&env).expect("packs");
+        let term = Termination::start(Budget::default());
+        let problem = Problem::new(env.clone(), Profile::strict(), goal, goal);
+        let moves = MoveGen::new(&problem, pk);
+        let window = (Cell::new(0, 0), Cell::new(8, 6));
+        let build = |t: Tension| {
+            let shapes = PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+            Patterns::build(&moves, &shapes, PatternGoal::Config(goal), window, ASTAR_PAIRINGS, &term)
+                .expect("tables")
+        };
+        let (held, free) = (build(Tension::Load(load)), build(Tension::Free));
+        let (dist, edges) = strict_distances(&env, goal);
+        assert!(dist.len() > 10_000, "{} states", dist.len());
+        let h = |t: &Patterns, c: &Config| t.h(&pk, pk.encode(c).expect("packs"));
+        let mut tighter = 0;
+        for (c, &d) in &dist {
+            let hl = h(&held, c).unwrap_or_else(|| panic!("false dead end at {c}"));
+            let hf = h(&free, c).expect("finite");
+            assert!(hl <= d, "h {hl} > {d} at {c}");
+            assert!(hl >= hf, "load-held {hl} below free {hf} at {c}");
+            tighter += usize::from(hl > hf);
+        }
+        for (a, b) in &edges {
+            let (ha, hb) = (h(&held, a).expect("finite"), h(&held, b).expect("finite"));
+            assert!(ha <= hb + 1, "not consistent {a} -> {b}: {ha} > {hb} + 1");
+        }
+        assert!(tighter * 10 > dist.len(), "the load tightened {tighter} of {} states", dist.len());
+    }
+
     /// Under `strict` the completions keep every leg out of the obstacles
     /// (`CellMask::feet_free`): on a world with a wall, against exact strict distances, the
     /// tables never exceed them, claim no dead end, are consistent along every strict move,
