@@ -190,10 +190,18 @@ pub(crate) struct Loading {
 /// within `[tension_min, tension_max]` balance it), in the form the pattern tables keep
 /// their completions to and key their cache by: the same numbers and the same test as
 /// [`Loading::holds_units`], so every stance the rule accepts passes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub struct StanceLoad {
     /// The bits of the force needed (x, y), the least and greatest tension and the margin.
     bits: [u64; 5],
+}
+
+impl fmt::Debug for StanceLoad {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // `+ 0.0` prints a need of -0 as 0.
+        let [x, y, lo, hi, _] = self.bits.map(|b| f64::from_bits(b) + 0.0);
+        write!(f, "StanceLoad {{ need: [{x}, {y}] N, tensions: [{lo}, {hi}] N }}")
+    }
 }
 
 impl StanceLoad {
