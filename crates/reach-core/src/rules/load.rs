@@ -189,7 +189,7 @@ pub(crate) struct Loading {
 /// The stance half of a load (the rule `tension_equilibrium` under a load: four booms
 /// within `[tension_min, tension_max]` balance it), in the form the pattern tables keep
 /// their completions to and key their cache by: the same numbers and the same test as
-/// [`Loading::holds_units`], so every stance the rule accepts passes it.
+/// `Loading::holds_units`, so every stance the rule accepts passes it.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub struct StanceLoad {
     /// The bits of the force needed (x, y), the least and greatest tension and the margin.
@@ -200,7 +200,10 @@ impl fmt::Debug for StanceLoad {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         // `+ 0.0` prints a need of -0 as 0.
         let [x, y, lo, hi, _] = self.bits.map(|b| f64::from_bits(b) + 0.0);
-        write!(f, "StanceLoad {{ need: [{x}, {y}] N, tensions: [{lo}, {hi}] N }}")
+        write!(
+            f,
+            "StanceLoad {{ need: [{x}, {y}] N, tensions: [{lo}, {hi}] N }}"
+        )
     }
 }
 
@@ -215,7 +218,7 @@ impl StanceLoad {
     }
 
     /// Whether four booms along the unit vectors `u` hold the load at rest
-    /// ([`Loading::holds_units`] under this load).
+    /// (`Loading::holds_units` under this load).
     pub(crate) fn holds_units(&self, u: &[F2; 4]) -> bool {
         let [x, y, lo, hi, eps] = self.bits.map(f64::from_bits);
         zonotope_margin(u, [x, y], lo, hi) >= eps

@@ -284,7 +284,7 @@ fn check_all_loaded(
     let mut checked = HashMap::new();
     for mut case in cases(far) {
         if load.is_some() {
-            let mut robot = case.env.robot().clone();
+            let mut robot = *case.env.robot();
             robot.motion.load = load;
             case.env = Env::new(case.env.world().clone(), robot);
         }
@@ -424,7 +424,7 @@ fn pattern_tables_take_the_profiles_tension_rule() {
     }
     // Under a load: the load held, not force closure (a body hanging below its feet holds a
     // downward load with every boom pulling up, which positive spanning would refuse).
-    let mut robot = e.robot().clone();
+    let mut robot = *e.robot();
     robot.motion.load = Some([0.0, -38.6]);
     let loaded = Env::new(e.world().clone(), robot);
     let p = Problem::new(loaded, Profile::strict(), stance(2, 2), stance(3, 3));
