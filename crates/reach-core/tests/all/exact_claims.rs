@@ -346,42 +346,47 @@ fn check_all_loaded(
     (wrong, checked)
 }
 
-#[test]
-fn every_claim_holds_under_paper() {
-    let (wrong, checked) = check_all(ProfileName::Paper, 5, 3);
+/// Asserts that no claim was false and that each status was checked at least as often as
+/// `at_least` says (so the worlds keep exercising every kind of claim).
+fn assert_all_hold(
+    (wrong, checked): (Vec<String>, HashMap<&'static str, usize>),
+    at_least: [(&str, usize); 4],
+) {
     assert!(
         wrong.is_empty(),
         "{} false claims:\n{}",
         wrong.len(),
         wrong.join("\n")
     );
-    for (code, at_least) in [
-        ("optimal", 500),
-        ("bounded", 5),
-        ("infeasible", 200),
-        ("budget_exhausted", 30),
-    ] {
-        assert!(checked.get(code) >= Some(&at_least), "{checked:?}");
+    for (code, n) in at_least {
+        assert!(checked.get(code) >= Some(&n), "{checked:?}");
     }
+}
+
+/// The least counts per status under `strict` (with or without a load).
+const STRICT_AT_LEAST: [(&str, usize); 4] = [
+    ("optimal", 500),
+    ("bounded", 1),
+    ("infeasible", 150),
+    ("budget_exhausted", 10),
+];
+
+#[test]
+fn every_claim_holds_under_paper() {
+    assert_all_hold(
+        check_all(ProfileName::Paper, 5, 3),
+        [
+            ("optimal", 500),
+            ("bounded", 5),
+            ("infeasible", 200),
+            ("budget_exhausted", 30),
+        ],
+    );
 }
 
 #[test]
 fn every_claim_holds_under_strict() {
-    let (wrong, checked) = check_all(ProfileName::Strict, 4, 3);
-    assert!(
-        wrong.is_empty(),
-        "{} false claims:\n{}",
-        wrong.len(),
-        wrong.join("\n")
-    );
-    for (code, at_least) in [
-        ("optimal", 500),
-        ("bounded", 1),
-        ("infeasible", 150),
-        ("budget_exhausted", 10),
-    ] {
-        assert!(checked.get(code) >= Some(&at_least), "{checked:?}");
-    }
+    assert_all_hold(check_all(ProfileName::Strict, 4, 3), STRICT_AT_LEAST);
 }
 
 /// Under the Mars load the Stanford group uses (38.6 N on the body, 30 N booms) the strict
@@ -389,21 +394,11 @@ fn every_claim_holds_under_strict() {
 /// their completions to it (`Tension::Load`): every claim still holds.
 #[test]
 fn every_claim_holds_under_strict_with_a_mars_load() {
-    let (wrong, checked) = check_all_loaded(ProfileName::Strict, 4, 3, Some([0.0, -38.6]));
-    assert!(
-        wrong.is_empty(),
-        "{} false claims:\n{}",
-        wrong.len(),
-        wrong.join("\n")
+    let load = Some([0.0, -38.6]);
+    assert_all_hold(
+        check_all_loaded(ProfileName::Strict, 4, 3, load),
+        STRICT_AT_LEAST,
     );
-    for (code, at_least) in [
-        ("optimal", 500),
-        ("bounded", 1),
-        ("infeasible", 150),
-        ("budget_exhausted", 10),
-    ] {
-        assert!(checked.get(code) >= Some(&at_least), "{checked:?}");
-    }
 }
 
 /// The pattern tables take the tension rule of the problem's profile: `strict` allows
