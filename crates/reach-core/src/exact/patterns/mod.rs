@@ -257,6 +257,62 @@ mod tests {
         assert!(tighter * 10 > dist.len(), "the load tightened {tighter} of {} states", dist.len());
     }
 
+    /// Under a load projection 0 tests every candidate stance with the four-boom test and
+    /// the other five read its completions (`Shapes::held_in`): at reach 3 and 5 under the
+    /// Mars load, every projection's completions are exactly the candidates of the
+    /// rule-free shapes that `StanceLoad::holds_units` accepts, and some are refused.
+    #[test]
+    fn load_completions_are_the_load_tests_verdicts() {
+        use crate::model::CORNER_OFFSETS;
+        use crate::rules::load::unit;
+        use mask::Mask;
+        use shapes::AnyShapes;
+        for reach in [3.0, 5.0] {
+            let mut robot = Robot::new(reach);
+            robot.motion.load = Some([0.0, -38.6]);
+            let env = Env::new(World::empty(12, 12), robot);
+            let load = StanceLoad::of(&env).expect("a load");
+            let pk = Packing::new(&env).expect("packs");
+            let shapes = |t| PatternShapes::with_tension(&pk, env.reach_sq(), t).expect("shapes");
+            let (held, free) = (shapes(Tension::Load(load)), shapes(Tension::Free));
+            let (AnyShapes::Narrow(held), AnyShapes::Narrow(free)) = (&held.of, &free.of) else {
+                unreachable!("reach 5 fits u128")
+            };
+            let n = free.n;
+            let u = |f: usize, o: u32| {
+                let ((dx, dy), (cx, cy)) = (pk.offset(o), CORNER_OFFSETS[f]);
+                unit(crate::model::geometry::P2::new(
+                    i64::from(2 * dx + 1 - 2 * cx),
+                    i64::from(2 * dy + 1 - 2 * cy),
+                ))
+            };
+            let (mut kept, mut refused) = (0u64, 0u64);
+            for k in 0..6 {
+                let (fp, hp) = (free.pat(k), held.pat(k));
+                let (i, j) = (fp.i, fp.j);
+                let mut rest = (0..4).filter(|&f| f != i && f != j);
+                let (fk, fl) = (rest.next().unwrap(), rest.next().unwrap());
+                for (p, &(oi, oj)) in fp.pairs.iter().enumerate() {
+                    let hpid = hp.pid[oi as usize * n + oj as usize];
+                    for ok in fp.nonempty[p].bits() {
+                        for ol in fp.comp[p * n + ok as usize].bits() {
+                            let mut v = [[0.0; 2]; 4];
+                            for (f, o) in [(i, oi), (j, oj), (fk, ok), (fl, ol)] {
+                                v[f] = u(f, o);
+                            }
+                            let expect = load.holds_units(&v);
+                            let got = hpid != NONE && hp.comp[hpid as usize * n + ok as usize].has(ol);
+                            assert_eq!(got, expect, "reach {reach}, projection {k}: {oi} {oj} {ok} {ol}");
+                            kept += u64::from(expect);
+                            refused += u64::from(!expect);
+                        }
+                    }
+                }
+            }
+            assert!(kept > 0 && refused > 0, "reach {reach}: {kept} kept, {refused} refused");
+        }
+    }
+
     /// Under `strict` the completions keep every leg out of the obstacles
     /// (`CellMask::feet_free`): on a world with a wall, against exact strict distances, the
     /// tables never exceed them, claim no dead end, are consistent along every strict move,

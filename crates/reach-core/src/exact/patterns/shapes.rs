@@ -396,6 +396,24 @@ impl<M: Mask> Shapes<M> {
             return Ok(held);
         }
         let aux = TensionAux::new(&self.pk, &self.disc);
+        // Under a load every projection tests the same stances with the four-boom test (the
+        // shapes' main cost): projection 0 is built first, and the others read its
+        // completions instead (`tension_filter`).
+        let derive = matches!(self.tension, Tension::Load(_))
+            && self.pats[0].get().is_none()
+            && missing.iter().any(|&k| k != 0);
+        if derive {
+            let mut first = term.reserve(0)?;
+            let before = first.bytes();
+            let p = self.shape_pattern(&self.pk, &aux, 0, 1, &mut first, term)?;
+            first.grow(p.bytes().saturating_sub(first.bytes() - before))?;
+            let _ = self.pats[0].set(p);
+            held.absorb(first);
+            missing.retain(|&k| k != 0);
+            if missing.is_empty() {
+                return Ok(held);
+            }
+        }
         // Projections `part` of `missing`, one after another, in one reservation.
         let build = |part: &[usize]| -> Result<Built<M>, Limit> {
             let mut held = term.reserve(0)?;
@@ -592,6 +610,9 @@ impl<M: Mask> Shapes<M> {
             }
             Tension::Load(load) => {
                 let n = self.n;
+                if let Some(p0) = self.pats[0].get().filter(|_| (i, j) != (0, 1)) {
+                    return Self::held_in(p0, n, [(i, oi), (j, oj), (k, ok)], l, ml);
+                }
                 let mut u = [[0.0; 2]; 4];
                 for (f, o) in [(i, oi), (j, oj), (k, ok)] {
                     u[f] = aux.units[f * n + o as usize];
@@ -606,6 +627,31 @@ impl<M: Mask> Shapes<M> {
                 held
             }
         }
+    }
+
+    /// The offsets of foot `l` in `ml` that complete the three feet `fixed` to a stance
+    /// projection 0 (feet 0 and 1) holds: its completions are those the load's test
+    /// accepts, so this is that test's verdict, read instead of computed.
+    fn held_in(p0: &ShapePattern<M>, n: usize, fixed: [(usize, u32); 3], l: usize, ml: M) -> M {
+        let mut offs = [0u32; 4];
+        for (f, o) in fixed {
+            offs[f] = o;
+        }
+        let row = |offs: &[u32; 4]| {
+            let pid = p0.pid[offs[0] as usize * n + offs[1] as usize];
+            (pid != NONE).then(|| p0.comp[pid as usize * n + offs[2] as usize])
+        };
+        if l == 3 {
+            return row(&offs).map_or(M::ZERO, |r| r & ml);
+        }
+        let mut held = M::ZERO;
+        for ol in ml.bits() {
+            offs[l] = ol;
+            if row(&offs).is_some_and(|r| r.has(offs[3])) {
+                held |= M::bit(ol);
+            }
+        }
+        held
     }
 
     /// Projection `(i, j)`; its completion masks are reserved in `held` before they are
