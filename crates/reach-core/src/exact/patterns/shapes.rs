@@ -397,11 +397,14 @@ impl<M: Mask> Shapes<M> {
         }
         let aux = TensionAux::new(&self.pk, &self.disc);
         // Under a load every projection tests the same stances with the four-boom test (the
-        // shapes' main cost): projection 0 is built first, and the others read its
-        // completions instead (`tension_filter`).
+        // shapes' main cost), and once projection 0 is built the others read its
+        // completions instead (`tension_filter`). With more projections to build than
+        // threads it is built first; with as many (auto's first pairing) testing them side
+        // by side ends sooner.
         let derive = matches!(self.tension, Tension::Load(_))
             && self.pats[0].get().is_none()
-            && missing.iter().any(|&k| k != 0);
+            && missing.contains(&0)
+            && missing.len() > threads.max(1);
         if derive {
             let mut first = term.reserve(0)?;
             let before = first.bytes();
