@@ -1,12 +1,12 @@
 //! How tight can a bound built from projections onto some of the feet be under `strict`?
 //! On an empty world small enough to search whole, the exact distance of every
 //! configuration to a goal stance (breadth-first over `Profile::check_move`; strict moves
-//! are reversible) against three bounds computed on exact images of that state space (so
-//! at least as tight as any table of the same projection):
+//! are reversible) against the pattern tables and three bounds computed on exact images of
+//! that state space (so at least as tight as any table of the same projection):
 //!
 //! - `tables`: the pattern tables `astar` and `auto` read (pairings 0 and 1);
-//! - `pairs`: the tables' combination on exact images (all three pairings), the largest over the three pairings of
-//!   `ceil((d_ij + d_kl) / 2)`, each pattern counting its body moves 1 and its feet's moves 2;
+//! - `pairs`: the tables' combination on exact images, the largest over all three pairings
+//!   of `ceil((d_ij + d_kl) / 2)`, each pattern counting its body moves 1 and its feet's 2;
 //! - `triples`: the four projections onto three feet with the costs shared out evenly
 //!   (body moves 3, each of the three feet's moves 4, the fourth foot's 0), `ceil(sum / 12)`;
 //! - `triple+foot`: the largest over the dropped foot `l` of the projection onto the other

@@ -239,22 +239,8 @@ mod tests {
                 .expect("tables")
         };
         let (held, free) = (build(Tension::Load(load)), build(Tension::Free));
-        let (dist, edges) = strict_distances(&env, goal);
-        assert!(dist.len() > 10_000, "{} states", dist.len());
-        let h = |t: &Patterns, c: &Config| t.h(&pk, pk.encode(c).expect("packs"));
-        let mut tighter = 0;
-        for (c, &d) in &dist {
-            let hl = h(&held, c).unwrap_or_else(|| panic!("false dead end at {c}"));
-            let hf = h(&free, c).expect("finite");
-            assert!(hl <= d, "h {hl} > {d} at {c}");
-            assert!(hl >= hf, "load-held {hl} below free {hf} at {c}");
-            tighter += usize::from(hl > hf);
-        }
-        for (a, b) in &edges {
-            let (ha, hb) = (h(&held, a).expect("finite"), h(&held, b).expect("finite"));
-            assert!(ha <= hb + 1, "not consistent {a} -> {b}: {ha} > {hb} + 1");
-        }
-        assert!(tighter * 10 > dist.len(), "the load tightened {tighter} of {} states", dist.len());
+        let (tighter, states) = admissible_and_above(&env, &pk, goal, &held, &free);
+        assert!(tighter * 10 > states, "the load tightened {tighter} of {states} states");
     }
 
     /// Under a load projection 0 tests every candidate stance with the four-boom test and
@@ -338,22 +324,36 @@ mod tests {
                 .0
         };
         let (legs, cells) = (build(&strict), build(&paper));
-        let (dist, edges) = strict_distances(&env, goal);
+        let (tighter, _) = admissible_and_above(&env, &pk, goal, &legs, &cells);
+        assert!(tighter > 0, "the leg rule tightened no state");
+    }
+
+    /// Against exact strict distances to `goal` (at least 10,000 states): `tight` never
+    /// exceeds them, claims no dead end, is consistent along every strict move and is never
+    /// below `loose`. Returns on how many states it is above `loose`, and of how many.
+    fn admissible_and_above(
+        env: &Env,
+        pk: &Packing,
+        goal: Config,
+        tight: &Patterns,
+        loose: &Patterns,
+    ) -> (usize, usize) {
+        let (dist, edges) = strict_distances(env, goal);
         assert!(dist.len() > 10_000, "{} states", dist.len());
-        let h = |t: &Patterns, c: &Config| t.h(&pk, pk.encode(c).expect("packs"));
+        let h = |t: &Patterns, c: &Config| t.h(pk, pk.encode(c).expect("packs"));
         let mut tighter = 0;
         for (c, &d) in &dist {
-            let hl = h(&legs, c).unwrap_or_else(|| panic!("false dead end at {c}"));
-            let hc = h(&cells, c).expect("finite");
-            assert!(hl <= d, "h {hl} > {d} at {c}");
-            assert!(hl >= hc, "leg-clear {hl} below cells-only {hc} at {c}");
-            tighter += usize::from(hl > hc);
+            let ht = h(tight, c).unwrap_or_else(|| panic!("false dead end at {c}"));
+            let hl = h(loose, c).expect("finite");
+            assert!(ht <= d, "h {ht} > {d} at {c}");
+            assert!(ht >= hl, "h {ht} below the looser tables' {hl} at {c}");
+            tighter += usize::from(ht > hl);
         }
         for (a, b) in &edges {
-            let (ha, hb) = (h(&legs, a).expect("finite"), h(&legs, b).expect("finite"));
+            let (ha, hb) = (h(tight, a).expect("finite"), h(tight, b).expect("finite"));
             assert!(ha <= hb + 1, "not consistent {a} -> {b}: {ha} > {hb} + 1");
         }
-        assert!(tighter > 0, "the leg rule tightened no state");
+        (tighter, dist.len())
     }
 
     /// A lookup that recalls the last key's distances (`Patterns::h_recalled`, reading
